@@ -1,0 +1,15 @@
+# Every src/*.cpp is part of the kernel.
+file(GLOB STRAND_KERNEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES})
+add_library(strand::kernel ALIAS strand_kernel)
+target_include_directories(strand_kernel PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(strand_kernel
+  PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog
+  PRIVATE tomlplusplus::tomlplusplus muparser::muparser PkgConfig::FFTW3 ${CMAKE_DL_LIBS})
+target_compile_definitions(strand_kernel PRIVATE
+  STRAND_PLUGIN_SUBDIR="${STRAND_PLUGIN_SUBDIR}"
+  STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}")
+set_target_properties(strand_kernel PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+install(TARGETS strand_kernel LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/strand DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

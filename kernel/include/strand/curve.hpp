@@ -1,0 +1,60 @@
+// Curves given by formulas, their equal-arclength reparametrisation, and Cartesian geometry
+// (curvature, length, area) computed directly from points, independent of the kappa-L frame.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "strand/api.hpp"
+#include "strand/formula.hpp"
+#include "strand/spectral.hpp"
+
+namespace strand {
+
+class Config;
+
+// A curve X(a), a in [0, P), closed (shift = 0) or periodic with X(a + P) = X(a) + shift.
+struct STRAND_API CurveFormula {
+  std::vector<Formula> coordinates;  // 2 or 3
+  double period = 1.0;
+  Eigen::VectorXd shift;  // zero vector for a closed curve
+  bool closed() const { return shift.norm() == 0.0; }
+  Eigen::VectorXd operator()(double a) const;
+};
+
+// Reads [curve] x, y (z), period, shift.
+STRAND_API CurveFormula read_curve(const Config& config, int dimension);
+
+struct EqualArclengthCurve {
+  Eigen::MatrixXd points;     // d x N, at alpha_j = j P / N
+  double length = 0.0;        // of one period
+  Eigen::ArrayXd parameter;   // the original parameter a_j of each point
+  Eigen::ArrayXd dparameter;  // d a / d alpha at each point (transforms densities per d alpha)
+  // dX/da, d2X/da2, d3X/da3 at each point (with respect to the original parameter), from the
+  // finely sampled formula: geometric quantities (curvature, torsion) evaluated from these are
+  // exact pointwise, even where N points would under-resolve the curve.
+  std::array<Eigen::MatrixXd, 3> derivatives;
+};
+
+// Points at equal arclength spacing, found by Newton iteration on the arclength function of
+// a finely sampled (spectrally interpolated) speed |X_a|; accurate to ~1e-13 for analytic X.
+STRAND_API EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n);
+
+// Periodic part X(alpha) - shift alpha / P of sampled points (d x N).
+STRAND_API Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift, double period);
+
+// Derivatives of sampled points (d x N) with respect to alpha, spectrally, respecting shift.
+STRAND_API Eigen::MatrixXd curve_derivative(const SpectralGrid& grid, const Eigen::MatrixXd& points,
+                                            const Eigen::VectorXd& shift, int order);
+
+// Signed curvature (x_a y_aa - x_aa y_a) / s_a^3 of a plane curve, computed from its points.
+STRAND_API Eigen::ArrayXd plane_curvature(const SpectralGrid& grid, const Eigen::MatrixXd& points,
+                                          const Eigen::VectorXd& shift);
+// Length of one period, by spectral quadrature of |X_alpha|.
+STRAND_API double curve_length(const SpectralGrid& grid, const Eigen::MatrixXd& points, const Eigen::VectorXd& shift);
+// Signed area (1/2) \oint (x y_a - y x_a) d alpha of a closed plane curve (> 0 counter-clockwise).
+STRAND_API double plane_area(const SpectralGrid& grid, const Eigen::MatrixXd& points);
+
+}  // namespace strand

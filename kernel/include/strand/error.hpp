@@ -1,0 +1,24 @@
+// Exception types that cross the plugin boundary (default visibility, so a throw in a plugin
+// is caught in the runner under -fvisibility=hidden). Each maps to one runner exit code.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "strand/api.hpp"
+
+namespace strand {
+
+// Bad input from the user: a config key, a formula, a command-line value. Exit code 2.
+class STRAND_API InputError : public std::runtime_error {
+ public:
+  explicit InputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+// A plugin could not be found or loaded. Exit code 4.
+class STRAND_API PluginError : public std::runtime_error {
+ public:
+  explicit PluginError(const std::string& what) : std::runtime_error(what) {}
+};
+
+}  // namespace strand

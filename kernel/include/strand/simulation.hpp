@@ -1,0 +1,68 @@
+// The time loop shared by the runner and the tests: fixed dt from the config, a diagnostics
+// row at t = 0, at every output time and at the last step reached; snapshots at output times;
+// blow-up detection (non-finite values, spectral-tail growth, the model's closure residual or
+// breakdown) that stops the run with a message and keeps the last good state.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "strand/api.hpp"
+#include "strand/config.hpp"
+#include "strand/model.hpp"
+#include "strand/spectral.hpp"
+#include "strand/state.hpp"
+
+namespace strand {
+
+struct RunSettings {
+  int n = 0;
+  double dt = 0.0, t_end = 0.0, output_every = 0.0;
+  std::string scheme;
+  double tail_limit = 0.0, closure_limit = 0.0;
+  Filter filter;
+  static RunSettings from(const Config& config);
+};
+
+struct RunResult {
+  bool blew_up = false;
+  std::string message;  // why the run stopped early
+  double t = 0.0;       // time of the last good state
+  long steps = 0;
+  State last_good;
+  double wall_seconds = 0.0;
+};
+
+// Hooks for output and progress; all optional.
+struct Observer {
+  std::function<void(double t, const State& u, const std::vector<double>& diagnostics)> diagnostics;
+  std::function<void(double t, const State& u)> snapshot;
+  std::function<void(double t, long step, long total)> progress;
+};
+
+class STRAND_API Simulation {
+ public:
+  // Configures the model from an already validated config.
+  Simulation(Model& model, const Config& config);
+  ~Simulation();
+
+  const SpectralGrid& grid() const { return *grid_; }
+  const RunSettings& settings() const { return settings_; }
+  Model& model() { return model_; }
+  std::vector<std::string> diagnostic_names() const;
+  RunResult run(const Observer& observer = {});
+
+ private:
+  std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail) const;
+  Model& model_;
+  RunSettings settings_;
+  std::unique_ptr<SpectralGrid> grid_;
+  double initial_closure_ = 0.0, initial_tail_ = 0.0;
+};
+
+// Declares kernel and model keys, validates, and returns the spec (for to_toml / printing).
+STRAND_API ConfigSpec validated_spec(const Model& model, Config& config);
+
+}  // namespace strand

@@ -1,0 +1,78 @@
+// Spectral grid: N equispaced points on one period P of the parameter alpha, with FFTW plans
+// created once per grid and reused. Fourier coefficients are normalised so that
+//   f(alpha) = sum_k fhat_k exp(i 2 pi k alpha / P),  k = -N/2+1 .. N/2,
+// and only k = 0 .. N/2 are stored (real fields). The Nyquist mode k = N/2 is dropped by odd
+// derivatives and the Hilbert transform (its derivative is not a real grid function).
+// A grid owns scratch buffers: one grid must not be used by two threads at once.
+#pragma once
+
+#include <Eigen/Core>
+#include <complex>
+#include <memory>
+
+#include "strand/api.hpp"
+
+namespace strand {
+
+using Field = Eigen::ArrayXd;
+using Spectrum = Eigen::ArrayXcd;
+using FieldRef = Eigen::Ref<const Eigen::ArrayXd>;
+using SpectrumRef = Eigen::Ref<const Eigen::ArrayXcd>;
+
+class STRAND_API SpectralGrid {
+ public:
+  SpectralGrid(int n, double period);
+  ~SpectralGrid();
+  SpectralGrid(const SpectralGrid& other);
+  SpectralGrid& operator=(const SpectralGrid&) = delete;
+
+  int size() const { return n_; }
+  int modes() const { return n_ / 2 + 1; }
+  double period() const { return period_; }
+  double spacing() const { return period_ / n_; }
+  // Angular wavenumber 2 pi k / P of stored mode k.
+  double wavenumber(int k) const;
+  Field nodes() const;
+
+  Spectrum forward(const FieldRef& f) const;
+  void forward(const FieldRef& f, Eigen::Ref<Eigen::ArrayXcd> out) const;
+  Field inverse(const SpectrumRef& fhat) const;
+  void inverse(const SpectrumRef& fhat, Eigen::Ref<Eigen::ArrayXd> out) const;
+
+  Field derivative(const FieldRef& f, int order = 1) const;
+  // Multiplies a spectrum by (i k)^order in place (Nyquist dropped for odd order).
+  void differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) const;
+  // H f with symbol -i sgn(k) (paper eq. (26)); the mean and the Nyquist mode map to zero.
+  Field hilbert(const FieldRef& f) const;
+  double mean(const FieldRef& f) const { return f.mean(); }
+  // Periodic antiderivative of f - mean(f), zero at alpha = 0.
+  Field antiderivative(const FieldRef& f) const;
+  // int_0^alpha f: mean(f) alpha + antiderivative(f) (the linear part kept).
+  Field integral(const FieldRef& f) const;
+  // Trigonometric interpolant of f at an arbitrary alpha.
+  double interpolate(const SpectrumRef& fhat, double alpha) const;
+  double interpolate_derivative(const SpectrumRef& fhat, double alpha) const;
+
+ private:
+  struct Plans;
+  int n_;
+  double period_;
+  std::unique_ptr<Plans> plans_;
+};
+
+// Fourier filters applied to a spectrum in place (the mean is never touched).
+enum class FilterKind { none, krasny, exponential };
+struct STRAND_API Filter {
+  FilterKind kind = FilterKind::none;
+  double threshold = 1e-13;  // krasny: modes with |fhat_k| below this are zeroed
+  double strength = 10.0;    // exponential: rho(k) = exp(-strength (2|k|/N)^order)
+  int order = 25;
+  void apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n) const;
+  std::string describe() const;
+};
+
+// Relative amplitude sqrt(E_tail / E) of the top quarter of a field's modes (k > 3N/8): the
+// blow-up detector's measure of spectral-tail growth.
+STRAND_API double tail_fraction(const SpectrumRef& fhat);
+
+}  // namespace strand

@@ -1,0 +1,61 @@
+// Advances a model's state with an IMEX multistep scheme (or explicit rk4).
+//
+// Per step, at u^n: the model's full right-hand side F(u^n) and the stiff part A(u^n) u^n
+// (applied per Fourier mode from the model's symbol) give the explicit remainder
+// f = F - A u, so no model can forget a term. Scalars (L, anchors) have no stiff part and are
+// stepped first, by the explicit half of the same scheme; A is then evaluated with the new
+// scalars and (a_0 I - dt c_0 A_k) uhat_k = rhat_k solved per mode and block.
+// Until s history levels exist, steps are taken by extrapolated IMEX Euler (Aitken-Neville on
+// 1, 2, .., p substeps), whose local error O(dt^{p+1}) keeps the scheme's order p.
+// A configured Fourier filter is applied to every field after each step.
+#pragma once
+
+#include <deque>
+#include <memory>
+
+#include "strand/api.hpp"
+#include "strand/model.hpp"
+#include "strand/scheme.hpp"
+#include "strand/spectral.hpp"
+#include "strand/state.hpp"
+
+namespace strand {
+
+class STRAND_API Stepper {
+ public:
+  Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& scheme, double dt, Filter filter = {});
+  ~Stepper();
+
+  // Advances u from t to t + dt.
+  void step(State& u, double t);
+  // Forgets the history (the next steps are start-up steps again).
+  void reset();
+  double dt() const { return dt_; }
+  const ImexScheme& scheme() const { return scheme_; }
+  // Largest spectral-tail fraction over the fields of the last state produced.
+  double last_tail_fraction() const { return last_tail_; }
+  // Applies the stiff part: returns A(u) u for the fields (zero elsewhere), for tests.
+  State stiff_part(const State& u) const;
+
+ private:
+  struct Level;  // one history level: spectra of u, f, A u; scalars and their rates
+  Level evaluate(const State& u, double t);
+  void solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const;
+  void multistep(const ImexScheme& s, const std::deque<Level>& history, double h, State& u) const;
+  void extrapolated_start(State& u, double t);
+  void runge_kutta(State& u, double t);
+  void spectra(const State& u, Eigen::ArrayXcd& out) const;
+  void apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const;
+
+  Model& model_;
+  const SpectralGrid& grid_;
+  ImexScheme scheme_;
+  double dt_;
+  Filter filter_;  // applied to every field's spectrum after each solve
+  std::vector<StiffBlock> blocks_;
+  std::deque<Level> history_;  // newest first
+  State scratch_;
+  double last_tail_ = 0.0;
+};
+
+}  // namespace strand

@@ -1,0 +1,144 @@
+#include "strand/curve.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "strand/config.hpp"
+#include "strand/error.hpp"
+
+namespace strand {
+
+Eigen::VectorXd CurveFormula::operator()(double a) const {
+  Eigen::VectorXd x(coordinates.size());
+  for (std::size_t d = 0; d < coordinates.size(); ++d) x[static_cast<Eigen::Index>(d)] = coordinates[d](a);
+  return x;
+}
+
+CurveFormula read_curve(const Config& config, int dimension) {
+  CurveFormula c;
+  const char* axes[] = {"x", "y", "z"};
+  for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("curve.{}", axes[d]));
+  c.period = config.real("curve.period");
+  c.shift = Eigen::VectorXd::Zero(dimension);
+  if (config.has("curve.shift")) {
+    const auto s = config.reals("curve.shift");
+    for (int d = 0; d < dimension; ++d) c.shift[d] = s[static_cast<std::size_t>(d)];
+  }
+  // A curve that does not close (or does not repeat with its shift) is a config error, not a
+  // numerical surprise later.
+  const Eigen::VectorXd gap = c(c.period) - c(0.0) - c.shift;
+  const double scale = std::max(1.0, c(0.0).norm());
+  if (!gap.allFinite() || gap.norm() > 1e-8 * scale)
+    config.fail("curve.x", fmt::format("X(period) - X(0) = ({:.6g}) differs from the shift by {:.3g}; the curve must "
+                                       "close, or repeat with curve.shift",
+                                       fmt::join(c(c.period) - c(0.0), ", "), gap.norm()));
+  return c;
+}
+
+Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift, double period) {
+  const Eigen::Index n = points.cols();
+  Eigen::MatrixXd out = points;
+  for (Eigen::Index j = 0; j < n; ++j) out.col(j) -= shift * (static_cast<double>(j) / n);
+  (void)period;
+  return out;
+}
+
+Eigen::MatrixXd curve_derivative(const SpectralGrid& grid, const Eigen::MatrixXd& points, const Eigen::VectorXd& shift,
+                                 int order) {
+  const Eigen::MatrixXd y = periodic_part(points, shift, grid.period());
+  Eigen::MatrixXd out(points.rows(), points.cols());
+  for (Eigen::Index d = 0; d < points.rows(); ++d) {
+    const Eigen::ArrayXd row = y.row(d).transpose().array();
+    out.row(d) = grid.derivative(row, order).matrix().transpose();
+    if (order == 1) out.row(d).array() += shift[d] / grid.period();
+  }
+  return out;
+}
+
+EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
+  const int dim = static_cast<int>(curve.coordinates.size());
+  const double period = curve.period;
+  int m = 1024;
+  while (m < 4 * n) m *= 2;
+  const SpectralGrid fine(m, period);
+  const Eigen::ArrayXd a = fine.nodes();
+  Eigen::MatrixXd pts(dim, m);
+  for (int j = 0; j < m; ++j) pts.col(j) = curve(a[j]);
+  const Eigen::MatrixXd xa = curve_derivative(fine, pts, curve.shift, 1);
+  const Eigen::ArrayXd speed = xa.colwise().norm().transpose().array();
+  std::array<std::vector<Spectrum>, 3> derivative_hat;
+  for (int order = 1; order <= 3; ++order) {
+    const Eigen::MatrixXd d = order == 1 ? xa : curve_derivative(fine, pts, curve.shift, order);
+    for (int c = 0; c < dim; ++c) {
+      const Eigen::ArrayXd row = d.row(c).transpose().array();
+      derivative_hat[static_cast<std::size_t>(order - 1)].push_back(fine.forward(row));
+    }
+  }
+  const double mean_speed = speed.mean();
+  const Spectrum speed_hat = fine.forward(speed);
+  const Spectrum arc_hat = fine.forward(fine.antiderivative(speed));
+  const double arc0 = fine.interpolate(arc_hat, 0.0);
+
+  EqualArclengthCurve out;
+  out.length = mean_speed * period;
+  out.points.resize(dim, n);
+  out.parameter.resize(n);
+  out.dparameter.resize(n);
+  for (auto& d : out.derivatives) d.resize(dim, n);
+  // Arclength at the fine nodes brackets each target; Newton on the interpolant then
+  // converges, with a bisection fallback should a step leave the bracket.
+  Eigen::ArrayXd arc_nodes(m + 1);
+  const Field anti = fine.antiderivative(speed);
+  for (int i = 0; i < m; ++i) arc_nodes[i] = mean_speed * a[i] + anti[i];
+  arc_nodes[m] = mean_speed * period;
+  auto arclength = [&](double x) { return mean_speed * x + fine.interpolate(arc_hat, x) - arc0; };
+  int i = 0;
+  for (int j = 0; j < n; ++j) {
+    const double target = out.length * j / n;
+    while (i < m - 1 && arc_nodes[i + 1] <= target) ++i;
+    double lo = a[i], hi = (i + 1 < m) ? a[i + 1] : period;
+    double aj = lo + (hi - lo) * (target - arc_nodes[i]) / (arc_nodes[i + 1] - arc_nodes[i]);
+    for (int it = 0; it < 60; ++it) {
+      const double r = arclength(aj) - target;
+      if (r > 0)
+        hi = aj;
+      else
+        lo = aj;
+      double next = aj - r / fine.interpolate(speed_hat, aj);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      const double step = next - aj;
+      aj = next;
+      if (std::abs(step) < 1e-15 * period) break;
+    }
+    out.parameter[j] = aj;
+    out.points.col(j) = curve(aj);
+    out.dparameter[j] = (out.length / period) / fine.interpolate(speed_hat, aj);
+    for (std::size_t order = 0; order < 3; ++order)
+      for (int c = 0; c < dim; ++c)
+        out.derivatives[order](c, j) = fine.interpolate(derivative_hat[order][static_cast<std::size_t>(c)], aj);
+  }
+  return out;
+}
+
+Eigen::ArrayXd plane_curvature(const SpectralGrid& grid, const Eigen::MatrixXd& points, const Eigen::VectorXd& shift) {
+  const Eigen::MatrixXd d1 = curve_derivative(grid, points, shift, 1);
+  const Eigen::MatrixXd d2 = curve_derivative(grid, points, shift, 2);
+  const Eigen::ArrayXd xa = d1.row(0).transpose().array(), ya = d1.row(1).transpose().array();
+  const Eigen::ArrayXd xaa = d2.row(0).transpose().array(), yaa = d2.row(1).transpose().array();
+  return (xa * yaa - xaa * ya) / (xa * xa + ya * ya).pow(1.5);
+}
+
+double curve_length(const SpectralGrid& grid, const Eigen::MatrixXd& points, const Eigen::VectorXd& shift) {
+  return curve_derivative(grid, points, shift, 1).colwise().norm().mean() * grid.period();
+}
+
+double plane_area(const SpectralGrid& grid, const Eigen::MatrixXd& points) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(points.rows());
+  const Eigen::MatrixXd d1 = curve_derivative(grid, points, zero, 1);
+  const Eigen::ArrayXd integrand =
+      points.row(0).array() * d1.row(1).array() - points.row(1).array() * d1.row(0).array();
+  return 0.5 * integrand.mean() * grid.period();
+}
+
+}  // namespace strand

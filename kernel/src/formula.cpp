@@ -1,0 +1,50 @@
+#include "strand/formula.hpp"
+
+#include <fmt/format.h>
+#include <muParser.h>
+
+#include <numbers>
+
+#include "strand/config.hpp"
+#include "strand/error.hpp"
+
+namespace strand {
+
+struct Formula::Impl {
+  mu::Parser parser;
+  double a = 0.0;
+};
+
+Formula::Formula(const std::string& text, const std::string& what) : impl_(std::make_unique<Impl>()), text_(text) {
+  try {
+    impl_->parser.DefineVar("a", &impl_->a);
+    impl_->parser.DefineConst("pi", std::numbers::pi);
+    impl_->parser.SetExpr(text);
+    impl_->parser.Eval();  // muparser reports syntax errors on first evaluation
+  } catch (const mu::Parser::exception_type& e) {
+    throw InputError(fmt::format("{}: malformed formula \"{}\": {}", what, text, e.GetMsg()));
+  }
+}
+
+namespace {
+std::string formula_text(const Config& config, const std::string& key) { return config.string(key); }
+}  // namespace
+
+Formula::Formula(const Config& config, const std::string& key)
+    : Formula(formula_text(config, key), fmt::format("{}: {}", config.where(key), key)) {}
+
+Formula::~Formula() = default;
+Formula::Formula(Formula&&) noexcept = default;
+
+double Formula::operator()(double a) const {
+  impl_->a = a;
+  return impl_->parser.Eval();
+}
+
+Eigen::ArrayXd Formula::operator()(const Eigen::ArrayXd& a) const {
+  Eigen::ArrayXd out(a.size());
+  for (Eigen::Index i = 0; i < a.size(); ++i) out[i] = (*this)(a[i]);
+  return out;
+}
+
+}  // namespace strand

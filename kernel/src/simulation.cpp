@@ -1,0 +1,163 @@
+#include "strand/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "strand/stepper.hpp"
+
+namespace strand {
+
+RunSettings RunSettings::from(const Config& config) {
+  RunSettings s;
+  s.n = static_cast<int>(config.integer("grid.N"));
+  s.dt = config.real("time.dt");
+  s.t_end = config.real("time.t_end");
+  s.output_every = config.real("output.every");
+  s.scheme = config.string("time.scheme");
+  s.tail_limit = config.real("run.tail_limit");
+  s.closure_limit = config.real("run.closure_limit");
+  const std::string kind = config.string("filter.kind");
+  s.filter.kind = kind == "krasny"        ? FilterKind::krasny
+                  : kind == "exponential" ? FilterKind::exponential
+                                          : FilterKind::none;
+  s.filter.threshold = config.real("filter.threshold");
+  s.filter.strength = config.real("filter.strength");
+  s.filter.order = static_cast<int>(config.integer("filter.order"));
+  return s;
+}
+
+ConfigSpec validated_spec(const Model& model, Config& config) {
+  ConfigSpec spec;
+  declare_kernel_keys(spec);
+  model.declare(spec);
+  config.validate(spec);
+  return spec;
+}
+
+Simulation::Simulation(Model& model, const Config& config) : model_(model), settings_(RunSettings::from(config)) {
+  if (settings_.n % 2 != 0) config.fail("grid.N", "must be even");
+  const ImexScheme& scheme = scheme_by_name(settings_.scheme);
+  if (auto why = model.refuse_scheme(scheme)) config.fail("time.scheme", *why);
+  const double period = config.has("curve.period") ? config.real("curve.period") : 1.0;
+  grid_ = std::make_unique<SpectralGrid>(settings_.n, period);
+  model_.configure(config, *grid_);
+}
+
+Simulation::~Simulation() = default;
+
+std::vector<std::string> Simulation::diagnostic_names() const { return model_.diagnostic_names(); }
+
+std::optional<std::string> Simulation::check(const State& u, const std::vector<double>& diagnostics,
+                                             double tail) const {
+  if (!u.all_finite()) {
+    for (int f = 0; f < u.field_count(); ++f)
+      if (!u.field(f).allFinite()) return fmt::format("field '{}' is no longer finite", u.layout().fields[f]);
+    return std::string("a scalar is no longer finite");
+  }
+  // Growth counts: an initial curve that is under-resolved at this N starts with a large tail.
+  const double tail_limit = std::max(settings_.tail_limit, 2.0 * initial_tail_);
+  if (tail > tail_limit)
+    return fmt::format(
+        "spectral tail grew to {:.3g} of a field's amplitude (limit {:.3g}, from run.tail_limit and "
+        "twice the initial tail); the time step is probably above the stability limit",
+        tail, tail_limit);
+  const auto names = model_.diagnostic_names();
+  const auto it = std::find(names.begin(), names.end(), "closure");
+  if (it != names.end() && !diagnostics.empty()) {
+    const double closure = diagnostics[static_cast<std::size_t>(it - names.begin())];
+    // Growth counts, not the initial value: an under-resolved initial curve (fig01 at N = 128)
+    // starts with a residual that is the sampling's, not the integration's.
+    if (!(closure <= initial_closure_ + settings_.closure_limit))
+      return fmt::format("closure residual grew from {:.3g} to {:.3g}, more than run.closure_limit = {:g}",
+                         initial_closure_, closure, settings_.closure_limit);
+  }
+  return model_.breakdown(u);
+}
+
+RunResult Simulation::run(const Observer& observer) {
+  const auto start = std::chrono::steady_clock::now();
+  RunResult result;
+  State u = model_.initial_state();
+  const double dt = settings_.dt;
+  const long total = std::max(1L, static_cast<long>(std::ceil(settings_.t_end / dt - 1e-9)));
+  auto emit = [&](double t, const State& s, const std::vector<double>& d) {
+    if (observer.diagnostics) observer.diagnostics(t, s, d);
+    if (observer.snapshot) observer.snapshot(t, s);
+  };
+  auto finish = [&](RunResult& r) {
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  };
+
+  std::vector<double> diag = model_.diagnostics(0.0, u);
+  initial_closure_ = 0.0;
+  const auto names = model_.diagnostic_names();
+  if (const auto it = std::find(names.begin(), names.end(), "closure"); it != names.end())
+    initial_closure_ = diag[static_cast<std::size_t>(it - names.begin())];
+  {
+    const SpectralGrid& g = *grid_;
+    initial_tail_ = 0.0;
+    for (int f = 0; f < u.field_count(); ++f)
+      initial_tail_ = std::max(initial_tail_, tail_fraction(g.forward(u.field(f))));
+  }
+  if (auto why = check(u, diag, 0.0)) {
+    result.blew_up = true;
+    result.message = fmt::format("the initial state is not valid: {}", *why);
+    result.last_good = u;
+    return finish(result);
+  }
+  emit(0.0, u, diag);
+
+  Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), dt, settings_.filter);
+  double next_output = settings_.output_every;
+  double t_emitted = 0.0;
+  State good = u;
+  double t_good = 0.0;
+  for (long n = 1; n <= total; ++n) {
+    const double t_prev = (n - 1) * dt;
+    const double t = n * dt;
+    bool failed = false;
+    std::string why;
+    try {
+      stepper.step(u, t_prev);
+    } catch (const std::exception& e) {
+      failed = true;
+      why = e.what();
+    }
+    const bool output_now = t >= next_output - 1e-9 * dt || n == total;
+    if (!failed) {
+      if (output_now) diag = model_.diagnostics(t, u);
+      if (auto w = check(u, output_now ? diag : std::vector<double>{}, stepper.last_tail_fraction())) {
+        failed = true;
+        why = *w;
+      }
+    }
+    if (failed) {
+      result.blew_up = true;
+      result.message = fmt::format("blew up at t = {:.6g} (step {} of {}): {}; keeping the last good state, t = {:.6g}",
+                                   t, n, total, why, t_good);
+      if (t_emitted != t_good) emit(t_good, good, model_.diagnostics(t_good, good));
+      result.t = t_good;
+      result.steps = n - 1;
+      result.last_good = std::move(good);
+      return finish(result);
+    }
+    if (output_now) {
+      emit(t, u, diag);
+      t_emitted = t;
+      while (next_output <= t + 1e-9 * dt) next_output += settings_.output_every;
+    }
+    good = u;
+    t_good = t;
+    if (observer.progress) observer.progress(t, n, total);
+  }
+  result.t = t_good;
+  result.steps = total;
+  result.last_good = std::move(good);
+  return finish(result);
+}
+
+}  // namespace strand

@@ -1,0 +1,170 @@
+#include "strand/spectral.hpp"
+
+#include <fftw3.h>
+#include <fmt/format.h>
+
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <stdexcept>
+
+namespace strand {
+
+namespace {
+// FFTW's planner is not thread-safe; executing plans is.
+std::mutex& planner_mutex() {
+  static std::mutex m;
+  return m;
+}
+}  // namespace
+
+struct SpectralGrid::Plans {
+  double* real = nullptr;
+  fftw_complex* spec = nullptr;
+  fftw_plan r2c = nullptr, c2r = nullptr;
+  explicit Plans(int n) {
+    std::lock_guard lock(planner_mutex());
+    real = fftw_alloc_real(n);
+    spec = fftw_alloc_complex(n / 2 + 1);
+    r2c = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_MEASURE);
+    c2r = fftw_plan_dft_c2r_1d(n, spec, real, FFTW_MEASURE);
+  }
+  ~Plans() {
+    std::lock_guard lock(planner_mutex());
+    fftw_destroy_plan(r2c);
+    fftw_destroy_plan(c2r);
+    fftw_free(real);
+    fftw_free(spec);
+  }
+};
+
+SpectralGrid::SpectralGrid(int n, double period) : n_(n), period_(period) {
+  if (n < 4 || n % 2 != 0) throw std::invalid_argument(fmt::format("grid size N = {} must be even and >= 4", n));
+  if (!(period > 0)) throw std::invalid_argument("grid period must be > 0");
+  plans_ = std::make_unique<Plans>(n);
+}
+SpectralGrid::SpectralGrid(const SpectralGrid& other) : SpectralGrid(other.n_, other.period_) {}
+SpectralGrid::~SpectralGrid() = default;
+
+double SpectralGrid::wavenumber(int k) const { return 2.0 * std::numbers::pi * k / period_; }
+
+Field SpectralGrid::nodes() const { return Field::LinSpaced(n_, 0.0, period_ - spacing()); }
+
+void SpectralGrid::forward(const FieldRef& f, Eigen::Ref<Eigen::ArrayXcd> out) const {
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_;
+  for (int k = 0; k < modes(); ++k) out[k] = std::complex<double>(plans_->spec[k][0], plans_->spec[k][1]) * scale;
+}
+
+Spectrum SpectralGrid::forward(const FieldRef& f) const {
+  Spectrum out(modes());
+  forward(f, out);
+  return out;
+}
+
+void SpectralGrid::inverse(const SpectrumRef& fhat, Eigen::Ref<Eigen::ArrayXd> out) const {
+  for (int k = 0; k < modes(); ++k) {
+    plans_->spec[k][0] = fhat[k].real();
+    plans_->spec[k][1] = fhat[k].imag();
+  }
+  // The mean and Nyquist coefficients of a real field are real.
+  plans_->spec[0][1] = 0.0;
+  plans_->spec[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->c2r);
+  std::copy(plans_->real, plans_->real + n_, out.data());
+}
+
+Field SpectralGrid::inverse(const SpectrumRef& fhat) const {
+  Field out(n_);
+  inverse(fhat, out);
+  return out;
+}
+
+void SpectralGrid::differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) const {
+  const std::complex<double> i(0.0, 1.0);
+  for (int k = 0; k < modes(); ++k) fhat[k] *= std::pow(i * wavenumber(k), order);
+  if (order % 2 != 0) fhat[n_ / 2] = 0.0;
+}
+
+Field SpectralGrid::derivative(const FieldRef& f, int order) const {
+  Spectrum fhat = forward(f);
+  differentiate(fhat, order);
+  return inverse(fhat);
+}
+
+Field SpectralGrid::hilbert(const FieldRef& f) const {
+  Spectrum fhat = forward(f);
+  fhat[0] = 0.0;
+  for (int k = 1; k < modes(); ++k) fhat[k] *= std::complex<double>(0.0, -1.0);
+  fhat[n_ / 2] = 0.0;
+  return inverse(fhat);
+}
+
+Field SpectralGrid::antiderivative(const FieldRef& f) const {
+  Spectrum fhat = forward(f);
+  fhat[0] = 0.0;
+  fhat[n_ / 2] = 0.0;  // its antiderivative vanishes on the grid
+  for (int k = 1; k < n_ / 2; ++k) fhat[k] /= std::complex<double>(0.0, wavenumber(k));
+  Field out = inverse(fhat);
+  return out - out[0];
+}
+
+Field SpectralGrid::integral(const FieldRef& f) const { return f.mean() * nodes() + antiderivative(f); }
+
+double SpectralGrid::interpolate(const SpectrumRef& fhat, double alpha) const {
+  const double xi = 2.0 * std::numbers::pi * alpha / period_;
+  double sum = fhat[0].real() + fhat[n_ / 2].real() * std::cos(0.5 * n_ * xi);
+  const std::complex<double> step = std::polar(1.0, xi);
+  std::complex<double> e = step;
+  for (int k = 1; k < n_ / 2; ++k, e *= step) sum += 2.0 * (fhat[k] * e).real();
+  return sum;
+}
+
+double SpectralGrid::interpolate_derivative(const SpectrumRef& fhat, double alpha) const {
+  const double xi = 2.0 * std::numbers::pi * alpha / period_;
+  double sum = 0.0;
+  const std::complex<double> step = std::polar(1.0, xi);
+  std::complex<double> e = step;
+  for (int k = 1; k < n_ / 2; ++k, e *= step)
+    sum += 2.0 * (std::complex<double>(0.0, wavenumber(k)) * fhat[k] * e).real();
+  return sum;
+}
+
+void Filter::apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n) const {
+  switch (kind) {
+    case FilterKind::none:
+      return;
+    case FilterKind::krasny:
+      for (Eigen::Index k = 1; k < fhat.size(); ++k)
+        if (std::abs(fhat[k]) < threshold) fhat[k] = 0.0;
+      return;
+    case FilterKind::exponential:
+      for (Eigen::Index k = 1; k < fhat.size(); ++k)
+        fhat[k] *= std::exp(-strength * std::pow(2.0 * static_cast<double>(k) / n, order));
+      return;
+  }
+}
+
+std::string Filter::describe() const {
+  switch (kind) {
+    case FilterKind::none:
+      return "none";
+    case FilterKind::krasny:
+      return fmt::format("krasny (|fhat_k| < {:g} zeroed)", threshold);
+    case FilterKind::exponential:
+      return fmt::format("exponential rho(k) = exp(-{:g} (2|k|/N)^{})", strength, order);
+  }
+  return "none";
+}
+
+double tail_fraction(const SpectrumRef& fhat) {
+  const Eigen::Index m = fhat.size();
+  const Eigen::Index start = (3 * (m - 1)) / 4;  // k > 3N/8
+  // Measured against the whole amplitude (mean included), with a floor so that a field that is
+  // zero up to round-off (kappa2 of a planar curve) does not count as all tail.
+  const double total = fhat.abs2().sum() + 1e-20;
+  return std::sqrt(fhat.tail(m - start).abs2().sum() / total);
+}
+
+}  // namespace strand

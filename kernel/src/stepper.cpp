@@ -1,0 +1,193 @@
+#include "strand/stepper.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/LU>
+#include <stdexcept>
+
+namespace strand {
+
+struct Stepper::Level {
+  Eigen::ArrayXcd u_hat, f_hat, g_hat;  // all fields' spectra: u, explicit remainder, A u
+  Eigen::ArrayXd scalars, scalar_rates;
+};
+
+Stepper::Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& scheme, double dt, Filter filter)
+    : model_(model), grid_(grid), scheme_(scheme), dt_(dt), filter_(filter), blocks_(model.stiff_blocks()) {
+  const int nf = static_cast<int>(model.layout()->fields.size());
+  for (const auto& b : blocks_) {
+    if (b.fields.empty() || b.fields.size() > 3) throw std::logic_error("a stiff block couples 1 to 3 fields");
+    for (int f : b.fields)
+      if (f < 0 || f >= nf) throw std::logic_error(fmt::format("stiff block names field {} of {}", f, nf));
+  }
+  scratch_ = State(model.layout(), grid.size());
+}
+
+Stepper::~Stepper() = default;
+
+void Stepper::reset() { history_.clear(); }
+
+void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
+  const int m = grid_.modes();
+  out.resize(static_cast<Eigen::Index>(u.field_count()) * m);
+  for (int f = 0; f < u.field_count(); ++f) grid_.forward(u.field(f), out.segment(static_cast<Eigen::Index>(f) * m, m));
+}
+
+void Stepper::apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const {
+  const int m = grid_.modes();
+  out = Eigen::ArrayXcd::Zero(uhat.size());
+  StiffMatrix a;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const auto& fields = blocks_[b].fields;
+    for (int k = 0; k < m; ++k) {
+      a.setZero();
+      model_.stiff_symbol(b, k, u, a);
+      for (std::size_t i = 0; i < fields.size(); ++i)
+        for (std::size_t j = 0; j < fields.size(); ++j)
+          out[fields[i] * m + k] +=
+              a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * uhat[fields[j] * m + k];
+    }
+  }
+}
+
+State Stepper::stiff_part(const State& u) const {
+  Eigen::ArrayXcd uhat, ghat;
+  spectra(u, uhat);
+  apply_stiff(u, uhat, ghat);
+  State out(u.layout_ptr(), u.size());
+  const int m = grid_.modes();
+  for (int f = 0; f < u.field_count(); ++f)
+    grid_.inverse(ghat.segment(static_cast<Eigen::Index>(f) * m, m), out.field(f));
+  return out;
+}
+
+Stepper::Level Stepper::evaluate(const State& u, double t) {
+  model_.rhs(t, u, scratch_);
+  Level lv;
+  spectra(u, lv.u_hat);
+  spectra(scratch_, lv.f_hat);
+  apply_stiff(u, lv.u_hat, lv.g_hat);
+  lv.f_hat -= lv.g_hat;  // the explicit remainder f = full - A u
+  lv.scalars = u.scalars();
+  lv.scalar_rates = scratch_.scalars();
+  return lv;
+}
+
+void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const {
+  const int m = grid_.modes();
+  Eigen::ArrayXcd uhat = rhs_hat / a0;  // fields outside every block
+  StiffMatrix a;
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const auto& fields = blocks_[b].fields;
+    const auto size = static_cast<Eigen::Index>(fields.size());
+    for (int k = 0; k < m; ++k) {
+      a.setZero();
+      model_.stiff_symbol(b, k, u, a);
+      const StiffMatrix lhs = a0 * StiffMatrix::Identity() - c0dt * a;
+      if (size == 1) {
+        uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] / lhs(0, 0);
+        continue;
+      }
+      Eigen::Vector3cd r = Eigen::Vector3cd::Zero();
+      for (Eigen::Index i = 0; i < size; ++i) r[i] = rhs_hat[fields[static_cast<std::size_t>(i)] * m + k];
+      Eigen::Vector3cd x;
+      if (size == 2)
+        x.head<2>() = lhs.topLeftCorner<2, 2>().inverse() * r.head<2>();
+      else
+        x = lhs.partialPivLu().solve(r);
+      for (Eigen::Index i = 0; i < size; ++i) uhat[fields[static_cast<std::size_t>(i)] * m + k] = x[i];
+    }
+  }
+  for (int f = 0; f < u.field_count(); ++f) {
+    auto spectrum = uhat.segment(static_cast<Eigen::Index>(f) * m, m);
+    filter_.apply(spectrum, grid_.size());
+    grid_.inverse(spectrum, u.field(f));
+  }
+}
+
+void Stepper::multistep(const ImexScheme& s, const std::deque<Level>& history, double h, State& u) const {
+  // history[j - 1] holds level n + 1 - j.
+  const Level& newest = history.front();
+  Eigen::ArrayXd scalars = Eigen::ArrayXd::Zero(newest.scalars.size());
+  Eigen::ArrayXcd rhs = Eigen::ArrayXcd::Zero(newest.u_hat.size());
+  for (int j = 1; j <= s.steps; ++j) {
+    const Level& lv = history[static_cast<std::size_t>(j - 1)];
+    const double a = s.a[static_cast<std::size_t>(j)], b = s.b[static_cast<std::size_t>(j)],
+                 c = s.c[static_cast<std::size_t>(j)];
+    if (a != 0.0) rhs -= a * lv.u_hat, scalars -= a * lv.scalars;
+    if (b != 0.0) rhs += (h * b) * lv.f_hat, scalars += (h * b) * lv.scalar_rates;
+    if (c != 0.0) rhs += (h * c) * lv.g_hat;
+  }
+  u.scalars() = scalars / s.a[0];  // explicit: scalars carry no stiff part
+  solve(rhs, s.a[0], h * s.c[0], u);
+}
+
+void Stepper::extrapolated_start(State& u, double t) {
+  // Aitken-Neville extrapolation of IMEX Euler with n_j = j substeps, j = 1..p.
+  const ImexScheme& euler = scheme_by_name("sbdf1");
+  const int p = scheme_.order;
+  std::vector<Eigen::ArrayXd> table(static_cast<std::size_t>(p));
+  for (int j = 1; j <= p; ++j) {
+    State v = u;
+    const double h = dt_ / j;
+    for (int i = 0; i < j; ++i) {
+      std::deque<Level> one;
+      one.push_back(i == 0 ? history_.front() : evaluate(v, t + i * h));
+      multistep(euler, one, h, v);
+      model_.project(v);
+    }
+    table[static_cast<std::size_t>(j - 1)] = v.data;
+  }
+  // table[i] becomes T_{i+1, k}; after column k, table[p-1] holds the order-(k+1) value.
+  for (int k = 1; k < p; ++k)
+    for (int j = p; j > k; --j) {
+      auto& hi = table[static_cast<std::size_t>(j - 1)];
+      const auto& lo = table[static_cast<std::size_t>(j - 2)];
+      hi = hi + (hi - lo) / (static_cast<double>(j) / (j - k) - 1.0);
+    }
+  u.data = table[static_cast<std::size_t>(p - 1)];
+}
+
+void Stepper::runge_kutta(State& u, double t) {
+  State k1(u.layout_ptr(), u.size()), k2 = k1, k3 = k1, k4 = k1, v = u;
+  model_.rhs(t, u, k1);
+  v.data = u.data + 0.5 * dt_ * k1.data;
+  model_.rhs(t + 0.5 * dt_, v, k2);
+  v.data = u.data + 0.5 * dt_ * k2.data;
+  model_.rhs(t + 0.5 * dt_, v, k3);
+  v.data = u.data + dt_ * k3.data;
+  model_.rhs(t + dt_, v, k4);
+  u.data += (dt_ / 6.0) * (k1.data + 2.0 * k2.data + 2.0 * k3.data + k4.data);
+  if (filter_.kind != FilterKind::none) {
+    const int m = grid_.modes();
+    Eigen::ArrayXcd uhat;
+    spectra(u, uhat);
+    for (int f = 0; f < u.field_count(); ++f) {
+      auto spectrum = uhat.segment(static_cast<Eigen::Index>(f) * m, m);
+      filter_.apply(spectrum, grid_.size());
+      grid_.inverse(spectrum, u.field(f));
+    }
+  }
+}
+
+void Stepper::step(State& u, double t) {
+  if (scheme_.explicit_rk()) {
+    runge_kutta(u, t);
+  } else {
+    history_.push_front(evaluate(u, t));
+    if (history_.size() > static_cast<std::size_t>(scheme_.steps)) history_.pop_back();
+    if (history_.size() < static_cast<std::size_t>(scheme_.steps))
+      extrapolated_start(u, t);
+    else
+      multistep(scheme_, history_, dt_, u);
+  }
+  model_.project(u);
+  const int m = grid_.modes();
+  Eigen::ArrayXcd uhat;
+  spectra(u, uhat);
+  last_tail_ = 0.0;
+  for (int f = 0; f < u.field_count(); ++f)
+    last_tail_ = std::max(last_tail_, tail_fraction(uhat.segment(static_cast<Eigen::Index>(f) * m, m)));
+}
+
+}  // namespace strand

@@ -1,0 +1,179 @@
+// runner: runs one strand model from a TOML config and writes an output folder.
+//
+//   runner --model curvature2d                         # the model's embedded default experiment
+//   runner --model curvature2d --config fig06.toml --output runs/fig06 --set time.dt=0.0005
+//   runner --list-models
+//   runner --model curvature2d --print-config          # the default config, every key documented
+//
+// Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up,
+// 4 a plugin could not be loaded.
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
+#include "progress.hpp"
+#include "strand/config.hpp"
+#include "strand/error.hpp"
+#include "strand/output.hpp"
+#include "strand/plugin.hpp"
+#include "strand/simulation.hpp"
+
+namespace {
+
+enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4 };
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20)
+      out += fmt::format("\\u{:04x}", static_cast<int>(c));
+    else
+      out += c;
+  }
+  return out + "\"";
+}
+
+std::string timestamp() {
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&now));
+  return buf;
+}
+
+struct Options {
+  std::string model, config, output;
+  std::vector<std::string> sets;
+  bool list = false, print_config = false, quiet = false;
+};
+
+int list_models(const strand::PluginLoader& loader) {
+  const auto names = loader.available();
+  if (names.empty()) {
+    std::string dirs;
+    for (const auto& d : loader.search_path()) dirs += (dirs.empty() ? "" : ", ") + d.string();
+    std::cerr << fmt::format("error: no models found (searched {})\n", dirs);
+    return plugin_failure;
+  }
+  for (const auto& n : names) {
+    try {
+      const auto info = loader.info(n);
+      std::cout << fmt::format("{:<20} {}\n", n, info.summary);
+    } catch (const strand::PluginError& e) {
+      std::cout << fmt::format("{:<20} (cannot be loaded: {})\n", n, e.what());
+    }
+  }
+  return ok;
+}
+
+int run(const Options& opt) {
+  const strand::PluginLoader loader;
+  if (opt.list) return list_models(loader);
+  if (opt.model.empty())
+    throw strand::InputError(fmt::format("--model is required (available: {})", fmt::join(loader.available(), ", ")));
+
+  const strand::PluginInfo info = loader.info(opt.model);
+  strand::LoadedModel model = loader.create(opt.model);
+
+  if (opt.print_config) {
+    strand::Config defaults = strand::Config::from_string(info.default_toml, opt.model + " default.toml");
+    const strand::ConfigSpec spec = strand::validated_spec(*model, defaults);
+    std::cout << fmt::format("# {}: {}\n# The default configuration; every key with its meaning.\n\n", opt.model,
+                             info.summary)
+              << defaults.to_toml(&spec);
+    return ok;
+  }
+
+  strand::Config config = opt.config.empty()
+                              ? strand::Config::from_string(info.default_toml, opt.model + " default.toml")
+                              : strand::Config::from_file(opt.config);
+  for (const auto& s : opt.sets) config.set(s);
+  const strand::ConfigSpec spec = strand::validated_spec(*model, config);
+  strand::Simulation sim(*model, config);
+  const strand::RunSettings& rs = sim.settings();
+
+  const std::filesystem::path out_dir =
+      opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;
+  strand::OutputFolder folder(out_dir);
+  folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
+                      config.to_toml(&spec));
+  folder.set_diagnostic_names(sim.diagnostic_names());
+  if (!opt.quiet)
+    spdlog::info("{}: N = {}, dt = {:g}, t_end = {:g}, scheme {}; writing {}", opt.model, rs.n, rs.dt, rs.t_end,
+                 rs.scheme, out_dir.string());
+
+  Progress progress(rs.t_end, rs.dt, opt.quiet);
+  strand::Observer obs;
+  obs.diagnostics = [&](double t, const strand::State&, const std::vector<double>& d) { folder.add_diagnostics(t, d); };
+  obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
+  obs.progress = [&](double t, long step, long total) { progress.update(t, step, total); };
+  const strand::RunResult result = sim.run(obs);
+  progress.finish();
+
+  folder.write_run_json(fmt::format(
+      "{{\n  \"strand_version\": {},\n  \"model\": {},\n  \"config\": {},\n  \"status\": {},\n  \"message\": {},\n"
+      "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"N\": {},\n  \"dt\": {:.17g},\n  \"scheme\": {},\n"
+      "  \"wall_seconds\": {:.6f}\n}}\n",
+      json_string(strand::version), json_string(opt.model), json_string(opt.config.empty() ? "(default)" : opt.config),
+      json_string(result.blew_up ? "blew_up" : "completed"), json_string(result.message), result.t, result.steps, rs.n,
+      rs.dt, json_string(rs.scheme), result.wall_seconds));
+  if (result.blew_up) {
+    std::cerr << "error: " << result.message << "\n";
+    return blew_up;
+  }
+  if (!opt.quiet)
+    spdlog::info("done: t = {:g} in {} steps, {:.3f} s; output in {}", result.t, result.steps, result.wall_seconds,
+                 out_dir.string());
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "strand: curvature-driven curves and filaments without the stiffness of curvature\n"
+      "(Hou, Klapper & Si 1998). Runs one model plugin and writes an output folder.",
+      "runner"};
+  Options opt;
+  app.add_option("--model,-m", opt.model, "model plugin to run (see --list-models)");
+  app.add_option("--config,-c", opt.config, "TOML configuration (default: the model's embedded experiment)");
+  app.add_option("--output,-o", opt.output, "output folder (default: runs/<model>-<time>)");
+  app.add_option("--set,-s", opt.sets, "override a config value, section.key=value in TOML syntax (repeatable)");
+  app.add_flag("--list-models", opt.list, "list the models that can be loaded");
+  app.add_flag("--print-config", opt.print_config, "print the model's default configuration, documented");
+  app.add_flag("--quiet,-q", opt.quiet, "no progress or log lines");
+  app.set_version_flag("--version",
+                       fmt::format("strand runner {} (plugin ABI {})", strand::version, STRAND_ABI_VERSION));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "error: " << e.what() << " (see runner --help)\n";
+    return bad_input;
+  }
+  try {
+    return run(opt);
+  } catch (const strand::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return bad_input;
+  } catch (const strand::PluginError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return plugin_failure;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

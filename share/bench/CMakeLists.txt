@@ -1,0 +1,2 @@
+add_executable(bench_curvature2d bench_curvature2d.cpp)
+target_link_libraries(bench_curvature2d PRIVATE strand_curvature2d_obj)

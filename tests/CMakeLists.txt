@@ -1,0 +1,26 @@
+add_library(strand_test_main STATIC test_main.cpp)
+add_library(strand::test_main ALIAS strand_test_main)
+target_link_libraries(strand_test_main PUBLIC doctest::doctest strand::kernel)
+
+# strand_add_test(<name> SOURCES...): a kernel or runner suite, labelled by its TEST_SUITE names.
+function(strand_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE strand::test_main)
+  doctest_discover_tests(${name} ADD_LABELS 1)
+endfunction()
+
+strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp)
+strand_add_test(test_runner test_loader.cpp test_corpus.cpp)
+target_compile_definitions(test_runner PRIVATE
+  STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
+add_dependencies(test_runner runner strand_curvature2d)
+
+# Libraries that are deliberately broken plugins, for the loader's failure modes.
+add_library(broken_no_entry MODULE fixtures/no_entry.cpp)
+add_library(broken_wrong_abi MODULE fixtures/wrong_abi.cpp)
+target_link_libraries(broken_wrong_abi PRIVATE strand::kernel)
+set_target_properties(broken_no_entry broken_wrong_abi PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+  "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(test_runner broken_no_entry broken_wrong_abi)
+target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")

@@ -1,0 +1,86 @@
+// Equal-arclength reparametrisation and Cartesian geometry against closed forms.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "strand/config.hpp"
+#include "strand/curve.hpp"
+#include "strand/frame2d.hpp"
+
+using namespace strand;
+constexpr double pi = std::numbers::pi;
+
+namespace {
+CurveFormula formula(const char* x, const char* y, double period, Eigen::Vector2d shift = Eigen::Vector2d::Zero()) {
+  CurveFormula c;
+  c.coordinates.emplace_back(x, "x");
+  c.coordinates.emplace_back(y, "y");
+  c.period = period;
+  c.shift = shift;
+  return c;
+}
+}  // namespace
+
+TEST_SUITE("curve") {
+  TEST_CASE("equal-arclength points of an ellipse are equally spaced and lie on the ellipse") {
+    // N = 256 resolves the reparametrised ellipse to round-off (at N = 128 the spectral
+    // derivative of the points is accurate to ~2e-8 only).
+    const auto c = equal_arclength(formula("-2*sin(2*pi*a)", "cos(2*pi*a)", 1.0), 256);
+    const SpectralGrid g(256, 1.0);
+    // Arclength speed |X_alpha| is uniform, equal to L / P.
+    const Eigen::MatrixXd d1 = curve_derivative(g, c.points, Eigen::Vector2d::Zero(), 1);
+    const Eigen::ArrayXd speed = d1.colwise().norm().transpose().array();
+    CHECK((speed - c.length).abs().maxCoeff() < 1e-9 * c.length);
+    // On the ellipse (x/2)^2 + y^2 = 1.
+    const Eigen::ArrayXd on = (c.points.row(0).array() / 2).square() + c.points.row(1).array().square();
+    CHECK((on - 1.0).abs().maxCoeff() < 1e-14);
+    // Ellipse perimeter with semi-axes 2, 1 (complete elliptic integral): 9.688448220547675.
+    CHECK(c.length == doctest::Approx(9.688448220547675).epsilon(1e-13));
+  }
+
+  TEST_CASE("the reparametrised periodic curve keeps its shift; its speed is uniform and kappa exact") {
+    // fig04's curve: max curvature 142.885 (computed independently on 2e5 points of the formula).
+    const Eigen::Vector2d shift(1.0, 0.0);
+    const auto c = equal_arclength(formula("a + 0.1*sin(2*pi*a)", "0.5*cos(2*pi*a)", 1.0, shift), 2048);
+    const SpectralGrid g(2048, 1.0);
+    const Eigen::MatrixXd d1 = curve_derivative(g, c.points, shift, 1);
+    const Eigen::ArrayXd speed = d1.colwise().norm().transpose().array();
+    // The near-cusp (radius 0.007 on a length 2.33) limits the spectral derivative of the
+    // N = 2048 points to ~exp(-2 pi (N/2) 0.003) ~ 1e-8..1e-7 relative.
+    CHECK((speed - c.length).abs().maxCoeff() < 1e-6 * c.length);
+    CHECK(std::abs(c.parameter[0]) < 1e-15);
+    CHECK(c.points(0, 0) == doctest::Approx(0.0));
+    const auto in = plane::intrinsic(c);
+    CHECK(in.kappa.maxCoeff() == doctest::Approx(142.885).epsilon(2e-4));
+    // Pointwise curvature from the formula agrees with differentiating the resolved points.
+    CHECK((in.kappa - plane_curvature(g, c.points, shift)).abs().maxCoeff() < 1e-5 * 142.9);
+  }
+
+  TEST_CASE("Cartesian curvature, length and area of a circle of radius 2") {
+    const SpectralGrid g(64, 1.0);
+    const Eigen::ArrayXd a = g.nodes();
+    Eigen::MatrixXd p(2, 64);
+    p.row(0) = (2.0 * (2 * pi * a).cos()).matrix().transpose();
+    p.row(1) = (2.0 * (2 * pi * a).sin()).matrix().transpose();
+    CHECK((plane_curvature(g, p, Eigen::Vector2d::Zero()) - 0.5).abs().maxCoeff() < 1e-12);
+    CHECK(curve_length(g, p, Eigen::Vector2d::Zero()) == doctest::Approx(4 * pi).epsilon(1e-14));
+    CHECK(plane_area(g, p) == doctest::Approx(4 * pi).epsilon(1e-14));
+  }
+
+  TEST_CASE("intrinsic then reconstruct returns the same curve (closed and shifted)") {
+    for (bool periodic : {false, true}) {
+      CAPTURE(periodic);
+      const Eigen::Vector2d shift = periodic ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d::Zero();
+      const auto c =
+          periodic ? equal_arclength(formula("a + 0.1*sin(2*pi*a)", "0.1*cos(2*pi*a)", 1.0, shift), 256)
+                   : equal_arclength(
+                         formula("(1 + 0.2*sin(6*pi*a))*cos(2*pi*a)", "(1 + 0.2*sin(6*pi*a))*sin(2*pi*a)", 1.0), 256);
+      const SpectralGrid g(256, 1.0);
+      const auto in = plane::intrinsic(g, c.points, shift);
+      const auto back = plane::reconstruct(g, in.kappa, in.length, in.theta0, in.anchor, shift);
+      CHECK((back.points - c.points).cwiseAbs().maxCoeff() < 1e-10);
+      CHECK(back.closure < 1e-10);
+    }
+  }
+}

@@ -1,0 +1,53 @@
+// The plugin loader through the real dlopen path: every built plugin loads, and every failure
+// mode is explained.
+#include <doctest/doctest.h>
+
+#include "strand/error.hpp"
+#include "strand/plugin.hpp"
+#include "strand/simulation.hpp"
+
+using namespace strand;
+
+TEST_SUITE("loader") {
+  TEST_CASE("every built plugin loads, names itself, and its default config validates") {
+    const PluginLoader loader({STRAND_PLUGIN_DIR});
+    const auto names = loader.available();
+    REQUIRE_FALSE(names.empty());
+    for (const auto& name : names) {
+      CAPTURE(name);
+      const PluginInfo info = loader.info(name);
+      CHECK(info.name == name);
+      CHECK_FALSE(info.summary.empty());
+      LoadedModel model = loader.create(name);
+      Config config = Config::from_string(info.default_toml, name + " default.toml");
+      CHECK_NOTHROW(validated_spec(*model, config));
+    }
+  }
+
+  TEST_CASE("an unknown model lists the available ones and suggests the nearest") {
+    const PluginLoader loader({STRAND_PLUGIN_DIR});
+    CHECK_THROWS_WITH_AS(loader.create("curvatur2d"), doctest::Contains("did you mean 'curvature2d'?"), PluginError);
+    CHECK_THROWS_WITH_AS(loader.create("nosuch"), doctest::Contains("available: "), PluginError);
+  }
+
+  TEST_CASE("a library without the entry point is refused") {
+    CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_FIXTURE_DIR "/broken_no_entry.so", "broken_no_entry"),
+                         doctest::Contains("has no entry point strand_plugin_entry"), PluginError);
+  }
+
+  TEST_CASE("a plugin built for another ABI version is refused") {
+    CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_FIXTURE_DIR "/broken_wrong_abi.so", "wrong_abi"),
+                         doctest::Contains("was built for plugin ABI 2, but this strand uses ABI 1"), PluginError);
+  }
+
+  TEST_CASE("dlopen's own message is passed on for a file that is not a shared library") {
+    CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_TEST_DIR "/test_loader.cpp", "x"),
+                         doctest::Contains("cannot load plugin"), PluginError);
+  }
+
+  TEST_CASE("a plugin whose descriptor names another model is refused") {
+    const PluginLoader loader({STRAND_PLUGIN_DIR});
+    CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_PLUGIN_DIR "/strand_curvature2d.so", "kirchhoff"),
+                         doctest::Contains("says it is the model 'curvature2d', not 'kirchhoff'"), PluginError);
+  }
+}

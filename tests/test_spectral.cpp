@@ -1,0 +1,91 @@
+// Spectral grid operations against closed forms.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "strand/spectral.hpp"
+
+using strand::Field;
+using strand::SpectralGrid;
+constexpr double pi = std::numbers::pi;
+
+TEST_SUITE("spectral") {
+  TEST_CASE("derivatives of a smooth periodic function match the closed form to round-off") {
+    for (double period : {1.0, 2.0 * pi, 3.5}) {
+      CAPTURE(period);
+      const SpectralGrid g(64, period);
+      const Field a = g.nodes();
+      const double w = 2.0 * pi / period;
+      // f = exp(sin(w a)): analytic, every Fourier mode present.
+      const Field f = (w * a).sin().exp();
+      const Field f1 = w * (w * a).cos() * f;
+      const Field f2 = w * w * ((w * a).cos().square() - (w * a).sin()) * f;
+      CHECK((g.derivative(f, 1) - f1).abs().maxCoeff() < 1e-11 * w);
+      CHECK((g.derivative(f, 2) - f2).abs().maxCoeff() < 1e-10 * w * w);
+    }
+  }
+
+  TEST_CASE("Hilbert transform maps cos to sin and sin to -cos (symbol -i sgn k)") {
+    const SpectralGrid g(32, 2.0 * pi);
+    const Field a = g.nodes();
+    CHECK((g.hilbert((3.0 * a).cos()) - (3.0 * a).sin()).abs().maxCoeff() < 1e-14);
+    CHECK((g.hilbert((5.0 * a).sin()) + (5.0 * a).cos()).abs().maxCoeff() < 1e-14);
+    CHECK(g.hilbert(Field::Constant(32, 2.0)).abs().maxCoeff() < 1e-15);
+  }
+
+  TEST_CASE("antiderivative removes the mean and vanishes at zero; integral keeps the linear part") {
+    const SpectralGrid g(64, 1.0);
+    const Field a = g.nodes();
+    const Field f = 0.7 + (2.0 * pi * a).cos();
+    const Field anti = (2.0 * pi * a).sin() / (2.0 * pi);
+    CHECK((g.antiderivative(f) - anti).abs().maxCoeff() < 1e-15);
+    CHECK((g.integral(f) - (0.7 * a + anti)).abs().maxCoeff() < 1e-14);
+  }
+
+  TEST_CASE("trigonometric interpolation reproduces the function between nodes") {
+    const SpectralGrid g(64, 2.0 * pi);
+    const Field f = g.nodes().sin().exp();
+    const auto fhat = g.forward(f);
+    for (double x : {0.1234, 1.0, 2.5, 6.2}) {
+      CAPTURE(x);
+      CHECK(g.interpolate(fhat, x) == doctest::Approx(std::exp(std::sin(x))).epsilon(1e-13));
+      CHECK(g.interpolate_derivative(fhat, x) == doctest::Approx(std::cos(x) * std::exp(std::sin(x))).epsilon(1e-12));
+    }
+  }
+
+  TEST_CASE("forward then inverse is the identity; coefficients are normalised") {
+    const SpectralGrid g(16, 1.0);
+    const Field a = g.nodes();
+    const Field f = 2.0 + 3.0 * (2.0 * pi * 2.0 * a).cos();
+    const auto fhat = g.forward(f);
+    CHECK(fhat[0].real() == doctest::Approx(2.0));
+    CHECK(fhat[2].real() == doctest::Approx(1.5));  // cos = (e^{ix} + e^{-ix}) / 2
+    CHECK((g.inverse(fhat) - f).abs().maxCoeff() < 1e-14);
+  }
+
+  TEST_CASE("filters: exponential damps only the top modes; krasny zeroes tiny modes") {
+    const int n = 256;
+    strand::Spectrum s = strand::Spectrum::Ones(n / 2 + 1);
+    strand::Filter exp_filter{strand::FilterKind::exponential};
+    exp_filter.apply(s, n);
+    CHECK(std::abs(s[n / 4]) == doctest::Approx(1.0).epsilon(1e-6));  // 2|k|/N = 0.5: untouched
+    CHECK(std::abs(s[n / 2]) == doctest::Approx(std::exp(-10.0)));    // at Nyquist exp(-10)
+    strand::Spectrum t = strand::Spectrum::Constant(8, 1e-15);
+    t[3] = 1.0;
+    strand::Filter krasny{strand::FilterKind::krasny};
+    krasny.apply(t, 14);
+    CHECK(std::abs(t[0]) == doctest::Approx(1e-15));  // the mean is never touched
+    CHECK(std::abs(t[1]) == 0.0);
+    CHECK(std::abs(t[3]) == 1.0);
+  }
+
+  TEST_CASE("tail fraction is small for a resolved field and large for grid-scale noise") {
+    const SpectralGrid g(64, 1.0);
+    const Field smooth = (2.0 * pi * g.nodes()).sin().exp();
+    Field noise = smooth;
+    for (int j = 0; j < 64; ++j) noise[j] += (j % 2 ? 0.5 : -0.5);
+    CHECK(strand::tail_fraction(g.forward(smooth)) < 1e-10);
+    CHECK(strand::tail_fraction(g.forward(noise)) > 0.2);
+  }
+}
