@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -54,11 +55,23 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 std::string nearest(std::string_view word, const std::vector<std::string>& options) {
   std::string best;
   std::size_t best_d = std::string::npos;
+  auto lower = [](std::string_view w) {
+    std::string out(w);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+  };
   for (const auto& o : options) {
-    const std::size_t d = edit_distance(word, o);
+    const std::size_t d = edit_distance(lower(word), lower(o));
     if (d < best_d) best_d = d, best = o;
   }
-  return best;
+  // A suggestion that needs more edits than a third of the word is no suggestion.
+  return best_d <= std::max<std::size_t>(2, word.size() / 3) ? best : std::string();
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& options, std::string_view open,
+                         std::string_view close) {
+  const std::string n = nearest(word, options);
+  return n.empty() ? std::string() : fmt::format(" (did you mean {}{}{}?)", open, n, close);
 }
 
 namespace {
@@ -135,10 +148,12 @@ void insert_value(toml::table& section, const std::string& name, const Value& v)
 
 Config::Config() : table_(std::make_unique<toml::table>()) {}
 Config::~Config() = default;
-Config::Config(const Config& o) : table_(std::make_unique<toml::table>(*o.table_)), source_(o.source_) {}
+Config::Config(const Config& o)
+    : table_(std::make_unique<toml::table>(*o.table_)), source_(o.source_), overrides_(o.overrides_) {}
 Config& Config::operator=(const Config& o) {
   table_ = std::make_unique<toml::table>(*o.table_);
   source_ = o.source_;
+  overrides_ = o.overrides_;
   return *this;
 }
 
@@ -183,6 +198,7 @@ void Config::set(std::string_view assignment) {
   toml::table* sec = (*table_)[section].as_table();
   if (!sec) throw InputError(fmt::format("--set '{}': '{}' is not a section", assignment, section));
   sec->insert_or_assign(name, *parsed.get("v"));
+  overrides_[section + "." + name] = std::string(assignment);
 }
 
 void Config::validate(const ConfigSpec& spec) {
@@ -192,18 +208,16 @@ void Config::validate(const ConfigSpec& spec) {
     const std::string sec(sec_key.str());
     const auto line = sec_node.source().begin.line;
     if (!sec_node.is_table())
-      throw InputError(fmt::format("{}:{}: '{}' must be a [section]; valid sections: {}", source_, line, sec,
+      throw InputError(fmt::format("{}: '{}' must be a [section]; valid sections: {}", where_line(line), sec,
                                    fmt::join(sections, ", ")));
     if (std::find(sections.begin(), sections.end(), sec) == sections.end())
-      throw InputError(
-          fmt::format("{}:{}: unknown section [{}] (did you mean [{}]?)", source_, line, sec, nearest(sec, sections)));
+      throw InputError(fmt::format("{}: unknown section [{}]{}; valid sections: {}", where_line(line), sec,
+                                   did_you_mean(sec, sections, "[", "]"), fmt::join(sections, ", ")));
     for (auto&& [key, node] : *sec_node.as_table()) {
       const std::string full = sec + "." + std::string(key.str());
       const KeySpec* k = spec.find(full);
-      const auto kline = node.source().begin.line;
       if (!k)
-        throw InputError(
-            fmt::format("{}:{}: unknown key '{}' (did you mean '{}'?)", source_, kline, full, nearest(full, names)));
+        throw InputError(fmt::format("{}: unknown key '{}'{}", where(full), full, did_you_mean(full, names, "'", "'")));
       bool ok = false;
       switch (k->type) {
         case ValueType::integer:
@@ -225,7 +239,7 @@ void Config::validate(const ConfigSpec& spec) {
       }
       if (!ok)
         throw InputError(
-            fmt::format("{}:{}: {} = {}: must be {}", source_, kline, full, format_node(node), type_name(k->type)));
+            fmt::format("{}: {} = {}: must be {}", where(full), full, format_node(node), type_name(k->type)));
     }
   }
   for (const auto& k : spec.keys()) {
@@ -259,8 +273,8 @@ void Config::validate(const ConfigSpec& spec) {
         break;
       case ValueType::string:
         if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), string(k.key)) == k.choices.end())
-          fail(k.key, fmt::format("must be one of {} (did you mean \"{}\"?)", fmt::join(k.choices, ", "),
-                                  nearest(string(k.key), k.choices)));
+          fail(k.key, fmt::format("must be one of {}{}", fmt::join(k.choices, ", "),
+                                  did_you_mean(string(k.key), k.choices, "\"", "\"")));
         break;
       case ValueType::boolean:
         break;
@@ -313,7 +327,10 @@ std::vector<double> Config::reals(std::string_view key) const {
   return out;
 }
 
+std::string Config::where_line(std::size_t line) const { return fmt::format("{}:{}", source_, line); }
+
 std::string Config::where(std::string_view key) const {
+  if (auto it = overrides_.find(std::string(key)); it != overrides_.end()) return fmt::format("--set {}", it->second);
   const toml::node* n = lookup(*table_, key);
   if (n && n->source().begin.line > 0) {
     const auto& path = n->source().path;

@@ -116,8 +116,7 @@ std::shared_ptr<PluginLibrary> PluginLoader::find(const std::string& name) const
     tried.push_back(dir.string());
   }
   const auto names = available();
-  std::string hint;
-  if (!names.empty()) hint = fmt::format(" (did you mean '{}'?)", nearest(name, names));
+  const std::string hint = did_you_mean(name, names, "'", "'");
   throw PluginError(fmt::format("no model '{}'{}: {} is not in {}; available: {}", name, hint, file_name(name),
                                 fmt::join(tried, ", "),
                                 names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", "))));

@@ -90,13 +90,19 @@ class STRAND_API Config {
   std::string to_toml(const ConfigSpec* spec = nullptr) const;
 
  private:
+  std::string where_line(std::size_t line) const;
   std::unique_ptr<toml::table> table_;
   std::string source_;
+  std::map<std::string, std::string> overrides_;  // key -> the --set assignment that gave it
 };
 
 // Levenshtein distance, for "did you mean" suggestions.
 STRAND_API std::size_t edit_distance(std::string_view a, std::string_view b);
+// The nearest option, or "" when none is within a few edits.
 STRAND_API std::string nearest(std::string_view word, const std::vector<std::string>& options);
+// " (did you mean <open>x<close>?)" or "".
+STRAND_API std::string did_you_mean(std::string_view word, const std::vector<std::string>& options,
+                                    std::string_view open, std::string_view close);
 
 // The kernel's own keys: [grid] N; [time] dt, t_end, scheme; [output] every;
 // [run] blow-up limits. Models add theirs.

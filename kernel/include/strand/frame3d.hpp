@@ -1,0 +1,132 @@
+// The 3-D kappa1-kappa2-omega-L frame (paper Sec. 3 and 6.2, written for a general period P,
+// s_alpha = L / P). Read ../shared/paper/NOTES.md: several printed frame equations are wrong;
+// everything here is derived from the frame convention and checked against a direct Cartesian
+// evolution (tests/test_frame3d.cpp).
+//
+// Frame (eq. (45)): T_s = k1 N1 - k2 N2, N1_s = -k1 T + w N2, N2_s = k2 T - w N1, N2 = T x N1,
+// i.e. e_s = Omega x e with the Darboux vector Omega = w T + k2 N1 + k1 N2.
+// Motion: X_t = U N1 + V N2 + W T and e_t = Lambda x e, Lambda = l3 T + l1 N1 + l2 N2, where
+// (eq. (50), from (X_alpha)_t = (X_t)_alpha)
+//   l1 = -V_s - U w + W k2,    l2 = U_s - V w + W k1,    l3 free (the frame's spin).
+// Equal arclength (eq. (56)) fixes W = s_alpha int_0^alpha (g - <g>), g = U k1 - V k2, W(0) = 0,
+// and L_t = -L <g>. Compatibility of d_alpha d_t = d_t d_alpha for the frame gives, with a
+// uniform s_alpha,
+//   k1_t = l2_s + w l1 - k2 l3 - k1 L_t / L
+//   k2_t = l1_s + k1 l3 - w l2 - k2 L_t / L
+//   w_t  = l3_s + k2 l2 - k1 l1 - w  L_t / L
+// which expand to eqs. (57)-(60) with the corrections listed in NOTES.md (+l3 k1 in k2_t, U w^2,
+// and w_t = (2pi/L)(k1 V_a + k2 U_a + l3_a) + w (g + <g>)).
+// The anchor (X, T, N1 at alpha = 0) moves with X0_t = U(0) N1(0) + V(0) N2(0) (W(0) = 0) and
+// e0_t = Lambda(0) x e0; it is stored as 9 state scalars and re-orthonormalised after each step.
+//
+// Every helper works on one curve's fields, so a state may hold several curves (a vortex pair):
+// CurveSlots says where a curve's k1, k2, w fields and its L and anchor scalars live.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "strand/api.hpp"
+#include "strand/curve.hpp"
+#include "strand/spectral.hpp"
+#include "strand/state.hpp"
+
+namespace strand::space {
+
+// Position and frame of a curve at alpha = 0. frame's columns are T, N1, N2.
+struct STRAND_API Anchor {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
+};
+
+// Where one curve lives in a State: field indices of k1, k2, w; scalar indices of L and of
+// the first of the anchor's 9 scalars (x, y, z, T, N1).
+struct STRAND_API CurveSlots {
+  int kappa1 = 0, kappa2 = 1, omega = 2;
+  int length = 0, anchor = 1;
+};
+
+// Names for a curve's fields and scalars, with an optional suffix ("" or "_1", "_2", ...):
+// fields kappa1, kappa2, omega; scalars L, x0, y0, z0, tx0, ty0, tz0, n1x0, n1y0, n1z0.
+STRAND_API std::vector<std::string> curve_field_names(const std::string& suffix = "");
+STRAND_API std::vector<std::string> curve_scalar_names(const std::string& suffix = "");
+// Slots of the curve with the given suffix in a layout built from the names above.
+STRAND_API CurveSlots curve_slots(const StateLayout& layout, const std::string& suffix = "");
+
+STRAND_API Anchor read_anchor(const State& u, int first_scalar);
+STRAND_API void write_anchor(State& u, int first_scalar, const Anchor& a);
+// Gram-Schmidt on the anchor's T and N1 (N2 = T x N1), in place.
+STRAND_API void orthonormalise_anchor(State& u, int first_scalar);
+
+struct STRAND_API Rates {
+  Field kappa1_t, kappa2_t, omega_t;
+  Field tangential;        // W
+  Field lambda1, lambda2;  // the normal components of Lambda, eq. (50)
+  double length_t = 0.0;
+  Eigen::Vector3d anchor_x_t = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d anchor_frame_t = Eigen::Matrix3d::Zero();  // d/dt of (T, N1, N2) at alpha = 0
+};
+
+// Full kinematics of one curve for normal velocities U, V and spin l3 (all on the grid).
+STRAND_API Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2,
+                            const FieldRef& omega, double length, const FieldRef& u, const FieldRef& v,
+                            const FieldRef& lambda3, const Anchor& anchor);
+
+// Writes a curve's rates into dudt at its slots.
+STRAND_API void store_rates(const Rates& r, const CurveSlots& slots, State& dudt);
+
+struct STRAND_API Frame {
+  Eigen::Matrix3Xd t, n1, n2;  // unit vectors at the nodes
+};
+
+// World components of Lambda = l3 T + l1 N1 + l2 N2 at the nodes.
+STRAND_API Eigen::Matrix3Xd rotation_vector(const Frame& frame, const FieldRef& lambda1, const FieldRef& lambda2,
+                                            const FieldRef& lambda3);
+
+struct STRAND_API Reconstruction {
+  Eigen::Matrix3Xd points;
+  Frame frame;
+  // How far the intrinsic variables fail to describe a closed (or shift-periodic) curve with a
+  // periodic frame: max(|L <T> - shift| / L, max |e(P) - e(0)|), measured before the
+  // reconstruction enforces the gap. Zero in exact arithmetic.
+  double closure = 0.0;
+};
+
+// Rebuilds the frame by integrating e_s = Omega x e from the anchor (a 6th-order Magnus
+// method on `refine` sub-cells per grid cell, the fields interpolated spectrally at the Gauss
+// points; each step is an exact rotation), then X = X0 + shift alpha / P + s_alpha int T.
+STRAND_API Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2,
+                                      const FieldRef& omega, double length, const Anchor& anchor,
+                                      const Eigen::Vector3d& shift, int refine = 0);
+STRAND_API Reconstruction reconstruct(const SpectralGrid& grid, const State& u, const CurveSlots& slots,
+                                      const Eigen::Vector3d& shift, int refine = 0);
+
+struct STRAND_API Intrinsic {
+  Field kappa1, kappa2, omega;
+  double length = 0.0;
+  Anchor anchor;
+  Frame frame;
+};
+
+// Intrinsic variables of a curve with a smooth periodic N1 field whose twist w is constant:
+// a smooth reference normal (discrete parallel transport, its holonomy spread linearly) is
+// rotated about T by phi with phi_s = w - w_ref, and w = (int w_ref ds + 2 pi n) / L with n
+// making |w| smallest, so the frame closes around a closed curve (or repeats over a period).
+// From a reparametrised formula (derivatives exact pointwise) ...
+STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const EqualArclengthCurve& curve);
+// ... or from points sampled at equal arclength (spectral derivatives, respecting shift).
+STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift);
+// The same for a prescribed frame (T must be the curve's tangent): k1 = T_s . N1,
+// k2 = -T_s . N2, w = N1_s . N2, with T_s and N1_s spectral.
+STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift,
+                               const Eigen::Matrix3Xd& n1);
+
+// Writhe of a closed curve (Gauss double integral), by the trapezoidal rule on the curve
+// interpolated spectrally to N, 2N and 4N points, Richardson-extrapolated (the integrand has a
+// |s - s'| kink on the diagonal, so the plain rule is O(h^2); the extrapolated one O(h^6)).
+STRAND_API double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points);
+// Gauss linking integral of two closed curves (no singularity: the trapezoidal rule).
+STRAND_API double linking_number(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b, double period);
+
+}  // namespace strand::space
