@@ -24,6 +24,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <string>
 #include <vector>
 
@@ -94,8 +95,9 @@ struct STRAND_API Reconstruction {
 };
 
 // Rebuilds the frame by integrating e_s = Omega x e from the anchor (a 6th-order Magnus
-// method on `refine` sub-cells per grid cell, the fields interpolated spectrally at the Gauss
-// points; each step is an exact rotation), then X = X0 + shift alpha / P + s_alpha int T.
+// method on `refine` sub-cells per grid cell, chosen automatically when 0, the fields
+// interpolated spectrally at the Gauss points; each step is an exact rotation), then
+// X = X0 + shift alpha / P + s_alpha int T.
 STRAND_API Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2,
                                       const FieldRef& omega, double length, const Anchor& anchor,
                                       const Eigen::Vector3d& shift, int refine = 0);
@@ -117,16 +119,17 @@ struct STRAND_API Intrinsic {
 STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const EqualArclengthCurve& curve);
 // ... or from points sampled at equal arclength (spectral derivatives, respecting shift).
 STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift);
-// The same for a prescribed frame (T must be the curve's tangent): k1 = T_s . N1,
-// k2 = -T_s . N2, w = N1_s . N2, with T_s and N1_s spectral.
+// The same for a prescribed frame (N1 is projected normal to the curve's tangent): k1 = T_s . N1,
+// k2 = -T_s . N2, w = N1_s . N2, with T_s and N1_s spectral (any parametrisation).
 STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift,
                                const Eigen::Matrix3Xd& n1);
 
 // Writhe of a closed curve (Gauss double integral), by the trapezoidal rule on the curve
-// interpolated spectrally to N, 2N and 4N points, Richardson-extrapolated (the integrand has a
-// |s - s'| kink on the diagonal, so the plain rule is O(h^2); the extrapolated one O(h^6)).
+// interpolated spectrally to M, 2M and 4M points (M = max(N, 128)), Richardson-extrapolated:
+// the integrand has a |s - s'| kink on the diagonal, so the plain rule is O(h^2), the
+// extrapolated one O(h^6).
 STRAND_API double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points);
-// Gauss linking integral of two closed curves (no singularity: the trapezoidal rule).
-STRAND_API double linking_number(const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b, double period);
+// Gauss linking integral of two closed curves on the same grid (no singularity: the trapezoidal rule).
+STRAND_API double linking_number(const SpectralGrid& grid, const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b);
 
 }  // namespace strand::space

@@ -1,0 +1,398 @@
+#include "strand/frame3d.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+#include <stdexcept>
+
+namespace strand::space {
+
+namespace {
+
+constexpr double two_pi = 2.0 * std::numbers::pi;
+
+Field row(const Eigen::Matrix3Xd& m, int d) { return m.row(d).transpose().array(); }
+
+// exp of the skew matrix of v (Rodrigues), an exact rotation.
+Eigen::Matrix3d rotation(const Eigen::Vector3d& v) {
+  const double angle = v.norm();
+  Eigen::Matrix3d k;
+  k << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
+  if (angle < 1e-8) return Eigen::Matrix3d::Identity() + k + 0.5 * k * k;  // error O(angle^3) ~ 1e-24
+  const double s = std::sin(angle) / angle, c = (1.0 - std::cos(angle)) / (angle * angle);
+  return Eigen::Matrix3d::Identity() + s * k + c * k * k;
+}
+
+// Rotation of v about the unit axis a by angle theta.
+Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& a, double theta) {
+  return v * std::cos(theta) + a.cross(v) * std::sin(theta) + a * a.dot(v) * (1.0 - std::cos(theta));
+}
+
+// A unit vector orthogonal to t.
+Eigen::Vector3d some_normal(const Eigen::Vector3d& t) {
+  Eigen::Index i = 0;
+  t.cwiseAbs().minCoeff(&i);
+  Eigen::Vector3d e = Eigen::Vector3d::Zero();
+  e[i] = 1.0;
+  return (e - e.dot(t) * t).normalized();
+}
+
+// Spectral derivative in alpha of each row of a periodic 3 x N field.
+Eigen::Matrix3Xd derivative_rows(const SpectralGrid& grid, const Eigen::Matrix3Xd& m) {
+  Eigen::Matrix3Xd out(3, m.cols());
+  for (int d = 0; d < 3; ++d) out.row(d) = grid.derivative(row(m, d)).matrix().transpose();
+  return out;
+}
+
+// The frame-building core shared by the intrinsic() overloads. t: unit tangents; k: curvature
+// vector T_s; speed: |X_alpha| at the nodes; n1: a smooth periodic unit normal field (if
+// constant_twist, it is rotated so that omega is constant).
+Intrinsic build(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Matrix3Xd& t,
+                const Eigen::Matrix3Xd& k, const Field& speed, double length, Eigen::Matrix3Xd n1,
+                bool constant_twist) {
+  const int n = grid.size();
+  for (int j = 0; j < n; ++j) n1.col(j) = (n1.col(j) - n1.col(j).dot(t.col(j)) * t.col(j)).normalized();
+  Eigen::Matrix3Xd n2(3, n);
+  for (int j = 0; j < n; ++j) n2.col(j) = t.col(j).cross(n1.col(j));
+  const Eigen::Matrix3Xd n1_a = derivative_rows(grid, n1);
+  Field twist(n);
+  for (int j = 0; j < n; ++j) twist[j] = n1_a.col(j).dot(n2.col(j)) / speed[j];
+  Intrinsic in;
+  in.length = length;
+  if (constant_twist) {
+    // phi_s = w - twist with w constant and phi periodic mod 2 pi (see the header).
+    const double total = (twist * speed).mean() * grid.period();  // int twist ds
+    const double wind = std::round(-total / two_pi);
+    const double w = (total + two_pi * wind) / length;
+    const Field phi = w * grid.integral(speed) - grid.integral(twist * speed);  // phi(P) = 2 pi wind
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector3d a = n1.col(j), b = n2.col(j);
+      n1.col(j) = std::cos(phi[j]) * a + std::sin(phi[j]) * b;
+      n2.col(j) = t.col(j).cross(n1.col(j));
+    }
+    in.omega = Field::Constant(n, w);
+  } else {
+    in.omega = twist;
+  }
+  in.kappa1.resize(n);
+  in.kappa2.resize(n);
+  for (int j = 0; j < n; ++j) {
+    in.kappa1[j] = k.col(j).dot(n1.col(j));
+    in.kappa2[j] = -k.col(j).dot(n2.col(j));
+  }
+  in.anchor.x = points.col(0);
+  in.anchor.frame.col(0) = t.col(0);
+  in.anchor.frame.col(1) = n1.col(0);
+  in.anchor.frame.col(2) = n2.col(0);
+  in.frame = {t, n1, n2};
+  return in;
+}
+
+// A smooth periodic reference normal field: discrete parallel transport (the minimal rotation
+// between neighbouring tangents), its holonomy spread linearly over the period.
+Eigen::Matrix3Xd reference_normal(const Eigen::Matrix3Xd& t) {
+  const Eigen::Index n = t.cols();
+  Eigen::Matrix3Xd m(3, n);
+  m.col(0) = some_normal(t.col(0));
+  Eigen::Vector3d last = m.col(0);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const Eigen::Vector3d a = t.col(j), b = t.col((j + 1) % n);
+    const Eigen::Vector3d axis = a.cross(b);
+    const double sn = axis.norm(), cs = a.dot(b);
+    Eigen::Vector3d next = m.col(j);
+    if (sn > 0.0) next = rotate(next, axis / sn, std::atan2(sn, cs));
+    if (j + 1 < n)
+      m.col(j + 1) = next;
+    else
+      last = next;
+  }
+  const Eigen::Vector3d m0 = m.col(0);
+  const double holonomy = std::atan2(m0.cross(last).dot(t.col(0)), m0.dot(last));
+  for (Eigen::Index j = 0; j < n; ++j)
+    m.col(j) = rotate(m.col(j), t.col(j), -holonomy * static_cast<double>(j) / static_cast<double>(n));
+  return m;
+}
+
+// Values of a field at alpha_j + delta, from its spectrum (the trigonometric interpolant).
+void shifted(const SpectralGrid& grid, const Spectrum& fhat, double delta, Spectrum& work, Eigen::Ref<Field> out) {
+  const int half = grid.size() / 2;
+  for (int k = 0; k < half; ++k) work[k] = fhat[k] * std::polar(1.0, grid.wavenumber(k) * delta);
+  work[half] = fhat[half].real() * std::cos(grid.wavenumber(half) * delta);
+  grid.inverse(work, out);
+}
+
+// Upsampled (spectrally interpolated) copy of a closed curve's points on m >= N nodes.
+Eigen::Matrix3Xd upsample(const SpectralGrid& grid, const SpectralGrid& fine, const Eigen::Matrix3Xd& points) {
+  const int half = grid.size() / 2;
+  Eigen::Matrix3Xd out(3, fine.size());
+  Spectrum big = Spectrum::Zero(fine.modes());
+  for (int d = 0; d < 3; ++d) {
+    const Spectrum s = grid.forward(row(points, d));
+    big.setZero();
+    big.head(half) = s.head(half);
+    big[half] = fine.size() > grid.size() ? 0.5 * s[half] : s[half];
+    out.row(d) = fine.inverse(big).matrix().transpose();
+  }
+  return out;
+}
+
+double gauss_sum(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& xa, const Eigen::Matrix3Xd& y,
+                 const Eigen::Matrix3Xd& ya, bool same) {
+  double sum = 0.0;
+  const Eigen::Index n = x.cols(), m = y.cols();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d xi = x.col(i), ti = xa.col(i);
+    for (Eigen::Index j = same ? i + 1 : 0; j < m; ++j) {
+      const Eigen::Vector3d r = xi - y.col(j);
+      const double d2 = r.squaredNorm();
+      sum += ti.cross(ya.col(j)).dot(r) / (d2 * std::sqrt(d2));
+    }
+  }
+  return same ? 2.0 * sum : sum;
+}
+
+}  // namespace
+
+std::vector<std::string> curve_field_names(const std::string& suffix) {
+  return {"kappa1" + suffix, "kappa2" + suffix, "omega" + suffix};
+}
+
+std::vector<std::string> curve_scalar_names(const std::string& suffix) {
+  std::vector<std::string> names{"L"};
+  for (const char* s : {"x0", "y0", "z0", "tx0", "ty0", "tz0", "n1x0", "n1y0", "n1z0"}) names.emplace_back(s);
+  for (auto& s : names) s += suffix;
+  return names;
+}
+
+CurveSlots curve_slots(const StateLayout& layout, const std::string& suffix) {
+  CurveSlots c;
+  c.kappa1 = layout.field("kappa1" + suffix);
+  c.kappa2 = layout.field("kappa2" + suffix);
+  c.omega = layout.field("omega" + suffix);
+  c.length = layout.scalar("L" + suffix);
+  c.anchor = layout.scalar("x0" + suffix);
+  return c;
+}
+
+Anchor read_anchor(const State& u, int first) {
+  Anchor a;
+  for (int d = 0; d < 3; ++d) {
+    a.x[d] = u.scalar(first + d);
+    a.frame(d, 0) = u.scalar(first + 3 + d);
+    a.frame(d, 1) = u.scalar(first + 6 + d);
+  }
+  a.frame.col(2) = a.frame.col(0).cross(a.frame.col(1));
+  return a;
+}
+
+void write_anchor(State& u, int first, const Anchor& a) {
+  for (int d = 0; d < 3; ++d) {
+    u.scalar(first + d) = a.x[d];
+    u.scalar(first + 3 + d) = a.frame(d, 0);
+    u.scalar(first + 6 + d) = a.frame(d, 1);
+  }
+}
+
+void orthonormalise_anchor(State& u, int first) {
+  Anchor a = read_anchor(u, first);
+  const Eigen::Vector3d t = a.frame.col(0).normalized();
+  const Eigen::Vector3d n1 = (a.frame.col(1) - a.frame.col(1).dot(t) * t).normalized();
+  a.frame.col(0) = t;
+  a.frame.col(1) = n1;
+  a.frame.col(2) = t.cross(n1);
+  write_anchor(u, first, a);
+}
+
+Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2, const FieldRef& omega,
+                 double length, const FieldRef& u, const FieldRef& v, const FieldRef& lambda3, const Anchor& anchor) {
+  const double s_alpha = length / grid.period();
+  auto d_s = [&](const FieldRef& f) -> Field { return grid.derivative(f) / s_alpha; };
+  const Field g = u * kappa1 - v * kappa2;
+  Rates r;
+  r.tangential = s_alpha * grid.antiderivative(g);  // eq. (56), W(0) = 0
+  r.length_t = -length * g.mean();
+  const Field& w = r.tangential;
+  r.lambda1 = -d_s(v) - u * omega + w * kappa2;  // eq. (50)
+  r.lambda2 = d_s(u) - v * omega + w * kappa1;
+  const double rate = r.length_t / length;
+  r.kappa1_t = d_s(r.lambda2) + omega * r.lambda1 - kappa2 * lambda3 - kappa1 * rate;
+  r.kappa2_t = d_s(r.lambda1) + kappa1 * lambda3 - omega * r.lambda2 - kappa2 * rate;
+  r.omega_t = d_s(lambda3) + kappa2 * r.lambda2 - kappa1 * r.lambda1 - omega * rate;
+  const Eigen::Vector3d t0 = anchor.frame.col(0), n10 = anchor.frame.col(1), n20 = anchor.frame.col(2);
+  r.anchor_x_t = u[0] * n10 + v[0] * n20 + w[0] * t0;
+  const Eigen::Vector3d big_lambda = lambda3[0] * t0 + r.lambda1[0] * n10 + r.lambda2[0] * n20;
+  for (int c = 0; c < 3; ++c) r.anchor_frame_t.col(c) = big_lambda.cross(anchor.frame.col(c));
+  return r;
+}
+
+void store_rates(const Rates& r, const CurveSlots& slots, State& dudt) {
+  dudt.field(slots.kappa1) = r.kappa1_t;
+  dudt.field(slots.kappa2) = r.kappa2_t;
+  dudt.field(slots.omega) = r.omega_t;
+  dudt.scalar(slots.length) = r.length_t;
+  for (int d = 0; d < 3; ++d) {
+    dudt.scalar(slots.anchor + d) = r.anchor_x_t[d];
+    dudt.scalar(slots.anchor + 3 + d) = r.anchor_frame_t(d, 0);
+    dudt.scalar(slots.anchor + 6 + d) = r.anchor_frame_t(d, 1);
+  }
+}
+
+Eigen::Matrix3Xd rotation_vector(const Frame& frame, const FieldRef& lambda1, const FieldRef& lambda2,
+                                 const FieldRef& lambda3) {
+  Eigen::Matrix3Xd out(3, frame.t.cols());
+  for (Eigen::Index j = 0; j < out.cols(); ++j)
+    out.col(j) = lambda3[j] * frame.t.col(j) + lambda1[j] * frame.n1.col(j) + lambda2[j] * frame.n2.col(j);
+  return out;
+}
+
+Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2,
+                           const FieldRef& omega, double length, const Anchor& anchor, const Eigen::Vector3d& shift,
+                           int refine) {
+  const int n = grid.size();
+  const double s_alpha = length / grid.period();
+  const double h = grid.spacing();
+  if (refine <= 0) {
+    // Sub-cells small enough that the frame turns by at most 0.02 rad in each: the Magnus
+    // method's local error, ~angle^7, then stays near round-off.
+    const double rate = (omega.square() + kappa1.square() + kappa2.square()).sqrt().maxCoeff() * s_alpha;
+    refine = std::clamp(static_cast<int>(std::ceil(rate * h / 0.02)), 1, 64);
+  }
+  const double delta = h / refine;
+  // Body components (w, k2, k1) of the Darboux vector at the three Gauss points of every sub-cell.
+  const double c[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
+  const Spectrum hat[3] = {grid.forward(omega), grid.forward(kappa2), grid.forward(kappa1)};
+  Spectrum work(grid.modes());
+  std::vector<Eigen::Matrix3Xd> body(static_cast<std::size_t>(refine * 3), Eigen::Matrix3Xd(3, n));
+  Field tmp(n);
+  for (int i = 0; i < refine; ++i)
+    for (int gp = 0; gp < 3; ++gp) {
+      auto& b = body[static_cast<std::size_t>(i * 3 + gp)];
+      for (int f = 0; f < 3; ++f) {
+        shifted(grid, hat[f], (i + c[gp]) * delta, work, tmp);
+        b.row(f) = s_alpha * tmp.matrix().transpose();
+      }
+    }
+  // R = [T N1 N2] solves R_alpha = R B(alpha), B the skew matrix of the body vector b; its
+  // transpose solves Z' = -B Z, to which the 6th-order Magnus method with Gauss points (Blanes,
+  // Casas & Ros 2000) applies; commutators of skew matrices are cross products.
+  Reconstruction rec;
+  rec.frame.t.resize(3, n);
+  rec.frame.n1.resize(3, n);
+  rec.frame.n2.resize(3, n);
+  Eigen::Matrix3d r = anchor.frame;
+  const double sq15 = std::sqrt(15.0);
+  for (int j = 0; j < n; ++j) {
+    rec.frame.t.col(j) = r.col(0);
+    rec.frame.n1.col(j) = r.col(1);
+    rec.frame.n2.col(j) = r.col(2);
+    for (int i = 0; i < refine; ++i) {
+      const Eigen::Vector3d a1 = -body[static_cast<std::size_t>(i * 3)].col(j);
+      const Eigen::Vector3d a2 = -body[static_cast<std::size_t>(i * 3 + 1)].col(j);
+      const Eigen::Vector3d a3 = -body[static_cast<std::size_t>(i * 3 + 2)].col(j);
+      const Eigen::Vector3d b1 = delta * a2, b2 = (sq15 * delta / 3.0) * (a3 - a1),
+                            b3 = (10.0 * delta / 3.0) * (a3 - 2.0 * a2 + a1);
+      const Eigen::Vector3d c1 = b1.cross(b2);
+      const Eigen::Vector3d c2 = -(1.0 / 60.0) * b1.cross(2.0 * b3 + c1);
+      const Eigen::Vector3d m = b1 + b3 / 12.0 + (1.0 / 240.0) * (-20.0 * b1 - b3 + c1).cross(b2 + c2);
+      r = r * rotation(-m);
+    }
+  }
+  const double frame_gap = (r - anchor.frame).cwiseAbs().maxCoeff();
+  // Re-orthonormalise (the Magnus steps are rotations, so this corrects round-off only).
+  for (int j = 0; j < n; ++j) {
+    const Eigen::Vector3d t = rec.frame.t.col(j).normalized();
+    const Eigen::Vector3d n1 = (rec.frame.n1.col(j) - rec.frame.n1.col(j).dot(t) * t).normalized();
+    rec.frame.t.col(j) = t;
+    rec.frame.n1.col(j) = n1;
+    rec.frame.n2.col(j) = t.cross(n1);
+  }
+  const Eigen::Vector3d gap = length * rec.frame.t.rowwise().mean() - shift;
+  rec.closure = std::max(gap.norm() / length, frame_gap);
+  const Field alpha = grid.nodes();
+  rec.points.resize(3, n);
+  for (int d = 0; d < 3; ++d)
+    rec.points.row(d) =
+        (anchor.x[d] + shift[d] * alpha / grid.period() + s_alpha * grid.antiderivative(row(rec.frame.t, d)))
+            .matrix()
+            .transpose();
+  return rec;
+}
+
+Reconstruction reconstruct(const SpectralGrid& grid, const State& u, const CurveSlots& slots,
+                           const Eigen::Vector3d& shift, int refine) {
+  return reconstruct(grid, u.field(slots.kappa1), u.field(slots.kappa2), u.field(slots.omega), u.scalar(slots.length),
+                     read_anchor(u, slots.anchor), shift, refine);
+}
+
+Intrinsic intrinsic(const SpectralGrid& grid, const EqualArclengthCurve& curve) {
+  if (curve.points.rows() != 3) throw std::invalid_argument("space::intrinsic needs a 3-D curve");
+  const int n = grid.size();
+  const Eigen::MatrixXd& d1 = curve.derivatives[0];
+  const Eigen::MatrixXd& d2 = curve.derivatives[1];
+  Eigen::Matrix3Xd t(3, n), k(3, n);
+  for (int j = 0; j < n; ++j) {
+    const double sp = d1.col(j).norm();
+    t.col(j) = d1.col(j) / sp;
+    k.col(j) = (d2.col(j) - t.col(j).dot(d2.col(j)) * t.col(j)) / (sp * sp);
+  }
+  const Field speed = Field::Constant(n, curve.length / grid.period());
+  return build(grid, curve.points, t, k, speed, curve.length, reference_normal(t), true);
+}
+
+namespace {
+void tangent_and_curvature(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift,
+                           Eigen::Matrix3Xd& t, Eigen::Matrix3Xd& k, Field& speed) {
+  const Eigen::MatrixXd d1 = curve_derivative(grid, points, shift, 1);
+  const Eigen::MatrixXd d2 = curve_derivative(grid, points, shift, 2);
+  const int n = grid.size();
+  t.resize(3, n);
+  k.resize(3, n);
+  speed.resize(n);
+  for (int j = 0; j < n; ++j) {
+    speed[j] = d1.col(j).norm();
+    t.col(j) = d1.col(j) / speed[j];
+    k.col(j) = (d2.col(j) - t.col(j).dot(d2.col(j)) * t.col(j)) / (speed[j] * speed[j]);
+  }
+}
+}  // namespace
+
+Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift) {
+  Eigen::Matrix3Xd t, k;
+  Field speed;
+  tangent_and_curvature(grid, points, shift, t, k, speed);
+  const double length = speed.mean() * grid.period();
+  return build(grid, points, t, k, speed, length, reference_normal(t), true);
+}
+
+Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift,
+                    const Eigen::Matrix3Xd& n1) {
+  Eigen::Matrix3Xd t, k;
+  Field speed;
+  tangent_and_curvature(grid, points, shift, t, k, speed);
+  const double length = speed.mean() * grid.period();
+  return build(grid, points, t, k, speed, length, n1, false);
+}
+
+double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points) {
+  const int base = std::max(grid.size(), 128);
+  double level[3];
+  for (int i = 0; i < 3; ++i) {
+    const SpectralGrid fine(base << i, grid.period());
+    const Eigen::Matrix3Xd x = upsample(grid, fine, points);
+    const Eigen::Matrix3Xd xa = derivative_rows(fine, x);
+    const double h = fine.spacing();
+    level[i] = gauss_sum(x, xa, x, xa, true) * h * h / (4.0 * std::numbers::pi);
+  }
+  const double r1 = (4.0 * level[1] - level[0]) / 3.0, r2 = (4.0 * level[2] - level[1]) / 3.0;
+  return (16.0 * r2 - r1) / 15.0;
+}
+
+double linking_number(const SpectralGrid& grid, const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
+  const double h = grid.spacing();
+  return gauss_sum(a, derivative_rows(grid, a), b, derivative_rows(grid, b), false) * h * h / (4.0 * std::numbers::pi);
+}
+
+}  // namespace strand::space
