@@ -24,3 +24,4 @@ set_target_properties(broken_no_entry broken_wrong_abi PROPERTIES PREFIX "" LIBR
   "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_runner broken_no_entry broken_wrong_abi)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+strand_add_test(test_frame3d test_frame3d.cpp)
