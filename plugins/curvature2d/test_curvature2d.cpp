@@ -1,6 +1,136 @@
-// curvature2d: exact solutions and invariants of plane curve shortening.
+// curvature2d: exact solutions and invariants of plane curve shortening, run through the
+// kernel's simulation driver exactly as the runner runs them.
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "strand/plugin.hpp"
+#include "strand/simulation.hpp"
+
+extern const char strand_curvature2d_default_toml[];
+extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
+
+namespace {
+
+using namespace strand;
+constexpr double pi = std::numbers::pi;
+
+struct Series {
+  std::vector<double> t;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::string> names;
+  RunResult result;
+  double at(double time, const std::string& name) const {
+    const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (std::abs(t[i] - time) < 1e-9) return rows[i].at(col);
+    FAIL("no diagnostics row at t = " << time);
+    return 0.0;
+  }
+};
+
+Series run(const std::string& toml, const std::vector<std::string>& sets = {}) {
+  std::unique_ptr<Model, void (*)(Model*)> model(strand_plugin_entry()->create(), strand_plugin_entry()->destroy);
+  Config config = Config::from_string(toml, "test.toml");
+  for (const auto& s : sets) config.set(s);
+  validated_spec(*model, config);
+  Simulation sim(*model, config);
+  Series s;
+  s.names = sim.diagnostic_names();
+  Observer obs;
+  obs.diagnostics = [&](double t, const State&, const std::vector<double>& d) {
+    s.t.push_back(t);
+    s.rows.push_back(d);
+  };
+  s.result = sim.run(obs);
+  return s;
+}
+
+const char* circle = R"toml(
+[grid]
+N = 64
+[time]
+dt = 0.001
+t_end = 0.25
+scheme = "sbdf4"
+[output]
+every = 0.05
+[curve]
+x = "cos(2*pi*a)"
+y = "sin(2*pi*a)"
+)toml";
+
+const char* ellipse = R"toml(
+[grid]
+N = 256
+[time]
+dt = 0.0025
+t_end = 0.5
+[output]
+every = 0.1
+[curve]
+x = "-2*sin(2*pi*a)"
+y = "cos(2*pi*a)"
+)toml";
+
+}  // namespace
+
 TEST_SUITE("curvature2d") {
-  TEST_CASE("placeholder") { CHECK(true); }
+  TEST_CASE("a unit circle shrinks as r^2 = 1 - 2t: L(0.25) = 2 pi sqrt(0.5) to 1e-9") {
+    const Series s = run(circle);
+    REQUIRE_FALSE(s.result.blew_up);
+    const double exact = 2 * pi * std::sqrt(0.5);
+    CHECK(std::abs(s.at(0.25, "L") - exact) / exact < 1e-9);
+    // Curvature stays uniform, 1/r.
+    CHECK(s.at(0.25, "kappa_max") == doctest::Approx(1 / std::sqrt(0.5)).epsilon(1e-8));
+    CHECK(s.at(0.25, "kappa_min") == doctest::Approx(1 / std::sqrt(0.5)).epsilon(1e-8));
+  }
+
+  TEST_CASE("SBDF4 converges at fourth order on the circle (error ratio >= 12 when dt halves)") {
+    const double exact = 2 * pi * std::sqrt(0.5);
+    const double e1 = std::abs(run(circle, {"time.dt=0.01"}).at(0.25, "L") - exact);
+    const double e2 = std::abs(run(circle, {"time.dt=0.005"}).at(0.25, "L") - exact);
+    MESSAGE("L(0.25) errors: dt = 0.01: ", e1, ", dt = 0.005: ", e2, ", ratio ", e1 / e2);
+    CHECK(e1 / e2 >= 12.0);
+  }
+
+  TEST_CASE("an ellipse loses area at exactly 2 pi per unit time (area(0.5) = pi to 1e-6)") {
+    const Series s = run(ellipse);
+    REQUIRE_FALSE(s.result.blew_up);
+    for (double t : {0.1, 0.2, 0.3, 0.4, 0.5}) {
+      CAPTURE(t);
+      CHECK(std::abs(s.at(t, "area") - (2 * pi - 2 * pi * t)) < 1e-6);
+    }
+    CHECK(std::abs(s.at(0.5, "area") - pi) < 1e-6);
+    CHECK(s.at(0.5, "closure") < 1e-8);
+  }
+
+  TEST_CASE("the periodic graph of fig01 runs to t = 0.08 at N = 128, dt = 0.00025 and flattens") {
+    const Series s = run(strand_curvature2d_default_toml);
+    REQUIRE_FALSE(s.result.blew_up);
+    CHECK(s.t.back() == doctest::Approx(0.08));
+    double prev_y = 1e9, prev_kappa = 1e9;
+    for (std::size_t i = 0; i < s.t.size(); ++i) {
+      CAPTURE(s.t[i]);
+      const double y = std::max(s.at(s.t[i], "y_max"), -s.at(s.t[i], "y_min"));
+      CHECK(y < prev_y);  // max |y| decreases monotonically
+      prev_y = y;
+      if (s.t[i] >= 0.04) {
+        CHECK(s.at(s.t[i], "kappa_max") < prev_kappa);  // kappa_max decreasing at late times
+      }
+      prev_kappa = s.at(s.t[i], "kappa_max");
+    }
+    CHECK(s.at(0.08, "y_max") < 0.2 * s.at(0.0, "y_max"));
+  }
+
+  TEST_CASE("the paper's method is refused nothing: every IMEX scheme runs the circle") {
+    for (const char* scheme : {"sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnlf", "cnab2"}) {
+      CAPTURE(scheme);
+      const Series s = run(circle, {std::string("time.scheme=") + scheme, "time.t_end=0.05"});
+      CHECK_FALSE(s.result.blew_up);
+      CHECK(s.at(0.05, "L") == doctest::Approx(2 * pi * std::sqrt(0.9)).epsilon(1e-4));
+    }
+  }
 }

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs strand's Debian packages (if missing) and builds it. Used by share/run.sh and
+# share/test.sh. Environment: STRAND_BUILD_DIR (default build), STRAND_BUILD_TYPE (Release),
+# STRAND_SANITIZE (OFF).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+packages=(build-essential cmake pkg-config libeigen3-dev libfftw3-dev libfmt-dev libspdlog-dev
+          libtomlplusplus-dev doctest-dev libcli11-dev libmuparser-dev python3-matplotlib python3-numpy)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}"
+  sudo_cmd=""
+  [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  $sudo_cmd apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends "${missing[@]}"
+fi
+build="${STRAND_BUILD_DIR:-build}"
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="${STRAND_BUILD_TYPE:-Release}" -DSTRAND_SANITIZE="${STRAND_SANITIZE:-OFF}"
+cmake --build "$build" -j"$(nproc)"
