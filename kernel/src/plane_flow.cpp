@@ -1,22 +1,62 @@
 #include "strand/plane_flow.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <numbers>
+
 #include "strand/frame2d.hpp"
 
 namespace strand::plane {
 
-void FlowModel::declare(ConfigSpec& spec) const { declare_curve_keys(spec, 2); }
+namespace {
+const std::string kappa_l_name = "kappa-L";
+const std::string cartesian_name = "cartesian-rk4";
+}  // namespace
+
+void FlowModel::declare(ConfigSpec& spec) const {
+  declare_curve_keys(spec, 2);
+  spec.add("model.formulation", ValueType::string, kappa_l_name,
+           "kappa-L: the paper's implicit kappa-L method (any IMEX scheme, or rk4 fully explicitly); "
+           "cartesian-rk4: the points evolved directly by X_t = U n with explicit rk4 (needs time.scheme = "
+           "\"rk4\"), the stiff reference")
+      .one_of({kappa_l_name, cartesian_name});
+}
 
 void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
   grid_ = std::make_unique<SpectralGrid>(grid);
   curve_ = std::make_unique<CurveFormula>(read_curve(config, 2));
   shift_ = curve_->shift;
   if (std::abs(curve_->period - grid.period()) > 0.0) config.fail("curve.period", "must equal the grid period");
+  formulation_ =
+      config.string("model.formulation") == cartesian_name ? Formulation::cartesian_rk4 : Formulation::kappa_l;
+  if (formulation_ == Formulation::cartesian_rk4) {
+    if (config.string("time.scheme") != "rk4")
+      config.fail("time.scheme",
+                  fmt::format("model.formulation = \"{}\" evolves the points explicitly and needs time.scheme = "
+                              "\"rk4\" (it has no stiff part for an IMEX scheme to treat implicitly)",
+                              cartesian_name));
+    layout_ = std::make_shared<StateLayout>(StateLayout{{"x", "y"}, {}});
+  } else {
+    layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
+  }
+}
+
+std::vector<StiffBlock> FlowModel::stiff_blocks() const {
+  if (formulation_ == Formulation::cartesian_rk4) return {};
+  return {{{0}}};
 }
 
 State FlowModel::initial_state() {
   const EqualArclengthCurve c = equal_arclength(*curve_, grid_->size());
-  const Intrinsic in = intrinsic(c);
   State u(layout_, grid_->size());
+  if (formulation_ == Formulation::cartesian_rk4) {
+    const Eigen::MatrixXd p = periodic_part(c.points, shift_, grid_->period());
+    u.field(0) = p.row(0).transpose().array();
+    u.field(1) = p.row(1).transpose().array();
+    return u;
+  }
+  const Intrinsic in = intrinsic(c);
   u.field(0) = in.kappa;
   u.scalar(0) = in.length;
   u.scalar(1) = in.theta0;
@@ -25,10 +65,56 @@ State FlowModel::initial_state() {
   return u;
 }
 
+double FlowModel::arclength_mean(const Field& f) const {
+  if (weights_ == nullptr) return f.mean();
+  return (f * *weights_).sum() / weights_->sum();
+}
+
+Field FlowModel::velocity(const Field& kappa, double length, const Field* speed) const {
+  weights_ = speed;
+  struct Reset {
+    const Field*& w;
+    ~Reset() { w = nullptr; }
+  } reset{weights_};
+  return normal_velocity(kappa, length);
+}
+
+Eigen::MatrixXd FlowModel::points(const State& u) const {
+  if (formulation_ == Formulation::cartesian_rk4) {
+    Eigen::MatrixXd p(2, grid_->size());
+    const Field alpha = grid_->nodes() / grid_->period();
+    p.row(0) = (u.field(0) + shift_[0] * alpha).matrix().transpose();
+    p.row(1) = (u.field(1) + shift_[1] * alpha).matrix().transpose();
+    return p;
+  }
+  return reconstruct(*grid_, u.field(0), u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_).points;
+}
+
+FlowModel::Cartesian FlowModel::cartesian(const State& u) const {
+  Cartesian c;
+  c.points = points(u);
+  c.d1 = curve_derivative(*grid_, c.points, shift_, 1);
+  c.d2 = curve_derivative(*grid_, c.points, shift_, 2);
+  const Field xa = c.d1.row(0).transpose().array(), ya = c.d1.row(1).transpose().array();
+  const Field xaa = c.d2.row(0).transpose().array(), yaa = c.d2.row(1).transpose().array();
+  c.speed = (xa * xa + ya * ya).sqrt();
+  c.kappa = (xa * yaa - xaa * ya) / c.speed.cube();
+  c.length = grid_->period() * c.speed.mean();
+  return c;
+}
+
 void FlowModel::rhs(double, const State& u, State& dudt) {
+  if (formulation_ == Formulation::cartesian_rk4) {
+    const Cartesian c = cartesian(u);
+    const Field un = velocity(c.kappa, c.length, &c.speed);
+    // X_t = U n, n = (-y_a, x_a) / s_a; the shift's part of X does not move.
+    dudt.field(0) = -un * c.d1.row(1).transpose().array() / c.speed;
+    dudt.field(1) = un * c.d1.row(0).transpose().array() / c.speed;
+    return;
+  }
   const Field kappa = u.field(0);
   const double length = u.scalar(0);
-  const Rates r = kappa_l_rates(*grid_, kappa, length, normal_velocity(kappa, length), u.scalar(1));
+  const Rates r = kappa_l_rates(*grid_, kappa, length, velocity(kappa, length, nullptr), u.scalar(1));
   dudt.field(0) = r.kappa_t;
   dudt.scalar(0) = r.length_t;
   dudt.scalar(1) = r.theta0_t;
@@ -37,31 +123,68 @@ void FlowModel::rhs(double, const State& u, State& dudt) {
 }
 
 void FlowModel::stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& a) const {
+  if (formulation_ == Formulation::cartesian_rk4) return;
   const double q = grid_->wavenumber(k) * grid_->period() / u.scalar(0);  // 2 pi k / L
   a(0, 0) = -q * q;
 }
 
 std::vector<std::string> FlowModel::diagnostic_names() const {
-  if (closed()) return {"L", "kappa_max", "kappa_min", "area", "closure"};
+  if (closed()) return {"L", "kappa_max", "kappa_min", "area", "isoperimetric", "closure"};
   return {"L", "kappa_max", "kappa_min", "y_max", "y_min", "closure"};
 }
 
 std::vector<double> FlowModel::diagnostics(double, const State& u) {
-  const Field kappa = u.field(0);
-  const Curve c = reconstruct(*grid_, kappa, u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
-  if (closed()) return {u.scalar(0), kappa.maxCoeff(), kappa.minCoeff(), plane_area(*grid_, c.points), c.closure};
-  return {u.scalar(0), kappa.maxCoeff(), kappa.minCoeff(), c.points.row(1).maxCoeff(), c.points.row(1).minCoeff(),
-          c.closure};
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  Eigen::MatrixXd p;
+  double length = 0.0, closure = 0.0;
+  Field kappa;
+  if (formulation_ == Formulation::cartesian_rk4) {
+    const Cartesian c = cartesian(u);
+    p = c.points;
+    length = c.length;
+    kappa = c.kappa;
+    // The points are periodic by construction; what can fail is the total turning
+    // \oint kappa ds = 2 pi w (w the winding number), by spectral quadrature.
+    const double turning = grid_->period() * (c.kappa * c.speed).mean();
+    closure = std::abs(turning - two_pi * std::round(turning / two_pi)) / two_pi;
+  } else {
+    kappa = u.field(0);
+    length = u.scalar(0);
+    const Curve c = reconstruct(*grid_, kappa, length, u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
+    p = c.points;
+    closure = c.closure;
+  }
+  if (closed()) {
+    const double area = plane_area(*grid_, p);
+    return {length, kappa.maxCoeff(), kappa.minCoeff(), area, 2.0 * two_pi * std::abs(area) / (length * length),
+            closure};
+  }
+  return {length, kappa.maxCoeff(), kappa.minCoeff(), p.row(1).maxCoeff(), p.row(1).minCoeff(), closure};
 }
 
 std::vector<CurveGeometry> FlowModel::geometry(const State& u) {
-  const Field kappa = u.field(0);
-  const Curve c = reconstruct(*grid_, kappa, u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
+  constexpr double two_pi = 2.0 * std::numbers::pi;
   CurveGeometry g;
   g.points = Eigen::Matrix3Xd::Zero(3, grid_->size());
-  g.points.topRows(2) = c.points;
   g.closed = closed();
-  g.point_data = {{"alpha", grid_->nodes()}, {"kappa", kappa}, {"theta", c.theta}};
+  if (formulation_ == Formulation::cartesian_rk4) {
+    const Cartesian c = cartesian(u);
+    g.points.topRows(2) = c.points;
+    Field theta(grid_->size());
+    for (int j = 0; j < grid_->size(); ++j) {  // the tangent angle, unwrapped along the curve
+      theta[j] = std::atan2(c.d1(1, j), c.d1(0, j));
+      if (j > 0) theta[j] -= two_pi * std::round((theta[j] - theta[j - 1]) / two_pi);
+    }
+    g.point_data = {{"alpha", grid_->nodes()}, {"kappa", c.kappa}, {"theta", theta}, {"s_alpha", c.speed}};
+    return {g};
+  }
+  const Field kappa = u.field(0);
+  const Curve c = reconstruct(*grid_, kappa, u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
+  g.points.topRows(2) = c.points;
+  g.point_data = {{"alpha", grid_->nodes()},
+                  {"kappa", kappa},
+                  {"theta", c.theta},
+                  {"s_alpha", Field::Constant(grid_->size(), u.scalar(0) / grid_->period())}};
   return {g};
 }
 

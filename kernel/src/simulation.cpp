@@ -77,12 +77,14 @@ std::optional<std::string> Simulation::check(const State& u, const std::vector<d
   return model_.breakdown(u);
 }
 
-RunResult Simulation::run(const Observer& observer) {
+RunResult Simulation::run(const Observer& observer) { return run(model_.initial_state(), 0.0, observer); }
+
+RunResult Simulation::run(const State& initial, double t0, const Observer& observer) {
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
-  State u = model_.initial_state();
+  State u = initial;
   const double dt = settings_.dt;
-  const long total = std::max(1L, static_cast<long>(std::ceil(settings_.t_end / dt - 1e-9)));
+  const long total = std::max(1L, static_cast<long>(std::ceil((settings_.t_end - t0) / dt - 1e-9)));
   auto emit = [&](double t, const State& s, const std::vector<double>& d) {
     if (observer.diagnostics) observer.diagnostics(t, s, d);
     if (observer.snapshot) observer.snapshot(t, s);
@@ -92,7 +94,7 @@ RunResult Simulation::run(const Observer& observer) {
     return r;
   };
 
-  std::vector<double> diag = model_.diagnostics(0.0, u);
+  std::vector<double> diag = model_.diagnostics(t0, u);
   initial_closure_ = 0.0;
   const auto names = model_.diagnostic_names();
   if (const auto it = std::find(names.begin(), names.end(), "closure"); it != names.end())
@@ -109,16 +111,16 @@ RunResult Simulation::run(const Observer& observer) {
     result.last_good = u;
     return finish(result);
   }
-  emit(0.0, u, diag);
+  emit(t0, u, diag);
 
   Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), dt, settings_.filter);
-  double next_output = settings_.output_every;
-  double t_emitted = 0.0;
+  double next_output = t0 + settings_.output_every;
+  double t_emitted = t0;
   State good = u;
-  double t_good = 0.0;
+  double t_good = t0;
   for (long n = 1; n <= total; ++n) {
-    const double t_prev = (n - 1) * dt;
-    const double t = n * dt;
+    const double t_prev = t0 + (n - 1) * dt;
+    const double t = t0 + n * dt;
     bool failed = false;
     std::string why;
     try {

@@ -1,21 +1,45 @@
 // Base class of the 2-D geometric flows X_t = U(kappa) n (curvature2d, area_preserving2d):
 // everything but the normal velocity law lives here, so a plugin states only U.
 //
-// State (kappa-L formulation): field kappa; scalars L, theta0, x0, y0 (the anchor at
-// alpha = 0). The stiff part is the leading term U_aa / s_alpha^2 of eq. (32), which for
-// U = kappa + (lower order) has the symbol -(2 pi k / L)^2 per mode k.
+// Two formulations, chosen by [model] formulation:
+//
+// "kappa-L" (default, the paper's method, Sec. 2.1): field kappa; scalars L, theta0, x0, y0
+//   (the anchor at alpha = 0). The kinematics come from strand/frame2d.hpp (eqs. (30)-(32)
+//   for a general period). The stiff part is the leading term U_aa / s_alpha^2 of eq. (32),
+//   which for U = kappa + (lower order) has the symbol -(2 pi k / L)^2 per mode k and is
+//   treated implicitly by the IMEX scheme. time.scheme = "rk4" is allowed knowingly: it
+//   integrates the same kappa-L system fully explicitly (stiff term included, dt ~ h^2).
+//
+// "cartesian-rk4" (the explicit reference the paper compares against): fields x, y, the
+//   periodic part of the points (X - shift alpha / P), evolved directly by
+//     X_t = U n,   n = (-y_s, x_s),   kappa = (x_a y_aa - x_aa y_a) / s_a^3,
+//   with spectral alpha-derivatives and no tangential velocity (the plain form the paper's
+//   explicit comparison assumes; the points are free to drift along the curve, and the
+//   explicit diffusion limit dt ~ (min_alpha s_a h)^2 of eq. (7) applies). No stiff blocks;
+//   it requires time.scheme = "rk4" (classical explicit Runge-Kutta).
+//
+// Both formulations report the same diagnostics (L, kappa_max, kappa_min, and area and the
+// isoperimetric ratio 4 pi A / L^2 for closed curves or y_max, y_min for x-periodic ones, and
+// a closure residual), computed from the Cartesian points of the curve.
+//
+// A velocity law that needs an average over the curve must use arclength_mean(), not
+// Field::mean(): in the Cartesian formulation the points are not at equal arclength.
 #pragma once
 
 #include <memory>
+#include <string>
 
 #include "strand/curve.hpp"
 #include "strand/model.hpp"
 
 namespace strand::plane {
 
+enum class Formulation { kappa_l, cartesian_rk4 };
+
 class STRAND_API FlowModel : public Model {
  public:
-  // U as a function of the curvature field and the length (e.g. kappa - <kappa>).
+  // U as a function of the curvature field at the grid points and the curve's length
+  // (e.g. kappa - arclength_mean(kappa)).
   virtual Field normal_velocity(const Field& kappa, double length) const = 0;
 
   void declare(ConfigSpec& spec) const override;
@@ -23,22 +47,40 @@ class STRAND_API FlowModel : public Model {
   std::shared_ptr<const StateLayout> layout() const override { return layout_; }
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
-  std::vector<StiffBlock> stiff_blocks() const override { return {{{0}}}; }
+  std::vector<StiffBlock> stiff_blocks() const override;
   void stiff_symbol(std::size_t block, int k, const State& u, StiffMatrix& a) const override;
   std::vector<std::string> diagnostic_names() const override;
   std::vector<double> diagnostics(double t, const State& u) override;
   std::vector<CurveGeometry> geometry(const State& u) override;
 
+  Formulation formulation() const { return formulation_; }
+  // The points (2 x N, shift included) of the curve a state describes, either formulation.
+  Eigen::MatrixXd points(const State& u) const;
+
  protected:
   const SpectralGrid& grid() const { return *grid_; }
   bool closed() const { return shift_.norm() == 0.0; }
+  // (1/L) \oint f ds over the curve whose velocity is being evaluated: the plain mean over
+  // alpha in the kappa-L formulation (equal arclength), the s_alpha-weighted mean in the
+  // Cartesian one. Only valid inside normal_velocity().
+  double arclength_mean(const Field& f) const;
 
  private:
+  struct Cartesian {  // geometry of Cartesian points
+    Eigen::MatrixXd points, d1, d2;
+    Field speed, kappa;
+    double length = 0.0;
+  };
+  Cartesian cartesian(const State& u) const;
+  Field velocity(const Field& kappa, double length, const Field* speed) const;
+
   std::shared_ptr<const StateLayout> layout_ =
       std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
+  Formulation formulation_ = Formulation::kappa_l;
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
+  mutable const Field* weights_ = nullptr;  // s_alpha of the curve being evaluated (Cartesian)
 };
 
 }  // namespace strand::plane

@@ -53,6 +53,9 @@ class STRAND_API Simulation {
   Model& model() { return model_; }
   std::vector<std::string> diagnostic_names() const;
   RunResult run(const Observer& observer = {});
+  // Continues from a given state at time t0 (e.g. the last good state of an earlier run) up to
+  // time.t_end, with the configured dt; blow-up limits are measured from this state.
+  RunResult run(const State& initial, double t0, const Observer& observer = {});
 
  private:
   std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail) const;
