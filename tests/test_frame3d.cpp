@@ -124,9 +124,11 @@ void check_kinematics(const CurveFormula& c, int n) {
 }  // namespace
 
 TEST_SUITE("frame3d") {
+  // The curves are chosen (and N) so that their equal-arclength samples are resolved to
+  // round-off: a reparametrised curve with strongly varying speed |X_a| has a slowly decaying
+  // spectrum (the fig12 curve needs N = 512), and an unresolved curve limits every check.
   TEST_CASE("kinematics agree with a direct Cartesian evolution: closed curve") {
-    check_kinematics(
-        formula("cos(a) + 0.4*cos(2*a)", "sin(a) - 0.4*sin(2*a) + 0.1*cos(3*a)", "0.5*sin(3*a) + 0.2*cos(a)"), 128);
+    check_kinematics(formula("cos(a) + 0.05*sin(2*a)", "sin(a) + 0.08*cos(3*a)", "0.2*sin(2*a) + 0.1*cos(a)"), 256);
   }
 
   TEST_CASE("kinematics agree with a direct Cartesian evolution: z-periodic curve") {
@@ -141,7 +143,9 @@ TEST_SUITE("frame3d") {
                                                     "a + 0.1*sin(a)", Eigen::Vector3d(0, 0, 2 * pi)),
                                             "z-periodic"}}) {
       CAPTURE(what);
-      const int n = 256;
+      // The fig12 curve, reparametrised to equal arclength, is resolved to ~1e-9 at N = 256
+      // and to round-off at N = 512.
+      const int n = 512;
       const SpectralGrid g(n, 2 * pi);
       const EqualArclengthCurve eq = equal_arclength(c, n);
       const space::Intrinsic in = space::intrinsic(g, eq);
@@ -159,9 +163,11 @@ TEST_SUITE("frame3d") {
       CHECK(n1x.tail(n / 8).abs().maxCoeff() < 1e-12);
       const space::Reconstruction rec =
           space::reconstruct(g, in.kappa1, in.kappa2, in.omega, in.length, in.anchor, c.shift);
-      CHECK(rec.closure < 1e-11);
-      CHECK((rec.points - eq.points).cwiseAbs().maxCoeff() < 1e-11);
-      CHECK((rec.frame.n1 - in.frame.n1).cwiseAbs().maxCoeff() < 1e-11);
+      // Limited by the N = 512 representation of the curve (k1 spectrum tail ~2e-12, times
+      // the length ~20), not by the Magnus integration (whose refinement changes nothing).
+      CHECK(rec.closure < 1e-10);
+      CHECK((rec.points - eq.points).cwiseAbs().maxCoeff() < 1e-10);
+      CHECK((rec.frame.n1 - in.frame.n1).cwiseAbs().maxCoeff() < 1e-10);
       // A wrong omega does not close: the residual measures it.
       const space::Reconstruction bad =
           space::reconstruct(g, in.kappa1, in.kappa2, in.omega + 0.01, in.length, in.anchor, c.shift);
@@ -191,7 +197,7 @@ TEST_SUITE("frame3d") {
   }
 
   TEST_CASE("writhe: planar curves 0, and Calugareanu Lk = Tw + Wr for a ribbon") {
-    const int n = 128;
+    const int n = 256;
     const SpectralGrid g(n, 2 * pi);
     const auto planar = equal_arclength(formula("cos(a) + 0.3*cos(2*a)", "sin(a)", "0"), n);
     CHECK(std::abs(space::writhe(g, planar.points)) < 1e-12);
@@ -201,15 +207,15 @@ TEST_SUITE("frame3d") {
       const auto eq = equal_arclength(c, n);
       const space::Intrinsic in = space::intrinsic(g, eq);
       const double wr = space::writhe(g, eq.points);
-      // Spectral accuracy: N = 128 and N = 256 agree.
+      // Spectral accuracy: N = 256 and N = 512 agree.
       const SpectralGrid g2(2 * n, 2 * pi);
       const double wr2 = space::writhe(g2, equal_arclength(c, 2 * n).points);
       CHECK(std::abs(wr - wr2) < 1e-9);
       // Ribbon X + d N1: its linking number with X is an integer, equal to Tw + Wr with
       // Tw = (1/2 pi) int omega ds (Calugareanu-White). The Gauss integral between the two
       // edges is smooth but peaked at distance d: sampled at N = 1024 (spacing < d / 10).
-      const SpectralGrid g4(8 * n, 2 * pi);
-      const auto eq4 = equal_arclength(c, 8 * n);
+      const SpectralGrid g4(4 * n, 2 * pi);
+      const auto eq4 = equal_arclength(c, 4 * n);
       const space::Intrinsic in4 = space::intrinsic(g4, eq4);
       const double tw = in4.omega.mean() * in4.length / (2 * pi);
       CHECK(std::abs(in.omega.mean() - in4.omega.mean()) < 1e-12);

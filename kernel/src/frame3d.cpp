@@ -255,10 +255,10 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
   const double s_alpha = length / grid.period();
   const double h = grid.spacing();
   if (refine <= 0) {
-    // Sub-cells small enough that the frame turns by at most 0.02 rad in each: the Magnus
+    // Sub-cells small enough that the frame turns by at most 0.01 rad in each: the Magnus
     // method's local error, ~angle^7, then stays near round-off.
     const double rate = (omega.square() + kappa1.square() + kappa2.square()).sqrt().maxCoeff() * s_alpha;
-    refine = std::clamp(static_cast<int>(std::ceil(rate * h / 0.02)), 1, 64);
+    refine = std::clamp(static_cast<int>(std::ceil(rate * h / 0.01)), 1, 128);
   }
   const double delta = h / refine;
   // Body components (w, k2, k1) of the Darboux vector at the three Gauss points of every sub-cell.
