@@ -82,8 +82,15 @@ Field SpectralGrid::inverse(const SpectrumRef& fhat) const {
 }
 
 void SpectralGrid::differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) const {
-  const std::complex<double> i(0.0, 1.0);
-  for (int k = 0; k < modes(); ++k) fhat[k] *= std::pow(i * wavenumber(k), order);
+  // (i k)^order = k^order * i^order: a real power times one of 1, i, -1, -i.
+  static constexpr std::complex<double> i_power[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
+  const std::complex<double> unit = i_power[order % 4];
+  const double w = 2.0 * std::numbers::pi / period_;
+  for (int k = 0; k < modes(); ++k) {
+    double kp = 1.0;
+    for (int p = 0; p < order; ++p) kp *= w * k;
+    fhat[k] *= unit * kp;
+  }
   if (order % 2 != 0) fhat[n_ / 2] = 0.0;
 }
 

@@ -1,0 +1,32 @@
+#!/usr/bin/python3
+"""Fills the README's measured blocks from committed benchmarks, so no number is typed by hand.
+
+    /usr/bin/python3 share/update_readme.py [build-dir]
+
+Every block `<!-- bench:NAME -->` ... `<!-- /bench:NAME -->` in README.md is replaced by the
+output of `<build-dir>/bin/bench_NAME`, with the machine and date it was measured on.
+"""
+import datetime
+import os
+import platform
+import re
+import subprocess
+import sys
+
+root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "build")
+readme_path = os.path.join(root, "README.md")
+readme = open(readme_path).read()
+
+
+def fill(match):
+    name = match.group(1)
+    exe = os.path.join(build, "bin", "bench_" + name)
+    out = subprocess.run([exe], check=True, capture_output=True, text=True).stdout.rstrip()
+    cpu = platform.processor() or platform.machine()
+    stamp = f"measured {datetime.date.today()} on {os.cpu_count()} cores ({cpu}), `{os.path.relpath(exe, root)}`"
+    return f"<!-- bench:{name} -->\n```\n{out}\n```\n{stamp}\n<!-- /bench:{name} -->"
+
+
+readme = re.sub(r"<!-- bench:(\w+) -->.*?<!-- /bench:\1 -->", fill, readme, flags=re.S)
+open(readme_path, "w").write(readme)
