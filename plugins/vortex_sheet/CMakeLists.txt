@@ -5,3 +5,5 @@ strand_add_model(vortex_sheet SOURCES model.cpp birkhoff_rott.cpp TESTS test_vor
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(strand_vortex_sheet_obj PUBLIC OpenMP::OpenMP_CXX)
 target_link_libraries(strand_vortex_sheet PRIVATE OpenMP::OpenMP_CXX)
+# The benchmark (share/bench) includes birkhoff_rott.hpp and model.hpp.
+target_include_directories(strand_vortex_sheet_obj PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
