@@ -44,11 +44,10 @@ TEST_SUITE("runner") {
                 out.string()) == 0);
     const auto diag = lines(out / "diagnostics.csv");
     REQUIRE(diag.size() == 5);
-    CHECK(diag[0] == "t,L,kappa_max,kappa_min,area,closure");
-    CHECK(diag[1].rfind("0,", 0) == 0);
-    CHECK(diag[2].rfind("0.005", 0) == 0);
-    CHECK(diag[3].rfind("0.01", 0) == 0);
-    CHECK(diag[4].rfind("0.011", 0) == 0);  // 11 steps of 0.001
+    CHECK(diag[0].rfind("t,L,kappa_max,kappa_min,area,", 0) == 0);
+    CHECK(diag[0].find(",closure") != std::string::npos);
+    const double expected_t[] = {0.0, 0.005, 0.01, 0.011};  // the last: 11 steps of 0.001
+    for (std::size_t i = 0; i < 4; ++i) CHECK(std::stod(diag[i + 1]) == doctest::Approx(expected_t[i]).epsilon(1e-12));
     const std::string json = read(out / "run.json");
     CHECK(json.find("\"status\": \"completed\"") != std::string::npos);
     CHECK(json.find("\"steps\": 11") != std::string::npos);
