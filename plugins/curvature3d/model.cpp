@@ -18,8 +18,8 @@
 //     kappa_t = kappa_ss + W kappa_s + kappa (kappa^2 - tau^2)       (the printed (42) has the
 //     tau_t   = tau_ss + 2 (tau kappa_s / kappa)_s + W tau_s + 2 kappa^2 tau   sign of the last
 //   term wrong). Stiff: kappa_ss, tau_ss. It breaks down where kappa -> 0: the breakdown hook
-//   stops the run when kappa reaches zero or the paper's stability constraint (44),
-//   max(2 |kappa_s| / kappa, |W| / s_alpha...) dt < h, fails, with a message (exit code 3).
+//   stops the run when kappa reaches zero or the torsion loses resolution (its spectral tail
+//   passes 1%), with a message naming the cause (runner exit code 3).
 // cartesian-rk4: explicit classical RK4 on the points, X_t = (X_aa - (X_aa . T) T) / |X_a|^2
 //   with spectral derivatives and no tangential velocity (the paper's comparison method; the
 //   points cluster); requires time.scheme = "rk4".
@@ -71,7 +71,6 @@ class Curvature3d final : public Model {
       config.fail("time.scheme", fmt::format("model.formulation = \"{}\" is an IMEX formulation: choose an IMEX scheme "
                                              "such as \"sbdf4\" (\"rk4\" is for cartesian-rk4)",
                                              f));
-    dt_ = config.real("time.dt");
     switch (formulation_) {
       case Formulation::kappa_omega:
         layout_ = std::make_shared<StateLayout>(StateLayout{space::curve_field_names(), space::curve_scalar_names()});
@@ -128,6 +127,7 @@ class Curvature3d final : public Model {
     a.frame.col(2) = bn;
     u.scalar(0) = c.length;
     space::write_anchor(u, 1, a);
+    initial_tau_tail_ = tail_fraction(grid_->forward(u.field(1)));
     return u;
   }
 
@@ -187,18 +187,16 @@ class Curvature3d final : public Model {
           "frenet: the curvature reached zero (kappa = {:.3g} at alpha = {:.4g}); the Frenet frame and "
           "the torsion are undefined there (paper Sec. 7.4) -- use model.formulation = \"kappa-omega\"",
           kmin, alpha);
-    // The paper's stability constraint (44): max(2 |kappa_alpha| / (kappa s_alpha), |W| / s_alpha) dt < h.
-    const double s_alpha = u.scalar(0) / grid_->period();
-    const Field w = s_alpha * grid_->antiderivative(kappa * kappa);
-    const double rate =
-        std::max((2.0 * grid_->derivative(kappa).abs() / (kappa * s_alpha)).maxCoeff(), w.abs().maxCoeff() / s_alpha);
-    if (rate * dt_ >= grid_->spacing())
+    // Near a point where kappa -> 0 the torsion develops the 2 (tau kappa_s / kappa)_s
+    // singularity and loses resolution before anything is non-finite: stop when tau's spectral
+    // tail exceeds 1% of its amplitude (the kernel's generic limit is 5% on every field).
+    const double tail = tail_fraction(grid_->forward(u.field(1)));
+    if (tail > std::max(0.01, 2.0 * initial_tau_tail_))
       return fmt::format(
-          "frenet: the stability constraint (44) fails, max(2|kappa_a|/(kappa s_a), |W|/s_a) dt = {:.3g} "
-          ">= h = {:.3g}, because kappa is nearly zero (min kappa = {:.3g} at alpha = {:.4g}): the "
-          "Frenet formulation cannot pass a point of vanishing curvature (paper Sec. 7.4) -- use "
-          "model.formulation = \"kappa-omega\"",
-          rate * dt_, grid_->spacing(), kmin, alpha);
+          "frenet: the torsion is no longer resolved (spectral tail {:.3g}) because the curvature is "
+          "nearly zero (min kappa = {:.3g} at alpha = {:.4g}): the Frenet formulation cannot pass a point "
+          "of vanishing curvature (paper Sec. 7.4) -- use model.formulation = \"kappa-omega\"",
+          tail, kmin, alpha);
     return std::nullopt;
   }
 
@@ -299,7 +297,7 @@ class Curvature3d final : public Model {
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
   Formulation formulation_ = Formulation::kappa_omega;
-  double dt_ = 0.0;
+  double initial_tau_tail_ = 0.0;
 };
 
 }  // namespace
