@@ -61,7 +61,10 @@ void BirkhoffRott::evaluate(const Eigen::ArrayXd& x, const Eigen::ArrayXd& y, co
   u.resize(n_);
   v.resize(n_);
   const double h = period / n_;
-  const long big = 256;  // below this a thread team costs more than the sum
+  // Threads only from N = 2048: below that one evaluation takes < 1 ms and a thread team's
+  // barrier costs more than it saves whenever the cores are shared (measured: N = 1024 on a
+  // loaded 2-core machine, 0.39 ms on 1 thread, 2.6 ms on 2).
+  const long big = 2048;
 #pragma omp parallel for schedule(static) if (n_ >= big)
   for (int j = 0; j < n_; ++j) {
     const int p = j % 2, q = 1 - p;  // sources: the other parity

@@ -177,8 +177,9 @@ std::optional<std::string> VortexSheet::refuse_scheme(const ImexScheme& scheme) 
   if (!scheme.explicit_rk() && !scheme.imaginary_axis_stable)
     spdlog::warn(
         "vortex_sheet: scheme {} amplifies on part of the imaginary axis and this model's stiff part is "
-        "dispersive (+-i sqrt(S/2) (2 pi k/L)^1.5); high modes may grow slowly. cnab2 or sbdf2 are neutral/stable "
-        "there",
+        "dispersive (+-i sqrt(S/2) (2 pi k/L)^1.5); high modes grow (fig09 at dt = 1.25e-4 blows up with sbdf4 at t = "
+        "0.10 with the exponential "
+        "filter, t = 0.45 with the Krasny filter; plugins/vortex_sheet/README.md). sbdf2 and cnab2 are stable there",
         scheme.name);
   return std::nullopt;
 }
