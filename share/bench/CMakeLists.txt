@@ -1,2 +1,4 @@
 add_executable(bench_curvature2d bench_curvature2d.cpp)
 target_link_libraries(bench_curvature2d PRIVATE strand_curvature2d_obj)
+add_executable(bench_vortex_sheet bench_vortex_sheet.cpp)
+target_link_libraries(bench_vortex_sheet PRIVATE strand_vortex_sheet_obj)
