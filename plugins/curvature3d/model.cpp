@@ -50,6 +50,10 @@ class Curvature3d final : public Model {
              "kappa-omega (kappa1-kappa2-omega-L, implicit diffusion), frenet (kappa-tau-L, eqs. (41)-(43)), or "
              "cartesian-rk4 (explicit RK4 on the points; needs time.scheme = \"rk4\")")
         .one_of({"kappa-omega", "frenet", "cartesian-rk4"});
+    spec.add("model.tangential", ValueType::string, std::string("none"),
+             "cartesian-rk4 only: none (X_t = kappa N, the paper's method; the points cluster) or arclength (adds "
+             "W T with W_alpha = kappa^2 |X_alpha| - <kappa^2 |X_alpha|>, which keeps equal arclength; same shape)")
+        .one_of({"none", "arclength"});
   }
 
   void configure(const Config& config, const SpectralGrid& grid) override {
@@ -61,6 +65,7 @@ class Curvature3d final : public Model {
     formulation_ = f == "frenet"          ? Formulation::frenet
                    : f == "cartesian-rk4" ? Formulation::cartesian
                                           : Formulation::kappa_omega;
+    arclength_ = config.string("model.tangential") == "arclength";
     const std::string scheme = config.string("time.scheme");
     if (formulation_ == Formulation::cartesian && scheme != "rk4")
       config.fail("time.scheme",
@@ -259,11 +264,18 @@ class Curvature3d final : public Model {
       xa.row(d) = (grid_->inverse(h1) + shift_[d] / grid_->period()).matrix().transpose();
       xaa.row(d) = grid_->inverse(h).matrix().transpose();
     }
+    Eigen::Matrix3Xd v(3, n);
+    Field k2s(n);
     for (int j = 0; j < n; ++j) {
       const double s2 = xa.col(j).squaredNorm();
-      const Eigen::Vector3d v = (xaa.col(j) - xaa.col(j).dot(xa.col(j)) / s2 * xa.col(j)) / s2;  // kappa N = X_ss
-      for (int d = 0; d < 3; ++d) dudt.field(d)[j] = v[d];
+      v.col(j) = (xaa.col(j) - xaa.col(j).dot(xa.col(j)) / s2 * xa.col(j)) / s2;  // kappa N = X_ss
+      k2s[j] = v.col(j).squaredNorm() * std::sqrt(s2);
     }
+    if (arclength_) {
+      const Field w = grid_->antiderivative(k2s);
+      for (int j = 0; j < n; ++j) v.col(j) += w[j] * xa.col(j).normalized();
+    }
+    for (int d = 0; d < 3; ++d) dudt.field(d) = v.row(d).transpose().array();
   }
 
   void shape(const State& u, Eigen::Matrix3Xd& points, Field& kappa, double& length, double& closure) const {
@@ -298,6 +310,7 @@ class Curvature3d final : public Model {
   Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
   Formulation formulation_ = Formulation::kappa_omega;
   double initial_tau_tail_ = 0.0;
+  bool arclength_ = false;
 };
 
 }  // namespace
