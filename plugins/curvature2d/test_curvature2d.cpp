@@ -125,7 +125,7 @@ TEST_SUITE("curvature2d") {
     CHECK(s.at(0.08, "y_max") < 0.2 * s.at(0.0, "y_max"));
   }
 
-  TEST_CASE("the paper's method is refused nothing: every IMEX scheme runs the circle") {
+  TEST_CASE("every IMEX scheme runs the circle to second-order accuracy or better") {
     for (const char* scheme : {"sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnlf", "cnab2"}) {
       CAPTURE(scheme);
       const Series s = run(circle, {std::string("time.scheme=") + scheme, "time.t_end=0.05"});
