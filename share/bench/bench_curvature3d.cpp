@@ -1,0 +1,51 @@
+// Per-step cost of curvature3d's kappa-omega formulation (SBDF4, the fig12 curve) at N = 256
+// and 1024, beside one FFT forward + inverse pair of the same size.
+//   build/bin/bench_curvature3d
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "strand/plugin.hpp"
+#include "strand/simulation.hpp"
+#include "strand/stepper.hpp"
+
+extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+int main() {
+  using namespace strand;
+  for (int n : {256, 1024}) {
+    std::unique_ptr<Model, void (*)(Model*)> model(strand_plugin_entry()->create(), strand_plugin_entry()->destroy);
+    Config config = Config::from_string(strand_plugin_entry()->default_toml, "default.toml");
+    config.set("grid.N=" + std::to_string(n));
+    validated_spec(*model, config);
+    Simulation sim(*model, config);
+    const SpectralGrid& grid = sim.grid();
+    State u = model->initial_state();
+    Stepper stepper(*model, grid, scheme_by_name("sbdf4"), 1e-4);
+    for (int i = 0; i < 20; ++i) stepper.step(u, i * 1e-4);  // past the start-up steps
+    const int steps = n == 256 ? 2000 : 500;
+    auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < steps; ++i) stepper.step(u, i * 1e-4);
+    const double step = seconds_since(t0) / steps;
+    const Field f = u.field(0);
+    Field g(n);
+    Spectrum h(grid.modes());
+    const int pairs = 20000;
+    t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < pairs; ++i) {
+      grid.forward(f, h);
+      grid.inverse(h, g);
+    }
+    const double fft = seconds_since(t0) / pairs;
+    std::printf("N = %5d: kappa-omega step %8.2f us, FFT pair %6.2f us, ratio %.1f\n", n, step * 1e6, fft * 1e6,
+                step / fft);
+  }
+  return 0;
+}
