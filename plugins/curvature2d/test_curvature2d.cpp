@@ -6,8 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
+#include "strand/record.hpp"
 
 extern const char strand_curvature2d_default_toml[];
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
@@ -17,35 +16,9 @@ namespace {
 using namespace strand;
 constexpr double pi = std::numbers::pi;
 
-struct Series {
-  std::vector<double> t;
-  std::vector<std::vector<double>> rows;
-  std::vector<std::string> names;
-  RunResult result;
-  double at(double time, const std::string& name) const {
-    const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (std::abs(t[i] - time) < 1e-9) return rows[i].at(col);
-    FAIL("no diagnostics row at t = " << time);
-    return 0.0;
-  }
-};
-
-Series run(const std::string& toml, const std::vector<std::string>& sets = {}) {
-  std::unique_ptr<Model, void (*)(Model*)> model(strand_plugin_entry()->create(), strand_plugin_entry()->destroy);
-  Config config = Config::from_string(toml, "test.toml");
-  for (const auto& s : sets) config.set(s);
-  validated_spec(*model, config);
-  Simulation sim(*model, config);
-  Series s;
-  s.names = sim.diagnostic_names();
-  Observer obs;
-  obs.diagnostics = [&](double t, const State&, const std::vector<double>& d) {
-    s.t.push_back(t);
-    s.rows.push_back(d);
-  };
-  s.result = sim.run(obs);
-  return s;
+Record run(std::string_view toml, const std::vector<std::string>& sets = {}) {
+  ModelPtr model = make_model(strand_plugin_entry());
+  return record(*model, toml, sets);
 }
 
 const char* circle = R"toml(
@@ -79,7 +52,7 @@ y = "cos(2*pi*a)"
 
 TEST_SUITE("curvature2d") {
   TEST_CASE("a unit circle shrinks as r^2 = 1 - 2t: L(0.25) = 2 pi sqrt(0.5) to 1e-9") {
-    const Series s = run(circle);
+    const Record s = run(circle);
     REQUIRE_FALSE(s.result.blew_up);
     const double exact = 2 * pi * std::sqrt(0.5);
     CHECK(std::abs(s.at(0.25, "L") - exact) / exact < 1e-9);
@@ -97,7 +70,7 @@ TEST_SUITE("curvature2d") {
   }
 
   TEST_CASE("an ellipse loses area at exactly 2 pi per unit time (area(0.5) = pi to 1e-6)") {
-    const Series s = run(ellipse);
+    const Record s = run(ellipse);
     REQUIRE_FALSE(s.result.blew_up);
     for (double t : {0.1, 0.2, 0.3, 0.4, 0.5}) {
       CAPTURE(t);
@@ -108,7 +81,7 @@ TEST_SUITE("curvature2d") {
   }
 
   TEST_CASE("the periodic graph of fig01 runs to t = 0.08 at N = 128, dt = 0.00025 and flattens") {
-    const Series s = run(strand_curvature2d_default_toml);
+    const Record s = run(strand_curvature2d_default_toml);
     REQUIRE_FALSE(s.result.blew_up);
     CHECK(s.t.back() == doctest::Approx(0.08));
     double prev_y = 1e9, prev_kappa = 1e9;
@@ -128,7 +101,7 @@ TEST_SUITE("curvature2d") {
   TEST_CASE("every IMEX scheme runs the circle to second-order accuracy or better") {
     for (const char* scheme : {"sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnlf", "cnab2"}) {
       CAPTURE(scheme);
-      const Series s = run(circle, {std::string("time.scheme=") + scheme, "time.t_end=0.05"});
+      const Record s = run(circle, {std::string("time.scheme=") + scheme, "time.t_end=0.05"});
       CHECK_FALSE(s.result.blew_up);
       CHECK(s.at(0.05, "L") == doctest::Approx(2 * pi * std::sqrt(0.9)).epsilon(1e-4));
     }
