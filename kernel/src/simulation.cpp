@@ -155,6 +155,15 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
     good = u;
     t_good = t;
     if (observer.progress) observer.progress(t, n, total);
+    if (observer.stop_requested && observer.stop_requested()) {
+      result.interrupted = true;
+      result.message = fmt::format("interrupted at t = {:.6g} (step {} of {})", t, n, total);
+      if (t_emitted != t) emit(t, u, model_.diagnostics(t, u));
+      result.t = t;
+      result.steps = n;
+      result.last_good = std::move(good);
+      return finish(result);
+    }
   }
   result.t = t_good;
   result.steps = total;

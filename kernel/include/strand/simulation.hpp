@@ -28,6 +28,7 @@ struct RunSettings {
 
 struct RunResult {
   bool blew_up = false;
+  bool interrupted = false;  // stopped by Observer::stop_requested; the state reached is emitted
   std::string message;  // why the run stopped early
   double t = 0.0;       // time of the last good state
   long steps = 0;
@@ -40,6 +41,8 @@ struct Observer {
   std::function<void(double t, const State& u, const std::vector<double>& diagnostics)> diagnostics;
   std::function<void(double t, const State& u)> snapshot;
   std::function<void(double t, long step, long total)> progress;
+  // Polled after every step (e.g. a SIGINT flag): true stops the run cleanly.
+  std::function<bool()> stop_requested;
 };
 
 class STRAND_API Simulation {
