@@ -107,3 +107,25 @@ TEST_SUITE("curvature2d") {
     }
   }
 }
+
+TEST_SUITE("curvature2d") {
+  TEST_CASE("a stop request ends the run after the current step and emits the state reached") {
+    ModelPtr model = make_model(strand_plugin_entry());
+    Config config = Config::from_string(circle, "circle.toml");
+    validated_spec(*model, config);
+    Simulation sim(*model, config);
+    std::vector<double> times;
+    long steps = 0;
+    Observer obs;
+    obs.diagnostics = [&](double t, const State&, const std::vector<double>&) { times.push_back(t); };
+    obs.progress = [&](double, long step, long) { steps = step; };
+    obs.stop_requested = [&] { return steps == 3; };
+    const RunResult r = sim.run(obs);
+    CHECK(r.interrupted);
+    CHECK_FALSE(r.blew_up);
+    CHECK(r.steps == 3);
+    CHECK(r.t == doctest::Approx(0.003));
+    REQUIRE(times.size() == 2);
+    CHECK(times.back() == doctest::Approx(0.003));
+  }
+}
