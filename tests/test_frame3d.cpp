@@ -211,6 +211,9 @@ TEST_SUITE("frame3d") {
       const SpectralGrid g2(2 * n, 2 * pi);
       const double wr2 = space::writhe(g2, equal_arclength(c, 2 * n).points);
       CHECK(std::abs(wr - wr2) < 1e-9);
+      // ... and so do N = 128 and N = 512 (a rule with an O(h^2) diagonal error misses by ~1e-3).
+      const SpectralGrid g1(n / 2, 2 * pi);
+      CHECK(std::abs(space::writhe(g1, equal_arclength(c, n / 2).points) - wr2) < 1e-9);
       // Ribbon X + d N1: its linking number with X is an integer, equal to Tw + Wr with
       // Tw = (1/2 pi) int omega ds (Calugareanu-White). The Gauss integral between the two
       // edges is smooth but peaked at distance d: sampled at N = 1024 (spacing < d / 10).

@@ -124,21 +124,6 @@ void shifted(const SpectralGrid& grid, const Spectrum& fhat, double delta, Spect
   grid.inverse(work, out);
 }
 
-// Upsampled (spectrally interpolated) copy of a closed curve's points on m >= N nodes.
-Eigen::Matrix3Xd upsample(const SpectralGrid& grid, const SpectralGrid& fine, const Eigen::Matrix3Xd& points) {
-  const int half = grid.size() / 2;
-  Eigen::Matrix3Xd out(3, fine.size());
-  Spectrum big = Spectrum::Zero(fine.modes());
-  for (int d = 0; d < 3; ++d) {
-    const Spectrum s = grid.forward(row(points, d));
-    big.setZero();
-    big.head(half) = s.head(half);
-    big[half] = fine.size() > grid.size() ? 0.5 * s[half] : s[half];
-    out.row(d) = fine.inverse(big).matrix().transpose();
-  }
-  return out;
-}
-
 double gauss_sum(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& xa, const Eigen::Matrix3Xd& y,
                  const Eigen::Matrix3Xd& ya, bool same) {
   double sum = 0.0;
@@ -220,7 +205,8 @@ Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRe
   const double rate = r.length_t / length;
   r.kappa1_t = d_s(r.lambda2) + omega * r.lambda1 - kappa2 * lambda3 - kappa1 * rate;
   r.kappa2_t = d_s(r.lambda1) + kappa1 * lambda3 - omega * r.lambda2 - kappa2 * rate;
-  r.omega_t = d_s(lambda3) + kappa2 * r.lambda2 - kappa1 * r.lambda1 - omega * rate;
+  r.omega_t = kappa2 * r.lambda2 - kappa1 * r.lambda1 - omega * rate;
+  if ((lambda3 != 0.0).any()) r.omega_t += d_s(lambda3);  // no spin (curve shortening): one FFT pair fewer
   const Eigen::Vector3d t0 = anchor.frame.col(0), n10 = anchor.frame.col(1), n20 = anchor.frame.col(2);
   r.anchor_x_t = u[0] * n10 + v[0] * n20 + w[0] * t0;
   const Eigen::Vector3d big_lambda = lambda3[0] * t0 + r.lambda1[0] * n10 + r.lambda2[0] * n20;
@@ -377,17 +363,49 @@ Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, co
 }
 
 double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points) {
-  const int base = std::max(grid.size(), 128);
-  double level[3];
-  for (int i = 0; i < 3; ++i) {
-    const SpectralGrid fine(base << i, grid.period());
-    const Eigen::Matrix3Xd x = upsample(grid, fine, points);
-    const Eigen::Matrix3Xd xa = derivative_rows(fine, x);
-    const double h = fine.spacing();
-    level[i] = gauss_sum(x, xa, x, xa, true) * h * h / (4.0 * std::numbers::pi);
+  // Wr = (1/4 pi) int da int_0^P F(a, a + h) dh, F the Gauss integrand. With theta = 2 pi h / P,
+  // |r|^3 = 8 sin^3(theta/2) Q^(3/2) on 0 < theta < 2 pi, Q = |r|^2 / (4 sin^2(theta/2)) smooth,
+  // periodic and positive, and the numerator (X_a x X_a') . r is smooth, periodic and O(h^4):
+  // F = sin(theta/2) H with H smooth and periodic in theta (the |h| kink of F is all in the
+  // factor sin(theta/2)). Product quadrature for int_0^2pi sin(theta/2) H dtheta on the grid,
+  // from int_0^2pi sin(theta/2) e^(ik theta) dtheta = 4 / (1 - 4 k^2), is spectrally accurate;
+  // H(a, 0) = [X_a, X_aa, X_aaa] P / (12 pi |X_a|^3).
+  const int n = grid.size();
+  const double p = grid.period();
+  const Eigen::Matrix3Xd xa = derivative_rows(grid, points);
+  const Eigen::Matrix3Xd xaa = derivative_rows(grid, xa);
+  const Eigen::Matrix3Xd xaaa = derivative_rows(grid, xaa);
+  // weight[j] / sin(theta_j / 2): the weights of the sampled F for offsets j = 1 .. N-1.
+  std::vector<double> weight(static_cast<std::size_t>(n));
+  {
+    auto c = [](int k) { return 4.0 / (1.0 - 4.0 * static_cast<double>(k) * k); };
+    Spectrum spec(grid.modes());
+    for (int k = 0; k < grid.modes(); ++k) spec[k] = c(k);
+    // w_j = (1/N) sum_k c_k e^(-ik theta_j): c is real and even, so this is the inverse
+    // transform of c / N (the Nyquist term enters once, as in the trigonometric interpolant).
+    Field w(n);
+    grid.inverse(spec / static_cast<double>(n), w);
+    weight[0] = w[0];
+    for (int j = 1; j < n; ++j) weight[static_cast<std::size_t>(j)] = w[j] / std::sin(std::numbers::pi * j / n);
   }
-  const double r1 = (4.0 * level[1] - level[0]) / 3.0, r2 = (4.0 * level[2] - level[1]) / 3.0;
-  return (16.0 * r2 - r1) / 15.0;
+  double diagonal = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d a = xa.col(i);
+    diagonal += a.cross(xaa.col(i)).dot(xaaa.col(i)) / std::pow(a.norm(), 3);
+  }
+  diagonal *= weight[0] * p / (12.0 * std::numbers::pi);
+  // F is symmetric in its two points and weight[j] = weight[N - j]: sum the pairs i < k once.
+  double off = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d xi = points.col(i), ti = xa.col(i);
+    for (int k = i + 1; k < n; ++k) {
+      const Eigen::Vector3d r = xi - points.col(k);
+      const double d2 = r.squaredNorm();
+      off += weight[static_cast<std::size_t>(k - i)] * ti.cross(xa.col(k)).dot(r) / (d2 * std::sqrt(d2));
+    }
+  }
+  const double h = p / n;
+  return (diagonal + 2.0 * off) * h * (p / two_pi) / (4.0 * std::numbers::pi);
 }
 
 double linking_number(const SpectralGrid& grid, const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {

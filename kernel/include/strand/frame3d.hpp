@@ -124,10 +124,9 @@ STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd&
 STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::Matrix3Xd& points, const Eigen::Vector3d& shift,
                                const Eigen::Matrix3Xd& n1);
 
-// Writhe of a closed curve (Gauss double integral), by the trapezoidal rule on the curve
-// interpolated spectrally to M, 2M and 4M points (M = max(N, 128)), Richardson-extrapolated:
-// the integrand has a |s - s'| kink on the diagonal, so the plain rule is O(h^2), the
-// extrapolated one O(h^6).
+// Writhe of a closed curve (Gauss double integral) on the grid's N points, spectrally accurate:
+// the integrand's |s - s'| kink on the diagonal is the factor sin(pi |a - a'| / P) of a smooth
+// periodic function, integrated against it by product quadrature (O(N^2) pair evaluations).
 STRAND_API double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points);
 // Gauss linking integral of two closed curves on the same grid (no singularity: the trapezoidal rule).
 STRAND_API double linking_number(const SpectralGrid& grid, const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b);
