@@ -4,6 +4,8 @@
 //   runner --model curvature2d --config fig06.toml --output runs/fig06 --set time.dt=0.0005
 //   runner --list-models
 //   runner --model curvature2d --print-config          # the default config, every key documented
+//   runner scan-dt --model curvature2d --config share/configs/table_x2_k.toml [--json FILE]
+//                                                      # the largest stable fixed dt (scan_dt.cpp)
 //
 // Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up,
 // 4 a plugin could not be loaded.
@@ -17,6 +19,7 @@
 #include <iostream>
 
 #include "progress.hpp"
+#include "scan_dt.hpp"
 #include "strand/config.hpp"
 #include "strand/error.hpp"
 #include "strand/output.hpp"
@@ -150,6 +153,36 @@ int main(int argc, char** argv) {
   app.add_flag("--list-models", opt.list, "list the models that can be loaded");
   app.add_flag("--print-config", opt.print_config, "print the model's default configuration, documented");
   app.add_flag("--quiet,-q", opt.quiet, "no progress or log lines");
+  strand::runner::ScanOptions scan;
+  CLI::App* scan_cmd =
+      app.add_subcommand("scan-dt",
+                         "bisect for the largest fixed time step that is stable up to time.t_end (definition: "
+                         "share/docs/stability.md); prints every trial");
+  scan_cmd->add_option("--model,-m", scan.model, "model plugin")->required();
+  scan_cmd->add_option("--config,-c", scan.config, "TOML configuration (default: the model's embedded experiment)");
+  scan_cmd->add_option("--set,-s", scan.sets, "override a config value, section.key=value (repeatable)");
+  scan_cmd->add_option("--reference-set", scan.reference_sets,
+                       "an override for the reference run only, section.key=value (repeatable)");
+  scan_cmd->add_option("--json", scan.json, "write the result (dt_max, the reference, every trial) as JSON");
+  scan_cmd
+      ->add_option("--tolerance", scan.tolerance,
+                   "relative agreement of L and kappa_max with the reference run at t_end")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  scan_cmd->add_option("--resolution", scan.resolution, "stop when unstable/stable dt < 1 + this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  scan_cmd
+      ->add_option("--reference-factor", scan.reference_factor, "reference dt = first stable dt found / this factor")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1e6));
+  scan_cmd->add_option("--reference-dt", scan.reference_dt, "the reference run's dt (overrides the factor)")
+      ->check(CLI::PositiveNumber);
+  scan_cmd
+      ->add_option("--t0", scan.t0,
+                   "reach t0 at the config's time.dt, then scan the dt of the continuation to time.t_end")
+      ->check(CLI::NonNegativeNumber);
+  scan_cmd->add_flag("--quiet,-q", scan.quiet, "print only the result");
   app.set_version_flag("--version",
                        fmt::format("strand runner {} (plugin ABI {})", strand::version, STRAND_ABI_VERSION));
   try {
@@ -165,6 +198,15 @@ int main(int argc, char** argv) {
     return bad_input;
   }
   try {
+    if (scan_cmd->parsed()) {
+      try {
+        return strand::runner::scan_dt(scan);
+      } catch (const std::runtime_error& e) {
+        if (dynamic_cast<const strand::InputError*>(&e) || dynamic_cast<const strand::PluginError*>(&e)) throw;
+        std::cerr << "error: " << e.what() << "\n";
+        return blew_up;
+      }
+    }
     return run(opt);
   } catch (const strand::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

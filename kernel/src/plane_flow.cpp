@@ -21,6 +21,10 @@ void FlowModel::declare(ConfigSpec& spec) const {
            "cartesian-rk4: the points evolved directly by X_t = U n with explicit rk4 (needs time.scheme = "
            "\"rk4\"), the stiff reference")
       .one_of({kappa_l_name, cartesian_name});
+  spec.add("model.tangential", ValueType::string, std::string("equal-arclength"),
+           "cartesian-rk4 only: the tangential velocity T of X_t = U n + T s; equal-arclength keeps the points at "
+           "equal arclength (the kappa-L frame, eq. (30)), none is plain X_t = U n (points drift and cluster)")
+      .one_of({"equal-arclength", "none"});
 }
 
 void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
@@ -37,6 +41,7 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
                               "\"rk4\" (it has no stiff part for an IMEX scheme to treat implicitly)",
                               cartesian_name));
     layout_ = std::make_shared<StateLayout>(StateLayout{{"x", "y"}, {}});
+    equal_arclength_ = config.string("model.tangential") == "equal-arclength";
   } else {
     layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
   }
@@ -107,9 +112,15 @@ void FlowModel::rhs(double, const State& u, State& dudt) {
   if (formulation_ == Formulation::cartesian_rk4) {
     const Cartesian c = cartesian(u);
     const Field un = velocity(c.kappa, c.length, &c.speed);
-    // X_t = U n, n = (-y_a, x_a) / s_a; the shift's part of X does not move.
-    dudt.field(0) = -un * c.d1.row(1).transpose().array() / c.speed;
-    dudt.field(1) = un * c.d1.row(0).transpose().array() / c.speed;
+    // X_t = U n + T s, n = (-y_a, x_a) / s_a, s = (x_a, y_a) / s_a; the shift's part of X does
+    // not move. With T_a = U kappa s_a - <U kappa s_a> (zero when tangential = "none") the
+    // speed s_a of every point changes at the same rate, so points that start at equal
+    // arclength stay there (eq. (30) without assuming s_a uniform).
+    Field tangential = Field::Zero(grid_->size());
+    if (equal_arclength_) tangential = grid_->antiderivative(un * c.kappa * c.speed);
+    const Field xs = c.d1.row(0).transpose().array() / c.speed, ys = c.d1.row(1).transpose().array() / c.speed;
+    dudt.field(0) = -un * ys + tangential * xs;
+    dudt.field(1) = un * xs + tangential * ys;
     return;
   }
   const Field kappa = u.field(0);

@@ -12,11 +12,15 @@
 //
 // "cartesian-rk4" (the explicit reference the paper compares against): fields x, y, the
 //   periodic part of the points (X - shift alpha / P), evolved directly by
-//     X_t = U n,   n = (-y_s, x_s),   kappa = (x_a y_aa - x_aa y_a) / s_a^3,
-//   with spectral alpha-derivatives and no tangential velocity (the plain form the paper's
-//   explicit comparison assumes; the points are free to drift along the curve, and the
-//   explicit diffusion limit dt ~ (min_alpha s_a h)^2 of eq. (7) applies). No stiff blocks;
-//   it requires time.scheme = "rk4" (classical explicit Runge-Kutta).
+//     X_t = U n + T s,   n = (-y_s, x_s),   kappa = (x_a y_aa - x_aa y_a) / s_a^3,
+//   with spectral alpha-derivatives. No stiff blocks; it requires time.scheme = "rk4"
+//   (classical explicit Runge-Kutta). [model] tangential chooses T:
+//   "equal-arclength" (default): T_a = U kappa s_a - <U kappa s_a>, which keeps the points at
+//     equal arclength as in the kappa-L frame, so the comparison isolates explicit vs implicit
+//     treatment of the same equations; the explicit limit is dt ~ (L h)^2 (eq. (7)).
+//   "none": plain X_t = U n as the paper's explicit comparison assumes. The points then drift:
+//     under U = kappa they crowd where kappa is large (s_a,t = -kappa^2 s_a) and thin out
+//     elsewhere; the X2 ellipse at N = 128 loses its resolution near t = 0.5 whatever dt.
 //
 // Both formulations report the same diagnostics (L, kappa_max, kappa_min, and area and the
 // isoperimetric ratio 4 pi A / L^2 for closed curves or y_max, y_min for x-periodic ones, and
@@ -80,6 +84,7 @@ class STRAND_API FlowModel : public Model {
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
+  bool equal_arclength_ = true;
   mutable const Field* weights_ = nullptr;  // s_alpha of the curve being evaluated (Cartesian)
 };
 
