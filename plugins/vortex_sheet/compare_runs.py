@@ -6,22 +6,45 @@
 Both runs use the equal-arclength parameter alpha with the same anchor convention (T(0) = 0),
 so points are compared at equal alpha; with different N the finer run is subsampled onto the
 coarser grid (N must divide). Prints max |X_a - X_b| and max |gamma_a - gamma_b|, |kappa_a - kappa_b|.
+
+Pure Python (no numpy), so share/repro/sec73.py can import `compare` under any python3.
 """
 import argparse
 import csv
+import math
 import os
 import re
 
-import numpy as np
-
 
 def snapshot(run, t):
+    """(time, {column: [values]}) of the snapshot of `run` nearest to time t."""
     with open(os.path.join(run, "snapshots.pvd")) as f:
         snaps = [(float(m.group(1)), m.group(2)) for m in re.finditer(r'timestep="([^"]+)"[^>]*file="([^"]+)"', f.read())]
+    if not snaps:
+        raise ValueError(f"no snapshots in {run}")
     ts, path = min(snaps, key=lambda s: abs(s[0] - t))
     with open(os.path.join(run, path.replace(".vtp", ".csv"))) as f:
         rows = list(csv.DictReader(f))
-    return ts, {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
+    return ts, {k: [float(r[k]) for r in rows] for k in rows[0]}
+
+
+def compare(run_a, run_b, t=1.0):
+    """Differences at equal alpha of the snapshots nearest to t: dict with t_a, t_b, n_a, n_b,
+    dX (max |X_a - X_b|), dgamma, dkappa (max abs differences)."""
+    ta, a = snapshot(run_a, t)
+    tb, b = snapshot(run_b, t)
+    na, nb = len(a["x"]), len(b["x"])
+    if max(na, nb) % min(na, nb):
+        raise ValueError(f"N = {na} and {nb}: one must divide the other")
+    sa, sb = max(1, na // nb), max(1, nb // na)
+    a = {k: v[::sa] for k, v in a.items()}
+    b = {k: v[::sb] for k, v in b.items()}
+
+    def maxdiff(key):
+        return max(abs(p - q) for p, q in zip(a[key], b[key]))
+
+    dx = max(math.hypot(xa - xb, ya - yb) for xa, ya, xb, yb in zip(a["x"], a["y"], b["x"], b["y"]))
+    return {"t_a": ta, "t_b": tb, "n_a": na, "n_b": nb, "dX": dx, "dgamma": maxdiff("gamma"), "dkappa": maxdiff("kappa")}
 
 
 def main():
@@ -30,16 +53,9 @@ def main():
     p.add_argument("b")
     p.add_argument("--t", type=float, default=1.0)
     args = p.parse_args()
-    ta, a = snapshot(args.a, args.t)
-    tb, b = snapshot(args.b, args.t)
-    na, nb = len(a["x"]), len(b["x"])
-    if na > nb:
-        a = {k: v[:: na // nb] for k, v in a.items()}
-    elif nb > na:
-        b = {k: v[:: nb // na] for k, v in b.items()}
-    dx = np.hypot(a["x"] - b["x"], a["y"] - b["y"]).max()
-    print(f"t = {ta:g} / {tb:g}, N = {na} / {nb}: max|dX| = {dx:.3e}, max|dgamma| = "
-          f"{np.abs(a['gamma'] - b['gamma']).max():.3e}, max|dkappa| = {np.abs(a['kappa'] - b['kappa']).max():.3e}")
+    c = compare(args.a, args.b, args.t)
+    print(f"t = {c['t_a']:g} / {c['t_b']:g}, N = {c['n_a']} / {c['n_b']}: max|dX| = {c['dX']:.3e}, max|dgamma| = "
+          f"{c['dgamma']:.3e}, max|dkappa| = {c['dkappa']:.3e}")
 
 
 if __name__ == "__main__":

@@ -10,7 +10,9 @@ Writes into DIR (default: the run folder):
   fig10_gamma.png      gamma(alpha) at t = 0, 0.6, 0.8, 1.0, 1.2, 1.4
   fig11_kappa.png      kappa(alpha) at the same times
   diagnostics.png      L, kappa_max, y_amplitude, min_neck against t
-With --compare, a second run (e.g. theta-L) is overlaid dashed on the interface panels.
+  min_neck.png         min_neck against t (log scale): the pinching
+With --compare, a second run (e.g. theta-L) is overlaid dashed (red) on every panel;
+--label / --compare-label name the two in the legends (default "run" / "compare").
 Times not among the snapshots (set by [output] every) are replaced by the nearest one.
 Needs numpy and matplotlib (Debian's /usr/bin/python3 has both).
 """
@@ -73,6 +75,8 @@ def main():
     p.add_argument("run")
     p.add_argument("--out")
     p.add_argument("--compare")
+    p.add_argument("--label", default="run")
+    p.add_argument("--compare-label", default="compare")
     a = p.parse_args()
     out = a.out or a.run
     os.makedirs(out, exist_ok=True)
@@ -85,9 +89,11 @@ def main():
     fig, axes = plt.subplots(2, 3, figsize=(13, 7))
     for ax, t in zip(axes.flat, times):
         ts, path = nearest(snaps, t)
-        draw_sheet(ax, load(path), "k-", "run")
+        draw_sheet(ax, load(path), "k-", a.label)
         if other:
-            draw_sheet(ax, load(nearest(other, t)[1]), "r--", "compare")
+            draw_sheet(ax, load(nearest(other, t)[1]), "r--", a.compare_label)
+        if t == 0.0 and other:
+            ax.legend(loc="upper right", fontsize=8)
         ax.set_xlim(0, 1)
         ax.set_ylim(-0.35, 0.35)
         ax.set_aspect("equal")
@@ -114,7 +120,12 @@ def main():
         for ax, t in zip(axes.flat, [0.0, 0.6, 0.8, 1.0, 1.2, 1.4]):
             ts, path = nearest(snaps, t)
             s = load(path)
-            ax.plot(s["alpha"], s[field], "k-", lw=0.8)
+            ax.plot(s["alpha"], s[field], "k-", lw=0.8, label=a.label)
+            if other:
+                o = load(nearest(other, t)[1])
+                ax.plot(o["alpha"], o[field], "r--", lw=0.8, label=a.compare_label)
+                if t == 0.0:
+                    ax.legend(fontsize=8)
             ax.set_title(f"t = {ts:.2f}")
             ax.set_xlabel("alpha")
             ax.set_ylabel(field)
@@ -123,17 +134,36 @@ def main():
         fig.savefig(os.path.join(out, name), dpi=130)
 
     diag = load(os.path.join(a.run, "diagnostics.csv"))
+    odiag = load(os.path.join(a.compare, "diagnostics.csv")) if a.compare else None
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.4))
     for ax, key in zip(axes, ["L", "kappa_max", "y_amplitude", "min_neck"]):
         if key in diag:
-            ax.plot(diag["t"], diag[key], "k.-")
+            ax.plot(diag["t"], diag[key], "k.-", label=a.label)
+            if odiag and key in odiag:
+                ax.plot(odiag["t"], odiag[key], "r--", label=a.compare_label)
             ax.set_xlabel("t")
             ax.set_title(key)
             if key in ("kappa_max", "min_neck"):
                 ax.set_yscale("log")
+    if odiag:
+        axes[0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "diagnostics.png"), dpi=130)
-    print(f"wrote fig09_interface.png, fig10_gamma.png, fig11_kappa.png, diagnostics.png to {out}")
+
+    fig, ax = plt.subplots(figsize=(6, 4))
+    if "min_neck" in diag:
+        ax.plot(diag["t"], diag["min_neck"], "k.-", label=a.label)
+        if odiag and "min_neck" in odiag:
+            ax.plot(odiag["t"], odiag["min_neck"], "r+--", label=a.compare_label)
+    ax.set_yscale("log")
+    ax.set_xlabel("t")
+    ax.set_ylabel("min_neck")
+    ax.set_title("narrowest neck (pinching); none while a graph", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "min_neck.png"), dpi=130)
+    print(f"wrote fig09_interface.png, fig10_gamma.png, fig11_kappa.png, diagnostics.png, min_neck.png to {out}")
 
 
 if __name__ == "__main__":
