@@ -54,6 +54,9 @@ class Curvature3d final : public Model {
              "cartesian-rk4 only: none (X_t = kappa N, the paper's method; the points cluster) or arclength (adds "
              "W T with W_alpha = kappa^2 |X_alpha| - <kappa^2 |X_alpha|>, which keeps equal arclength; same shape)")
         .one_of({"none", "arclength"});
+    spec.add("model.frenet_tail_limit", ValueType::real, 0.01,
+             "frenet only: stop when the torsion's spectral tail (modes above 3N/8) exceeds this fraction of its "
+             "amplitude (or twice its initial value); the kernel's run.tail_limit still applies to every field");
   }
 
   void configure(const Config& config, const SpectralGrid& grid) override {
@@ -66,6 +69,8 @@ class Curvature3d final : public Model {
                    : f == "cartesian-rk4" ? Formulation::cartesian
                                           : Formulation::kappa_omega;
     arclength_ = config.string("model.tangential") == "arclength";
+    frenet_tail_limit_ = config.real("model.frenet_tail_limit");
+    if (!(frenet_tail_limit_ > 0.0)) config.fail("model.frenet_tail_limit", "must be > 0");
     const std::string scheme = config.string("time.scheme");
     if (formulation_ == Formulation::cartesian && scheme != "rk4")
       config.fail("time.scheme",
@@ -194,9 +199,12 @@ class Curvature3d final : public Model {
           kmin, alpha);
     // Near a point where kappa -> 0 the torsion develops the 2 (tau kappa_s / kappa)_s
     // singularity and loses resolution before anything is non-finite: stop when tau's spectral
-    // tail exceeds 1% of its amplitude (the kernel's generic limit is 5% on every field).
+    // tail exceeds model.frenet_tail_limit (1%) of its amplitude (the kernel's generic limit is
+    // 5% on every field). For the fig12 curve at N = 256 the exact torsion, computed from the
+    // kappa-omega solution, passes 1% at t = 0.9987: the stop is where tau stops being
+    // representable on the grid, not an artefact of the Frenet scheme.
     const double tail = tail_fraction(grid_->forward(u.field(1)));
-    if (tail > std::max(0.01, 2.0 * initial_tau_tail_))
+    if (tail > std::max(frenet_tail_limit_, 2.0 * initial_tau_tail_))
       return fmt::format(
           "frenet: the torsion is no longer resolved (spectral tail {:.3g}) because the curvature is "
           "nearly zero (min kappa = {:.3g} at alpha = {:.4g}): the Frenet formulation cannot pass a point "
@@ -309,7 +317,7 @@ class Curvature3d final : public Model {
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
   Formulation formulation_ = Formulation::kappa_omega;
-  double initial_tau_tail_ = 0.0;
+  double initial_tau_tail_ = 0.0, frenet_tail_limit_ = 0.01;
   bool arclength_ = false;
 };
 
