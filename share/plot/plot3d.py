@@ -4,6 +4,8 @@ snapshot, and kappa, kappa1, kappa2 (when present) against arclength for the las
 
     /usr/bin/python3 share/plot/plot3d.py RUN_DIR [RUN_DIR ...]     # writes RUN_DIR/curves3d.png,
                                                                     # RUN_DIR/kappa.png
+    /usr/bin/python3 share/plot/plot3d.py --overlay OUT.png FIELD RUN_DIR[=LABEL] ...
+        # FIELD (e.g. kappa) of each run's last snapshot against arclength, on one axes (Fig. 13)
 (Debian's /usr/bin/python3 has numpy and matplotlib; the pyenv python3 on PATH may not.)
 Each snapshot is snapshots/snap_NNNNNN.csv with columns curve,x,y,z,<point fields>.
 """
@@ -65,8 +67,31 @@ def plot_run(run):
     print(f"wrote {run}/curves3d.png, {run}/kappa.png")
 
 
+def overlay(out, field, runs):
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for spec in runs:
+        run, _, label = spec.partition("=")
+        snaps = sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.csv")))
+        if not snaps:
+            sys.exit(f"plot3d: no snapshots in {run}/snapshots")
+        d = load(snaps[-1])
+        ax.plot(arclength(d), d[field], label=label or run)
+    ax.set_xlabel("arclength s")
+    ax.set_ylabel(field)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    print(f"wrote {out}")
+
+
 if __name__ == "__main__":
     if len(sys.argv) < 2:
         sys.exit(__doc__)
-    for r in sys.argv[1:]:
-        plot_run(r)
+    if sys.argv[1] == "--overlay":
+        if len(sys.argv) < 5:
+            sys.exit(__doc__)
+        overlay(sys.argv[2], sys.argv[3], sys.argv[4:])
+    else:
+        for r in sys.argv[1:]:
+            plot_run(r)

@@ -1,0 +1,370 @@
+"""Section 7.4 of the reproduction report: motion by curvature in 3-D (HKS 1998 Figs. 12-14 and
+the step table).
+
+    /usr/bin/python3 share/repro/sec74.py build-3d/bin/runner share/report/sec74 [--quick]
+
+or, from the report driver, `section(runner, out_dir, quick) -> str` (Markdown). Every number
+in the returned Markdown is measured here, by running the given runner executable:
+
+  * fig12 (share/configs/fig12.toml: kappa-omega, N = 256, dt = 5e-4, SBDF4, exponential
+    filter, to t = 1.4): L, kappa, closure, writhe; its wall time (run.json and the whole
+    process, best of 3 unless quick); L(0.5), L(1.0) against cartesian-rk4 with the
+    equal-arclength tangential velocity at N = 256 (and, unless quick, N = 512 at dt/2);
+  * fig13 (kappa at t = 1.015 with dt = 0.00125 and 0.01) and min kappa(t) near t = 1.013;
+  * fig14 (kappa1, kappa2 at t = 1.02, dt = 0.01) with their spectral tails;
+  * the Frenet (kappa-tau-L) formulation at N = 256 for several dt: where and why it stops,
+    and (unless quick) with its detector relaxed at N = 256, 512, 1024;
+  * the step table: `runner scan-dt` (share/docs/stability.md) for kappa-omega and for explicit
+    RK4 on the points, N = 128, 256, 512, to t = 1.0, one definition for both (the run
+    reaches t = 1.0 with no blow-up detected and L, kappa_max agree with a dt/8 reference of the
+    same method to 1e-3); unless quick also the largest dt the blow-up detector alone accepts
+    (tolerance 1e6); and the paper's literal X_t = kappa N (no tangential velocity) at the
+    paper's explicit dt, with and without the filter.
+
+Figures (share/plot/plot3d.py, run with /usr/bin/python3 for numpy/matplotlib) and section.md
+are written into out_dir; the Markdown links them by file name. Runs go to <repo>/runs/sec74/
+(git-ignored). The script itself needs only the Python standard library.
+Full: ~6 min on the 2-core machine; quick: ~1 min.
+"""
+import cmath
+import json
+import math
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import time
+
+REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CONFIGS = os.path.join(REPO, "share", "configs")
+PLOT = os.path.join(REPO, "share", "plot", "plot3d.py")
+RUNS = os.path.join(REPO, "runs", "sec74")
+PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+CARTESIAN = ["model.formulation=cartesian-rk4", "time.scheme=rk4"]
+# Paper, Sec. 7.4 table: N -> (explicit RK4 on (x, y, z), kappa1-kappa2-omega-L).
+PAPER_TABLE = {128: (0.000125, 0.075), 256: (0.00003125, 0.0375), 512: (0.00000625, 0.0200)}
+PAPER_FRENET = 1.015
+
+
+def _env():
+    env = dict(os.environ)
+    env.setdefault("OMP_NUM_THREADS", "1")
+    return env
+
+
+def _read_csv(path):
+    with open(path) as f:
+        lines = [ln.strip() for ln in f if ln.strip()]
+    keys = lines[0].split(",")
+    return [dict(zip(keys, (float(v) for v in ln.split(",")))) for ln in lines[1:]]
+
+
+def _run(runner, name, config, sets, timed=False):
+    """Run curvature3d with a config and overrides into RUNS/name; run.json plus diagnostics."""
+    out = os.path.join(RUNS, name)
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [runner, "--model", "curvature3d", "--config", os.path.join(CONFIGS, config), "--output", out, "--quiet"]
+    for s in sets:
+        cmd += ["--set", s]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode not in (0, 3):
+        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
+    with open(os.path.join(out, "run.json")) as f:
+        info = json.load(f)
+    info.update(dir=out, rc=p.returncode, sets=sets, cmd=cmd, process_wall=wall,
+                process_cpu=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
+    info["diag"] = _read_csv(os.path.join(out, "diagnostics.csv"))
+    return info
+
+
+def _scan(runner, name, config, sets, extra):
+    js = os.path.join(RUNS, name + ".json")
+    cmd = [runner, "scan-dt", "--model", "curvature3d", "--config", os.path.join(CONFIGS, config), "--json", js,
+           "--quiet"] + extra
+    for s in sets:
+        cmd += ["--set", s]
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    if p.returncode not in (0, 3):
+        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
+    with open(js) as f:
+        out = json.load(f)
+    out["seconds"] = time.perf_counter() - t0
+    out["cmd"] = cmd
+    return out
+
+
+def _plot(*args):
+    p = subprocess.run([PY, PLOT, *args], capture_output=True, text=True)
+    if p.returncode != 0:
+        raise RuntimeError(f"plot3d.py {' '.join(args)} failed: {p.stderr.strip()}")
+
+
+def _at(diag, t):
+    return min(diag, key=lambda r: abs(r["t"] - t))
+
+
+def _e(x, digits=2):
+    if x is None or (isinstance(x, float) and (math.isnan(x) or math.isinf(x))):
+        return "—"
+    return f"{x:.{digits}e}"
+
+
+def _g(x, digits=4):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—"
+    return f"{x:.{digits}g}"
+
+
+def _snapshot(run_dir):
+    """The last snapshot's columns (pure Python)."""
+    snaps = sorted(f for f in os.listdir(os.path.join(run_dir, "snapshots")) if f.endswith(".csv"))
+    rows = _read_csv(os.path.join(run_dir, "snapshots", snaps[-1]))
+    return {k: [r[k] for r in rows] for k in rows[0]}
+
+
+def _tail(values):
+    """Spectral tail fraction (modes above 3N/8 over the whole amplitude), as the kernel's tail_fraction."""
+    n = len(values)
+    m = n // 2 + 1
+    spec = [sum(v * cmath.exp(-2j * math.pi * k * j / n) for j, v in enumerate(values)) / n for k in range(m)]
+    start = (3 * (m - 1)) // 4
+    total = sum(abs(c) ** 2 for c in spec) + 1e-20
+    return math.sqrt(sum(abs(c) ** 2 for c in spec[start:]) / total)
+
+
+def _cause(msg):
+    if not msg:
+        return "—"
+    m = msg.split("; keeping")[0]
+    if "torsion is no longer resolved" in m:
+        return "torsion unresolved (tail > frenet_tail_limit)"
+    if "curvature reached zero" in m:
+        return "kappa reached zero"
+    if "spectral tail grew" in m:
+        return "spectral tail (run.tail_limit)"
+    if "closure residual" in m:
+        return "closure residual (run.closure_limit)"
+    return m[:80]
+
+
+def _first_failure(scan):
+    bad = [t for t in scan["trials"] if not t["stable"]]
+    if not bad:
+        return "none unstable"
+    msg = min(bad, key=lambda t: t["dt"])["message"].split("; keeping")[0]
+    if msg.startswith("bounded, but differs"):
+        return "accuracy (" + msg.split("by ")[1].split(" ")[0] + " > tolerance)"
+    if "blew up" in msg:
+        return "blow-up at t = " + msg.split("at t = ")[1].split(" ")[0] + ": " + _cause(msg.split("): ", 1)[-1])
+    return msg[:100]
+
+
+def _git_head():
+    try:
+        return subprocess.run(["git", "-C", REPO, "rev-parse", "--short", "HEAD"], capture_output=True, text=True,
+                              check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return "?"
+
+
+def section(runner: str, out_dir: str, quick: bool) -> str:
+    runner = os.path.abspath(runner)
+    os.makedirs(out_dir, exist_ok=True)
+    os.makedirs(RUNS, exist_ok=True)
+    started = time.perf_counter()
+    md = []
+
+    # ---- fig12 ---------------------------------------------------------------------------
+    fig12 = _run(runner, "fig12", "fig12.toml", [])
+    timings = [fig12] + [_run(runner, f"fig12_t{i}", "fig12.toml", []) for i in range(1 if quick else 2)]
+    best_wall = min(r["wall_seconds"] for r in timings)
+    best_proc = min(r["process_wall"] for r in timings)
+    best_cpu = min(r["process_cpu"] for r in timings)
+    d12 = fig12["diag"]
+    closure_max = max(r["closure"] for r in d12)
+    refs = [("N = 256, dt = 2.5e-5", _run(runner, "fig12_cart256", "fig12.toml",
+                                          CARTESIAN + ["model.tangential=arclength", "time.dt=2.5e-5",
+                                                       "time.t_end=1.0", "output.every=0.5"]))]
+    if not quick:
+        refs.append(("N = 512, dt = 1.25e-5", _run(runner, "fig12_cart512", "fig12.toml",
+                                                   CARTESIAN + ["model.tangential=arclength", "grid.N=512",
+                                                                "time.dt=1.25e-5", "time.t_end=1.0",
+                                                                "output.every=0.5"])))
+    _plot(fig12["dir"])
+    shutil.copy(os.path.join(fig12["dir"], "curves3d.png"), os.path.join(out_dir, "fig12_curves.png"))
+    shutil.copy(os.path.join(fig12["dir"], "kappa.png"), os.path.join(out_dir, "fig12_kappa_t1.4.png"))
+    end = d12[-1]
+    md.append("## 7.4 Motion by curvature in 3-D (`curvature3d`)\n")
+    md.append("### Fig. 12: the curve X(a) = (sin 2a, cos a, sin a + 2 cos 2a)\n")
+    md.append("`runner --model curvature3d --config share/configs/fig12.toml` (kappa1-kappa2-omega-L, N = 256, "
+              "dt = 0.0005, SBDF4 with the exponential filter exp(-10 (2|k|/N)^25), to t = 1.4).\n")
+    md.append("| quantity | paper | ours |\n|---|---|---|")
+    md.append(f"| reaches t = 1.4 | yes (relaxes to a circle, shrinks towards a point) | "
+              f"{'yes' if fig12['status'] == 'completed' else 'NO: ' + fig12['message']} (t = {end['t']:.4g}, "
+              f"L = {end['L']:.4g}, kappa in [{end['kappa_min']:.4g}, {end['kappa_max']:.4g}]) |")
+    md.append(f"| max closure residual, t in [0, 1.4] | (target 1e-8) | {_e(closure_max)} "
+              f"(at t <= 1.3: {_e(max(r['closure'] for r in d12 if r['t'] <= 1.3 + 1e-9))}) |")
+    md.append(f"| writhe, t = 0 -> 1.4 | — | {d12[0]['writhe']:.6f} -> {end['writhe']:.2e} |")
+    md.append(f"| wall time (run.json wall_seconds / whole process / process CPU), best of {len(timings)} | "
+              f"(target < 0.5 s) | {best_wall:.3f} s / {best_proc:.3f} s / {best_cpu:.3f} s |")
+    md.append("")
+    md.append("L(t) against explicit RK4 on the points with the equal-arclength tangential velocity "
+              "(`model.formulation=cartesian-rk4 model.tangential=arclength`), refined:\n")
+    md.append("| t | L kappa-omega | " + " | ".join(f"L cartesian {lab}" for lab, _ in refs) +
+              " | relative difference (vs finest) | cartesian refinement change |")
+    md.append("|---|---|" + "---|" * len(refs) + "---|---|")
+    for t in (0.5, 1.0):
+        lk = _at(d12, t)["L"]
+        lc = [_at(r["diag"], t)["L"] for _, r in refs]
+        change = abs(lc[-1] - lc[0]) / lc[-1] if len(lc) > 1 else float("nan")
+        md.append(f"| {t} | {lk:.12f} | " + " | ".join(f"{x:.12f}" for x in lc) +
+                  f" | {_e(abs(lk - lc[-1]) / lc[-1])} (target 1e-6) | {_e(change)} (target < 1e-8) |")
+    md.append("\n![fig12 snapshots](fig12_curves.png)\n\n![kappa at t = 1.4](fig12_kappa_t1.4.png)\n")
+
+    # ---- fig13 / fig14 ---------------------------------------------------------------------
+    f13a = _run(runner, "fig13a", "fig13.toml", [])
+    f13b = _run(runner, "fig13b", "fig13.toml", ["time.dt=0.01", "run.closure_limit=0.05"])
+    _plot("--overlay", os.path.join(out_dir, "fig13_kappa.png"), "kappa", f13a["dir"] + "=dt = 0.00125",
+          f13b["dir"] + "=dt = 0.01")
+    ka, kb = _snapshot(f13a["dir"])["kappa"], _snapshot(f13b["dir"])["kappa"]
+    fine = f13a if quick else _run(runner, "kmin", "fig13.toml",
+                                   ["time.dt=0.0005", "time.t_end=1.02", "output.every=0.0005"])
+    kmin = min(fine["diag"], key=lambda r: r["kappa_min"])
+    f14 = _run(runner, "fig14", "fig14.toml", [])
+    _plot(f14["dir"])
+    shutil.copy(os.path.join(f14["dir"], "kappa.png"), os.path.join(out_dir, "fig14_kappa12.png"))
+    s14 = _snapshot(f14["dir"])
+    md.append("### Figs. 13, 14: past the near-zero of the curvature\n")
+    md.append("| quantity | paper | ours |\n|---|---|---|")
+    md.append(f"| min over s of kappa, smallest in time (kappa-omega, dt = {fine['dt']:g}) | 'nearly zero' near "
+              f"t = 1.015 | {kmin['kappa_min']:.4f} at t = {kmin['t']:.4f} |")
+    md.append(f"| Fig. 13: kappa at t = 1.015, dt = 0.00125 vs 0.01 | the two agree | max difference "
+              f"{_e(max(abs(a - b) for a, b in zip(ka, kb)))} (max kappa {max(ka):.4f}); closure at dt = 0.01: "
+              f"{_e(f13b['diag'][-1]['closure'])} |")
+    md.append(f"| Fig. 14: kappa1, kappa2 at t = 1.02 (dt = 0.01) | smooth | reached t = {f14['t_reached']:.4g}; "
+              f"spectral tails {_e(_tail(s14['kappa1']))}, {_e(_tail(s14['kappa2']))} (modes > 3N/8) |")
+    md.append("\n![Fig. 13: kappa at t = 1.015](fig13_kappa.png)\n\n![Fig. 14: kappa1, kappa2 at t = 1.02]"
+              "(fig14_kappa12.png)\n")
+
+    # ---- Frenet --------------------------------------------------------------------------
+    dts = [0.005, 0.00125] if quick else [0.01, 0.005, 0.0025, 0.00125, 0.0005, 0.00025]
+    frenet = [_run(runner, f"frenet_{dt:g}", "fig13.toml",
+                   ["model.formulation=frenet", f"time.dt={dt}", "time.t_end=1.02", f"output.every={dt}"])
+              for dt in dts]
+    md.append("### The Frenet (kappa-tau-L) formulation, N = 256\n")
+    md.append("Stops by its own breakdown detection (exit code 3): when kappa reaches zero, or when the "
+              "torsion's spectral tail (modes > 3N/8) passes `model.frenet_tail_limit` = 1 % (or the kernel's "
+              "generic 5 % limit, or the closure limit 1e-3).\n")
+    md.append("| dt | paper: breaks down at | ours: last good t | exit | cause |\n|---|---|---|---|---|")
+    for dt, r in zip(dts, frenet):
+        md.append(f"| {dt:g} | {PAPER_FRENET} | {r['t_reached']:.5g} | {r['rc']} | {_cause(r['message'])} |")
+    if not quick:
+        relaxed = [(n, _run(runner, f"frenet_free_{n}", "fig13.toml",
+                            ["model.formulation=frenet", f"grid.N={n}", "time.dt=0.0005", "time.t_end=1.02",
+                             "output.every=0.0005", "model.frenet_tail_limit=1", "run.tail_limit=1",
+                             "run.closure_limit=1"]))
+                   for n in (256, 512, 1024)]
+        md.append("\nWith every resolution check relaxed (`model.frenet_tail_limit=1 run.tail_limit=1 "
+                  "run.closure_limit=1`, dt = 0.0005), the Frenet run continues until its kappa crosses zero:\n")
+        md.append("| N | paper | ours: last good t | cause |\n|---|---|---|---|")
+        for n, r in relaxed:
+            md.append(f"| {n} | {PAPER_FRENET} (N = 256) | {r['t_reached']:.5g} | {_cause(r['message'])} |")
+    md.append("")
+
+    # ---- step table ----------------------------------------------------------------------
+    ns = [128, 256] if quick else [128, 256, 512]
+    res = ["--resolution", "0.1" if quick else "0.02"]
+    ko_sets = ["run.closure_limit=0.05"]  # the closure residual is an accuracy measure; judged via L, kappa_max
+    start_ko = {128: 0.008, 256: 0.008, 512: 0.008}
+    start_ca = {128: 6e-4, 256: 1.5e-4, 512: 4e-5}
+    table = {}
+    for n in ns:
+        ko = _scan(runner, f"scan_ko_{n}", "table74.toml", ko_sets + [f"grid.N={n}", f"time.dt={start_ko[n]}"], res)
+        ca = _scan(runner, f"scan_ca_{n}", "table74.toml",
+                   CARTESIAN + ["model.tangential=arclength", f"grid.N={n}", f"time.dt={start_ca[n]}"], res)
+        row = {"ko": ko, "ca": ca}
+        if not quick:
+            loose = res + ["--tolerance", "1e6"]
+            row["ko_b"] = _scan(runner, f"scan_ko_{n}_bounded", "table74.toml",
+                                ko_sets + [f"grid.N={n}", f"time.dt={2 * ko['dt_max']}"], loose)
+            row["ca_b"] = _scan(runner, f"scan_ca_{n}_bounded", "table74.toml",
+                                CARTESIAN + ["model.tangential=arclength", f"grid.N={n}",
+                                             f"time.dt={ca['dt_max']}"], loose)
+        table[n] = row
+    md.append("### Step table: largest stable fixed dt, fig12 curve, t = 0 -> 1.0\n")
+    md.append("Definition (`runner scan-dt`, share/docs/stability.md), the same for both methods: the run at "
+              "fixed dt reaches t = 1.0 with no blow-up detected (finite, no field's spectral tail above 5 % or "
+              "twice its start, closure growth <= 0.05) and its L and kappa_max at t = 1.0 agree with a reference "
+              "run of the same method at dt/8 to relative 1e-3; bisection to 2 %. kappa-omega: SBDF4 + "
+              "exponential filter (table74.toml). Explicit: classical RK4 on (x, y, z) with spectral derivatives, "
+              "the same filter, and the equal-arclength tangential velocity (`model.tangential=arclength`; why, "
+              "below).\n")
+    md.append("| N | paper explicit RK4 | ours explicit RK4 | paper kappa1-kappa2-omega-L | ours kappa-omega | "
+              "paper ratio | ours ratio | what limits ours (kappa-omega / explicit) |")
+    md.append("|---|---|---|---|---|---|---|---|")
+    for n in ns:
+        ko, ca = table[n]["ko"], table[n]["ca"]
+        pe, pk = PAPER_TABLE[n]
+        md.append(f"| {n} | {pe:g} | {_g(ca['dt_max'])} | {pk:g} | {_g(ko['dt_max'])} | {pk / pe:.0f} | "
+                  f"{ko['dt_max'] / ca['dt_max']:.0f} | {_first_failure(ko)} / {_first_failure(ca)} |")
+    md.append("")
+    md.append("| ratio | paper explicit | ours explicit | paper kappa-omega | ours kappa-omega |\n|---|---|---|---|---|")
+    for a, b in zip(ns, ns[1:]):
+        md.append(f"| dt(N={a}) / dt(N={b}) | {PAPER_TABLE[a][0] / PAPER_TABLE[b][0]:.3g} | "
+                  f"{table[a]['ca']['dt_max'] / table[b]['ca']['dt_max']:.3g} | "
+                  f"{PAPER_TABLE[a][1] / PAPER_TABLE[b][1]:.3g} | "
+                  f"{table[a]['ko']['dt_max'] / table[b]['ko']['dt_max']:.3g} |")
+    md.append("")
+    if not quick:
+        md.append("The largest dt the blow-up detector alone accepts (tolerance relaxed to 1e6; the accuracy "
+                  "requirement dropped, everything else as above):\n")
+        md.append("| N | paper explicit | ours explicit, bounded | paper kappa-omega | ours kappa-omega, bounded | "
+                  "ours ratio | ours kappa-omega: L error at that dt |")
+        md.append("|---|---|---|---|---|---|---|")
+        for n in ns:
+            kb, cb = table[n]["ko_b"], table[n]["ca_b"]
+            best = [t for t in kb["trials"] if t["stable"] and abs(t["dt"] - kb["dt_max"]) < 1e-12]
+            err = best[0]["difference"] if best else float("nan")
+            md.append(f"| {n} | {PAPER_TABLE[n][0]:g} | {_g(cb['dt_max'])} | {PAPER_TABLE[n][1]:g} | "
+                      f"{_g(kb['dt_max'])} | {kb['dt_max'] / cb['dt_max']:.0f} | {_e(err)} |")
+        md.append("")
+
+    # ---- the paper's literal explicit method ------------------------------------------------
+    literal_ns = [128] if quick else [128, 256, 512]
+    literal = []
+    ref_l = {n: table[n]["ko"]["reference"]["L"] for n in ns}
+    for n in literal_ns:
+        for filt in ("exponential", "none"):
+            r = _run(runner, f"literal_{n}_{filt}", "table74.toml",
+                     CARTESIAN + [f"grid.N={n}", f"time.dt={PAPER_TABLE[n][0]}", f"filter.kind={filt}",
+                                  "output.every=0.1"])
+            literal.append((n, filt, r))
+    md.append("The paper's literal explicit method, X_t = kappa N with no tangential velocity "
+              "(`model.tangential=none`), at the paper's explicit dt:\n")
+    md.append("| N | dt | filter | paper | ours: reached t | L(t = 1.0) ours vs kappa-omega reference | cause |")
+    md.append("|---|---|---|---|---|---|---|")
+    for n, filt, r in literal:
+        last = r["diag"][-1]
+        lerr = abs(last["L"] - ref_l[n]) / ref_l[n] if abs(last["t"] - 1.0) < 1e-9 else float("nan")
+        md.append(f"| {n} | {PAPER_TABLE[n][0]:g} | {filt} | stable to t = 1.0 | {r['t_reached']:.4g} | "
+                  f"{_g(last['L'], 6) if abs(last['t'] - 1.0) < 1e-9 else '—'} vs {ref_l[n]:.6f} "
+                  f"({_e(lerr)}) | {_cause(r['message']) if r['rc'] else 'completed'} |")
+    md.append("")
+    md.append(f"_Generated by share/repro/sec74.py ({'quick' if quick else 'full'}) at commit {_git_head()} in "
+              f"{time.perf_counter() - started:.0f} s._\n")
+    text = "\n".join(md)
+    with open(os.path.join(out_dir, "section.md"), "w") as f:
+        f.write(text)
+    return text
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    print(section(sys.argv[1], sys.argv[2], "--quick" in sys.argv[3:]))
