@@ -331,6 +331,10 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
               "SBDF2's time error at this Δt is given in row 5 (full mode).")
     md.append("- Max stable Δt (rows 6–7) uses the runner's single definition of a stable Δt (`runner scan-dt`), "
               "applied identically to both formulations: bisection over whole step counts, reference at Δt = 1.25e-4.")
+    md.append("- Runs are not bit-reproducible: FFTW's measured plans change the round-off, which moves differences "
+              "near 10⁻⁸ (the 1024/2048 difference at t = 1.0, the Δt/4 formulation difference) in their second "
+              "digit and the SBDF4 blow-up times by ~1 % between invocations of this script; no verdict above "
+              "is that close to its threshold except the t = 1.4 comparison of row 4 (its two numbers are within a factor 1.3).")
     text = "\n".join(md) + "\n"
     with open(os.path.join(out_dir, "section.md"), "w") as f:
         f.write(text)
