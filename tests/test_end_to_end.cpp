@@ -99,3 +99,16 @@ TEST_SUITE("runner") {
     CHECK(WEXITSTATUS(load) == 4);
   }
 }
+
+TEST_SUITE("runner") {
+  TEST_CASE("two runs of the same configuration write identical diagnostics (reproducible to the bit)") {
+    const fs::path a = fs::temp_directory_path() / "strand-e2e-rep-a",
+                   b = fs::temp_directory_path() / "strand-e2e-rep-b";
+    for (const auto& out : {a, b}) {
+      fs::remove_all(out);
+      REQUIRE(run("-m curvature2d --set time.t_end=0.01 -o " + out.string()) == 0);
+    }
+    CHECK(read(a / "diagnostics.csv") == read(b / "diagnostics.csv"));
+    CHECK(read(a / "snapshots" / "snap_000002.csv") == read(b / "snapshots" / "snap_000002.csv"));
+  }
+}

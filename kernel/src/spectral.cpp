@@ -26,8 +26,10 @@ struct SpectralGrid::Plans {
     std::lock_guard lock(planner_mutex());
     real = fftw_alloc_real(n);
     spec = fftw_alloc_complex(n / 2 + 1);
-    r2c = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_MEASURE);
-    c2r = fftw_plan_dft_c2r_1d(n, spec, real, FFTW_MEASURE);
+    // FFTW_ESTIMATE: the plan (and so the round-off) is the same on every run; FFTW_MEASURE
+    // picks plans by timing, which made identical runs differ at the 1e-9 level.
+    r2c = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_ESTIMATE);
+    c2r = fftw_plan_dft_c2r_1d(n, spec, real, FFTW_ESTIMATE);
   }
   ~Plans() {
     std::lock_guard lock(planner_mutex());
