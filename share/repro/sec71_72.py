@@ -47,9 +47,10 @@ def figures(ctx):
     out = ["### Figures (paper Figs. 1, 3, 4, 6, 7, 8)\n"]
     runs = [
         ("fig01", "curvature2d", [], "Fig. 1: N = 128, dt = 0.00025, exponential filter (as configured)"),
-        ("fig01_n512", "curvature2d", ["grid.N=512", "time.dt=5e-5", "filter.kind=none", "run.closure_limit=1e-3"],
+        ("fig01_n512", "curvature2d", ["grid.N=512", "time.dt=5e-5", "filter.kind=none", "run.closure_limit=1e-2"],
          "Fig. 1 resolved: N = 512, dt = 5e-5, no filter"),
-        ("fig04", "curvature2d", [], "Fig. 4: N = 128, dt = 0.00005"),
+        ("fig04_n128", "curvature2d", ["grid.N=128", "time.dt=5e-5"], "Fig. 4 at the paper's N = 128, dt = 5e-5"),
+        ("fig04", "curvature2d", [], "Fig. 4 at N = 512, dt = 1e-5 (the paper's N = 128 blows up, see fig04.toml)"),
         ("fig06", "curvature2d", [], "Fig. 6: star, N = 256, dt = 0.001"),
         ("fig07", "area_preserving2d", [], "Fig. 7: ellipse under κ − ⟨κ⟩, N = 256, dt = 0.005"),
         ("fig08", "curvature2d", [], "Fig. 8: ellipse under κ, N = 256, dt = 0.0025"),
@@ -61,6 +62,10 @@ def figures(ctx):
         code, folder = ctx.run(model, cfg, name, sets)
         d = diagnostics(folder)
         res[name] = d
+        if len(d["t"]) < 2:
+            out.append(f"| {name} | exit {code} | {d['t'][-1]:.4g} | — | — | blew up in the first output interval |")
+            res[name + "_png"] = None
+            continue
         pngs = ctx.plot(folder, name, title)
         note = ""
         if "area" in d:
@@ -77,6 +82,8 @@ def figures(ctx):
         res[name + "_png"] = pngs
     out.append("")
     for name, _, _, title in runs:
+        if res[name + "_png"] is None:
+            continue
         out.append(f"**{title}**\n\n![]({res[name + '_png'][0]})\n![]({res[name + '_png'][1]})\n![]({res[name + '_png'][2]})\n")
     # fig01 under-resolved vs resolved
     a, b = res["fig01"], res["fig01_n512"]
@@ -99,11 +106,10 @@ def initial_kappa(ctx, res):
            "|---|---|---|---|---|"]
     f1 = analytic_kappa_max(lambda a: a + 0.2 * np.cos(4 * np.pi * a), lambda a: 0.5 * np.sin(2 * np.pi * a))
     f4 = analytic_kappa_max(lambda a: a + 0.1 * np.sin(2 * np.pi * a), lambda a: 0.5 * np.cos(2 * np.pi * a))
-    _, f4_512 = ctx.run("curvature2d", ctx.config("fig04.toml"), "fig04_n512_t0", ["grid.N=512", "time.t_end=1e-5", "time.dt=1e-5"])
-    k4_512 = diagnostics(f4_512)["kappa_max"][0]
+    k4_512 = max(abs(res["fig04"]["kappa_max"][0]), abs(res["fig04"]["kappa_min"][0]))
     k1 = max(abs(res["fig01"]["kappa_max"][0]), abs(res["fig01"]["kappa_min"][0]))
     k1_512 = max(abs(res["fig01_n512"]["kappa_max"][0]), abs(res["fig01_n512"]["kappa_min"][0]))
-    k4 = max(abs(res["fig04"]["kappa_max"][0]), abs(res["fig04"]["kappa_min"][0]))
+    k4 = max(abs(res["fig04_n128"]["kappa_max"][0]), abs(res["fig04_n128"]["kappa_min"][0]))
     out.append(f"| fig01 | ≈ 130 | {f1:.1f} | {k1:.1f} | {k1_512:.1f} |")
     out.append(f"| fig04 | ≈ 143 | {f4:.1f} | {k4:.1f} | {k4_512:.1f} |")
     out.append("\nThe nodes are at equal arclength, so at N = 128 they straddle the sharp peak; the analytic peak matches the paper.\n")
