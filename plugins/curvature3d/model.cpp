@@ -201,7 +201,7 @@ class Curvature3d final : public Model {
     // singularity and loses resolution before anything is non-finite: stop when tau's spectral
     // tail exceeds model.frenet_tail_limit (1%) of its amplitude (the kernel's generic limit is
     // 5% on every field). For the fig12 curve at N = 256 the exact torsion, computed from the
-    // kappa-omega solution, passes 1% at t = 0.9987: the stop is where tau stops being
+    // kappa-omega solution, passes 1% at t = 0.999: the stop is where tau stops being
     // representable on the grid, not an artefact of the Frenet scheme.
     const double tail = tail_fraction(grid_->forward(u.field(1)));
     if (tail > std::max(frenet_tail_limit_, 2.0 * initial_tau_tail_))

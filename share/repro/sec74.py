@@ -30,6 +30,7 @@ import cmath
 import json
 import math
 import os
+import re
 import resource
 import shutil
 import subprocess
@@ -136,6 +137,42 @@ def _tail(values):
     start = (3 * (m - 1)) // 4
     total = sum(abs(c) ** 2 for c in spec) + 1e-20
     return math.sqrt(sum(abs(c) ** 2 for c in spec[start:]) / total)
+
+
+def _dft(values):
+    n = len(values)
+    return [sum(v * cmath.exp(-2j * math.pi * k * j / n) for j, v in enumerate(values)) / n for k in range(n // 2 + 1)]
+
+
+def _derivative(values):
+    """d/d(grid index * 2 pi / N) of a periodic sample, spectrally (pure Python)."""
+    n = len(values)
+    spec = _dft(values)
+    out = []
+    for j in range(n):
+        acc = 0.0
+        for k in range(1, n // 2):
+            acc += 2.0 * (1j * k * spec[k] * cmath.exp(2j * math.pi * k * j / n)).real
+        out.append(acc)
+    return out
+
+
+def _torsion_tail_crossing(run_dir, t_lo, t_hi, limit=0.01):
+    """First snapshot time in [t_lo, t_hi] at which the exact torsion of the kappa-omega solution,
+    tau = omega + (kappa2 kappa1_s - kappa1 kappa2_s) / kappa^2, has a spectral tail above limit."""
+    with open(os.path.join(run_dir, "snapshots.pvd")) as f:
+        pairs = re.findall(r'timestep="([^"]+)"[^>]*file="snapshots/([^"]+)\.vtp"', f.read())
+    for t, stem in pairs:
+        t = float(t)
+        if t < t_lo - 1e-12 or t > t_hi + 1e-12:
+            continue
+        rows = _read_csv(os.path.join(run_dir, "snapshots", stem + ".csv"))
+        k1, k2, w = ([r[c] for r in rows] for c in ("kappa1", "kappa2", "omega"))
+        d1, d2 = _derivative(k1), _derivative(k2)  # the common 1/s_alpha factor cancels in the tail
+        tau = [wi + (b * da - a * db) / (a * a + b * b) for wi, a, b, da, db in zip(w, k1, k2, d1, d2)]
+        if _tail(tau) > limit:
+            return t
+    return float("nan")
 
 
 def _cause(msg):
@@ -265,6 +302,11 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     for dt, r in zip(dts, frenet):
         md.append(f"| {dt:g} | {PAPER_FRENET} | {r['t_reached']:.5g} | {r['rc']} | {_cause(r['message'])} |")
     if not quick:
+        cross = _torsion_tail_crossing(fine["dir"], 0.995, 1.005)
+        md.append(f"\nThe exact torsion of the kappa-omega solution at N = 256, tau = omega + (kappa2 kappa1_s - "
+                  f"kappa1 kappa2_s) / kappa^2, first has a spectral tail above 1 % at t = {cross:.4g}: the "
+                  f"Frenet run stops where tau is no longer representable on the grid, well before min kappa "
+                  f"({kmin['kappa_min']:.3f}) is reached at t = {kmin['t']:.4g}.")
         relaxed = [(n, _run(runner, f"frenet_free_{n}", "fig13.toml",
                             ["model.formulation=frenet", f"grid.N={n}", "time.dt=0.0005", "time.t_end=1.02",
                              "output.every=0.0005", "model.frenet_tail_limit=1", "run.tail_limit=1",
@@ -356,6 +398,25 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   f"{_g(last['L'], 6) if abs(last['t'] - 1.0) < 1e-9 else '—'} vs {ref_l[n]:.6f} "
                   f"({_e(lerr)}) | {_cause(r['message']) if r['rc'] else 'completed'} |")
     md.append("")
+    if not quick:
+        n = ns[-1]
+        md.append("**Reading the table.** Under one definition, the kappa-omega step is the same at every N "
+                  f"({_g(table[ns[0]]['ko']['dt_max'])} to {_g(table[n]['ko']['dt_max'])}): it is limited by "
+                  "accuracy (SBDF4's time error at t = 1.0, just before the curve's near-zero of curvature), not by "
+                  "a stability constraint; the detector alone accepts "
+                  f"{_g(table[n]['ko_b']['dt_max'])}, where L is already wrong by "
+                  "tens of percent. The stiff diffusion is implicit, so the remaining explicit terms (first "
+                  "derivatives with omega-dependent coefficients) only limit low wavenumbers, independent of N; "
+                  "we do not see the paper's dt proportional to h at N = 128-512. The explicit step scales as h^2 "
+                  f"(ratios {table[ns[0]]['ca']['dt_max'] / table[ns[1]]['ca']['dt_max']:.3g}, "
+                  f"{table[ns[1]]['ca']['dt_max'] / table[n]['ca']['dt_max']:.3g}), as the paper's does, but is "
+                  f"{table[n]['ca']['dt_max'] / PAPER_TABLE[n][0]:.1f}x the paper's at N = {n}, so the ratio at "
+                  f"N = {n} is {table[n]['ko']['dt_max'] / table[n]['ca']['dt_max']:.0f}, not 3200. The explicit "
+                  "runs here carry the equal-arclength tangential velocity: the paper's literal X_t = kappa N "
+                  "clusters the points, and at the paper's own dt it either loses resolution before t = 1.0 "
+                  "(filtered) or ends with a wrong curve (unfiltered; table above), for any dt, so it has no "
+                  "stable step under this definition (the failure is spatial, not temporal). The paper's smaller "
+                  "explicit steps are consistent with the smaller grid spacing of clustered points.\n")
     md.append(f"_Generated by share/repro/sec74.py ({'quick' if quick else 'full'}) at commit {_git_head()} in "
               f"{time.perf_counter() - started:.0f} s._\n")
     text = "\n".join(md)
