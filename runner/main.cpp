@@ -14,6 +14,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -28,7 +29,15 @@
 
 namespace {
 
-enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4 };
+enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4, interrupted = 130 };
+
+// SIGINT/SIGTERM ask the run to stop after the current step; the output then holds the state
+// reached. A second signal kills the process as usual.
+volatile std::sig_atomic_t stop_signal = 0;
+extern "C" void request_stop(int sig) {
+  stop_signal = sig;
+  std::signal(sig, SIG_DFL);
+}
 
 std::string json_string(const std::string& s) {
   std::string out = "\"";
@@ -118,6 +127,9 @@ int run(const Options& opt) {
   obs.diagnostics = [&](double t, const strand::State&, const std::vector<double>& d) { folder.add_diagnostics(t, d); };
   obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
   obs.progress = [&](double t, long step, long total) { progress.update(t, step, total); };
+  obs.stop_requested = [] { return stop_signal != 0; };
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
   const strand::RunResult result = sim.run(obs);
   progress.finish();
 
@@ -126,8 +138,14 @@ int run(const Options& opt) {
       "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"N\": {},\n  \"dt\": {:.17g},\n  \"scheme\": {},\n"
       "  \"wall_seconds\": {:.6f}\n}}\n",
       json_string(strand::version), json_string(opt.model), json_string(opt.config.empty() ? "(default)" : opt.config),
-      json_string(result.blew_up ? "blew_up" : "completed"), json_string(result.message), result.t, result.steps, rs.n,
-      rs.dt, json_string(rs.scheme), result.wall_seconds));
+      json_string(result.blew_up       ? "blew_up"
+                  : result.interrupted ? "interrupted"
+                                       : "completed"),
+      json_string(result.message), result.t, result.steps, rs.n, rs.dt, json_string(rs.scheme), result.wall_seconds));
+  if (result.interrupted) {
+    std::cerr << "error: " << result.message << "; the output holds the state reached\n";
+    return interrupted;
+  }
   if (result.blew_up) {
     std::cerr << "error: " << result.message << "\n";
     return blew_up;

@@ -107,7 +107,6 @@ def main():
     ap.add_argument("--work", default=os.path.join(REPO, "runs", "reproduce"), help="scratch folder for the runs")
     a = ap.parse_args()
     ctx = Context(os.path.abspath(a.runner), a.quick, a.work)
-    start = time.time()
     parts = []
     for name, mod in sections(None):
         selected = not a.assemble and (not a.only or name in a.only)

@@ -112,3 +112,19 @@ TEST_SUITE("runner") {
     CHECK(read(a / "snapshots" / "snap_000002.csv") == read(b / "snapshots" / "snap_000002.csv"));
   }
 }
+
+TEST_SUITE("runner") {
+  TEST_CASE("SIGINT stops a run after the current step: exit 130, status interrupted, the state reached written") {
+    const fs::path out = fs::temp_directory_path() / "strand-e2e-sigint";
+    fs::remove_all(out);
+    // A run far too long to finish; interrupted once its first diagnostics row exists.
+    const std::string cmd =
+        std::string(STRAND_RUNNER) + " -q -m curvature2d --set time.t_end=1000 --set grid.N=512 -o " + out.string() +
+        " >/dev/null 2>&1 & pid=$!; " + "for i in $(seq 1 600); do [ -f " + (out / "diagnostics.csv").string() +
+        " ] && break; sleep 0.05; done; " + "sleep 0.2; kill -INT $pid; wait $pid";
+    const int status = std::system(("bash -c '" + cmd + "'").c_str());
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK(read(out / "run.json").find("\"status\": \"interrupted\"") != std::string::npos);
+    CHECK(lines(out / "diagnostics.csv").size() >= 3);  // header, t = 0, the state reached
+  }
+}
