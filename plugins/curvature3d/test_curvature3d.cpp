@@ -7,8 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
+#include "strand/record.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 
@@ -17,42 +16,14 @@ namespace {
 using namespace strand;
 constexpr double pi = std::numbers::pi;
 
-struct Series {
-  std::vector<double> t;
-  std::vector<std::vector<double>> rows;
-  std::vector<std::string> names;
-  RunResult result;
-  double at(double time, const std::string& name) const {
-    const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-    REQUIRE(col < names.size());
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (std::abs(t[i] - time) < 1e-9) return rows[i].at(col);
-    FAIL("no diagnostics row at t = " << time);
-    return 0.0;
-  }
-  double max_of(const std::string& name) const {
-    const auto col = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-    double m = 0.0;
-    for (const auto& r : rows) m = std::max(m, r.at(col));
-    return m;
-  }
-};
+Record run(std::string_view toml, const std::vector<std::string>& sets = {}) {
+  ModelPtr model = make_model(strand_plugin_entry());
+  return record(*model, toml, sets);
+}
 
-Series run(const std::string& toml, const std::vector<std::string>& sets = {}) {
-  std::unique_ptr<Model, void (*)(Model*)> model(strand_plugin_entry()->create(), strand_plugin_entry()->destroy);
-  Config config = Config::from_string(toml, "test.toml");
-  for (const auto& s : sets) config.set(s);
-  validated_spec(*model, config);
-  Simulation sim(*model, config);
-  Series s;
-  s.names = sim.diagnostic_names();
-  Observer obs;
-  obs.diagnostics = [&](double t, const State&, const std::vector<double>& d) {
-    s.t.push_back(t);
-    s.rows.push_back(d);
-  };
-  s.result = sim.run(obs);
-  return s;
+double max_of(const Record& r, std::string_view name) {
+  const std::vector<double> v = r.column(name);
+  return *std::max_element(v.begin(), v.end());
 }
 
 // A unit circle in the plane with normal (1, 2, 3)/sqrt(14): tilted out of every coordinate plane.
@@ -76,7 +47,7 @@ period = 6.283185307179586
 
 TEST_SUITE("curvature3d") {
   TEST_CASE("a tilted unit circle shrinks as r^2 = 1 - 2t (kappa-omega)") {
-    const Series s = run(tilted_circle);
+    const Record s = run(tilted_circle);
     REQUIRE(!s.result.blew_up);
     // L = 2 pi sqrt(1 - 2t): exact, independent of the code.
     for (double t : {0.05, 0.1, 0.15, 0.2, 0.25}) {
@@ -86,15 +57,15 @@ TEST_SUITE("curvature3d") {
     }
     // The closure residual here is the time-integration error of L kappa1 = 2 pi (L is stepped
     // by the explicit half of SBDF4, kappa1 by the implicit one): O(dt^4), ~7e-9 at dt = 0.001.
-    CHECK(s.max_of("closure") < 1e-9);
+    CHECK(max_of(s, "closure") < 1e-9);
     CHECK(std::abs(s.at(0.25, "writhe")) < 1e-12);
   }
 
   TEST_CASE("a tilted unit circle shrinks as r^2 = 1 - 2t (cartesian-rk4, frenet)") {
-    const Series c = run(tilted_circle, {"model.formulation=cartesian-rk4", "time.scheme=rk4", "time.dt=0.00025"});
+    const Record c = run(tilted_circle, {"model.formulation=cartesian-rk4", "time.scheme=rk4", "time.dt=0.00025"});
     REQUIRE(!c.result.blew_up);
     CHECK(std::abs(c.at(0.25, "L") - 2 * pi * std::sqrt(0.5)) < 1e-9);
-    const Series f = run(tilted_circle, {"model.formulation=frenet"});
+    const Record f = run(tilted_circle, {"model.formulation=frenet"});
     REQUIRE(!f.result.blew_up);
     CHECK(std::abs(f.at(0.25, "L") - 2 * pi * std::sqrt(0.5)) < 1e-9);
   }
@@ -107,8 +78,8 @@ TEST_SUITE("curvature3d") {
       extra.insert(extra.begin(), curve.begin(), curve.end());
       return extra;
     };
-    const Series k = run(tilted_circle, with({"time.dt=0.0001"}));
-    const Series c =
+    const Record k = run(tilted_circle, with({"time.dt=0.0001"}));
+    const Record c =
         run(tilted_circle, with({"model.formulation=cartesian-rk4", "time.scheme=rk4", "time.dt=0.00005"}));
     REQUIRE(!k.result.blew_up);
     REQUIRE(!c.result.blew_up);
