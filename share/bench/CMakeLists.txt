@@ -1,6 +1,7 @@
-add_executable(bench_curvature2d bench_curvature2d.cpp)
-target_link_libraries(bench_curvature2d PRIVATE strand_curvature2d_obj)
-add_executable(bench_vortex_sheet bench_vortex_sheet.cpp)
-target_link_libraries(bench_vortex_sheet PRIVATE strand_vortex_sheet_obj)
-add_executable(bench_curvature3d bench_curvature3d.cpp)
-target_link_libraries(bench_curvature3d PRIVATE strand_curvature3d_obj)
+# One benchmark per model; each prints figures (no timing assertions: the machines are shared).
+foreach(model curvature2d curvature3d vortex_sheet)
+  if(TARGET strand_${model}_obj)
+    add_executable(bench_${model} bench_${model}.cpp)
+    target_link_libraries(bench_${model} PRIVATE strand_${model}_obj)
+  endif()
+endforeach()

@@ -1,5 +1,6 @@
 // Per-step cost of curvature3d's kappa-omega formulation (SBDF4, the fig12 curve) at N = 256
-// and 1024, beside one FFT forward + inverse pair of the same size.
+// and 1024, beside one FFT forward + inverse pair of the same size, and the wall time of the
+// whole fig12 run (the model's default experiment, N = 256 to t = 1.4, with diagnostics).
 //   build/bin/bench_curvature3d
 #include <chrono>
 #include <cstdio>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "strand/plugin.hpp"
+#include "strand/record.hpp"
 #include "strand/simulation.hpp"
 #include "strand/stepper.hpp"
 
@@ -46,6 +48,13 @@ int main() {
     const double fft = seconds_since(t0) / pairs;
     std::printf("N = %5d: kappa-omega step %8.2f us, FFT pair %6.2f us, ratio %.1f\n", n, step * 1e6, fft * 1e6,
                 step / fft);
+  }
+  {
+    ModelPtr model = make_model(strand_plugin_entry());
+    const auto t0 = std::chrono::steady_clock::now();
+    const Record r = record(*model, strand_plugin_entry()->default_toml);
+    std::printf("fig12 whole run (default experiment): reached t = %g in %ld steps, wall %.3f s\n", r.result.t,
+                r.result.steps, seconds_since(t0));
   }
   return 0;
 }
