@@ -33,7 +33,7 @@ int main() {
   std::printf("%6s %16s %16s %10s\n", "N", "step [us]", "FFT pair [us]", "ratio");
   for (int n : {256, 1024}) {
     std::unique_ptr<strand::Model, void (*)(strand::Model*)> model(strand_plugin_entry()->create(),
-                                                                  strand_plugin_entry()->destroy);
+                                                                   strand_plugin_entry()->destroy);
     strand::Config config = strand::Config::from_string(
         "[grid]\nN = " + std::to_string(n) +
             "\n[time]\ndt = 1e-5\nt_end = 1.0\n[curve]\nx = \"-2*sin(2*pi*a)\"\ny = \"cos(2*pi*a)\"\n",

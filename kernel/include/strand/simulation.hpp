@@ -29,8 +29,8 @@ struct RunSettings {
 struct RunResult {
   bool blew_up = false;
   bool interrupted = false;  // stopped by Observer::stop_requested; the state reached is emitted
-  std::string message;  // why the run stopped early
-  double t = 0.0;       // time of the last good state
+  std::string message;       // why the run stopped early
+  double t = 0.0;            // time of the last good state
   long steps = 0;
   State last_good;
   double wall_seconds = 0.0;
