@@ -25,6 +25,11 @@ void FlowModel::declare(ConfigSpec& spec) const {
            "cartesian-rk4 only: the tangential velocity T of X_t = U n + T s; equal-arclength keeps the points at "
            "equal arclength (the kappa-L frame, eq. (30)), none is plain X_t = U n (points drift and cluster)")
       .one_of({"equal-arclength", "none"});
+  spec.add("model.reconstruction", ValueType::string, std::string("frenet"),
+           "kappa-L only: how the curve X is obtained; frenet integrates the Frenet equations from kappa, L and the "
+           "anchor (no time stepping of X), evolve makes x, y part of the state, advanced explicitly by X_t = U n + T "
+           "s and redistributed after every step by eq. (88) (the paper's Sec. 6.2 / 7.1)")
+      .one_of({"frenet", "evolve"});
 }
 
 void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
@@ -42,6 +47,15 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
                               cartesian_name));
     layout_ = std::make_shared<StateLayout>(StateLayout{{"x", "y"}, {}});
     equal_arclength_ = config.string("model.tangential") == "equal-arclength";
+  }
+  reconstruction_ = config.string("model.reconstruction") == "evolve" ? Reconstruction::evolve : Reconstruction::frenet;
+  if (formulation_ == Formulation::cartesian_rk4) {
+    if (reconstruction_ == Reconstruction::evolve)
+      config.fail("model.reconstruction",
+                  fmt::format("\"evolve\" applies to the kappa-L formulation; \"{}\" always evolves the points",
+                              cartesian_name));
+  } else if (reconstruction_ == Reconstruction::evolve) {
+    layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa", "x", "y"}, {"L"}});
   } else {
     layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
   }
@@ -55,15 +69,16 @@ std::vector<StiffBlock> FlowModel::stiff_blocks() const {
 State FlowModel::initial_state() {
   const EqualArclengthCurve c = equal_arclength(*curve_, grid_->size());
   State u(layout_, grid_->size());
-  if (formulation_ == Formulation::cartesian_rk4) {
+  if (points_in_state()) {
     const Eigen::MatrixXd p = periodic_part(c.points, shift_, grid_->period());
-    u.field(0) = p.row(0).transpose().array();
-    u.field(1) = p.row(1).transpose().array();
-    return u;
+    u.field(x_field()) = p.row(0).transpose().array();
+    u.field(x_field() + 1) = p.row(1).transpose().array();
+    if (formulation_ == Formulation::cartesian_rk4) return u;
   }
   const Intrinsic in = intrinsic(c);
   u.field(0) = in.kappa;
   u.scalar(0) = in.length;
+  if (reconstruction_ == Reconstruction::evolve) return u;
   u.scalar(1) = in.theta0;
   u.scalar(2) = in.anchor[0];
   u.scalar(3) = in.anchor[1];
@@ -85,11 +100,11 @@ Field FlowModel::velocity(const Field& kappa, double length, const Field* speed)
 }
 
 Eigen::MatrixXd FlowModel::points(const State& u) const {
-  if (formulation_ == Formulation::cartesian_rk4) {
+  if (points_in_state()) {
     Eigen::MatrixXd p(2, grid_->size());
     const Field alpha = grid_->nodes() / grid_->period();
-    p.row(0) = (u.field(0) + shift_[0] * alpha).matrix().transpose();
-    p.row(1) = (u.field(1) + shift_[1] * alpha).matrix().transpose();
+    p.row(0) = (u.field(x_field()) + shift_[0] * alpha).matrix().transpose();
+    p.row(1) = (u.field(x_field() + 1) + shift_[1] * alpha).matrix().transpose();
     return p;
   }
   return reconstruct(*grid_, u.field(0), u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_).points;
@@ -125,12 +140,38 @@ void FlowModel::rhs(double, const State& u, State& dudt) {
   }
   const Field kappa = u.field(0);
   const double length = u.scalar(0);
-  const Rates r = kappa_l_rates(*grid_, kappa, length, velocity(kappa, length, nullptr), u.scalar(1));
+  const Field un = velocity(kappa, length, nullptr);
+  if (reconstruction_ == Reconstruction::evolve) {
+    const Rates r = kappa_l_rates(*grid_, kappa, length, un, 0.0);
+    dudt.field(0) = r.kappa_t;
+    dudt.scalar(0) = r.length_t;
+    // X_t = U n + T s with s = X_a / |X_a|, n = (-s_y, s_x) from the evolved points themselves.
+    const Eigen::MatrixXd d1 = curve_derivative(*grid_, points(u), shift_, 1);
+    const Field xa = d1.row(0).transpose().array(), ya = d1.row(1).transpose().array();
+    const Field speed = (xa * xa + ya * ya).sqrt();
+    const Field xs = xa / speed, ys = ya / speed;
+    dudt.field(1) = -un * ys + r.tangential * xs;
+    dudt.field(2) = un * xs + r.tangential * ys;
+    return;
+  }
+  const Rates r = kappa_l_rates(*grid_, kappa, length, un, u.scalar(1));
   dudt.field(0) = r.kappa_t;
   dudt.scalar(0) = r.length_t;
   dudt.scalar(1) = r.theta0_t;
   dudt.scalar(2) = r.anchor_t[0];
   dudt.scalar(3) = r.anchor_t[1];
+}
+
+void FlowModel::project(State& u) {
+  if (reconstruction_ != Reconstruction::evolve) return;
+  // Eq. (88): X_a = (L / (P |Xbar_a|)) Xbar_a, integrated from the anchor Xbar(0). The
+  // antiderivative drops the mean of X_a, so X(P) - X(0) stays the shift (periodic part stored).
+  const Eigen::MatrixXd d1 = curve_derivative(*grid_, points(u), shift_, 1);
+  const Field xa = d1.row(0).transpose().array(), ya = d1.row(1).transpose().array();
+  const Field scale = (u.scalar(0) / grid_->period()) / (xa * xa + ya * ya).sqrt();
+  const double x0 = u.field(1)[0], y0 = u.field(2)[0];
+  u.field(1) = x0 + grid_->antiderivative(scale * xa);
+  u.field(2) = y0 + grid_->antiderivative(scale * ya);
 }
 
 void FlowModel::stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& a) const {
@@ -149,7 +190,7 @@ std::vector<double> FlowModel::diagnostics(double, const State& u) {
   Eigen::MatrixXd p;
   double length = 0.0, closure = 0.0;
   Field kappa;
-  if (formulation_ == Formulation::cartesian_rk4) {
+  if (points_in_state()) {
     const Cartesian c = cartesian(u);
     p = c.points;
     length = c.length;
@@ -158,6 +199,8 @@ std::vector<double> FlowModel::diagnostics(double, const State& u) {
     // \oint kappa ds = 2 pi w (w the winding number), by spectral quadrature.
     const double turning = grid_->period() * (c.kappa * c.speed).mean();
     closure = std::abs(turning - two_pi * std::round(turning / two_pi)) / two_pi;
+    if (reconstruction_ == Reconstruction::evolve)  // and whether (kappa, L) still close a curve
+      closure = std::max(closure, reconstruct(*grid_, u.field(0), u.scalar(0), 0.0, {0.0, 0.0}, shift_).closure);
   } else {
     kappa = u.field(0);
     length = u.scalar(0);
@@ -178,7 +221,7 @@ std::vector<CurveGeometry> FlowModel::geometry(const State& u) {
   CurveGeometry g;
   g.points = Eigen::Matrix3Xd::Zero(3, grid_->size());
   g.closed = closed();
-  if (formulation_ == Formulation::cartesian_rk4) {
+  if (points_in_state()) {
     const Cartesian c = cartesian(u);
     g.points.topRows(2) = c.points;
     Field theta(grid_->size());

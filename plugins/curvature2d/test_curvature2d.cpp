@@ -129,3 +129,39 @@ TEST_SUITE("curvature2d") {
     CHECK(times.back() == doctest::Approx(0.003));
   }
 }
+
+TEST_SUITE("curvature2d") {
+  // model.reconstruction = "evolve": x, y in the state, advanced explicitly by X_t = U n + T s
+  // and redistributed by eq. (88) after every step (paper Sec. 6.2); diagnostics from that X.
+  TEST_CASE("evolve reconstruction: the unit circle's L(0.25) = 2 pi sqrt(0.5) to 1e-9, kappa to 1e-8") {
+    const Record s = run(circle, {"model.reconstruction=evolve"});
+    REQUIRE_FALSE(s.result.blew_up);
+    const double exact = 2 * pi * std::sqrt(0.5);
+    CHECK(std::abs(s.at(0.25, "L") - exact) / exact < 1e-9);
+    CHECK(s.at(0.25, "kappa_max") == doctest::Approx(1 / std::sqrt(0.5)).epsilon(1e-8));
+    CHECK(s.at(0.25, "kappa_min") == doctest::Approx(1 / std::sqrt(0.5)).epsilon(1e-8));
+  }
+
+  TEST_CASE("evolve and frenet reconstructions agree on the X2 ellipse (N = 128, dt = 0.0025, t = 0.3)") {
+    // Measured: L agrees to 1e-16, the area to 2e-8 and kappa_max (the evolved X's own
+    // curvature against the kappa field) to 6.6e-4 absolute; both differences fall by 10-15x
+    // when dt halves (time-discretisation error of the explicitly advanced X).
+    const std::vector<std::string> common = {"grid.N=128", "time.t_end=0.3", "time.dt=0.0025", "output.every=0.1"};
+    std::vector<std::string> evolve = common;
+    evolve.emplace_back("model.reconstruction=evolve");
+    const Record e = run(ellipse, evolve), f = run(ellipse, common);
+    REQUIRE_FALSE(e.result.blew_up);
+    REQUIRE_FALSE(f.result.blew_up);
+    CHECK(std::abs(e.at(0.3, "L") - f.at(0.3, "L")) / f.at(0.3, "L") < 1e-12);
+    CHECK(std::abs(e.at(0.3, "area") - f.at(0.3, "area")) < 1e-7);
+    CHECK(std::abs(e.at(0.3, "kappa_max") - f.at(0.3, "kappa_max")) / f.at(0.3, "kappa_max") < 1e-3);
+    CHECK(std::abs(e.at(0.3, "kappa_min") - f.at(0.3, "kappa_min")) / f.at(0.3, "kappa_max") < 1e-3);
+    CHECK(e.at(0.3, "closure") < 1e-8);
+  }
+
+  TEST_CASE("evolve reconstruction is refused with the cartesian-rk4 formulation, naming the key") {
+    CHECK_THROWS_WITH_AS(
+        run(circle, {"model.formulation=cartesian-rk4", "time.scheme=rk4", "model.reconstruction=evolve"}),
+        doctest::Contains("model.reconstruction"), InputError);
+  }
+}

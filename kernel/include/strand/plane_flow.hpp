@@ -9,6 +9,18 @@
 //   which for U = kappa + (lower order) has the symbol -(2 pi k / L)^2 per mode k and is
 //   treated implicitly by the IMEX scheme. time.scheme = "rk4" is allowed knowingly: it
 //   integrates the same kappa-L system fully explicitly (stiff term included, dt ~ h^2).
+//   [model] reconstruction chooses how the curve X is obtained (paper Sec. 6.2):
+//   "frenet" (default): X is no part of the state; it is rebuilt from kappa, L and the anchor
+//     by integrating the Frenet equations (frame2d.hpp, reconstruct()). Nothing is advected.
+//   "evolve" (the paper's Sec. 6.2 / 7.1 reconstruction): fields kappa, x, y (x, y the periodic
+//     part of the points, X - shift alpha / P) and scalar L. X is evolved by
+//       X_t = U n + T s,  U from the kappa field, T from eq. (30), n, s from X's own spectral
+//     derivative, fully explicitly (x, y are in no stiff block: the IMEX scheme's explicit part
+//     advances them). After every step (project()) X is redistributed by eq. (88):
+//       X_a <- (L / (P |Xbar_a|)) Xbar_a, integrated spectrally from the anchor Xbar(0)
+//     (the mean of X_a dropped, so X(P) - X(0) is the shift). The diagnostics and geometry
+//     (L, kappa, area, ...) are those of the evolved X; its closure residual is the larger of
+//     X's turning residual and the Frenet closure of (kappa, L).
 //
 // "cartesian-rk4" (the explicit reference the paper compares against): fields x, y, the
 //   periodic part of the points (X - shift alpha / P), evolved directly by
@@ -39,6 +51,7 @@
 namespace strand::plane {
 
 enum class Formulation { kappa_l, cartesian_rk4 };
+enum class Reconstruction { frenet, evolve };
 
 class STRAND_API FlowModel : public Model {
  public:
@@ -58,6 +71,9 @@ class STRAND_API FlowModel : public Model {
   std::vector<CurveGeometry> geometry(const State& u) override;
 
   Formulation formulation() const { return formulation_; }
+  Reconstruction reconstruction() const { return reconstruction_; }
+  // Eq. (88) redistribution of the evolved points (reconstruction = "evolve"; else nothing).
+  void project(State& u) override;
   // The points (2 x N, shift included) of the curve a state describes, either formulation.
   Eigen::MatrixXd points(const State& u) const;
 
@@ -81,6 +97,12 @@ class STRAND_API FlowModel : public Model {
   std::shared_ptr<const StateLayout> layout_ =
       std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
   Formulation formulation_ = Formulation::kappa_l;
+  Reconstruction reconstruction_ = Reconstruction::frenet;
+  // Fields x, y hold the points (cartesian-rk4, or kappa-L with reconstruction = "evolve").
+  bool points_in_state() const {
+    return formulation_ == Formulation::cartesian_rk4 || reconstruction_ == Reconstruction::evolve;
+  }
+  int x_field() const { return formulation_ == Formulation::cartesian_rk4 ? 0 : 1; }
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
