@@ -18,6 +18,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "progress.hpp"
 #include "scan_dt.hpp"
@@ -62,7 +63,7 @@ std::string timestamp() {
 }
 
 struct Options {
-  std::string model, config, output;
+  std::string model, config, output, restart;
   std::vector<std::string> sets;
   bool list = false, print_config = false, quiet = false;
 };
@@ -86,9 +87,29 @@ int list_models(const strand::PluginLoader& loader) {
   return ok;
 }
 
-int run(const Options& opt) {
+int run(Options opt) {
   const strand::PluginLoader loader;
   if (opt.list) return list_models(loader);
+  std::optional<strand::Checkpoint> checkpoint;
+  if (!opt.restart.empty()) {
+    // A restart continues the folder's run with its own resolved config; only the end time
+    // may change (anything else would not continue the same computation).
+    if (!opt.config.empty()) throw strand::InputError("--restart uses the run's own config.toml; drop --config");
+    std::string saved_model;
+    checkpoint = strand::read_checkpoint(std::filesystem::path(opt.restart) / "checkpoint.bin", saved_model);
+    if (!opt.model.empty() && opt.model != saved_model)
+      throw strand::InputError(
+          fmt::format("--restart {}: the run is of model '{}', not '{}'", opt.restart, saved_model, opt.model));
+    for (const auto& s : opt.sets)
+      if (!s.starts_with("time.t_end"))
+        throw strand::InputError(
+            fmt::format("--restart: --set {} would change the computation; only time.t_end may "
+                        "change",
+                        s));
+    opt.model = saved_model;
+    opt.config = (std::filesystem::path(opt.restart) / "config.toml").string();
+    opt.output = opt.restart;
+  }
   if (opt.model.empty())
     throw strand::InputError(fmt::format("--model is required (available: {})", fmt::join(loader.available(), ", ")));
 
@@ -118,6 +139,7 @@ int run(const Options& opt) {
   folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
                       config.to_toml(&spec));
   folder.set_diagnostic_names(sim.diagnostic_names());
+  if (checkpoint) folder.resume(checkpoint->t);
   if (!opt.quiet)
     spdlog::info("{}: N = {}, dt = {:g}, t_end = {:g}, scheme {}; writing {}", opt.model, rs.n, rs.dt, rs.t_end,
                  rs.scheme, out_dir.string());
@@ -128,9 +150,10 @@ int run(const Options& opt) {
   obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
   obs.progress = [&](double t, long step, long total) { progress.update(t, step, total); };
   obs.stop_requested = [] { return stop_signal != 0; };
+  obs.checkpoint = [&](const strand::Checkpoint& c) { write_checkpoint(out_dir / "checkpoint.bin", opt.model, c); };
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
-  const strand::RunResult result = sim.run(obs);
+  const strand::RunResult result = checkpoint ? sim.resume(*checkpoint, obs) : sim.run(obs);
   progress.finish();
 
   folder.write_run_json(fmt::format(
@@ -168,6 +191,9 @@ int main(int argc, char** argv) {
   app.add_option("--config,-c", opt.config, "TOML configuration (default: the model's embedded experiment)");
   app.add_option("--output,-o", opt.output, "output folder (default: runs/<model>-<time>)");
   app.add_option("--set,-s", opt.sets, "override a config value, section.key=value in TOML syntax (repeatable)");
+  app.add_option("--restart", opt.restart,
+                 "continue the run in this output folder from its checkpoint (bit for bit; --set time.t_end=... "
+                 "may extend it)");
   app.add_flag("--list-models", opt.list, "list the models that can be loaded");
   app.add_flag("--print-config", opt.print_config, "print the model's default configuration, documented");
   app.add_flag("--quiet,-q", opt.quiet, "no progress or log lines");

@@ -128,3 +128,20 @@ TEST_SUITE("runner") {
     CHECK(lines(out / "diagnostics.csv").size() >= 3);  // header, t = 0, the state reached
   }
 }
+
+TEST_SUITE("runner") {
+  TEST_CASE(
+      "a run stopped at t = 0.04 and restarted from its checkpoint ends identical to the bit to one never stopped") {
+    const fs::path whole = fs::temp_directory_path() / "strand-e2e-whole",
+                   parts = fs::temp_directory_path() / "strand-e2e-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    // SBDF4 with a 4-level history: the checkpoint must carry the history, not just the state.
+    REQUIRE(run("-m curvature2d --set time.t_end=0.08 -o " + whole.string()) == 0);
+    REQUIRE(run("-m curvature2d --set time.t_end=0.04 -o " + parts.string()) == 0);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.08") == 0);
+    CHECK(read(whole / "diagnostics.csv") == read(parts / "diagnostics.csv"));
+    CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
+    CHECK(read(whole / "snapshots" / "snap_000016.csv") == read(parts / "snapshots" / "snap_000016.csv"));
+    CHECK(run("--restart " + parts.string() + " --set grid.N=64") == 2);  // only t_end may change
+  }
+}

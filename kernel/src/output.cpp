@@ -111,4 +111,25 @@ void OutputFolder::write_snapshot(double t, const std::vector<CurveGeometry>& cu
   write_atomically(dir_ / "snapshots.pvd", pvd);
 }
 
+void OutputFolder::resume(double t) {
+  auto keep = [&](double time) { return time <= t * (1 + 1e-12) + 1e-300; };
+  std::ifstream csv(dir_ / "diagnostics.csv");
+  std::string line;
+  if (!std::getline(csv, line)) throw std::runtime_error(fmt::format("{}: no diagnostics.csv", dir_.string()));
+  csv_ = line + '\n';
+  while (std::getline(csv, line))
+    if (!line.empty() && keep(std::stod(line))) csv_ += line + '\n';
+  write_atomically(dir_ / "diagnostics.csv", csv_);
+  std::ifstream pvd(dir_ / "snapshots.pvd");
+  snapshots_.clear();
+  const std::string ts = "timestep=\"", file = "file=\"snapshots/";
+  while (std::getline(pvd, line)) {
+    const auto a = line.find(ts), b = line.find(file);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    const double time = std::stod(line.substr(a + ts.size()));
+    const std::string name = line.substr(b + file.size(), line.find(".vtp", b) - b - file.size());
+    if (keep(time)) snapshots_.emplace_back(time, name);
+  }
+}
+
 }  // namespace strand

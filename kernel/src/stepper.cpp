@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <Eigen/LU>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 
 namespace strand {
@@ -26,6 +28,58 @@ Stepper::Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& schem
 Stepper::~Stepper() = default;
 
 void Stepper::reset() { history_.clear(); }
+
+namespace {
+template <class Array>
+void put(std::string& out, const Array& a) {
+  const auto n = static_cast<std::uint64_t>(a.size());
+  out.append(reinterpret_cast<const char*>(&n), sizeof n);
+  out.append(reinterpret_cast<const char*>(a.data()), sizeof(typename Array::Scalar) * a.size());
+}
+template <class Array>
+void get(const std::string& in, std::size_t& pos, Array& a) {
+  std::uint64_t n = 0;
+  if (pos + sizeof n > in.size()) throw std::runtime_error("checkpoint: truncated stepper history");
+  std::memcpy(&n, in.data() + pos, sizeof n);
+  pos += sizeof n;
+  const std::size_t bytes = sizeof(typename Array::Scalar) * n;
+  if (pos + bytes > in.size()) throw std::runtime_error("checkpoint: truncated stepper history");
+  a.resize(static_cast<Eigen::Index>(n));
+  std::memcpy(static_cast<void*>(a.data()), in.data() + pos, bytes);
+  pos += bytes;
+}
+}  // namespace
+
+std::string Stepper::save_history() const {
+  std::string out;
+  const auto levels = static_cast<std::uint64_t>(history_.size());
+  out.append(reinterpret_cast<const char*>(&levels), sizeof levels);
+  for (const Level& lv : history_) {
+    put(out, lv.u_hat);
+    put(out, lv.f_hat);
+    put(out, lv.g_hat);
+    put(out, lv.scalars);
+    put(out, lv.scalar_rates);
+  }
+  return out;
+}
+
+void Stepper::load_history(const std::string& bytes) {
+  std::uint64_t levels = 0;
+  if (bytes.size() < sizeof levels) throw std::runtime_error("checkpoint: truncated stepper history");
+  std::memcpy(&levels, bytes.data(), sizeof levels);
+  std::size_t pos = sizeof levels;
+  history_.clear();
+  for (std::uint64_t i = 0; i < levels; ++i) {
+    Level lv;
+    get(bytes, pos, lv.u_hat);
+    get(bytes, pos, lv.f_hat);
+    get(bytes, pos, lv.g_hat);
+    get(bytes, pos, lv.scalars);
+    get(bytes, pos, lv.scalar_rates);
+    history_.push_back(std::move(lv));
+  }
+}
 
 void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
   const int m = grid_.modes();

@@ -24,6 +24,9 @@ class STRAND_API OutputFolder {
   void set_diagnostic_names(std::vector<std::string> names);
   void add_diagnostics(double t, const std::vector<double>& values);  // rewrites the csv
   void write_snapshot(double t, const std::vector<CurveGeometry>& curves);
+  // Continues the folder of a run restarted at time t: keeps diagnostics rows and snapshots up
+  // to t (those after it belong to the part of the run that is being redone).
+  void resume(double t);
 
  private:
   std::filesystem::path dir_;

@@ -4,6 +4,8 @@
 // breakdown) that stops the run with a message and keeps the last good state.
 #pragma once
 
+#include <chrono>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -14,6 +16,7 @@
 #include "strand/model.hpp"
 #include "strand/spectral.hpp"
 #include "strand/state.hpp"
+#include "strand/stepper.hpp"
 
 namespace strand {
 
@@ -36,6 +39,21 @@ struct RunResult {
   double wall_seconds = 0.0;
 };
 
+// Everything a run needs to continue bit for bit: the step count from t = 0, the state, the
+// scheme's history and the blow-up baselines of the original start.
+struct Checkpoint {
+  long step = 0;
+  double t = 0.0;
+  double initial_closure = 0.0, initial_tail = 0.0;
+  Eigen::ArrayXd state;
+  std::string history;  // Stepper::save_history()
+};
+// A checkpoint file (binary, with the model's name); reading a missing or foreign file is an
+// InputError.
+STRAND_API void write_checkpoint(const std::filesystem::path& path, const std::string& model,
+                                 const Checkpoint& checkpoint);
+STRAND_API Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model);
+
 // Hooks for output and progress; all optional.
 struct Observer {
   std::function<void(double t, const State& u, const std::vector<double>& diagnostics)> diagnostics;
@@ -43,6 +61,8 @@ struct Observer {
   std::function<void(double t, long step, long total)> progress;
   // Polled after every step (e.g. a SIGINT flag): true stops the run cleanly.
   std::function<bool()> stop_requested;
+  // Called at t = 0, at every output time and on a stop request.
+  std::function<void(const Checkpoint&)> checkpoint;
 };
 
 class STRAND_API Simulation {
@@ -59,9 +79,14 @@ class STRAND_API Simulation {
   // Continues from a given state at time t0 (e.g. the last good state of an earlier run) up to
   // time.t_end, with the configured dt; blow-up limits are measured from this state.
   RunResult run(const State& initial, double t0, const Observer& observer = {});
+  // Continues a run from its checkpoint up to time.t_end (which may have been extended); the
+  // result is the same, to the bit, as the run that was never stopped.
+  RunResult resume(const Checkpoint& checkpoint, const Observer& observer = {});
 
  private:
   std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail) const;
+  RunResult advance(State u, double t0, long first_step, Stepper& stepper, const Observer& observer,
+                    std::chrono::steady_clock::time_point start);
   Model& model_;
   RunSettings settings_;
   std::unique_ptr<SpectralGrid> grid_;

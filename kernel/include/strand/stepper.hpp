@@ -12,6 +12,7 @@
 
 #include <deque>
 #include <memory>
+#include <string>
 
 #include "strand/api.hpp"
 #include "strand/model.hpp"
@@ -30,6 +31,9 @@ class STRAND_API Stepper {
   void step(State& u, double t);
   // Forgets the history (the next steps are start-up steps again).
   void reset();
+  // The history as bytes, and back (for checkpoints: a restored stepper continues bit for bit).
+  std::string save_history() const;
+  void load_history(const std::string& bytes);
   double dt() const { return dt_; }
   const ImexScheme& scheme() const { return scheme_; }
   // Largest spectral-tail fraction over the fields of the last state produced.
