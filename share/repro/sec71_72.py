@@ -1,8 +1,9 @@
 """§7.1-7.2: plane curves under U = kappa and U = kappa - <kappa> (curvature2d, area_preserving2d).
 
-Runs fig01, fig04, fig06, fig07, fig08, the three ellipse max-stable-dt tables for both the
-kappa-L method (sbdf4) and the Cartesian explicit reference (cartesian-rk4), and the max stable
-dt against time of Figs. 2 and 5; see share/reproduce.py for the module interface.
+Runs fig01, fig04, fig06, fig07, fig08, the three ellipse max-stable-dt tables for the kappa-L
+method (sbdf4) with both reconstructions of X (frenet; the paper's evolve + eq. (88)) and the
+Cartesian explicit reference (cartesian-rk4), the evolve reconstruction unfiltered, and the max
+stable dt against time of Figs. 2 and 5; see share/reproduce.py for the module interface.
 """
 import csv
 import math
@@ -21,6 +22,15 @@ SCALE = {"x1": 2.0, "x2": 1.0, "x3": 0.5}
 NS = [128, 256, 512]
 LAW = {"curvature2d": "U = κ", "area_preserving2d": "U = κ − ⟨κ⟩"}
 CARTESIAN = ["model.formulation=cartesian-rk4", "time.scheme=rk4", "filter.kind=exponential"]
+# The paper's reconstruction (§6.2, §7.1): X evolved explicitly by X_t = κn + Ts, redistributed by eq. (88).
+# Unfiltered it has a semi-discrete high-mode instability (measured in evolve_unfiltered()), so the
+# tables use the exponential filter with it.
+EVOLVE = ["model.reconstruction=evolve", "filter.kind=exponential"]
+LOOSE = ["--tolerance", "0.1"]  # criterion 2 relaxed to 10 %: (nearly) the boundedness limit alone
+
+
+def in_band(r):
+    return r is not None and 1.6 <= r <= 2.5
 
 
 def diagnostics(folder):
@@ -122,14 +132,21 @@ def tables(ctx):
            "(see share/configs/table_x*.toml). κ–L: sbdf4, reference the same at dt/8. Cartesian: cartesian-rk4 with "
            "the equal-arclength tangential velocity and the exponential filter (without it the Cartesian points develop "
            "a grid-scale instability near t ≈ 0.5 at N = 128 for every dt), reference the κ–L run at a small dt.\n"]
-    kl, ca = {}, {}
+    kl, ca, ev, kl_loose, ev_loose = {}, {}, {}, {}, {}
     for tab in ("x1", "x2", "x3"):
         cfg = ctx.config(f"table_{tab}.toml")
         for model in ("curvature2d", "area_preserving2d"):
             paper = PAPER[(tab, model)]
             for i, n in enumerate(NS):
-                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl", [f"grid.N={n}", f"time.dt={paper[i] / 4}"])
+                base = [f"grid.N={n}", f"time.dt={paper[i] / 4}"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl", base)
                 kl[(tab, model, n)] = j and j["dt_max"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_ev", base + EVOLVE)
+                ev[(tab, model, n)] = j and j["dt_max"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl_loose", base, LOOSE)
+                kl_loose[(tab, model, n)] = j and j["dt_max"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_ev_loose", base + EVOLVE, LOOSE)
+                ev_loose[(tab, model, n)] = j and j["dt_max"]
             guess = 1e-4 * SCALE[tab] ** 2
             for n in NS:
                 if n == 512 and (ctx.quick and not (tab == "x2" and model == "curvature2d")):
@@ -141,26 +158,52 @@ def tables(ctx):
                 ca[(tab, model, n)] = j and j["dt_max"]
                 if j:
                     guess = j["dt_max"] / 4
+    out.append("Columns: **frenet** = strand's κ–L method with X rebuilt from (κ, L, θ0, anchor) by the Frenet "
+               "equations (no filter, as configured); **evolve** = the paper's reconstruction, X evolved explicitly by "
+               "X_t = κn + Ts and redistributed by eq. (88) (`model.reconstruction=evolve`, exponential filter); "
+               "both sbdf4 with the same κ, L equations, tolerance 10⁻³. \"×paper\" is the ratio to the paper's value.\n")
+    ratios = {"frenet": [], "evolve": [], "evolve_loose": [], "frenet_loose": []}
+    within2 = {"frenet": [0, 0], "evolve": [0, 0]}
     for tab in ("x1", "x2", "x3"):
         out.append(f"**{tab.upper()}**\n")
-        out.append("| N | paper U = κ | κ–L U = κ | ratio to paper | Cartesian U = κ | paper U = κ − ⟨κ⟩ | κ–L U = κ − ⟨κ⟩ | ratio to paper | Cartesian U = κ − ⟨κ⟩ |")
-        out.append("|---|---|---|---|---|---|---|---|---|")
-        for i, n in enumerate(NS):
-            row = [str(n)]
-            for model in ("curvature2d", "area_preserving2d"):
-                p, v, c = PAPER[(tab, model)][i], kl[(tab, model, n)], ca[(tab, model, n)]
-                row += [f"{p:g}", fmt(v), fmt(v / p) if v else "—", fmt(c)]
-            out.append("| " + " | ".join(row) + " |")
-        out.append("\nRatios Δt(N)/Δt(2N):\n")
-        out.append("| law | N | paper | κ–L | Cartesian |\n|---|---|---|---|---|")
+        out.append("| law | N | paper | frenet | ×paper | evolve | ×paper | Cartesian rk4 |")
+        out.append("|---|---|---|---|---|---|---|---|")
+        for model in ("curvature2d", "area_preserving2d"):
+            for i, n in enumerate(NS):
+                p, v, e, c = PAPER[(tab, model)][i], kl[(tab, model, n)], ev[(tab, model, n)], ca[(tab, model, n)]
+                for key, val in (("frenet", v), ("evolve", e)):
+                    if val:
+                        within2[key][1] += 1
+                        within2[key][0] += 0.5 <= val / p <= 2.0
+                out.append(f"| {LAW[model]} | {n} | {p:g} | {fmt(v)} | {fmt(v / p) if v else '—'} | {fmt(e)} "
+                           f"| {fmt(e / p) if e else '—'} | {fmt(c)} |")
+        out.append("\nRatios Δt(N)/Δt(2N) (Δt ∝ h gives 2; the band 1.6–2.5 counts as h-scaling). "
+                   "\"loose\": the same scan with tolerance 0.1 instead of 10⁻³, i.e. (nearly) the boundedness limit alone:\n")
+        out.append("| law | N | paper | frenet | evolve | frenet loose | evolve loose | Cartesian |\n|---|---|---|---|---|---|---|---|")
         for model in ("curvature2d", "area_preserving2d"):
             for i in range(2):
                 n, m = NS[i], NS[i + 1]
                 p = PAPER[(tab, model)][i] / PAPER[(tab, model)][i + 1]
-                a, b = kl[(tab, model, n)], kl[(tab, model, m)]
-                c, e = ca[(tab, model, n)], ca[(tab, model, m)]
-                out.append(f"| {LAW[model]} | {n}/{m} | {p:.3g} | {fmt(a / b) if a and b else '—'} | {fmt(c / e) if c and e else '—'} |")
+                cells = []
+                for key, d in (("frenet", kl), ("evolve", ev), ("frenet_loose", kl_loose), ("evolve_loose", ev_loose),
+                               (None, ca)):
+                    a, b = d[(tab, model, n)], d[(tab, model, m)]
+                    r = a / b if a and b else None
+                    if key:
+                        ratios[key].append(r)
+                    cells.append(fmt(r))
+                out.append(f"| {LAW[model]} | {n}/{m} | {p:.3g} | " + " | ".join(cells) + " |")
         out.append("")
+    out.append("**Summary (computed from the tables above)**\n")
+    for key, label in (("frenet", "frenet"), ("evolve", "evolve"), ("frenet_loose", "frenet, tolerance 0.1"),
+                       ("evolve_loose", "evolve, tolerance 0.1")):
+        rs = [r for r in ratios[key] if r is not None]
+        out.append(f"- {label}: {sum(in_band(r) for r in rs)} of {len(rs)} ratios Δt(N)/Δt(2N) in 1.6–2.5 "
+                   f"(range {min(rs):.3g}–{max(rs):.3g})" if rs else f"- {label}: no ratios")
+    for key in ("frenet", "evolve"):
+        a, b = within2[key]
+        out.append(f"- {key}: {a} of {b} cells within a factor 2 of the paper's")
+    out.append("")
     out.append("**κ–L / Cartesian step ratio at N = 512**\n")
     out.append("| curve | law | κ–L dt_max | Cartesian dt_max | ratio |\n|---|---|---|---|---|")
     for tab in ("x1", "x2", "x3"):
@@ -172,9 +215,43 @@ def tables(ctx):
     return "\n".join(out)
 
 
+def evolve_unfiltered(ctx):
+    out = ["### The evolve reconstruction without a filter\n",
+           "X2 under U = κ, `model.reconstruction=evolve`, `filter.kind=none`, to t = 0.9 at two step sizes; "
+           "the time at which the driver stops the run (closure residual or spectral tail limit):\n",
+           "| N | dt | t reached | exit | driver's message |", "|---|---|---|---|---|"]
+    reached = {}
+    for n in NS:
+        for dt in (0.00125, 0.0003125):
+            code, folder = ctx.run("curvature2d", ctx.config("table_x2.toml"), f"evolve_nofilter_{n}_{dt}",
+                                   [f"grid.N={n}", f"time.dt={dt}", "model.reconstruction=evolve", "filter.kind=none",
+                                    "output.every=0.01"])
+            d = diagnostics(folder)
+            reached[(n, dt)] = d["t"][-1]
+            msg = ""
+            rj = os.path.join(folder, "run.json")
+            if os.path.exists(rj):
+                import json
+                with open(rj) as f:
+                    msg = str(json.load(f).get("message", ""))[:110]
+            out.append(f"| {n} | {dt:g} | {d['t'][-1]:.4g} | {code} | {msg} |")
+    same = all(abs(reached[(n, 0.00125)] - reached[(n, 0.0003125)]) <= 0.02 for n in NS)
+    out.append(f"\nThe blow-up time {'does not depend' if same else 'depends'} on dt (to 0.02) and "
+               f"{'falls' if reached[(512, 0.0003125)] < reached[(128, 0.0003125)] else 'does not fall'} with N: a "
+               "semi-discrete instability of the explicitly advected X (a grid-scale mode near k ≈ 0.94 N/2 grows), "
+               "not a time-step limit. X_t = κn + Ts advects X with the tangential velocity T and has no diffusion; the "
+               "unsmoothed Fourier method for such variable-coefficient advection is not stable in general "
+               "(cf. Goodman, Hou & Tadmor 1994). The paper does not mention a filter; the tables therefore use "
+               "strand's exponential filter with the evolve reconstruction.\n")
+    return "\n".join(out)
+
+
 def dt_vs_time(ctx):
     out = ["### Max stable Δt against time (paper Figs. 2 and 5)\n",
-           "Each point: run at the config's dt to t0, then scan-dt of the continuation from t0 to t0 + 0.01.\n"]
+           "Each point: run at the config's dt to t0, then scan-dt of the continuation from t0 to t0 + w. The "
+           "window starts at w = 0.02 and doubles (up to 0.32) while the largest stable step is a single step "
+           "spanning it (then the window, not stability, bounded the answer; the earlier fixed 0.01 did so from "
+           "t0 = 0.02 on). Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -182,15 +259,25 @@ def dt_vs_time(ctx):
     fig, ax = plt.subplots(figsize=(6, 4))
     for name in ("fig01", "fig04"):
         pts = []
+        out.append(f"**{name}**\n\n| t0 | window w | max stable Δt | steps in the window |\n|---|---|---|---|")
         for t0 in t0s:
             extra = ["--t0", str(t0)] if t0 > 0 else []
-            j = ctx.scan("curvature2d", ctx.config(name + ".toml"), f"dtt_{name}_{t0}", [f"time.t_end={t0 + 0.01}"], extra)
-            pts.append((t0, j and j["dt_max"]))
-        out.append(f"**{name}**: " + ", ".join(f"t0 = {t:g}: {fmt(v)}" for t, v in pts) + "\n")
+            w, j = 0.02, None
+            while True:
+                j = ctx.scan("curvature2d", ctx.config(name + ".toml"), f"dtt_{name}_{t0}_{w}",
+                             [f"time.t_end={t0 + w}"], extra)
+                if not (j and j["dt_unstable"] is None and w < 0.32):
+                    break
+                w *= 2
+            v = j and j["dt_max"]
+            note = "≥ (single step)" if j and j["dt_unstable"] is None else ""
+            out.append(f"| {t0:g} | {w:g} | {fmt(v)} {note} | {round(w / v) if v else '—'} |")
+            pts.append((t0, v))
+        out.append("")
         ok = [(t, v) for t, v in pts if v]
         ax.semilogy([t for t, _ in ok], [v for _, v in ok], "o-", label=name)
     ax.set_xlabel("t0")
-    ax.set_ylabel("max stable dt (window 0.01)")
+    ax.set_ylabel("max stable dt")
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(ctx.report_dir, "dt_vs_time.png"), dpi=110)
@@ -201,4 +288,4 @@ def dt_vs_time(ctx):
 
 def markdown(ctx):
     figs, res = figures(ctx)
-    return "\n".join([figs, initial_kappa(ctx, res), dt_vs_time(ctx), tables(ctx)])
+    return "\n".join([figs, initial_kappa(ctx, res), dt_vs_time(ctx), tables(ctx), evolve_unfiltered(ctx)])
