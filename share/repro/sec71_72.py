@@ -249,9 +249,9 @@ def evolve_unfiltered(ctx):
 def dt_vs_time(ctx):
     out = ["### Max stable Δt against time (paper Figs. 2 and 5)\n",
            "Each point: run at the config's dt to t0, then scan-dt of the continuation from t0 to t0 + w. The "
-           "window starts at w = 0.02 and doubles (up to 0.32) while the largest stable step is a single step "
-           "spanning it (then the window, not stability, bounded the answer; the earlier fixed 0.01 did so from "
-           "t0 = 0.02 on). Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
+           "window starts at w = 0.02 and doubles (up to 0.32) while the largest stable step spans it in fewer than "
+           "10 steps (then the window, not stability, may bound the answer; the earlier fixed 0.01 was a single "
+           "step from t0 = 0.02 on). Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -266,7 +266,7 @@ def dt_vs_time(ctx):
             while True:
                 j = ctx.scan("curvature2d", ctx.config(name + ".toml"), f"dtt_{name}_{t0}_{w}",
                              [f"time.t_end={t0 + w}"], extra)
-                if not (j and j["dt_unstable"] is None and w < 0.32):
+                if not (j and (j["dt_unstable"] is None or w / j["dt_max"] < 10) and w < 0.32):
                     break
                 w *= 2
             v = j and j["dt_max"]
