@@ -15,7 +15,7 @@
 #include "strand/config.hpp"
 #include "strand/error.hpp"
 #include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
+#include "strand/record.hpp"
 
 extern const char strand_area_preserving2d_default_toml[];
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
@@ -24,40 +24,14 @@ using namespace strand;
 
 namespace {
 
-struct Series {
-  std::vector<std::string> names;
-  std::vector<double> t;
-  std::vector<std::vector<double>> rows;
-  RunResult result;
-  std::vector<double> column(const std::string& name) const {
-    const auto i = static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-    std::vector<double> out;
-    for (const auto& r : rows) out.push_back(r.at(i));
-    return out;
-  }
-};
-
-Series run(const std::vector<std::string>& sets) {
-  const strand_plugin_descriptor* d = strand_plugin_entry();
-  std::unique_ptr<Model, void (*)(Model*)> model(d->create(), d->destroy);
-  Config config = Config::from_string(strand_area_preserving2d_default_toml, "default.toml");
-  for (const auto& s : sets) config.set(s);
-  validated_spec(*model, config);
-  Simulation sim(*model, config);
-  Series s;
-  s.names = sim.diagnostic_names();
-  Observer obs;
-  obs.diagnostics = [&](double t, const State&, const std::vector<double>& row) {
-    s.t.push_back(t);
-    s.rows.push_back(row);
-  };
-  s.result = sim.run(obs);
-  return s;
+Record run(const std::vector<std::string>& sets) {
+  ModelPtr model = make_model(strand_plugin_entry());
+  return record(*model, strand_area_preserving2d_default_toml, sets);
 }
 
 // The area's drift in the kappa-L method is the time scheme's truncation error (A_t = 0 holds
 // for any kappa field at equal arclength; only the discrete time step breaks it).
-double area_drift(const Series& s) {
+double area_drift(const Record& s) {
   const double a0 = 2.0 * std::numbers::pi;  // the ellipse with semi-axes 2 and 1
   double worst = 0.0;
   for (double a : s.column("area")) worst = std::max(worst, std::abs(a - a0) / a0);
@@ -68,7 +42,7 @@ double area_drift(const Series& s) {
 
 TEST_SUITE("area_preserving2d") {
   TEST_CASE("fig07 ellipse, kappa-L at the paper's dt = 0.005: L decreasing, 4 pi A / L^2 rising to 1") {
-    const Series s = run({"output.every=0.05"});  // the default config: N = 256, dt = 0.005, sbdf4, t = 0 .. 2
+    const Record s = run({"output.every=0.05"});  // the default config: N = 256, dt = 0.005, sbdf4, t = 0 .. 2
     REQUIRE_FALSE(s.result.blew_up);
     REQUIRE(s.t.back() == doctest::Approx(2.0));
     const auto length = s.column("L"), ratio = s.column("isoperimetric");
@@ -88,7 +62,7 @@ TEST_SUITE("area_preserving2d") {
 
   TEST_CASE("fig07 ellipse, kappa-L: the area drift converges at 4th order and is below 1e-9 at dt = 0.000625") {
     const double e1 = area_drift(run({"time.dt=0.00125", "output.every=0.05"}));
-    const Series fine = run({"time.dt=0.000625", "output.every=0.05"});
+    const Record fine = run({"time.dt=0.000625", "output.every=0.05"});
     REQUIRE_FALSE(fine.result.blew_up);
     REQUIRE(fine.t.back() == doctest::Approx(2.0));
     const double e2 = area_drift(fine);
@@ -101,9 +75,9 @@ TEST_SUITE("area_preserving2d") {
   TEST_CASE("cartesian-rk4 keeps the area (arclength-weighted <kappa>) and agrees with kappa-L") {
     // The points are not at equal arclength once they move, so a plain mean over alpha for
     // <kappa> would change the area at O(1); the arclength-weighted mean keeps it to rk4's error.
-    const Series c = run({"model.formulation=\"cartesian-rk4\"", "time.scheme=\"rk4\"", "time.dt=2e-4",
+    const Record c = run({"model.formulation=\"cartesian-rk4\"", "time.scheme=\"rk4\"", "time.dt=2e-4",
                           "time.t_end=0.5", "output.every=0.25", "grid.N=64"});
-    const Series k = run({"time.dt=1e-3", "time.t_end=0.5", "output.every=0.25", "grid.N=64"});
+    const Record k = run({"time.dt=1e-3", "time.t_end=0.5", "output.every=0.25", "grid.N=64"});
     REQUIRE_FALSE(c.result.blew_up);
     REQUIRE_FALSE(k.result.blew_up);
     const auto ca = c.column("area"), cl = c.column("L"), kl = k.column("L"), kk = k.column("kappa_max"),
