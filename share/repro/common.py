@@ -12,3 +12,18 @@ def git_head():
                               check=True).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return "?"
+
+
+def runner_env():
+    """The environment for runner subprocesses: one OpenMP thread unless the caller chose."""
+    env = dict(os.environ)
+    env.setdefault("OMP_NUM_THREADS", "1")
+    return env
+
+
+def read_csv(path):
+    """A numeric CSV with a header row (diagnostics.csv, snapshot CSVs) as a list of dicts."""
+    with open(path) as f:
+        lines = [ln.strip() for ln in f if ln.strip()]
+    keys = lines[0].split(",")
+    return [dict(zip(keys, (float(v) for v in ln.split(",")))) for ln in lines[1:]]

@@ -34,7 +34,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import git_head  # noqa: E402
+from common import git_head, read_csv, runner_env  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(REPO, "share", "configs", "fig09.toml")
@@ -51,19 +51,6 @@ def _compare_module():
     return mod
 
 
-def _env():
-    env = dict(os.environ)
-    env.setdefault("OMP_NUM_THREADS", "1")
-    return env
-
-
-def _read_csv(path):
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip()]
-    keys = lines[0].split(",")
-    return [dict(zip(keys, (float(v) for v in ln.split(",")))) for ln in lines[1:]]
-
-
 def _run(runner, name, sets):
     """Run fig09 with overrides into RUNS/name; returns run.json plus the diagnostics rows."""
     out = os.path.join(RUNS, name)
@@ -71,7 +58,7 @@ def _run(runner, name, sets):
     cmd = [runner, "--model", "vortex_sheet", "--config", CONFIG, "--output", out, "--quiet"]
     for s in sets:
         cmd += ["--set", s]
-    p = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    p = subprocess.run(cmd, env=runner_env(), capture_output=True, text=True)
     if p.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
     with open(os.path.join(out, "run.json")) as f:
@@ -79,7 +66,7 @@ def _run(runner, name, sets):
     info["dir"] = out
     info["rc"] = p.returncode
     info["sets"] = sets
-    info["diag"] = _read_csv(os.path.join(out, "diagnostics.csv"))
+    info["diag"] = read_csv(os.path.join(out, "diagnostics.csv"))
     return info
 
 
@@ -88,7 +75,7 @@ def _scan(runner, name, sets, extra):
     cmd = [runner, "scan-dt", "--model", "vortex_sheet", "--config", CONFIG, "--json", js, "--quiet"] + extra
     for s in sets:
         cmd += ["--set", s]
-    p = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    p = subprocess.run(cmd, env=runner_env(), capture_output=True, text=True)
     if p.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
     with open(js) as f:

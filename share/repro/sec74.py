@@ -38,7 +38,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import git_head  # noqa: E402
+from common import git_head, read_csv, runner_env  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIGS = os.path.join(REPO, "share", "configs")
@@ -51,19 +51,6 @@ PAPER_TABLE = {128: (0.000125, 0.075), 256: (0.00003125, 0.0375), 512: (0.000006
 PAPER_FRENET = 1.015
 
 
-def _env():
-    env = dict(os.environ)
-    env.setdefault("OMP_NUM_THREADS", "1")
-    return env
-
-
-def _read_csv(path):
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip()]
-    keys = lines[0].split(",")
-    return [dict(zip(keys, (float(v) for v in ln.split(",")))) for ln in lines[1:]]
-
-
 def _run(runner, name, config, sets, timed=False):
     """Run curvature3d with a config and overrides into RUNS/name; run.json plus diagnostics."""
     out = os.path.join(RUNS, name)
@@ -73,7 +60,7 @@ def _run(runner, name, config, sets, timed=False):
         cmd += ["--set", s]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    p = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    p = subprocess.run(cmd, env=runner_env(), capture_output=True, text=True)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode not in (0, 3):
@@ -82,7 +69,7 @@ def _run(runner, name, config, sets, timed=False):
         info = json.load(f)
     info.update(dir=out, rc=p.returncode, sets=sets, cmd=cmd, process_wall=wall,
                 process_cpu=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
-    info["diag"] = _read_csv(os.path.join(out, "diagnostics.csv"))
+    info["diag"] = read_csv(os.path.join(out, "diagnostics.csv"))
     return info
 
 
@@ -93,7 +80,7 @@ def _scan(runner, name, config, sets, extra):
     for s in sets:
         cmd += ["--set", s]
     t0 = time.perf_counter()
-    p = subprocess.run(cmd, env=_env(), capture_output=True, text=True)
+    p = subprocess.run(cmd, env=runner_env(), capture_output=True, text=True)
     if p.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
     with open(js) as f:
@@ -128,7 +115,7 @@ def _g(x, digits=4):
 def _snapshot(run_dir):
     """The last snapshot's columns (pure Python)."""
     snaps = sorted(f for f in os.listdir(os.path.join(run_dir, "snapshots")) if f.endswith(".csv"))
-    rows = _read_csv(os.path.join(run_dir, "snapshots", snaps[-1]))
+    rows = read_csv(os.path.join(run_dir, "snapshots", snaps[-1]))
     return {k: [r[k] for r in rows] for k in rows[0]}
 
 
@@ -169,7 +156,7 @@ def _torsion_tail_crossing(run_dir, t_lo, t_hi, limit=0.01):
         t = float(t)
         if t < t_lo - 1e-12 or t > t_hi + 1e-12:
             continue
-        rows = _read_csv(os.path.join(run_dir, "snapshots", stem + ".csv"))
+        rows = read_csv(os.path.join(run_dir, "snapshots", stem + ".csv"))
         k1, k2, w = ([r[c] for r in rows] for c in ("kappa1", "kappa2", "omega"))
         d1, d2 = _derivative(k1), _derivative(k2)  # the common 1/s_alpha factor cancels in the tail
         tau = [wi + (b * da - a * db) / (a * a + b * b) for wi, a, b, da, db in zip(w, k1, k2, d1, d2)]
