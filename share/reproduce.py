@@ -123,8 +123,9 @@ def main():
                     os.makedirs(out_dir, exist_ok=True)
                     body = mod.section(ctx.runner, out_dir, ctx.quick)
                 else:
+                    markdown = mod.markdown(ctx)
                     body = (f"## {getattr(mod, 'TITLE', name)}\n\n*(module `share/repro/{name}.py`, "
-                            f"{time.time() - t:.0f} s{', --quick' if ctx.quick else ''})*\n\n{mod.markdown(ctx)}\n")
+                            f"{time.time() - t:.0f} s{', --quick' if ctx.quick else ''})*\n\n{markdown}\n")
                 with open(cache, "w") as f:
                     f.write(body)
             except Exception as e:  # one broken section must not lose the others
