@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs strand's Debian packages (if missing) and builds it. Used by share/run.sh and
 # share/test.sh. Environment: STRAND_BUILD_DIR (default build), STRAND_BUILD_TYPE (Release),
-# STRAND_SANITIZE (OFF).
+# STRAND_SANITIZE (OFF), STRAND_CMAKE_ARGS (extra CMake options).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libfftw3-dev libfmt-dev libspdlog-dev
@@ -18,5 +18,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 build="${STRAND_BUILD_DIR:-build}"
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="${STRAND_BUILD_TYPE:-Release}" -DSTRAND_SANITIZE="${STRAND_SANITIZE:-OFF}"
+# shellcheck disable=SC2086 # STRAND_CMAKE_ARGS is a list of extra -D options
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="${STRAND_BUILD_TYPE:-Release}" -DSTRAND_SANITIZE="${STRAND_SANITIZE:-OFF}" \
+  ${STRAND_CMAKE_ARGS:-}
 cmake --build "$build" -j"$(nproc)"
