@@ -36,17 +36,16 @@ CurveFormula read_curve(const Config& config, int dimension) {
   return c;
 }
 
-Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift, double period) {
+Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift) {
   const Eigen::Index n = points.cols();
   Eigen::MatrixXd out = points;
-  for (Eigen::Index j = 0; j < n; ++j) out.col(j) -= shift * (static_cast<double>(j) / n);
-  (void)period;
+  for (Eigen::Index j = 0; j < n; ++j) out.col(j) -= shift * (static_cast<double>(j) / n);  // alpha_j / P = j / N
   return out;
 }
 
 Eigen::MatrixXd curve_derivative(const SpectralGrid& grid, const Eigen::MatrixXd& points, const Eigen::VectorXd& shift,
                                  int order) {
-  const Eigen::MatrixXd y = periodic_part(points, shift, grid.period());
+  const Eigen::MatrixXd y = periodic_part(points, shift);
   Eigen::MatrixXd out(points.rows(), points.cols());
   for (Eigen::Index d = 0; d < points.rows(); ++d) {
     const Eigen::ArrayXd row = y.row(d).transpose().array();

@@ -70,7 +70,7 @@ State FlowModel::initial_state() {
   const EqualArclengthCurve c = equal_arclength(*curve_, grid_->size());
   State u(layout_, grid_->size());
   if (points_in_state()) {
-    const Eigen::MatrixXd p = periodic_part(c.points, shift_, grid_->period());
+    const Eigen::MatrixXd p = periodic_part(c.points, shift_);
     u.field(x_field()) = p.row(0).transpose().array();
     u.field(x_field() + 1) = p.row(1).transpose().array();
     if (formulation_ == Formulation::cartesian_rk4) return u;

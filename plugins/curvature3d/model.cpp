@@ -101,7 +101,7 @@ class Curvature3d final : public Model {
     const EqualArclengthCurve c = equal_arclength(*curve_, n);
     State u(layout_, n);
     if (formulation_ == Formulation::cartesian) {
-      const Eigen::MatrixXd y = periodic_part(c.points, shift_, grid_->period());
+      const Eigen::MatrixXd y = periodic_part(c.points, shift_);
       for (int d = 0; d < 3; ++d) u.field(d) = y.row(d).transpose().array();
       return u;
     }

@@ -42,8 +42,8 @@ struct EqualArclengthCurve {
 // a finely sampled (spectrally interpolated) speed |X_a|; accurate to ~1e-13 for analytic X.
 STRAND_API EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n);
 
-// Periodic part X(alpha) - shift alpha / P of sampled points (d x N).
-STRAND_API Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift, double period);
+// Periodic part X(alpha) - shift alpha / P of points sampled at alpha_j = j P / N (d x N).
+STRAND_API Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift);
 
 // Derivatives of sampled points (d x N) with respect to alpha, spectrally, respecting shift.
 STRAND_API Eigen::MatrixXd curve_derivative(const SpectralGrid& grid, const Eigen::MatrixXd& points,
