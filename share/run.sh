@@ -6,6 +6,7 @@ cd "$(dirname "$0")/.."
 bash share/setup.sh
 ./"${STRAND_BUILD_DIR:-build}"/bin/runner --model curvature2d --output runs/default "$@"
 if [ -f share/plot/plot2d.py ]; then
-  /usr/bin/python3 share/plot/plot2d.py runs/default && echo "figures: runs/default/figures/"
+  mkdir -p runs/default/figures
+  /usr/bin/python3 share/plot/plot2d.py runs/default --out runs/default/figures --prefix fig01 && echo "figures: runs/default/figures/"
 fi
 echo "output: runs/default (diagnostics.csv, snapshots/, snapshots.pvd for ParaView)"
