@@ -70,4 +70,4 @@ if(STRAND_BUILD_BENCHMARKS)
 endif()
 
 install(DIRECTORY share/configs share/plot DESTINATION ${CMAKE_INSTALL_DATADIR}/strand)
-install(FILES share/cmake/StrandModel.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)
+install(FILES share/cmake/StrandModel.cmake share/cmake/strandConfig.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)

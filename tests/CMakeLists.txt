@@ -25,3 +25,9 @@ set_target_properties(broken_no_entry broken_wrong_abi PROPERTIES PREFIX "" LIBR
 add_dependencies(test_runner broken_no_entry broken_wrong_abi)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
+
+# An out-of-tree plugin built against the installed kernel (find_package(strand)), run by the
+# installed runner: what a plugin author outside this repository does.
+add_test(NAME "an out-of-tree plugin builds against the installed strand and runs"
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}")
+set_tests_properties("an out-of-tree plugin builds against the installed strand and runs" PROPERTIES LABELS install)
