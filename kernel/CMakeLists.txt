@@ -11,6 +11,12 @@ target_compile_definitions(strand_kernel PRIVATE
   STRAND_PLUGIN_SUBDIR="${STRAND_PLUGIN_SUBDIR}"
   STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}")
 set_target_properties(strand_kernel PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+if(STRAND_SANITIZE)
+  # Code that links the kernel (an out-of-tree plugin) must use the same sanitizers: Eigen's
+  # allocation differs under ASan, so a mixed build frees Eigen arrays with the wrong routine.
+  target_compile_options(strand_kernel INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(strand_kernel INTERFACE -fsanitize=address,undefined)
+endif()
 set_target_properties(strand_kernel PROPERTIES EXPORT_NAME kernel)
 install(TARGETS strand_kernel EXPORT strandTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT strandTargets NAMESPACE strand:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)
