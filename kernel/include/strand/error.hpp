@@ -21,4 +21,11 @@ class STRAND_API PluginError : public std::runtime_error {
   explicit PluginError(const std::string& what) : std::runtime_error(what) {}
 };
 
+// A kernel solver that did not converge (e.g. the periodic variable-coefficient solve): not a
+// numerical blow-up of the run but a failure of the method on this input. Exit code 5.
+class STRAND_API SolverError : public std::runtime_error {
+ public:
+  explicit SolverError(const std::string& what) : std::runtime_error(what) {}
+};
+
 }  // namespace strand

@@ -24,11 +24,15 @@ struct StiffBlock {
 };
 using StiffMatrix = Eigen::Matrix3cd;  // the top-left m x m corner is used for an m-field block
 
-// One curve of a snapshot: points (3 x N; z = 0 in 2-D) and named point data.
+// One curve of a snapshot: its name ("curve", or "filament_1", "filament_2", ...), points
+// (3 x N; z = 0 in 2-D), named scalar point data and named vector point data (3 x N each,
+// e.g. the frame vectors N1, N2 for ribbon or tube rendering in ParaView).
 struct CurveGeometry {
+  std::string name = "curve";
   Eigen::Matrix3Xd points;
   bool closed = true;
   std::vector<std::pair<std::string, Eigen::ArrayXd>> point_data;
+  std::vector<std::pair<std::string, Eigen::Matrix3Xd>> vector_data;
 };
 
 class STRAND_API Model {
