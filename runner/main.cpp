@@ -7,8 +7,9 @@
 //   runner scan-dt --model curvature2d --config share/configs/table_x2_k.toml [--json FILE]
 //                                                      # the largest stable fixed dt (scan_dt.cpp)
 //
-// Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up,
-// 4 a plugin could not be loaded.
+// Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up (a numerical
+// failure), 4 a plugin could not be loaded, 5 the run failed for a reason that is not numerical
+// (an error in a model, a solver that did not converge), 130 interrupted.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -30,7 +31,7 @@
 
 namespace {
 
-enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4, interrupted = 130 };
+enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4, failed = 5, interrupted = 130 };
 
 // SIGINT/SIGTERM ask the run to stop after the current step; the output then holds the state
 // reached. A second signal kills the process as usual.
@@ -100,12 +101,8 @@ int run(Options opt) {
     if (!opt.model.empty() && opt.model != saved_model)
       throw strand::InputError(
           fmt::format("--restart {}: the run is of model '{}', not '{}'", opt.restart, saved_model, opt.model));
-    for (const auto& s : opt.sets)
-      if (!s.starts_with("time.t_end"))
-        throw strand::InputError(
-            fmt::format("--restart: --set {} would change the computation; only time.t_end may "
-                        "change",
-                        s));
+    // --set may extend time.t_end; anything else that changes the computation is refused by
+    // Simulation::resume (the checkpoint records N, dt, the scheme and the config's hash).
     opt.model = saved_model;
     opt.config = (std::filesystem::path(opt.restart) / "config.toml").string();
     opt.output = opt.restart;
@@ -156,15 +153,20 @@ int run(Options opt) {
   const strand::RunResult result = checkpoint ? sim.resume(*checkpoint, obs) : sim.run(obs);
   progress.finish();
 
+  std::string drift;
+  for (const auto& [name, value] : result.invariant_drift)
+    drift += fmt::format("{}{}: {:.6g}", drift.empty() ? "" : ", ", json_string(name), value);
   folder.write_run_json(fmt::format(
       "{{\n  \"strand_version\": {},\n  \"model\": {},\n  \"config\": {},\n  \"status\": {},\n  \"message\": {},\n"
       "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"N\": {},\n  \"dt\": {:.17g},\n  \"scheme\": {},\n"
-      "  \"wall_seconds\": {:.6f}\n}}\n",
+      "  \"invariant_drift\": {{{}}},\n  \"wall_seconds\": {:.6f}\n}}\n",
       json_string(strand::version), json_string(opt.model), json_string(opt.config.empty() ? "(default)" : opt.config),
       json_string(result.blew_up       ? "blew_up"
+                  : result.failed      ? "failed"
                   : result.interrupted ? "interrupted"
                                        : "completed"),
-      json_string(result.message), result.t, result.steps, rs.n, rs.dt, json_string(rs.scheme), result.wall_seconds));
+      json_string(result.message), result.t, result.steps, rs.n, rs.dt, json_string(rs.scheme), drift,
+      result.wall_seconds));
   if (result.interrupted) {
     std::cerr << "error: " << result.message << "; the output holds the state reached\n";
     return interrupted;
@@ -172,6 +174,10 @@ int run(Options opt) {
   if (result.blew_up) {
     std::cerr << "error: " << result.message << "\n";
     return blew_up;
+  }
+  if (result.failed) {
+    std::cerr << "error: " << result.message << "\n";
+    return failed;
   }
   if (!opt.quiet)
     spdlog::info("done: t = {:g} in {} steps, {:.3f} s; output in {}", result.t, result.steps, result.wall_seconds,
@@ -258,6 +264,12 @@ int main(int argc, char** argv) {
   } catch (const strand::PluginError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return plugin_failure;
+  } catch (const std::logic_error& e) {
+    std::cerr << "error: internal error (a bug in a model or the kernel): " << e.what() << "\n";
+    return failed;
+  } catch (const strand::SolverError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return failed;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -8,8 +8,10 @@
 //      field's spectral tail above max(run.tail_limit, 2 x its value at the start), the closure
 //      residual grown by no more than run.closure_limit), and
 //   2. agrees at t_end with a well-resolved reference run (the same configuration at a much
-//      smaller dt): |L - L_ref| <= tol |L_ref| and |kappa_max - kappa_max_ref| <= tol
-//      max(|kappa_max_ref|, |kappa_min_ref|).
+//      smaller dt) in every diagnostic the model declares an accuracy quantity (Role::accuracy):
+//      |q - q_ref| <= tol S, S the largest |reference value| among the columns of q's scale
+//      group (its own when it has none). For the curvature flows: L relative to L_ref, and
+//      kappa_max relative to max(|kappa_max_ref|, |kappa_min_ref|).
 // Search over dt = (t_end - t0) / n for whole step counts n (every trial ends exactly at
 // t_end): start at the config's time.dt; double while stable (or halve while not) to bracket
 // the limit, then bisect n geometrically until unstable/stable dt < 1 + resolution. The reference
@@ -42,7 +44,13 @@ struct Outcome {
   bool bounded = false, accurate = false;
   double t_reached = 0.0;
   long steps = 0;
-  double length = NAN, kappa_max = NAN, kappa_min = NAN, error = NAN;
+  std::vector<double> row;  // the diagnostics row at t_end (empty if none)
+  double error = NAN;
+  double value(const std::vector<Diagnostic>& columns, std::string_view name) const {
+    for (std::size_t i = 0; i < columns.size() && i < row.size(); ++i)
+      if (columns[i].name == name) return row[i];
+    return NAN;
+  }
   std::string message;
   bool stable() const { return bounded && accurate; }
 };
@@ -100,7 +108,7 @@ class Scanner {
     c.set(fmt::format("time.dt={:.17g}", dt));
     validated_spec(*model_, c);
     Simulation sim(*model_, c);
-    names_ = sim.diagnostic_names();
+    columns_ = sim.diagnostic_columns();
     std::vector<double> last;
     double t_last = 0.0;
     Observer obs;
@@ -112,11 +120,7 @@ class Scanner {
     o.steps = r.steps;
     o.bounded = !r.blew_up;
     o.message = r.message;
-    if (!last.empty() && std::abs(t_last - r.t) <= 1e-9 * std::max(1.0, r.t)) {
-      o.length = value(last, "L");
-      o.kappa_max = value(last, "kappa_max");
-      o.kappa_min = value(last, "kappa_min");
-    }
+    if (!last.empty() && std::abs(t_last - r.t) <= 1e-9 * std::max(1.0, r.t)) o.row = last;
     return o;
   }
 
@@ -130,14 +134,27 @@ class Scanner {
       if (!ref.bounded)
         throw std::runtime_error(fmt::format("the reference run at dt = {:g} blew up: {}", dt_ref, ref.message));
       ref.accurate = true, ref.error = 0.0;
-      say(fmt::format("  reference: L = {:.12g}, kappa_max = {:.12g} at t = {:.6g} ({} steps)", ref.length,
-                      ref.kappa_max, ref.t_reached, ref.steps));
+      if (ref.row.empty()) throw std::runtime_error("the reference run wrote no diagnostics row at t_end");
+      std::string values;
+      for (std::size_t i = 0; i < columns_.size(); ++i)
+        if (columns_[i].role == Role::accuracy)
+          values += fmt::format("{}{} = {:.12g}", values.empty() ? "" : ", ", columns_[i].name, ref.row[i]);
+      if (values.empty())
+        throw InputError(fmt::format("scan-dt: model {} declares no accuracy diagnostic to compare", opt_.model));
+      say(fmt::format("  reference: {} at t = {:.6g} ({} steps)", values, ref.t_reached, ref.steps));
       reference_ = ref;
     }
     const Outcome& ref = *reference_;
-    const double kscale = std::max(std::abs(ref.kappa_max), std::abs(ref.kappa_min));
-    o.error = std::max(std::abs(o.length - ref.length) / std::abs(ref.length),
-                       std::abs(o.kappa_max - ref.kappa_max) / kscale);
+    o.error = 0.0;
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      if (columns_[i].role != Role::accuracy) continue;
+      double scale = std::abs(ref.row[i]);
+      if (!columns_[i].scale.empty())
+        for (std::size_t j = 0; j < columns_.size(); ++j)
+          if (columns_[j].scale == columns_[i].scale) scale = std::max(scale, std::abs(ref.row[j]));
+      const double e = o.row.empty() ? NAN : std::abs(o.row[i] - ref.row[i]) / scale;
+      o.error = std::isnan(e) ? e : std::max(o.error, e);
+    }
     o.accurate = o.error <= opt_.tolerance;
     if (!o.accurate)
       o.message = fmt::format("bounded, but differs from the reference by {:.3g} (relative; tolerance {:g})", o.error,
@@ -148,8 +165,7 @@ class Scanner {
     Outcome o = trial(dt);
     judge(o);
     if (o.stable())
-      say(fmt::format("dt = {:<12.6g} stable    (L = {:.10g}, relative difference from reference {:.2e})", dt, o.length,
-                      o.error));
+      say(fmt::format("dt = {:<12.6g} stable    (relative difference from reference {:.2e})", dt, o.error));
     else
       say(fmt::format("dt = {:<12.6g} not stable: {}", dt, o.message));
     trials_.push_back(o);
@@ -211,10 +227,6 @@ class Scanner {
   }
 
  private:
-  double value(const std::vector<double>& row, const std::string& name) const {
-    const auto it = std::find(names_.begin(), names_.end(), name);
-    return it == names_.end() ? NAN : row.at(static_cast<std::size_t>(it - names_.begin()));
-  }
   void say(const std::string& line) const {
     if (!opt_.quiet) std::cout << line << std::endl;
   }
@@ -225,13 +237,14 @@ class Scanner {
       trials += fmt::format(
           "{}    {{\"dt\": {}, \"stable\": {}, \"bounded\": {}, \"t_reached\": {}, \"steps\": {}, \"L\": {}, "
           "\"kappa_max\": {}, \"difference\": {}, \"message\": \"{}\"}}",
-          trials.empty() ? "" : ",\n", num(o.dt), o.stable(), o.bounded, num(o.t_reached), o.steps, num(o.length),
-          num(o.kappa_max), num(o.error), json_escape(o.message));
+          trials.empty() ? "" : ",\n", num(o.dt), o.stable(), o.bounded, num(o.t_reached), o.steps,
+          num(o.value(columns_, "L")), num(o.value(columns_, "kappa_max")), num(o.error), json_escape(o.message));
     const std::string ref =
-        reference_ ? fmt::format("{{\"dt\": {}, \"sets\": [{}], \"L\": {}, \"kappa_max\": {}, \"kappa_min\": {}}}",
-                                 num(reference_->dt), quoted(opt_.reference_sets), num(reference_->length),
-                                 num(reference_->kappa_max), num(reference_->kappa_min))
-                   : "null";
+        reference_
+            ? fmt::format("{{\"dt\": {}, \"sets\": [{}], \"L\": {}, \"kappa_max\": {}, \"kappa_min\": {}}}",
+                          num(reference_->dt), quoted(opt_.reference_sets), num(reference_->value(columns_, "L")),
+                          num(reference_->value(columns_, "kappa_max")), num(reference_->value(columns_, "kappa_min")))
+            : "null";
     std::ofstream f(opt_.json);
     if (!f) throw InputError(fmt::format("cannot write --json {}", opt_.json));
     f << fmt::format(
@@ -256,7 +269,7 @@ class Scanner {
   Config base_;
   double t_end_ = 0.0, dt0_ = 0.0, t0_ = 0.0, t_start_ = 0.0;
   State start_;
-  std::vector<std::string> names_;
+  std::vector<Diagnostic> columns_;
   std::optional<Outcome> reference_;
   std::vector<Outcome> trials_;
 };

@@ -14,6 +14,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "strand/curve.hpp"
 #include "strand/frame3d.hpp"
@@ -121,6 +123,323 @@ void check_kinematics(const CurveFormula& c, int n) {
   CHECK(std::abs(r.length_t) > 0.1);
 }
 
+// ---- Absolute motion: a direct Cartesian time evolution against the intrinsic system ----
+//
+// The kinematics checks above are all invariant under rigid motion. The anchor (X, T, N1 at
+// alpha = 0) is not, and interacting filaments see absolute positions, so it is checked here
+// against a time evolution that uses nothing of the kernel's kinematics: the points X_j and
+// the frame vectors T_j, N1_j are integrated directly by classical RK4 with
+//   X_t = U N1 + V N2 + W T,   e_t = Lambda x e,   Lambda = l3 T + T x T_t,
+// where at every stage T = X_a / |X_a| and T_t = (X_t)_a,perp / |X_a| come from spectral
+// derivatives of the points, and W from the points too: with g s_a = -T . (U N1 + V N2)_a
+// (= (U k1 - V k2) s_a, but computed without any curvature), W = int_0^a (g s_a - <g s_a>)
+// (equal arclength: s_a,t = W_a - g s_a is then uniform; W(0) = 0) or W = Wbar + that - its
+// mean (material). In parallel the kernel's intrinsic state (k1, k2, w, L, anchor) is
+// integrated by the same RK4 with space::kinematics, and the curve rebuilt with
+// space::reconstruct. Both are the same motion of the same labelled points, so X_j, T_j, N1_j
+// must agree at the end.
+using Vector = Eigen::VectorXd;
+
+template <class Rhs>
+Vector rk4(Vector y, double dt, int steps, const Rhs& f) {
+  for (int i = 0; i < steps; ++i) {
+    const Vector k1 = f(y);
+    const Vector k2 = f(Vector(y + 0.5 * dt * k1));
+    const Vector k3 = f(Vector(y + 0.5 * dt * k2));
+    const Vector k4 = f(Vector(y + dt * k3));
+    y += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+  return y;
+}
+
+Eigen::Map<Eigen::Matrix3Xd> block(Vector& y, int first, int n) { return {y.data() + first, 3, n}; }
+Eigen::Map<const Eigen::Matrix3Xd> block(const Vector& y, int first, int n) { return {y.data() + first, 3, n}; }
+
+Eigen::Matrix3Xd periodic_derivative(const SpectralGrid& g, const Eigen::Matrix3Xd& m) {
+  return curve_derivative(g, m, Eigen::Vector3d::Zero(), 1);
+}
+
+// The prescribed motion: U, V, l3 fixed functions of the label alpha. If u1, v1 are given,
+// (U, V) += c (u1, v1) with c uniform, chosen at every stage (by each side from its own state)
+// so that <g> = 0: the motion is then inextensible, s_alpha is frozen pointwise and the
+// material gauge's fixed L is exact. u1, v1 are fixed functions of alpha too (the initial
+// k1, -k2, so that <g1> = <u1 k1 - v1 k2> ~ <k^2> stays away from 0); taking the current
+// curvature instead would add c k_ss to k_t, a heat term that limits dt (and is ill-posed
+// for c < 0).
+struct Motion {
+  Field u, v, l3;
+  space::TangentialGauge gauge;
+  Field u1, v1;  // empty: no compensation
+};
+
+struct CartesianCurve {
+  Eigen::Matrix3Xd x, t, n1;
+};
+
+CartesianCurve evolve_cartesian(const SpectralGrid& g, const Eigen::Vector3d& shift, const CartesianCurve& start,
+                                const Motion& m, double t_end, int steps) {
+  const int n = g.size();
+  Vector y(9 * n);
+  block(y, 0, n) = start.x;
+  block(y, 3 * n, n) = start.t;
+  block(y, 6 * n, n) = start.n1;
+  auto rhs = [&](const Vector& s) -> Vector {
+    const Eigen::Matrix3Xd x = block(s, 0, n), t = block(s, 3 * n, n), n1 = block(s, 6 * n, n);
+    const Eigen::MatrixXd xa = curve_derivative(g, x, shift, 1);
+    Eigen::Matrix3Xd tc(3, n), normal(3, n);
+    Field speed(n);
+    for (int j = 0; j < n; ++j) {
+      speed[j] = xa.col(j).norm();
+      tc.col(j) = xa.col(j) / speed[j];
+      normal.col(j) = m.u[j] * n1.col(j) + m.v[j] * t.col(j).cross(n1.col(j));
+    }
+    auto g_speed = [&](const Eigen::Matrix3Xd& vn) -> Field {  // g s_a = -T . (normal velocity)_a
+      const Eigen::Matrix3Xd vn_a = periodic_derivative(g, vn);
+      Field out(n);
+      for (int j = 0; j < n; ++j) out[j] = -tc.col(j).dot(vn_a.col(j));
+      return out;
+    };
+    if (m.u1.size() > 0) {
+      Eigen::Matrix3Xd normal1(3, n);
+      for (int j = 0; j < n; ++j) normal1.col(j) = m.u1[j] * n1.col(j) + m.v1[j] * t.col(j).cross(n1.col(j));
+      normal -= (g_speed(normal).mean() / g_speed(normal1).mean()) * normal1;
+    }
+    Field w = g.antiderivative(g_speed(normal));
+    if (m.gauge.kind == space::TangentialGauge::Kind::material) w += m.gauge.mean - w.mean();
+    Eigen::Matrix3Xd xt(3, n);
+    for (int j = 0; j < n; ++j) xt.col(j) = normal.col(j) + w[j] * tc.col(j);
+    const Eigen::Matrix3Xd xt_a = periodic_derivative(g, xt);
+    Vector out(9 * n);
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector3d d = xt_a.col(j), tj = tc.col(j);
+      const Eigen::Vector3d t_t = (d - d.dot(tj) * tj) / speed[j];
+      const Eigen::Vector3d lambda = m.l3[j] * t.col(j) + tj.cross(t_t);
+      out.segment<3>(3 * j) = xt.col(j);
+      out.segment<3>(3 * n + 3 * j) = lambda.cross(t.col(j));
+      out.segment<3>(6 * n + 3 * j) = lambda.cross(n1.col(j));
+    }
+    return out;
+  };
+  const Vector end = rk4(y, t_end / steps, steps, rhs);
+  return {block(end, 0, n), block(end, 3 * n, n), block(end, 6 * n, n)};
+}
+
+// The anchor law used by the intrinsic run: the kernel's, or a deliberately wrong one.
+enum class AnchorLaw { kernel, without_tangential, reversed_rotation };
+
+struct IntrinsicRun {
+  Field kappa1, kappa2, omega;
+  double length = 0.0;
+  space::Anchor anchor;
+  double extension = 0.0;  // max |Rates::extension_rate| over the stages
+};
+
+IntrinsicRun evolve_intrinsic(const SpectralGrid& g, const space::Intrinsic& in, const Motion& m, double t_end,
+                              int steps, AnchorLaw law = AnchorLaw::kernel) {
+  const int n = g.size();
+  Vector y(3 * n + 10);
+  y.segment(0, n) = in.kappa1.matrix();
+  y.segment(n, n) = in.kappa2.matrix();
+  y.segment(2 * n, n) = in.omega.matrix();
+  y[3 * n] = in.length;
+  y.segment<3>(3 * n + 1) = in.anchor.x;
+  y.segment<3>(3 * n + 4) = in.anchor.frame.col(0);
+  y.segment<3>(3 * n + 7) = in.anchor.frame.col(1);
+  double extension = 0.0;
+  auto anchor_of = [n](const Vector& s) {
+    space::Anchor a;
+    a.x = s.segment<3>(3 * n + 1);
+    a.frame.col(0) = s.segment<3>(3 * n + 4);
+    a.frame.col(1) = s.segment<3>(3 * n + 7);
+    a.frame.col(2) = a.frame.col(0).cross(a.frame.col(1));
+    return a;
+  };
+  auto rhs = [&](const Vector& s) -> Vector {
+    const Field k1 = s.segment(0, n).array(), k2 = s.segment(n, n).array(), w = s.segment(2 * n, n).array();
+    const space::Anchor a = anchor_of(s);
+    Field u = m.u, v = m.v;
+    if (m.u1.size() > 0) {
+      const double c = -(u * k1 - v * k2).mean() / (m.u1 * k1 - m.v1 * k2).mean();
+      u += c * m.u1;
+      v += c * m.v1;
+    }
+    space::Rates r = space::kinematics(g, k1, k2, w, s[3 * n], u, v, m.l3, a, m.gauge);
+    extension = std::max(extension, std::abs(r.extension_rate));
+    if (law == AnchorLaw::without_tangential) r.anchor_x_t -= r.tangential[0] * a.frame.col(0);
+    if (law == AnchorLaw::reversed_rotation) r.anchor_frame_t = -r.anchor_frame_t;
+    Vector out(3 * n + 10);
+    out.segment(0, n) = r.kappa1_t.matrix();
+    out.segment(n, n) = r.kappa2_t.matrix();
+    out.segment(2 * n, n) = r.omega_t.matrix();
+    out[3 * n] = r.length_t;
+    out.segment<3>(3 * n + 1) = r.anchor_x_t;
+    out.segment<3>(3 * n + 4) = r.anchor_frame_t.col(0);
+    out.segment<3>(3 * n + 7) = r.anchor_frame_t.col(1);
+    return out;
+  };
+  const Vector end = rk4(y, t_end / steps, steps, rhs);
+  return {end.segment(0, n).array(),
+          end.segment(n, n).array(),
+          end.segment(2 * n, n).array(),
+          end[3 * n],
+          anchor_of(end),
+          extension};
+}
+
+// Max deviations between the intrinsic run (rebuilt) and the Cartesian one.
+struct Agreement {
+  double anchor_x = 0.0, anchor_frame = 0.0, points = 0.0, frame = 0.0;
+  double worst() const { return std::max({anchor_x, anchor_frame, points, frame}); }
+};
+
+Agreement agreement(const SpectralGrid& g, const IntrinsicRun& run, const CartesianCurve& c,
+                    const Eigen::Vector3d& shift) {
+  const space::Reconstruction rec =
+      space::reconstruct(g, run.kappa1, run.kappa2, run.omega, run.length, run.anchor, shift);
+  Agreement a;
+  a.anchor_x = (run.anchor.x - c.x.col(0)).norm();
+  a.anchor_frame =
+      std::max((run.anchor.frame.col(0) - c.t.col(0)).norm(), (run.anchor.frame.col(1) - c.n1.col(0)).norm());
+  a.points = (rec.points - c.x).colwise().norm().maxCoeff();
+  a.frame =
+      std::max((rec.frame.t - c.t).colwise().norm().maxCoeff(), (rec.frame.n1 - c.n1).colwise().norm().maxCoeff());
+  return a;
+}
+
+void check_absolute_motion(const CurveFormula& f, int n, space::TangentialGauge gauge) {
+  const bool material = gauge.kind == space::TangentialGauge::Kind::material;
+  const SpectralGrid g(n, f.period);
+  const EqualArclengthCurve eq = equal_arclength(f, n);
+  const space::Intrinsic in = space::intrinsic(g, eq);
+  const Eigen::Vector3d shift = f.shift;
+  const Field a = g.nodes();
+  Motion m;
+  m.u = 0.4 + 0.3 * a.cos() - 0.2 * (2 * a).sin();
+  m.v = -0.2 + 0.25 * (a + 0.3).sin() + 0.1 * (3 * a).cos();
+  m.l3 = 0.3 * (2 * a).cos() + 0.15 * a.sin() + 0.1;
+  m.gauge = gauge;
+  if (material) {
+    m.u1 = in.kappa1;
+    m.v1 = -in.kappa2;
+  }
+  const double t_end = 0.05;
+  const int steps = 100;
+  const CartesianCurve cart = evolve_cartesian(g, shift, {eq.points, in.frame.t, in.frame.n1}, m, t_end, steps);
+  const IntrinsicRun run = evolve_intrinsic(g, in, m, t_end, steps);
+  const Agreement ok = agreement(g, run, cart, shift);
+
+  // The Cartesian run on its own: its frame stays the tangent of its points, and s_alpha stays
+  // uniform (equal arclength) or frozen at L / P (material, inextensible motion).
+  const Eigen::MatrixXd xa = curve_derivative(g, cart.x, shift, 1);
+  const Field speed = xa.colwise().norm().transpose().array();
+  double tangent = 0.0;
+  for (int j = 0; j < n; ++j) tangent = std::max(tangent, (xa.col(j) / speed[j] - cart.t.col(j)).norm());
+  const double speed_spread =
+      material ? (speed - in.length / g.period()).abs().maxCoeff() : (speed - speed.mean()).abs().maxCoeff();
+  MESSAGE(std::string(material ? "material" : "equal-arclength"), " gauge, ",
+          std::string(f.closed() ? "closed" : "z-periodic"), " curve: |dX0| ", ok.anchor_x, ", |d(T0, N1_0)| ",
+          ok.anchor_frame, ", max |dX| ", ok.points, ", max |d(T, N1)| ", ok.frame, "; Cartesian run: |T - X_a/|X_a|| ",
+          tangent, ", s_alpha spread ", speed_spread, "; L ", in.length, " -> ", run.length, ", max |extension_rate| ",
+          run.extension);
+  // Tolerance. The two runs are the same ODE in different coordinates, each integrated by RK4 with
+  // dt = 5e-4: global error ~ t dt^4 |y^(5)| ~ 0.05 * 6e-14 * O(10-100) < 1e-12 per side. The
+  // whole-curve comparison has a floor set by the representation, not by the motion: rebuilding
+  // the t = 0 intrinsic state already misses the sampled points by 5e-12 (closed, N = 256) and
+  // 7e-12 (z-periodic, N = 128), as in the reconstruction test above (< 1e-10 there), and the
+  // t = 0.05 differences equal that floor for 25 to 200 steps (measured), i.e. the RK4 and
+  // round-off errors of the runs are below it. The anchor itself (no reconstruction) agrees to
+  // ~1e-16 - 4e-14 in position and 2e-15 - 2e-12 in frame. 1e-10 leaves a margin of > 10 over
+  // the floor, while the anchor moves by ~|X_t| t ~ 0.02 and a wrong anchor law misses by
+  // 1e-3 - 0.3 (below).
+  const double tol = 1e-10;
+  CHECK(ok.worst() < tol);
+  CHECK(tangent < tol);
+  CHECK(speed_spread < tol);
+  // The motion is not trivially small: the anchor moved and turned.
+  CHECK((cart.x.col(0) - eq.points.col(0)).norm() > 1e-2);
+  CHECK((cart.n1.col(0) - in.frame.n1.col(0)).norm() > 1e-2);
+  if (material) {
+    CHECK(run.length == in.length);
+    CHECK(run.extension < 1e-12);  // the compensated motion is inextensible
+  } else {
+    CHECK(std::abs(run.length - in.length) > 1e-3);
+  }
+  // Deliberately wrong anchor laws fail by far more than the tolerance. (In the equal-arclength
+  // gauge W(0) = 0, so dropping W(0) T(0) changes nothing there.)
+  const Agreement reversed =
+      agreement(g, evolve_intrinsic(g, in, m, t_end, steps, AnchorLaw::reversed_rotation), cart, shift);
+  MESSAGE("  e0_t = -Lambda(0) x e0 instead: |dX0| ", reversed.anchor_x, ", |d(T0, N1_0)| ", reversed.anchor_frame,
+          ", max |dX| ", reversed.points);
+  CHECK(reversed.anchor_frame > 1e4 * tol);
+  CHECK(reversed.points > 1e4 * tol);
+  if (material) {
+    const Agreement slid =
+        agreement(g, evolve_intrinsic(g, in, m, t_end, steps, AnchorLaw::without_tangential), cart, shift);
+    MESSAGE("  X0_t without W(0) T(0): |dX0| ", slid.anchor_x, ", max |dX| ", slid.points);
+    CHECK(slid.anchor_x > 1e4 * tol);
+    CHECK(slid.points > 1e4 * tol);
+  }
+}
+
+// Values of the (shift-periodic) sampled points and of a periodic frame at alpha_j + delta.
+Eigen::Matrix3Xd shifted_points(const SpectralGrid& g, const Eigen::Matrix3Xd& m, const Eigen::Vector3d& shift,
+                                double delta) {
+  const Eigen::MatrixXd p = periodic_part(m, shift);
+  const Field a = g.nodes();
+  Eigen::Matrix3Xd out(3, m.cols());
+  for (int d = 0; d < 3; ++d) {
+    const Spectrum hat = g.forward(Field(p.row(d).transpose().array()));
+    for (int j = 0; j < g.size(); ++j)
+      out(d, j) = g.interpolate(hat, a[j] + delta) + shift[d] * (a[j] + delta) / g.period();
+  }
+  return out;
+}
+
+// Rigid sliding: with U = V = 0 the material gauge's W = Wbar slides the rod along itself. The
+// curve as a set does not move: X(alpha, t) = X(alpha + delta, 0), delta = Wbar t / s_alpha, so
+// the anchor runs along the curve (X0_t = Wbar T(0)); the frame at a material point is the
+// frame field at the shifted label turned about T by phi = (l3 - Wbar w) t (w constant here):
+// Lambda = Wbar (k2 N1 + k1 N2) + l3 T = Wbar Omega + (l3 - Wbar w) T and e_s = Omega x e.
+// With l3 = Wbar w nothing turns at all. An exact solution, independent of both runs above.
+void check_sliding(const CurveFormula& f, int n) {
+  const SpectralGrid g(n, f.period);
+  const EqualArclengthCurve eq = equal_arclength(f, n);
+  const space::Intrinsic in = space::intrinsic(g, eq);
+  const Eigen::Vector3d shift = f.shift;
+  const double wbar = 0.3, t_end = 0.05, s_alpha = in.length / g.period(), delta = wbar * t_end / s_alpha;
+  const Eigen::Matrix3Xd x = shifted_points(g, eq.points, shift, delta);
+  const Eigen::Matrix3Xd t = shifted_points(g, in.frame.t, Eigen::Vector3d::Zero(), delta);
+  const Eigen::Matrix3Xd n1 = shifted_points(g, in.frame.n1, Eigen::Vector3d::Zero(), delta);
+  for (const double spin : {0.0, wbar * in.omega[0]}) {
+    CAPTURE(spin);
+    Motion m;
+    m.u = m.v = Field::Zero(n);
+    m.l3 = Field::Constant(n, spin);
+    m.gauge = {space::TangentialGauge::Kind::material, wbar};
+    const IntrinsicRun run = evolve_intrinsic(g, in, m, t_end, 100);
+    const double phi = (spin - wbar * in.omega[0]) * t_end;
+    Eigen::Matrix3Xd turned(3, n);
+    for (int j = 0; j < n; ++j) turned.col(j) = std::cos(phi) * n1.col(j) + std::sin(phi) * t.col(j).cross(n1.col(j));
+    const Agreement ok = agreement(g, run, {x, t, turned}, shift);
+    MESSAGE("sliding by Wbar = 0.3 (l3 = ", spin, ", ", std::string(f.closed() ? "closed" : "z-periodic"), "): |dX0| ",
+            ok.anchor_x, ", |d(T0, N1_0)| ", ok.anchor_frame, ", max |dX| ", ok.points, ", max |d(T, N1)| ", ok.frame,
+            "; |X0(t) - X0(0)| ", (run.anchor.x - in.anchor.x).norm(), ", L ", in.length, " -> ", run.length);
+    CHECK(ok.worst() < 1e-10);
+    if (spin == 0.0) {
+      // With l3 = 0 the material frame does turn about T against the frame field (by -Wbar w t);
+      // the check tells: the unturned frame field misses by |phi| ~ 1e-4 - 6e-4.
+      CAPTURE(phi);
+      CHECK(agreement(g, run, {x, t, n1}, shift).frame > 1e4 * 1e-10);
+    }
+    CHECK(run.length == in.length);
+    CHECK(run.extension == 0.0);
+    // The anchor moved along T(0) (to first order: |X0(t) - X0(0) - Wbar t T(0)| = O(t^2 k)).
+    const Eigen::Vector3d moved = run.anchor.x - in.anchor.x;
+    CHECK(moved.norm() == doctest::Approx(wbar * t_end).epsilon(1e-2));
+    CHECK((moved - wbar * t_end * in.anchor.frame.col(0)).norm() <
+          2 * (wbar * t_end) * (wbar * t_end) * (in.kappa1.square() + in.kappa2.square()).sqrt().maxCoeff());
+  }
+}
 }  // namespace
 
 TEST_SUITE("frame3d") {
@@ -201,6 +520,11 @@ TEST_SUITE("frame3d") {
     const SpectralGrid g(n, 2 * pi);
     const auto planar = equal_arclength(formula("cos(a) + 0.3*cos(2*a)", "sin(a)", "0"), n);
     CHECK(std::abs(space::writhe(g, planar.points)) < 1e-12);
+    // Closed curves only: one period of a z-periodic filament is rejected, not given a wrong number.
+    const auto helix = equal_arclength(formula("0.5*cos(3*a)", "0.5*sin(3*a)", "a", Eigen::Vector3d(0, 0, 2 * pi)), n);
+    CHECK_THROWS_AS(space::writhe(g, helix.points), std::invalid_argument);
+    CHECK_THROWS_AS(space::linking_number(g, helix.points, planar.points), std::invalid_argument);
+    CHECK_THROWS_AS(space::linking_number(g, planar.points, helix.points), std::invalid_argument);
     // (2,3) torus knot (trefoil) on a torus of radii 2 and 0.8, and the fig12 curve.
     for (const auto& c : {formula("(2 + 0.8*cos(3*a))*cos(2*a)", "(2 + 0.8*cos(3*a))*sin(2*a)", "0.8*sin(3*a)"),
                           formula("sin(2*a)", "cos(a)", "sin(a) + 2*cos(2*a)")}) {
@@ -229,5 +553,58 @@ TEST_SUITE("frame3d") {
       CHECK(std::abs(lk - std::round(lk)) < 1e-3);
       CHECK(std::abs(tw + wr - std::round(lk)) < 1e-9);
     }
+  }
+
+  TEST_CASE("the 3-D anchor moves as a direct Cartesian evolution of the curve and its frame: closed curve") {
+    check_absolute_motion(formula("cos(a) + 0.05*sin(2*a)", "sin(a) + 0.08*cos(3*a)", "0.2*sin(2*a) + 0.1*cos(a)"), 256,
+                          {});
+  }
+
+  TEST_CASE("the 3-D anchor moves as a direct Cartesian evolution of the curve and its frame: z-periodic curve") {
+    check_absolute_motion(formula("0.3*cos(a) + 0.1*sin(2*a)", "0.3*sin(a) + 0.05*cos(3*a)", "a + 0.1*sin(a)",
+                                  Eigen::Vector3d(0, 0, 2 * pi)),
+                          128, {});
+  }
+
+  TEST_CASE("material gauge: an inextensible motion with mean sliding moves the rod as a direct Cartesian evolution") {
+    const space::TangentialGauge material{space::TangentialGauge::Kind::material, 0.3};
+    check_absolute_motion(formula("cos(a) + 0.05*sin(2*a)", "sin(a) + 0.08*cos(3*a)", "0.2*sin(2*a) + 0.1*cos(a)"), 256,
+                          material);
+    check_absolute_motion(formula("0.3*cos(a) + 0.1*sin(2*a)", "0.3*sin(a) + 0.05*cos(3*a)", "a + 0.1*sin(a)",
+                                  Eigen::Vector3d(0, 0, 2 * pi)),
+                          128, material);
+  }
+
+  TEST_CASE("material gauge: mean sliding alone slides the rod along itself, X0 along T(0), the curve unmoved") {
+    check_sliding(formula("cos(a) + 0.05*sin(2*a)", "sin(a) + 0.08*cos(3*a)", "0.2*sin(2*a) + 0.1*cos(a)"), 256);
+    check_sliding(formula("0.3*cos(a) + 0.1*sin(2*a)", "0.3*sin(a) + 0.05*cos(3*a)", "a + 0.1*sin(a)",
+                          Eigen::Vector3d(0, 0, 2 * pi)),
+                  128);
+  }
+
+  TEST_CASE("material gauge: W has mean Wbar and W_s = g - <g>; L is fixed; extension_rate = -L <g> in both gauges") {
+    const int n = 256;
+    const SpectralGrid g(n, 2 * pi);
+    const space::Intrinsic in = space::intrinsic(
+        g,
+        equal_arclength(formula("cos(a) + 0.05*sin(2*a)", "sin(a) + 0.08*cos(3*a)", "0.2*sin(2*a) + 0.1*cos(a)"), n));
+    const Field a = g.nodes();
+    const Field u = 0.4 + 0.3 * a.cos(), v = -0.2 + 0.25 * (a + 0.3).sin(), l3 = 0.1 * a.sin();
+    const space::Rates eq = space::kinematics(g, in.kappa1, in.kappa2, in.omega, in.length, u, v, l3, in.anchor);
+    const space::Rates mat = space::kinematics(g, in.kappa1, in.kappa2, in.omega, in.length, u, v, l3, in.anchor,
+                                               {space::TangentialGauge::Kind::material, -0.7});
+    const Field gg = u * in.kappa1 - v * in.kappa2;
+    const double s_alpha = in.length / g.period();
+    CHECK(eq.extension_rate == doctest::Approx(-in.length * gg.mean()).epsilon(1e-14));
+    CHECK(eq.length_t == eq.extension_rate);
+    CHECK(mat.extension_rate == eq.extension_rate);
+    CHECK(std::abs(eq.extension_rate) > 0.1);  // this (U, V) is not inextensible
+    CHECK(mat.length_t == 0.0);
+    CHECK(std::abs(eq.tangential[0]) < 1e-15);
+    CHECK(mat.tangential.mean() == doctest::Approx(-0.7).epsilon(1e-14));
+    CHECK((g.derivative(mat.tangential) / s_alpha - (gg - gg.mean())).abs().maxCoeff() < 1e-12);
+    CHECK((mat.tangential - eq.tangential - (mat.tangential[0] - eq.tangential[0])).abs().maxCoeff() < 1e-14);
+    // The anchor slides with W(0).
+    CHECK((mat.anchor_x_t - eq.anchor_x_t - mat.tangential[0] * in.anchor.frame.col(0)).norm() < 1e-14);
   }
 }

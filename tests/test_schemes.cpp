@@ -48,8 +48,9 @@ class LinearTest final : public Model {
     if (dispersive_) return {{{0, 1}}};
     return {{{0}}};
   }
-  void stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& a) const override {
-    const double q = D * u.scalar(0) * k * k;
+  void prepare_stiff(const State& predicted) override { length_ = predicted.scalar(0); }
+  void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
+    const double q = D * length_ * k * k;
     if (dispersive_) {
       a(0, 1) = q;
       a(1, 0) = -q;
@@ -57,7 +58,7 @@ class LinearTest final : public Model {
       a(0, 0) = -q;
     }
   }
-  std::vector<std::string> diagnostic_names() const override { return {}; }
+  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
   std::vector<double> diagnostics(double, const State&) override { return {}; }
   std::vector<CurveGeometry> geometry(const State&) override { return {}; }
 
@@ -88,6 +89,7 @@ class LinearTest final : public Model {
   bool dispersive_;
   SpectralGrid grid_;
   std::shared_ptr<StateLayout> layout_;
+  double length_ = 1.0;
 };
 
 double error_at(LinearTest& m, const ImexScheme& scheme, int steps, double t_end) {

@@ -37,7 +37,30 @@ std::vector<std::string> ConfigSpec::sections() const {
     std::string s = k.key.substr(0, k.key.find('.'));
     if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
   }
+  for (const auto& t : table_arrays_)
+    if (std::find(out.begin(), out.end(), t.name) == out.end()) out.push_back(t.name);
   return out;
+}
+
+TableArraySpec& ConfigSpec::add_table_array(std::string name, std::string doc) {
+  TableArraySpec spec;
+  spec.name = std::move(name);
+  spec.doc = std::move(doc);
+  for (auto& t : table_arrays_)
+    if (t.name == spec.name) return t = std::move(spec);
+  return table_arrays_.emplace_back(std::move(spec));
+}
+
+const TableArraySpec* ConfigSpec::find_table_array(std::string_view name) const {
+  for (const auto& t : table_arrays_)
+    if (t.name == name) return &t;
+  return nullptr;
+}
+
+void ConfigSpec::add_check(std::string name, Check check) {
+  for (auto& c : checks_)
+    if (c.first == name) return void(c.second = std::move(check));
+  checks_.emplace_back(std::move(name), std::move(check));
 }
 
 std::size_t edit_distance(std::string_view a, std::string_view b) {
@@ -80,6 +103,131 @@ std::pair<std::string, std::string> split_key(std::string_view key) {
   const auto dot = key.find('.');
   if (dot == std::string_view::npos) return {"", std::string(key)};
   return {std::string(key.substr(0, dot)), std::string(key.substr(dot + 1))};
+}
+
+// A key as the accessors take it: "section.name", or "section.N.name" / "section[N].name" for
+// the N-th (1-based) table of the array of tables [[section]].
+struct KeyRef {
+  std::string section;
+  bool element = false;
+  std::size_t index = 0;
+  std::string name;
+
+  // The form of overrides_ and the accessors: "section.name" or "section.N.name".
+  std::string canonical() const {
+    if (element) return fmt::format("{}.{}.{}", section, index, name);
+    return section.empty() ? name : section + "." + name;
+  }
+  // The form of messages: "section.name" or "section[N].name".
+  std::string shown() const {
+    if (element) return fmt::format("{}[{}].{}", section, index, name);
+    return canonical();
+  }
+};
+
+std::optional<std::size_t> table_index(std::string_view digits) {
+  if (digits.empty() || digits.size() > 9) return std::nullopt;
+  std::size_t n = 0;
+  for (char c : digits) {
+    if (c < '0' || c > '9') return std::nullopt;
+    n = 10 * n + static_cast<std::size_t>(c - '0');
+  }
+  return n;
+}
+
+KeyRef parse_key(std::string_view key) {
+  KeyRef r;
+  const auto dot = key.find('.');
+  const auto open = key.find('[');
+  if (open != std::string_view::npos && open < dot) {  // "section[N].name"
+    const auto close = key.find(']', open);
+    if (close != std::string_view::npos && close + 1 < key.size() && key[close + 1] == '.')
+      if (auto n = table_index(key.substr(open + 1, close - open - 1))) {
+        r.section = std::string(key.substr(0, open));
+        r.element = true;
+        r.index = *n;
+        r.name = std::string(key.substr(close + 2));
+        return r;
+      }
+  }
+  if (dot == std::string_view::npos) {
+    r.name = std::string(key);
+    return r;
+  }
+  r.section = std::string(key.substr(0, dot));
+  const std::string_view rest = key.substr(dot + 1);
+  const auto dot2 = rest.find('.');
+  if (dot2 != std::string_view::npos)
+    if (auto n = table_index(rest.substr(0, dot2))) {  // "section.N.name"
+      r.element = true;
+      r.index = *n;
+      r.name = std::string(rest.substr(dot2 + 1));
+      return r;
+    }
+  r.name = std::string(rest);
+  return r;
+}
+
+bool all_tables(const toml::array& a) {
+  return std::all_of(a.begin(), a.end(), [](const toml::node& e) { return e.is_table(); });
+}
+
+// The number of tables of an array of tables; 0 for anything else.
+std::size_t table_count(const toml::node* n) {
+  const toml::array* a = n ? n->as_array() : nullptr;
+  return a && all_tables(*a) ? a->size() : 0;
+}
+
+// The table a key lives in: the section's table, or the N-th table of the section's array.
+const toml::table* section_table(const toml::table& t, const KeyRef& r) {
+  if (!r.element) return t[r.section].as_table();
+  const toml::node* n = t.get(r.section);
+  if (r.index == 0 || r.index > table_count(n)) return nullptr;
+  return n->as_array()->get(r.index - 1)->as_table();
+}
+
+toml::table* section_table(toml::table& t, const KeyRef& r) {
+  return const_cast<toml::table*>(section_table(static_cast<const toml::table&>(t), r));
+}
+
+const toml::node* lookup(const toml::table& t, const KeyRef& r) {
+  const toml::table* s = section_table(t, r);
+  return s ? s->get(r.name) : nullptr;
+}
+
+// "file:line" of a node read from the text, or "" for a node made by a default or --set.
+std::string located(const toml::node& n, const std::string& source) {
+  const auto line = n.source().begin.line;
+  if (line == 0) return "";
+  const auto& path = n.source().path;
+  return fmt::format("{}:{}", path && *path != source && !path->empty() ? *path : source, line);
+}
+
+bool matches(ValueType type, const toml::node& node) {
+  switch (type) {
+    case ValueType::integer:
+      return node.is_integer();
+    case ValueType::real:
+      return node.is_number();
+    case ValueType::string:
+      return node.is_string();
+    case ValueType::boolean:
+      return node.is_boolean();
+    case ValueType::real_array:
+      return node.is_array() && std::all_of(node.as_array()->begin(), node.as_array()->end(),
+                                            [](const toml::node& e) { return e.is_number(); });
+  }
+  return false;
+}
+
+std::string tables_phrase(std::size_t n, const std::string& section) {
+  if (n == 0) return fmt::format("there are no [[{}]] tables", section);
+  if (n == 1) return fmt::format("there is only 1 [[{}]] table", section);
+  return fmt::format("there are only {} [[{}]] tables", n, section);
+}
+
+std::string curve_doc(const char* axis) {
+  return fmt::format("{}(a) of the initial curve, a formula in a over [0, period) (pi available)", axis);
 }
 
 const char* type_name(ValueType t) {
@@ -144,6 +292,12 @@ void insert_value(toml::table& section, const std::string& name, const Value& v)
       v);
 }
 
+std::string format_value(const Value& v) {
+  toml::table t;
+  insert_value(t, "v", v);
+  return format_node(*t.get("v"));
+}
+
 }  // namespace
 
 Config::Config() : table_(std::make_unique<toml::table>()) {}
@@ -156,6 +310,8 @@ Config& Config::operator=(const Config& o) {
   overrides_ = o.overrides_;
   return *this;
 }
+Config::Config(Config&&) noexcept = default;
+Config& Config::operator=(Config&&) noexcept = default;
 
 Config Config::from_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("{}: config file not found", path));
@@ -185,8 +341,8 @@ void Config::set(std::string_view assignment) {
   std::string key(assignment.substr(0, eq));
   std::string value(assignment.substr(eq + 1));
   key.erase(key.find_last_not_of(" \t") + 1);
-  auto [section, name] = split_key(key);
-  if (section.empty() || name.empty() || name.find('.') != std::string::npos)
+  const KeyRef ref = parse_key(key);
+  if (ref.section.empty() || ref.name.empty() || ref.name.find('.') != std::string::npos)
     throw InputError(fmt::format("--set '{}': the key must be section.key, e.g. time.dt", assignment));
   toml::table parsed;
   try {
@@ -194,130 +350,210 @@ void Config::set(std::string_view assignment) {
   } catch (const toml::parse_error&) {
     parsed.insert_or_assign("v", value);  // a bare word: a string
   }
-  if (!table_->contains(section)) table_->insert_or_assign(section, toml::table{});
-  toml::table* sec = (*table_)[section].as_table();
-  if (!sec) throw InputError(fmt::format("--set '{}': '{}' is not a section", assignment, section));
-  sec->insert_or_assign(name, *parsed.get("v"));
-  overrides_[section + "." + name] = std::string(assignment);
+  toml::table* sec = nullptr;
+  if (ref.element) {
+    const std::size_t n = count(ref.section);
+    if (ref.index == 0)
+      throw InputError(fmt::format("--set {}: [[{}]] tables are numbered from 1", assignment, ref.section));
+    if (ref.index > n)
+      throw InputError(
+          fmt::format("--set {}: {} (--set cannot add tables)", assignment, tables_phrase(n, ref.section)));
+    sec = section_table(*table_, ref);
+  } else {
+    if (count(ref.section) > 0)
+      throw InputError(fmt::format("--set '{}': [[{}]] is an array of tables; name one, e.g. {}.1.{}", assignment,
+                                   ref.section, ref.section, ref.name));
+    if (!table_->contains(ref.section)) table_->insert_or_assign(ref.section, toml::table{});
+    sec = (*table_)[ref.section].as_table();
+    if (!sec) throw InputError(fmt::format("--set '{}': '{}' is not a section", assignment, ref.section));
+  }
+  sec->insert_or_assign(ref.name, *parsed.get("v"));
+  overrides_[ref.canonical()] = std::string(assignment);
 }
 
 void Config::validate(const ConfigSpec& spec) {
-  std::vector<std::string> names, sections = spec.sections();
-  for (const auto& k : spec.keys()) names.push_back(k.key);
+  const std::vector<std::string> sections = spec.sections();
+  std::vector<std::string> names, shown_sections;  // plain keys, for suggestions; sections as written
+  for (const auto& k : spec.keys())
+    if (!spec.find_table_array(split_key(k.key).first)) names.push_back(k.key);
+  for (const auto& s : sections) shown_sections.push_back(spec.find_table_array(s) ? "[[" + s + "]]" : s);
+  const std::string valid = fmt::format("{}", fmt::join(shown_sections, ", "));
+  // Where a section is: its header's line, or the --set that made it.
+  auto section_where = [&](const std::string& sec, const toml::node& node) {
+    if (node.source().begin.line > 0) return where_line(node.source().begin.line);
+    if (const toml::table* t = node.as_table())
+      for (auto&& [k, v] : *t) return where(sec + "." + std::string(k.str()));
+    return source_;
+  };
+  // The keys of one table: the section's (index 0) or the index-th of its array.
+  auto check_keys = [&](const std::string& sec, std::size_t index, const toml::table& table) {
+    for (auto&& [key, node] : table) {
+      const KeyRef ref{sec, index > 0, index, std::string(key.str())};
+      const KeySpec* k = spec.find(sec + "." + ref.name);
+      if (!k) {
+        if (index == 0)
+          throw InputError(fmt::format("{}: unknown key '{}'{}", where(ref.canonical()), ref.shown(),
+                                       did_you_mean(ref.shown(), names, "'", "'")));
+        std::vector<std::string> options;
+        for (const auto& o : spec.keys())
+          if (auto [s, n] = split_key(o.key); s == sec) options.push_back(KeyRef{sec, true, index, n}.shown());
+        throw InputError(fmt::format("{}: unknown key '{}'{}", where(ref.canonical()), ref.shown(),
+                                     did_you_mean(ref.shown(), options, "'", "'")));
+      }
+      if (!matches(k->type, node))
+        throw InputError(fmt::format("{}: {} = {}: must be {}", where(ref.canonical()), ref.shown(), format_node(node),
+                                     type_name(k->type)));
+    }
+  };
   for (auto&& [sec_key, sec_node] : *table_) {
     const std::string sec(sec_key.str());
-    const auto line = sec_node.source().begin.line;
-    if (!sec_node.is_table())
-      throw InputError(fmt::format("{}: '{}' must be a [section]; valid sections: {}", where_line(line), sec,
-                                   fmt::join(sections, ", ")));
-    if (std::find(sections.begin(), sections.end(), sec) == sections.end())
-      throw InputError(fmt::format("{}: unknown section [{}]{}; valid sections: {}", where_line(line), sec,
-                                   did_you_mean(sec, sections, "[", "]"), fmt::join(sections, ", ")));
-    for (auto&& [key, node] : *sec_node.as_table()) {
-      const std::string full = sec + "." + std::string(key.str());
-      const KeySpec* k = spec.find(full);
-      if (!k)
-        throw InputError(fmt::format("{}: unknown key '{}'{}", where(full), full, did_you_mean(full, names, "'", "'")));
-      bool ok = false;
-      switch (k->type) {
-        case ValueType::integer:
-          ok = node.is_integer();
-          break;
-        case ValueType::real:
-          ok = node.is_number();
-          break;
-        case ValueType::string:
-          ok = node.is_string();
-          break;
-        case ValueType::boolean:
-          ok = node.is_boolean();
-          break;
-        case ValueType::real_array:
-          ok = node.is_array() && std::all_of(node.as_array()->begin(), node.as_array()->end(),
-                                              [](const toml::node& e) { return e.is_number(); });
-          break;
-      }
-      if (!ok)
+    const TableArraySpec* array_spec = spec.find_table_array(sec);
+    const toml::array* arr = sec_node.as_array();
+    const bool tables = arr && all_tables(*arr);
+    const bool written_as_array = tables && !arr->empty();
+    const toml::node& first = written_as_array ? *arr->get(0) : sec_node;
+    if (!sec_node.is_table() && !written_as_array && !(array_spec && tables)) {
+      if (array_spec)
         throw InputError(
-            fmt::format("{}: {} = {}: must be {}", where(full), full, format_node(node), type_name(k->type)));
+            fmt::format("{}: '{}' must be written as [[{}]] tables", section_where(sec, sec_node), sec, sec));
+      throw InputError(
+          fmt::format("{}: '{}' must be a [section]; valid sections: {}", section_where(sec, sec_node), sec, valid));
+    }
+    if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
+      const std::string n = nearest(sec, sections);
+      const std::string hint =
+          n.empty() ? std::string()
+                    : fmt::format(" (did you mean {}?)", spec.find_table_array(n) ? "[[" + n + "]]" : "[" + n + "]");
+      throw InputError(fmt::format("{}: unknown section {}{}; valid sections: {}", section_where(sec, first),
+                                   written_as_array ? "[[" + sec + "]]" : "[" + sec + "]", hint, valid));
+    }
+    if (array_spec && sec_node.is_table())
+      throw InputError(fmt::format("{}: [{}] is an array of tables: write each table as [[{}]]",
+                                   section_where(sec, sec_node), sec, sec));
+    if (!array_spec && !sec_node.is_table())
+      throw InputError(fmt::format("{}: [[{}]] is a single table, not an array of tables: write it once, as [{}]",
+                                   section_where(sec, first), sec, sec));
+    if (array_spec) {
+      for (std::size_t i = 0; i < arr->size(); ++i) check_keys(sec, i + 1, *arr->get(i)->as_table());
+    } else {
+      check_keys(sec, 0, *sec_node.as_table());
     }
   }
-  for (const auto& k : spec.keys()) {
-    auto [sec, name] = split_key(k.key);
-    if (!has(k.key)) {
+  for (const auto& a : spec.table_arrays()) {
+    const std::size_t n = count(a.name);
+    const bool too_many = a.max_count && n > *a.max_count;
+    if (n >= a.min_count && !too_many) continue;
+    std::string expected;
+    if (a.max_count && *a.max_count == a.min_count)
+      expected = fmt::format("exactly {}", a.min_count);
+    else if (a.max_count && a.min_count > 0)
+      expected = fmt::format("between {} and {}", a.min_count, *a.max_count);
+    else if (a.max_count)
+      expected = fmt::format("at most {}", *a.max_count);
+    else
+      expected = fmt::format("at least {}", a.min_count);
+    // Too many: the first table too many; too few: the file.
+    std::string at = source_;
+    if (too_many)
+      if (std::string line = located(*section_table(*table_, KeyRef{a.name, true, *a.max_count + 1, ""}), source_);
+          !line.empty())
+        at = line;
+    throw InputError(fmt::format("{}: {} [[{}]] table{} given, expected {} ({})", at, n, a.name, n == 1 ? "" : "s",
+                                 expected, a.doc));
+  }
+  auto check_value = [&](const KeySpec& k, const KeyRef& ref) {
+    const std::string key = ref.canonical();
+    if (!has(key)) {
       if (k.fallback) {
-        if (!table_->contains(sec)) table_->insert_or_assign(sec, toml::table{});
-        insert_value(*(*table_)[sec].as_table(), name, *k.fallback);
+        if (!ref.element && !table_->contains(ref.section)) table_->insert_or_assign(ref.section, toml::table{});
+        insert_value(*section_table(*table_, ref), ref.name, *k.fallback);
       } else if (!k.optional) {
-        throw InputError(fmt::format("{}: missing required key '{}' ({})", source_, k.key, k.doc));
+        throw InputError(
+            fmt::format("{}: missing required key '{}' ({})", ref.element ? where(key) : source_, ref.shown(), k.doc));
       }
-      continue;
+      return;
     }
     auto check = [&](double v, const char* what) {
       if (k.min && (v < *k.min || (k.min_exclusive && v == *k.min)))
-        fail(k.key, fmt::format("{} must be {} {}", what, k.min_exclusive ? ">" : ">=", *k.min));
-      if (k.max && v > *k.max) fail(k.key, fmt::format("{} must be <= {}", what, *k.max));
+        fail(key, fmt::format("{} must be {} {}", what, k.min_exclusive ? ">" : ">=", *k.min));
+      if (k.max && v > *k.max) fail(key, fmt::format("{} must be <= {}", what, *k.max));
     };
     switch (k.type) {
       case ValueType::integer:
-        check(static_cast<double>(integer(k.key)), "value");
+        check(static_cast<double>(integer(key)), "value");
         break;
       case ValueType::real: {
-        const double v = real(k.key);
-        if (!std::isfinite(v)) fail(k.key, "must be a finite number");
+        const double v = real(key);
+        if (!std::isfinite(v)) fail(key, "must be a finite number");
         check(v, "value");
         break;
       }
       case ValueType::real_array:
-        check(static_cast<double>(reals(k.key).size()), "array length");
+        check(static_cast<double>(reals(key).size()), "array length");
         break;
       case ValueType::string:
-        if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), string(k.key)) == k.choices.end())
-          fail(k.key, fmt::format("must be one of {}{}", fmt::join(k.choices, ", "),
-                                  did_you_mean(string(k.key), k.choices, "\"", "\"")));
+        if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), string(key)) == k.choices.end())
+          fail(key, fmt::format("must be one of {}{}", fmt::join(k.choices, ", "),
+                                did_you_mean(string(key), k.choices, "\"", "\"")));
         break;
       case ValueType::boolean:
         break;
     }
+  };
+  for (const auto& k : spec.keys()) {
+    auto [sec, name] = split_key(k.key);
+    if (spec.find_table_array(sec)) {
+      for (std::size_t i = 1, n = count(sec); i <= n; ++i) check_value(k, KeyRef{sec, true, i, name});
+    } else {
+      check_value(k, KeyRef{sec, false, 0, name});
+    }
   }
+  for (const auto& [name, check] : spec.checks()) check(*this);
 }
 
-namespace {
-const toml::node* lookup(const toml::table& t, std::string_view key) {
-  auto [sec, name] = split_key(key);
-  const toml::table* s = t[sec].as_table();
-  return s ? s->get(name) : nullptr;
-}
-}  // namespace
+bool Config::has(std::string_view key) const { return lookup(*table_, parse_key(key)) != nullptr; }
 
-bool Config::has(std::string_view key) const { return lookup(*table_, key) != nullptr; }
+std::size_t Config::count(std::string_view section) const { return table_count(table_->get(section)); }
+
+bool Config::written(std::string_view section) const {
+  const toml::node* n = table_->get(section);
+  if (!n) return false;
+  if (n->source().begin.line > 0) return true;
+  if (const toml::table* t = n->as_table())
+    for (auto&& [k, v] : *t)
+      if (v.source().begin.line > 0) return true;
+  if (const toml::array* a = n->as_array())
+    for (auto&& e : *a)
+      if (e.source().begin.line > 0) return true;
+  return false;
+}
 
 long long Config::integer(std::string_view key) const {
-  const toml::node* n = lookup(*table_, key);
+  const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_integer()) fail(key, "must be an integer");
   return n->as_integer()->get();
 }
 
 double Config::real(std::string_view key) const {
-  const toml::node* n = lookup(*table_, key);
+  const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_number()) fail(key, "must be a number");
   return n->value<double>().value();
 }
 
 std::string Config::string(std::string_view key) const {
-  const toml::node* n = lookup(*table_, key);
+  const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_string()) fail(key, "must be a string");
   return n->as_string()->get();
 }
 
 bool Config::boolean(std::string_view key) const {
-  const toml::node* n = lookup(*table_, key);
+  const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_boolean()) fail(key, "must be a boolean");
   return n->as_boolean()->get();
 }
 
 std::vector<double> Config::reals(std::string_view key) const {
-  const toml::node* n = lookup(*table_, key);
+  const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_array()) fail(key, "must be an array of numbers");
   std::vector<double> out;
   for (const auto& e : *n->as_array()) {
@@ -330,19 +566,21 @@ std::vector<double> Config::reals(std::string_view key) const {
 std::string Config::where_line(std::size_t line) const { return fmt::format("{}:{}", source_, line); }
 
 std::string Config::where(std::string_view key) const {
-  if (auto it = overrides_.find(std::string(key)); it != overrides_.end()) return fmt::format("--set {}", it->second);
-  const toml::node* n = lookup(*table_, key);
-  if (n && n->source().begin.line > 0) {
-    const auto& path = n->source().path;
-    return fmt::format("{}:{}", path && *path != source_ && !path->empty() ? *path : source_, n->source().begin.line);
-  }
+  const KeyRef ref = parse_key(key);
+  if (auto it = overrides_.find(ref.canonical()); it != overrides_.end()) return fmt::format("--set {}", it->second);
+  if (const toml::node* n = lookup(*table_, ref))
+    if (std::string at = located(*n, source_); !at.empty()) return at;
+  if (ref.element)  // a default, or a missing key, of a table: the table's header
+    if (const toml::table* t = section_table(*table_, ref))
+      if (std::string at = located(*t, source_); !at.empty()) return at;
   return source_;
 }
 
 void Config::fail(std::string_view key, std::string_view message) const {
-  const toml::node* n = lookup(*table_, key);
-  if (n) throw InputError(fmt::format("{}: {} = {}: {}", where(key), key, format_node(*n), message));
-  throw InputError(fmt::format("{}: {}: {}", where(key), key, message));
+  const KeyRef ref = parse_key(key);
+  const toml::node* n = lookup(*table_, ref);
+  if (n) throw InputError(fmt::format("{}: {} = {}: {}", where(key), ref.shown(), format_node(*n), message));
+  throw InputError(fmt::format("{}: {}: {}", where(key), ref.shown(), message));
 }
 
 std::string Config::to_toml(const ConfigSpec* spec) const {
@@ -352,41 +590,82 @@ std::string Config::to_toml(const ConfigSpec* spec) const {
   for (auto&& [k, v] : *table_)
     if (std::find(sections.begin(), sections.end(), std::string(k.str())) == sections.end())
       sections.emplace_back(k.str());
-  for (const auto& sec : sections) {
-    const toml::table* t = (*table_)[sec].as_table();
-    std::string body;
-    auto emit = [&](const std::string& name, const toml::node* node, const KeySpec* k) {
-      std::string line = node ? fmt::format("{} = {}", name, format_node(*node)) : fmt::format("# {} =", name);
-      if (k) {
-        line = fmt::format("{:<40} # {}", line, k->doc);
-        if (!k->choices.empty()) line += fmt::format(" ({})", fmt::join(k->choices, " | "));
-        if (!node) line += " (optional)";
-      }
-      body += line + "\n";
-    };
-    if (spec) {
+  auto documented = [](std::string line, const KeySpec& k) {
+    line = fmt::format("{:<40} # {}", line, k.doc);
+    if (!k.choices.empty()) line += fmt::format(" ({})", fmt::join(k.choices, " | "));
+    return line;
+  };
+  // The keys of one table: the spec's (in declaration order), then any others.
+  auto body = [&](const std::string& sec, const toml::table* t) {
+    std::string text;
+    if (spec)
       for (const auto& k : spec->keys()) {
         auto [s, name] = split_key(k.key);
-        if (s == sec) emit(name, t ? t->get(name) : nullptr, &k);
+        if (s != sec) continue;
+        const toml::node* node = t ? t->get(name) : nullptr;
+        text += documented(node ? fmt::format("{} = {}", name, format_node(*node)) : fmt::format("# {} =", name), k) +
+                (node ? "" : " (optional)") + "\n";
       }
-    }
     if (t)
       for (auto&& [name, node] : *t)
-        if (!spec || !spec->find(sec + "." + std::string(name.str()))) emit(std::string(name.str()), &node, nullptr);
-    if (!body.empty()) out += (out.empty() ? "" : "\n") + fmt::format("[{}]\n", sec) + body;
+        if (!spec || !spec->find(sec + "." + std::string(name.str())))
+          text += fmt::format("{} = {}\n", name.str(), format_node(node));
+    return text;
+  };
+  auto append = [&](const std::string& block) {
+    if (!block.empty()) out += (out.empty() ? "" : "\n") + block;
+  };
+  for (const auto& sec : sections) {
+    const TableArraySpec* array_spec = spec ? spec->find_table_array(sec) : nullptr;
+    const toml::node* node = table_->get(sec);
+    const std::size_t n = table_count(node);
+    if (n > 0) {
+      for (std::size_t i = 0; i < n; ++i) {
+        std::string header = fmt::format("[[{}]]", sec);
+        if (array_spec) header = fmt::format("{:<40} # {}: {}", header, i + 1, array_spec->doc);
+        append(header + "\n" + body(sec, node->as_array()->get(i)->as_table()));
+      }
+      continue;
+    }
+    if (array_spec && (!node || node->is_array())) {
+      // None given: a commented-out template of one table.
+      std::string block = fmt::format("{:<40} # {} (none given)\n", fmt::format("# [[{}]]", sec), array_spec->doc);
+      for (const auto& k : spec->keys()) {
+        auto [s, name] = split_key(k.key);
+        if (s != sec) continue;
+        const std::string line =
+            k.fallback ? fmt::format("# {} = {}", name, format_value(*k.fallback)) : fmt::format("# {} =", name);
+        block += documented(line, k) + (k.fallback || !k.optional ? "" : " (optional)") + "\n";
+      }
+      append(block);
+      continue;
+    }
+    const std::string text = body(sec, node ? node->as_table() : nullptr);
+    if (!text.empty()) append(fmt::format("[{}]\n", sec) + text);
   }
   return out;
 }
 
 void declare_kernel_keys(ConfigSpec& spec) {
   spec.add("grid.N", ValueType::integer, 128LL, "number of grid points per period (even)").at_least(8).at_most(1 << 20);
+  spec.add("grid.period", ValueType::real, std::nullopt,
+           "period P of the parameter alpha shared by every curve (default: the curve's or every filament's period)")
+      .greater_than(0.0)
+      .may_be_absent();
   spec.add("time.dt", ValueType::real, 1e-3, "fixed time step").greater_than(0.0);
   spec.add("time.t_end", ValueType::real, 1.0, "end time of the run").greater_than(0.0);
   std::vector<std::string> names;
   for (const auto& s : schemes()) names.emplace_back(s.name);
   spec.add("time.scheme", ValueType::string, std::string("sbdf4"), "time-stepping scheme").one_of(names);
+  spec.add("time.override_refusal", ValueType::boolean, false,
+           "run a scheme the model refuses for its stiff part (for stability studies: the run is expected to blow "
+           "up); the refusal is logged as a warning");
   spec.add("output.every", ValueType::real, 0.1, "simulated time between snapshots and diagnostics rows")
       .greater_than(0.0);
+  spec.add("output.diagnostics_every", ValueType::real, std::nullopt,
+           "simulated time between diagnostics rows (default: output.every)")
+      .greater_than(0.0)
+      .may_be_absent();
   spec.add("run.tail_limit", ValueType::real, 0.05,
            "blow-up when a field's spectral tail (k > 3N/8) exceeds this fraction of its amplitude (or twice its "
            "initial value)")
@@ -394,6 +673,11 @@ void declare_kernel_keys(ConfigSpec& spec) {
   spec.add("run.closure_limit", ValueType::real, 1e-3,
            "blow-up when the reconstruction's closure residual grows by more than this")
       .greater_than(0.0);
+  spec.add("run.invariant_limit", ValueType::real, std::nullopt,
+           "blow-up when a diagnostic the model declares invariant drifts by more than this (relative to its "
+           "initial value, absolute when that is 0); absent: drift is only reported in run.json")
+      .greater_than(0.0)
+      .may_be_absent();
   spec.add("filter.kind", ValueType::string, std::string("none"),
            "Fourier filter applied to every field after each step")
       .one_of({"none", "krasny", "exponential"});
@@ -406,15 +690,47 @@ void declare_kernel_keys(ConfigSpec& spec) {
 
 void declare_curve_keys(ConfigSpec& spec, int dimension) {
   const char* axes[] = {"x", "y", "z"};
+  const char* period_doc = "period P of the parameter a (and of alpha); default grid.period, else 1";
+  const char* shift_doc = "period vector p with X(a + P) = X(a) + p; absent for a closed curve";
+  // [curve]: one curve. Its formulas are required by require_curves, not by the key itself,
+  // since [[filament]] tables may give the curves instead.
   for (int d = 0; d < dimension; ++d)
-    spec.add(fmt::format("curve.{}", axes[d]), ValueType::string, std::nullopt,
-             fmt::format("{}(a) of the initial curve, a formula in a over [0, period) (pi available)", axes[d]));
-  spec.add("curve.period", ValueType::real, 1.0, "period P of the parameter a (and of alpha)").greater_than(0.0);
-  spec.add("curve.shift", ValueType::real_array, std::nullopt,
-           "period vector p with X(a + P) = X(a) + p; absent for a closed curve")
+    spec.add(fmt::format("curve.{}", axes[d]), ValueType::string, std::nullopt, curve_doc(axes[d])).may_be_absent();
+  spec.add("curve.period", ValueType::real, std::nullopt, period_doc).greater_than(0.0).may_be_absent();
+  spec.add("curve.shift", ValueType::real_array, std::nullopt, shift_doc)
       .at_least(dimension)
       .at_most(dimension)
       .may_be_absent();
+  // [[filament]]: one table per curve, instead of [curve].
+  spec.add_table_array("filament", "one initial curve per [[filament]] table (instead of [curve])");
+  for (int d = 0; d < dimension; ++d)
+    spec.add(fmt::format("filament.{}", axes[d]), ValueType::string, std::nullopt, curve_doc(axes[d]));
+  spec.add("filament.period", ValueType::real, std::nullopt, period_doc).greater_than(0.0).may_be_absent();
+  spec.add("filament.shift", ValueType::real_array, std::nullopt, shift_doc)
+      .at_least(dimension)
+      .at_most(dimension)
+      .may_be_absent();
+  spec.add_check("curves", [dimension](const Config& config) { require_curves(config, dimension); });
+}
+
+void require_curves(const Config& config, int dimension) {
+  const char* axes[] = {"x", "y", "z"};
+  const int dims = std::clamp(dimension, 1, 3);
+  std::vector<std::string> given;
+  for (int d = 0; d < dims; ++d)
+    if (config.has(fmt::format("curve.{}", axes[d]))) given.push_back(fmt::format("curve.{}", axes[d]));
+  if (config.count("filament") > 0) {
+    if (!given.empty())
+      throw InputError(fmt::format("{}: [curve] and [[filament]] both given; use one form", config.where(given[0])));
+    return;
+  }
+  if (given.empty() && !config.written("curve"))
+    throw InputError(fmt::format("{}: give the initial curve as [curve] ({}) or as one or more [[filament]] tables",
+                                 config.source(), dims == 3 ? "x, y, z" : "x, y"));
+  for (int d = 0; d < dims; ++d)
+    if (!config.has(fmt::format("curve.{}", axes[d])))
+      throw InputError(
+          fmt::format("{}: missing required key 'curve.{}' ({})", config.source(), axes[d], curve_doc(axes[d])));
 }
 
 }  // namespace strand

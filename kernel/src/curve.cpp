@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <optional>
 
 #include "strand/config.hpp"
 #include "strand/error.hpp"
@@ -15,14 +16,50 @@ Eigen::VectorXd CurveFormula::operator()(double a) const {
   return x;
 }
 
-CurveFormula read_curve(const Config& config, int dimension) {
+std::vector<std::string> curve_tables(const Config& config) {
+  const std::size_t n = config.count("filament");
+  if (n == 0) return {"curve"};
+  std::vector<std::string> out;
+  for (std::size_t i = 1; i <= n; ++i) out.push_back(fmt::format("filament.{}", i));
+  return out;
+}
+
+double curve_period(const Config& config) {
+  // Every period given must agree; the first one found is the grid's.
+  std::optional<double> period;
+  std::string first;
+  auto take = [&](const std::string& key) {
+    if (!config.has(key)) return;
+    const double p = config.real(key);
+    if (!period) {
+      period = p, first = key;
+    } else if (p != *period) {
+      config.fail(key, fmt::format("every curve shares the grid's period: {} = {:.17g} ({})", first, *period,
+                                   config.where(first)));
+    }
+  };
+  take("grid.period");
+  for (const auto& table : curve_tables(config)) take(table + ".period");
+  return period.value_or(1.0);
+}
+
+CurveFormula read_one_curve(const Config& config, int dimension) {
+  require_curves(config, dimension);
+  const std::vector<std::string> tables = curve_tables(config);
+  if (tables.size() > 1)
+    config.fail("filament.2.x",
+                fmt::format("this model evolves one curve; {} [[filament]] tables given", tables.size()));
+  return read_curve(config, dimension, tables.front());
+}
+
+CurveFormula read_curve(const Config& config, int dimension, const std::string& table) {
   CurveFormula c;
   const char* axes[] = {"x", "y", "z"};
-  for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("curve.{}", axes[d]));
-  c.period = config.real("curve.period");
+  for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("{}.{}", table, axes[d]));
+  c.period = curve_period(config);
   c.shift = Eigen::VectorXd::Zero(dimension);
-  if (config.has("curve.shift")) {
-    const auto s = config.reals("curve.shift");
+  if (config.has(table + ".shift")) {
+    const auto s = config.reals(table + ".shift");
     for (int d = 0; d < dimension; ++d) c.shift[d] = s[static_cast<std::size_t>(d)];
   }
   // A curve that does not close (or does not repeat with its shift) is a config error, not a
@@ -30,9 +67,10 @@ CurveFormula read_curve(const Config& config, int dimension) {
   const Eigen::VectorXd gap = c(c.period) - c(0.0) - c.shift;
   const double scale = std::max(1.0, c(0.0).norm());
   if (!gap.allFinite() || gap.norm() > 1e-8 * scale)
-    config.fail("curve.x", fmt::format("X(period) - X(0) = ({:.6g}) differs from the shift by {:.3g}; the curve must "
-                                       "close, or repeat with curve.shift",
-                                       fmt::join(c(c.period) - c(0.0), ", "), gap.norm()));
+    config.fail(table + ".x",
+                fmt::format("X(period) - X(0) = ({:.6g}) differs from the shift by {:.3g}; the curve must "
+                            "close, or repeat with {}.shift",
+                            fmt::join(c(c.period) - c(0.0), ", "), gap.norm(), table == "curve" ? "curve" : "its"));
   return c;
 }
 

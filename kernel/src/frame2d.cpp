@@ -71,4 +71,36 @@ Intrinsic intrinsic(const EqualArclengthCurve& curve) {
   return in;
 }
 
+std::vector<std::string> frame_field_names(const std::string& suffix) { return {"kappa" + suffix}; }
+
+std::vector<std::string> frame_scalar_names(const std::string& suffix) {
+  return {"L" + suffix, "theta0" + suffix, "x0" + suffix, "y0" + suffix};
+}
+
+FrameSlots frame_slots(const StateLayout& layout, const std::string& suffix) {
+  return {layout.field("kappa" + suffix), layout.scalar("L" + suffix), layout.scalar("theta0" + suffix),
+          layout.scalar("x0" + suffix), layout.scalar("y0" + suffix)};
+}
+
+void write(const Intrinsic& in, const FrameSlots& slots, State& u) {
+  u.field(slots.kappa) = in.kappa;
+  u.scalar(slots.length) = in.length;
+  u.scalar(slots.theta0) = in.theta0;
+  u.scalar(slots.x0) = in.anchor[0];
+  u.scalar(slots.y0) = in.anchor[1];
+}
+
+void store_rates(const Rates& r, const FrameSlots& slots, State& dudt) {
+  dudt.field(slots.kappa) = r.kappa_t;
+  dudt.scalar(slots.length) = r.length_t;
+  dudt.scalar(slots.theta0) = r.theta0_t;
+  dudt.scalar(slots.x0) = r.anchor_t[0];
+  dudt.scalar(slots.y0) = r.anchor_t[1];
+}
+
+Curve reconstruct(const SpectralGrid& grid, const State& u, const FrameSlots& slots, const Eigen::Vector2d& shift) {
+  return reconstruct(grid, u.field(slots.kappa), u.scalar(slots.length), u.scalar(slots.theta0),
+                     {u.scalar(slots.x0), u.scalar(slots.y0)}, shift);
+}
+
 }  // namespace strand::plane

@@ -139,6 +139,20 @@ double gauss_sum(const Eigen::Matrix3Xd& x, const Eigen::Matrix3Xd& xa, const Ei
   return same ? 2.0 * sum : sum;
 }
 
+// Rejects a sample that is not of a closed curve (see writhe in the header).
+void require_closed(const Eigen::Matrix3Xd& points, const char* what) {
+  const Eigen::Index n = points.cols();
+  if (n < 3) return;
+  double widest = 0.0;
+  for (Eigen::Index j = 0; j + 1 < n; ++j) widest = std::max(widest, (points.col(j + 1) - points.col(j)).norm());
+  const double gap = (points.col(0) - points.col(n - 1)).norm();
+  if (gap > 2.0 * widest)
+    throw std::invalid_argument(fmt::format(
+        "space::{} is for closed curves: the sample's wrap-around gap {:.3g} exceeds twice its largest spacing {:.3g} "
+        "(a shift-periodic filament?)",
+        what, gap, widest));
+}
+
 }  // namespace
 
 std::vector<std::string> curve_field_names(const std::string& suffix) {
@@ -192,13 +206,20 @@ void orthonormalise_anchor(State& u, int first) {
 }
 
 Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2, const FieldRef& omega,
-                 double length, const FieldRef& u, const FieldRef& v, const FieldRef& lambda3, const Anchor& anchor) {
+                 double length, const FieldRef& u, const FieldRef& v, const FieldRef& lambda3, const Anchor& anchor,
+                 const TangentialGauge& gauge) {
   const double s_alpha = length / grid.period();
   auto d_s = [&](const FieldRef& f) -> Field { return grid.derivative(f) / s_alpha; };
   const Field g = u * kappa1 - v * kappa2;
   Rates r;
-  r.tangential = s_alpha * grid.antiderivative(g);  // eq. (56), W(0) = 0
-  r.length_t = -length * g.mean();
+  r.tangential = s_alpha * grid.antiderivative(g);  // W_s = g - <g>, W(0) = 0: eq. (56)
+  r.extension_rate = -length * g.mean();
+  if (gauge.kind == TangentialGauge::Kind::material) {
+    r.tangential += gauge.mean - r.tangential.mean();  // mean(W) = Wbar; s_alpha and L fixed
+    r.length_t = 0.0;
+  } else {
+    r.length_t = r.extension_rate;
+  }
   const Field& w = r.tangential;
   r.lambda1 = -d_s(v) - u * omega + w * kappa2;  // eq. (50)
   r.lambda2 = d_s(u) - v * omega + w * kappa1;
@@ -370,6 +391,7 @@ double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points) {
   // factor sin(theta/2)). Product quadrature for int_0^2pi sin(theta/2) H dtheta on the grid,
   // from int_0^2pi sin(theta/2) e^(ik theta) dtheta = 4 / (1 - 4 k^2), is spectrally accurate;
   // H(a, 0) = [X_a, X_aa, X_aaa] P / (12 pi |X_a|^3).
+  require_closed(points, "writhe");
   const int n = grid.size();
   const double p = grid.period();
   const Eigen::Matrix3Xd xa = derivative_rows(grid, points);
@@ -409,6 +431,8 @@ double writhe(const SpectralGrid& grid, const Eigen::Matrix3Xd& points) {
 }
 
 double linking_number(const SpectralGrid& grid, const Eigen::Matrix3Xd& a, const Eigen::Matrix3Xd& b) {
+  require_closed(a, "linking_number");
+  require_closed(b, "linking_number");
   const double h = grid.spacing();
   return gauss_sum(a, derivative_rows(grid, a), b, derivative_rows(grid, b), false) * h * h / (4.0 * std::numbers::pi);
 }

@@ -34,9 +34,8 @@ void FlowModel::declare(ConfigSpec& spec) const {
 
 void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
   grid_ = std::make_unique<SpectralGrid>(grid);
-  curve_ = std::make_unique<CurveFormula>(read_curve(config, 2));
+  curve_ = std::make_unique<CurveFormula>(read_one_curve(config, 2));
   shift_ = curve_->shift;
-  if (std::abs(curve_->period - grid.period()) > 0.0) config.fail("curve.period", "must equal the grid period");
   formulation_ =
       config.string("model.formulation") == cartesian_name ? Formulation::cartesian_rk4 : Formulation::kappa_l;
   if (formulation_ == Formulation::cartesian_rk4) {
@@ -57,7 +56,7 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
   } else if (reconstruction_ == Reconstruction::evolve) {
     layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa", "x", "y"}, {"L"}});
   } else {
-    layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
+    layout_ = std::make_shared<StateLayout>(StateLayout{frame_field_names(), frame_scalar_names()});
   }
 }
 
@@ -76,12 +75,12 @@ State FlowModel::initial_state() {
     if (formulation_ == Formulation::cartesian_rk4) return u;
   }
   const Intrinsic in = intrinsic(c);
-  u.field(0) = in.kappa;
-  u.scalar(0) = in.length;
-  if (reconstruction_ == Reconstruction::evolve) return u;
-  u.scalar(1) = in.theta0;
-  u.scalar(2) = in.anchor[0];
-  u.scalar(3) = in.anchor[1];
+  if (reconstruction_ == Reconstruction::evolve) {
+    u.field(0) = in.kappa;
+    u.scalar(0) = in.length;
+    return u;
+  }
+  write(in, frame_slots(*layout_), u);
   return u;
 }
 
@@ -107,7 +106,7 @@ Eigen::MatrixXd FlowModel::points(const State& u) const {
     p.row(1) = (u.field(x_field() + 1) + shift_[1] * alpha).matrix().transpose();
     return p;
   }
-  return reconstruct(*grid_, u.field(0), u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_).points;
+  return reconstruct(*grid_, u, frame_slots(*layout_), shift_).points;
 }
 
 FlowModel::Cartesian FlowModel::cartesian(const State& u) const {
@@ -154,12 +153,8 @@ void FlowModel::rhs(double, const State& u, State& dudt) {
     dudt.field(2) = un * xs + r.tangential * ys;
     return;
   }
-  const Rates r = kappa_l_rates(*grid_, kappa, length, un, u.scalar(1));
-  dudt.field(0) = r.kappa_t;
-  dudt.scalar(0) = r.length_t;
-  dudt.scalar(1) = r.theta0_t;
-  dudt.scalar(2) = r.anchor_t[0];
-  dudt.scalar(3) = r.anchor_t[1];
+  const FrameSlots slots = frame_slots(*layout_);
+  store_rates(kappa_l_rates(*grid_, kappa, length, un, u.scalar(slots.theta0)), slots, dudt);
 }
 
 void FlowModel::project(State& u) {
@@ -174,15 +169,23 @@ void FlowModel::project(State& u) {
   u.field(2) = y0 + grid_->antiderivative(scale * ya);
 }
 
-void FlowModel::stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& a) const {
-  if (formulation_ == Formulation::cartesian_rk4) return;
-  const double q = grid_->wavenumber(k) * grid_->period() / u.scalar(0);  // 2 pi k / L
+void FlowModel::prepare_stiff(const State& predicted) { stiff_length_ = predicted.scalar(0); }
+
+void FlowModel::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
+  const double q = grid_->wavenumber(k) * grid_->period() / stiff_length_;  // 2 pi k / L
   a(0, 0) = -q * q;
 }
 
-std::vector<std::string> FlowModel::diagnostic_names() const {
-  if (closed()) return {"L", "kappa_max", "kappa_min", "area", "isoperimetric", "closure"};
-  return {"L", "kappa_max", "kappa_min", "y_max", "y_min", "closure"};
+std::vector<Diagnostic> FlowModel::diagnostic_columns() const {
+  // kappa_max is compared relative to the larger of |kappa_max| and |kappa_min| (scale "kappa").
+  std::vector<Diagnostic> c{
+      {"L", Role::accuracy}, {"kappa_max", Role::accuracy, "kappa"}, {"kappa_min", Role::info, "kappa"}};
+  if (closed())
+    c.insert(c.end(), {{"area"}, {"isoperimetric"}});
+  else
+    c.insert(c.end(), {{"y_max"}, {"y_min"}});
+  c.push_back({"closure", Role::closure});
+  return c;
 }
 
 std::vector<double> FlowModel::diagnostics(double, const State& u) {
@@ -204,7 +207,7 @@ std::vector<double> FlowModel::diagnostics(double, const State& u) {
   } else {
     kappa = u.field(0);
     length = u.scalar(0);
-    const Curve c = reconstruct(*grid_, kappa, length, u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
+    const Curve c = reconstruct(*grid_, u, frame_slots(*layout_), shift_);
     p = c.points;
     closure = c.closure;
   }
@@ -233,7 +236,7 @@ std::vector<CurveGeometry> FlowModel::geometry(const State& u) {
     return {g};
   }
   const Field kappa = u.field(0);
-  const Curve c = reconstruct(*grid_, kappa, u.scalar(0), u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
+  const Curve c = reconstruct(*grid_, u, frame_slots(*layout_), shift_);
   g.points.topRows(2) = c.points;
   g.point_data = {{"alpha", grid_->nodes()},
                   {"kappa", kappa},

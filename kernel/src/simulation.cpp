@@ -1,6 +1,7 @@
 #include "strand/simulation.hpp"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "strand/error.hpp"
 #include "strand/output.hpp"
 #include "strand/stepper.hpp"
 
@@ -21,9 +23,12 @@ RunSettings RunSettings::from(const Config& config) {
   s.dt = config.real("time.dt");
   s.t_end = config.real("time.t_end");
   s.output_every = config.real("output.every");
+  s.diagnostics_every =
+      config.has("output.diagnostics_every") ? config.real("output.diagnostics_every") : s.output_every;
   s.scheme = config.string("time.scheme");
   s.tail_limit = config.real("run.tail_limit");
   s.closure_limit = config.real("run.closure_limit");
+  if (config.has("run.invariant_limit")) s.invariant_limit = config.real("run.invariant_limit");
   const std::string kind = config.string("filter.kind");
   s.filter.kind = kind == "krasny"        ? FilterKind::krasny
                   : kind == "exponential" ? FilterKind::exponential
@@ -42,25 +47,52 @@ ConfigSpec validated_spec(const Model& model, Config& config) {
   return spec;
 }
 
+std::uint64_t config_hash(const Config& config) {
+  Config c = config;
+  c.set("time.t_end=0.0");
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char ch : c.to_toml()) h = (h ^ ch) * 1099511628211ull;
+  return h;
+}
+
 Simulation::Simulation(Model& model, const Config& config) : model_(model), settings_(RunSettings::from(config)) {
   if (settings_.n % 2 != 0) config.fail("grid.N", "must be even");
   const ImexScheme& scheme = scheme_by_name(settings_.scheme);
-  if (auto why = model.refuse_scheme(scheme)) config.fail("time.scheme", *why);
-  const double period = config.has("curve.period") ? config.real("curve.period") : 1.0;
-  grid_ = std::make_unique<SpectralGrid>(settings_.n, period);
+  settings_.period = model.period(config);
+  grid_ = std::make_unique<SpectralGrid>(settings_.n, settings_.period);
   model_.configure(config, *grid_);
+  if (auto why = model.refuse_scheme(scheme, settings_.dt, *grid_)) {
+    if (!config.boolean("time.override_refusal"))
+      config.fail("time.scheme", *why + " (time.override_refusal = true runs it anyway)");
+    spdlog::warn("time.scheme = \"{}\" runs although the model refuses it: {}", settings_.scheme, *why);
+  }
+  check_stiff_blocks(model_.stiff_blocks(), *model_.layout());
+  columns_ = model_.diagnostic_columns();
+  for (std::size_t i = 0; i < columns_.size(); ++i) {
+    if (columns_[i].role == Role::closure) closures_.push_back(i);
+    if (columns_[i].role == Role::invariant) invariants_.push_back(i);
+  }
+  config_hash_ = config_hash(config);
 }
 
 Simulation::~Simulation() = default;
 
-std::vector<std::string> Simulation::diagnostic_names() const { return model_.diagnostic_names(); }
+void Simulation::set_baselines(const State& u, const std::vector<double>& diagnostics) {
+  closure_baseline_.clear();
+  invariant_baseline_.clear();
+  for (std::size_t i : closures_) closure_baseline_.push_back(diagnostics.at(i));
+  for (std::size_t i : invariants_) invariant_baseline_.push_back(diagnostics.at(i));
+  initial_tail_ = 0.0;
+  for (int f = 0; f < u.field_count(); ++f)
+    initial_tail_ = std::max(initial_tail_, tail_fraction(grid_->forward(u.field(f))));
+}
 
-std::optional<std::string> Simulation::check(const State& u, const std::vector<double>& diagnostics,
-                                             double tail) const {
+std::optional<std::string> Simulation::check(const State& u, const std::vector<double>& diagnostics, double tail) {
   if (!u.all_finite()) {
     for (int f = 0; f < u.field_count(); ++f)
       if (!u.field(f).allFinite()) return fmt::format("field '{}' is no longer finite", u.layout().fields[f]);
-    return std::string("a scalar is no longer finite");
+    for (int s = 0; s < u.scalar_count(); ++s)
+      if (!std::isfinite(u.scalar(s))) return fmt::format("scalar '{}' is no longer finite", u.layout().scalars[s]);
   }
   // Growth counts: an initial curve that is under-resolved at this N starts with a large tail.
   const double tail_limit = std::max(settings_.tail_limit, 2.0 * initial_tail_);
@@ -69,15 +101,24 @@ std::optional<std::string> Simulation::check(const State& u, const std::vector<d
         "spectral tail grew to {:.3g} of a field's amplitude (limit {:.3g}, from run.tail_limit and "
         "twice the initial tail); the time step is probably above the stability limit",
         tail, tail_limit);
-  const auto names = model_.diagnostic_names();
-  const auto it = std::find(names.begin(), names.end(), "closure");
-  if (it != names.end() && !diagnostics.empty()) {
-    const double closure = diagnostics[static_cast<std::size_t>(it - names.begin())];
+  if (!diagnostics.empty()) {
     // Growth counts, not the initial value: an under-resolved initial curve (fig01 at N = 128)
     // starts with a residual that is the sampling's, not the integration's.
-    if (!(closure <= initial_closure_ + settings_.closure_limit))
-      return fmt::format("closure residual grew from {:.3g} to {:.3g}, more than run.closure_limit = {:g}",
-                         initial_closure_, closure, settings_.closure_limit);
+    for (std::size_t c = 0; c < closures_.size(); ++c) {
+      const double closure = diagnostics[closures_[c]];
+      if (!(closure <= closure_baseline_[c] + settings_.closure_limit))
+        return fmt::format("{} grew from {:.3g} to {:.3g}, more than run.closure_limit = {:g}",
+                           columns_[closures_[c]].name, closure_baseline_[c], closure, settings_.closure_limit);
+    }
+    invariant_drift_.resize(invariants_.size(), 0.0);
+    for (std::size_t c = 0; c < invariants_.size(); ++c) {
+      const double x0 = invariant_baseline_[c], x = diagnostics[invariants_[c]];
+      const double drift = x0 != 0.0 ? std::abs(x - x0) / std::abs(x0) : std::abs(x);
+      invariant_drift_[c] = std::max(invariant_drift_[c], drift);
+      if (settings_.invariant_limit && !(drift <= *settings_.invariant_limit))
+        return fmt::format("invariant {} drifted by {:.3g} from {:.10g}, more than run.invariant_limit = {:g}",
+                           columns_[invariants_[c]].name, drift, x0, *settings_.invariant_limit);
+    }
   }
   return model_.breakdown(u);
 }
@@ -88,18 +129,9 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   State u = initial;
-
-  std::vector<double> diag = model_.diagnostics(t0, u);
-  initial_closure_ = 0.0;
-  const auto names = model_.diagnostic_names();
-  if (const auto it = std::find(names.begin(), names.end(), "closure"); it != names.end())
-    initial_closure_ = diag[static_cast<std::size_t>(it - names.begin())];
-  {
-    const SpectralGrid& g = *grid_;
-    initial_tail_ = 0.0;
-    for (int f = 0; f < u.field_count(); ++f)
-      initial_tail_ = std::max(initial_tail_, tail_fraction(g.forward(u.field(f))));
-  }
+  const std::vector<double> diag = model_.diagnostics(t0, u);
+  set_baselines(u, diag);
+  invariant_drift_.assign(invariants_.size(), 0.0);
   if (auto why = check(u, diag, 0.0)) {
     result.blew_up = true;
     result.message = fmt::format("the initial state is not valid: {}", *why);
@@ -115,17 +147,55 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
 
 RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& observer) {
   const auto start = std::chrono::steady_clock::now();
+  auto refuse = [](const std::string& what) {
+    throw InputError(
+        fmt::format("--restart: {}; a restart continues the same computation (only time.t_end may "
+                    "change), start a new run instead",
+                    what));
+  };
+  if (checkpoint.n != settings_.n)
+    refuse(fmt::format("the checkpoint was written with grid.N = {}, this configuration has {}", checkpoint.n,
+                       settings_.n));
+  if (checkpoint.scheme != settings_.scheme)
+    refuse(fmt::format("the checkpoint was written with time.scheme = \"{}\", this configuration has \"{}\"",
+                       checkpoint.scheme, settings_.scheme));
+  if (checkpoint.dt != settings_.dt)
+    refuse(fmt::format("the checkpoint was written with time.dt = {:.17g}, this configuration has {:.17g}",
+                       checkpoint.dt, settings_.dt));
+  if (checkpoint.config_hash != config_hash_)
+    refuse("the configuration differs from the one the checkpoint was written with");
   State u(model_.layout(), grid_->size());
   if (checkpoint.state.size() != u.data.size())
     throw InputError(fmt::format("checkpoint holds {} values, but this model and grid need {}", checkpoint.state.size(),
                                  u.data.size()));
+  if (checkpoint.closure_baseline.size() != closures_.size() ||
+      checkpoint.invariant_baseline.size() != invariants_.size())
+    throw InputError("--restart: the checkpoint's diagnostics do not match this model's");
   u.data = checkpoint.state;
-  initial_closure_ = checkpoint.initial_closure;
+  model_.load_state(checkpoint.model_state);
+  closure_baseline_ = checkpoint.closure_baseline;
+  invariant_baseline_ = checkpoint.invariant_baseline;
+  invariant_drift_.assign(invariants_.size(), 0.0);
   initial_tail_ = checkpoint.initial_tail;
   Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), settings_.dt, settings_.filter);
   stepper.load_history(checkpoint.history);
   return advance(std::move(u), 0.0, checkpoint.step, stepper, observer, start);
 }
+
+namespace {
+// The times t0 + k every, accumulated as the uninterrupted run does (so a resumed run meets the
+// very same times).
+struct Cadence {
+  double every, next;
+  Cadence(double t0, double every_, double t_first, double dt) : every(every_), next(t0 + every_) {
+    while (next <= t_first + 1e-9 * dt) next += every;
+  }
+  bool due(double t, double dt) const { return t >= next - 1e-9 * dt; }
+  void passed(double t, double dt) {
+    while (next <= t + 1e-9 * dt) next += every;
+  }
+};
+}  // namespace
 
 // Steps first_step + 1 .. up to t_end, t_n = t0 + n dt (so a resumed run computes the very
 // same times as the run it continues).
@@ -134,61 +204,95 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
   RunResult result;
   const double dt = settings_.dt;
   const long total = std::max(1L, static_cast<long>(std::ceil((settings_.t_end - t0) / dt - 1e-9)));
-  auto emit = [&](double t, const State& s, const std::vector<double>& d) {
-    if (observer.diagnostics) observer.diagnostics(t, s, d);
-    if (observer.snapshot) observer.snapshot(t, s);
-  };
   auto save = [&](long n, double t, const State& s) {
-    if (observer.checkpoint)
-      observer.checkpoint(Checkpoint{n, t, initial_closure_, initial_tail_, s.data, stepper.save_history()});
+    if (!observer.checkpoint) return;
+    Checkpoint c;
+    c.step = n, c.t = t, c.n = settings_.n, c.dt = dt, c.scheme = settings_.scheme, c.config_hash = config_hash_;
+    c.initial_tail = initial_tail_;
+    c.closure_baseline = closure_baseline_;
+    c.invariant_baseline = invariant_baseline_;
+    c.state = s.data;
+    c.history = stepper.save_history();
+    c.model_state = model_.save_state();
+    observer.checkpoint(c);
   };
   auto finish = [&](RunResult& r) {
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (std::size_t c = 0; c < invariants_.size(); ++c)
+      r.invariant_drift.emplace_back(columns_[invariants_[c]].name, invariant_drift_[c]);
     return r;
   };
-  // The output times are t0 + every, + every, ... accumulated as the uninterrupted run does.
-  double next_output = t0 + settings_.output_every;
   const double t_first = t0 + first_step * dt;
-  while (next_output <= t_first + 1e-9 * dt) next_output += settings_.output_every;
+  Cadence snapshots(t0, settings_.output_every, t_first, dt), rows(t0, settings_.diagnostics_every, t_first, dt);
   if (first_step == 0) save(0, t0, u);
   std::vector<double> diag;
-  double t_emitted = t_first;
+  double t_row = t_first, t_snapshot = t_first;  // times of the last row and snapshot emitted
   State good = u;
   double t_good = t_first;
+  // Emits what the state at t still lacks (a row, a snapshot and, unless the stepper's history
+  // has moved past it, a checkpoint) when a run ends.
+  auto emit_final = [&](long n, double t, const State& s, bool checkpoint) {
+    if (t_row != t) {
+      if (observer.diagnostics) observer.diagnostics(t, s, model_.diagnostics(t, s));
+      t_row = t;
+    }
+    if (t_snapshot != t) {
+      if (observer.snapshot) observer.snapshot(t, s);
+      if (checkpoint) save(n, t, s);
+      t_snapshot = t;
+    }
+  };
   for (long n = first_step + 1; n <= total; ++n) {
     const double t_prev = t0 + (n - 1) * dt;
     const double t = t0 + n * dt;
-    bool failed = false;
-    std::string why;
+    std::optional<std::string> numerical, failure;
     try {
       stepper.step(u, t_prev);
+    } catch (const InputError&) {
+      throw;
+    } catch (const SolverError& e) {
+      failure = fmt::format("a solver failed: {}", e.what());
     } catch (const std::exception& e) {
-      failed = true;
-      why = e.what();
+      failure = fmt::format("the model failed (an error in the model, not a numerical blow-up): {}", e.what());
     }
-    const bool output_now = t >= next_output - 1e-9 * dt || n == total;
-    if (!failed) {
-      if (output_now) diag = model_.diagnostics(t, u);
-      if (auto w = check(u, output_now ? diag : std::vector<double>{}, stepper.last_tail_fraction())) {
-        failed = true;
-        why = *w;
+    const bool row_now = rows.due(t, dt) || n == total;
+    const bool snapshot_now = snapshots.due(t, dt) || n == total;
+    if (!failure) {
+      try {
+        if (row_now) diag = model_.diagnostics(t, u);
+        numerical = check(u, row_now ? diag : std::vector<double>{}, stepper.last_tail_fraction());
+      } catch (const InputError&) {
+        throw;
+      } catch (const std::exception& e) {
+        // Non-finite values can make a diagnostic throw (a solver in the reconstruction, say):
+        // that is the blow-up, if the state is no longer finite.
+        if (u.all_finite())
+          failure = fmt::format("the model's diagnostics failed: {}", e.what());
+        else
+          numerical = "the state is no longer finite";
       }
     }
-    if (failed) {
-      result.blew_up = true;
-      result.message = fmt::format("blew up at t = {:.6g} (step {} of {}): {}; keeping the last good state, t = {:.6g}",
-                                   t, n, total, why, t_good);
-      if (t_emitted != t_good) emit(t_good, good, model_.diagnostics(t_good, good));
+    if (failure || numerical) {
+      (failure ? result.failed : result.blew_up) = true;
+      result.message =
+          fmt::format("{} at t = {:.6g} (step {} of {}): {}; keeping the last good state, t = {:.6g}",
+                      failure ? "failed" : "blew up", t, n, total, failure ? *failure : *numerical, t_good);
+      emit_final(n - 1, t_good, good, false);
       result.t = t_good;
       result.steps = n - 1;
       result.last_good = std::move(good);
       return finish(result);
     }
-    if (output_now) {
-      emit(t, u, diag);
+    if (row_now) {
+      if (observer.diagnostics) observer.diagnostics(t, u, diag);
+      t_row = t;
+      rows.passed(t, dt);
+    }
+    if (snapshot_now) {
+      if (observer.snapshot) observer.snapshot(t, u);
       save(n, t, u);
-      t_emitted = t;
-      while (next_output <= t + 1e-9 * dt) next_output += settings_.output_every;
+      t_snapshot = t;
+      snapshots.passed(t, dt);
     }
     good = u;
     t_good = t;
@@ -196,10 +300,7 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
     if (observer.stop_requested && observer.stop_requested()) {
       result.interrupted = true;
       result.message = fmt::format("interrupted at t = {:.6g} (step {} of {})", t, n, total);
-      if (t_emitted != t) {
-        emit(t, u, model_.diagnostics(t, u));
-        save(n, t, u);
-      }
+      emit_final(n, t, u, true);
       result.t = t;
       result.steps = n;
       result.last_good = std::move(good);
@@ -213,7 +314,7 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
 }
 
 namespace {
-constexpr char checkpoint_magic[8] = {'S', 'T', 'R', 'A', 'N', 'D', 'C', '1'};
+constexpr char checkpoint_magic[8] = {'S', 'T', 'R', 'A', 'N', 'D', 'C', '2'};
 template <class T>
 void put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof v);
@@ -222,6 +323,9 @@ void put_bytes(std::string& out, const std::string& bytes) {
   put(out, static_cast<std::uint64_t>(bytes.size()));
   out += bytes;
 }
+void put_doubles(std::string& out, const double* values, std::size_t count) {
+  put_bytes(out, std::string(reinterpret_cast<const char*>(values), sizeof(double) * count));
+}
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const std::string& model, const Checkpoint& c) {
@@ -229,10 +333,16 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& mode
   put_bytes(out, model);
   put(out, static_cast<std::int64_t>(c.step));
   put(out, c.t);
-  put(out, c.initial_closure);
+  put(out, static_cast<std::int64_t>(c.n));
+  put(out, c.dt);
+  put_bytes(out, c.scheme);
+  put(out, c.config_hash);
   put(out, c.initial_tail);
-  put_bytes(out, std::string(reinterpret_cast<const char*>(c.state.data()), sizeof(double) * c.state.size()));
+  put_doubles(out, c.closure_baseline.data(), c.closure_baseline.size());
+  put_doubles(out, c.invariant_baseline.data(), c.invariant_baseline.size());
+  put_doubles(out, c.state.data(), static_cast<std::size_t>(c.state.size()));
   put_bytes(out, c.history);
+  put_bytes(out, c.model_state);
   write_atomically(path, out);
 }
 
@@ -257,22 +367,34 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model
     pos += n;
     return s;
   };
+  auto get_doubles = [&] {
+    const std::string raw = get_bytes();
+    std::vector<double> v(raw.size() / sizeof(double));
+    std::memcpy(static_cast<void*>(v.data()), raw.data(), v.size() * sizeof(double));
+    return v;
+  };
   need(sizeof checkpoint_magic);
   if (bytes.compare(0, sizeof checkpoint_magic, checkpoint_magic, sizeof checkpoint_magic) != 0)
     throw InputError(fmt::format("{}: not a strand checkpoint (or one of another version)", path.string()));
   pos = sizeof checkpoint_magic;
   Checkpoint c;
   model = get_bytes();
-  std::int64_t step = 0;
+  std::int64_t step = 0, n = 0;
   get(step);
   c.step = step;
   get(c.t);
-  get(c.initial_closure);
+  get(n);
+  c.n = static_cast<int>(n);
+  get(c.dt);
+  c.scheme = get_bytes();
+  get(c.config_hash);
   get(c.initial_tail);
-  const std::string state = get_bytes();
-  c.state.resize(static_cast<Eigen::Index>(state.size() / sizeof(double)));
-  std::memcpy(static_cast<void*>(c.state.data()), state.data(), state.size());
+  c.closure_baseline = get_doubles();
+  c.invariant_baseline = get_doubles();
+  const std::vector<double> state = get_doubles();
+  c.state = Eigen::Map<const Eigen::ArrayXd>(state.data(), static_cast<Eigen::Index>(state.size()));
   c.history = get_bytes();
+  c.model_state = get_bytes();
   return c;
 }
 

@@ -14,14 +14,27 @@ struct Stepper::Level {
   Eigen::ArrayXd scalars, scalar_rates;
 };
 
+void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout& layout) {
+  const auto nf = static_cast<int>(layout.fields.size());
+  std::vector<int> owner(static_cast<std::size_t>(nf), -1);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    const auto& fields = blocks[b].fields;
+    if (fields.empty() || fields.size() > 3)
+      throw std::logic_error(fmt::format("stiff block {} couples {} fields; a block couples 1 to 3", b, fields.size()));
+    for (int f : fields) {
+      if (f < 0 || f >= nf) throw std::logic_error(fmt::format("stiff block {} names field {} of {}", b, f, nf));
+      auto& o = owner[static_cast<std::size_t>(f)];
+      if (o >= 0)
+        throw std::logic_error(fmt::format("stiff blocks {} and {} both contain field '{}'; blocks must not overlap", o,
+                                           b, layout.fields[static_cast<std::size_t>(f)]));
+      o = static_cast<int>(b);
+    }
+  }
+}
+
 Stepper::Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& scheme, double dt, Filter filter)
     : model_(model), grid_(grid), scheme_(scheme), dt_(dt), filter_(filter), blocks_(model.stiff_blocks()) {
-  const int nf = static_cast<int>(model.layout()->fields.size());
-  for (const auto& b : blocks_) {
-    if (b.fields.empty() || b.fields.size() > 3) throw std::logic_error("a stiff block couples 1 to 3 fields");
-    for (int f : b.fields)
-      if (f < 0 || f >= nf) throw std::logic_error(fmt::format("stiff block names field {} of {}", f, nf));
-  }
+  check_stiff_blocks(blocks_, *model.layout());
   scratch_ = State(model.layout(), grid.size());
 }
 
@@ -90,12 +103,14 @@ void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
 void Stepper::apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const {
   const int m = grid_.modes();
   out = Eigen::ArrayXcd::Zero(uhat.size());
+  if (blocks_.empty()) return;
+  model_.prepare_stiff(u);
   StiffMatrix a;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const auto& fields = blocks_[b].fields;
     for (int k = 0; k < m; ++k) {
       a.setZero();
-      model_.stiff_symbol(b, k, u, a);
+      model_.stiff_symbol(b, k, a);
       for (std::size_t i = 0; i < fields.size(); ++i)
         for (std::size_t j = 0; j < fields.size(); ++j)
           out[fields[i] * m + k] +=
@@ -129,14 +144,15 @@ Stepper::Level Stepper::evaluate(const State& u, double t) {
 
 void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const {
   const int m = grid_.modes();
-  Eigen::ArrayXcd uhat = rhs_hat / a0;  // fields outside every block
+  Eigen::ArrayXcd uhat = rhs_hat / a0;            // fields outside every block
+  if (!blocks_.empty()) model_.prepare_stiff(u);  // u: the new scalars, the last level's fields
   StiffMatrix a;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const auto& fields = blocks_[b].fields;
     const auto size = static_cast<Eigen::Index>(fields.size());
     for (int k = 0; k < m; ++k) {
       a.setZero();
-      model_.stiff_symbol(b, k, u, a);
+      model_.stiff_symbol(b, k, a);
       const StiffMatrix lhs = a0 * StiffMatrix::Identity() - c0dt * a;
       if (size == 1) {
         uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] / lhs(0, 0);

@@ -23,29 +23,230 @@
 // cartesian-rk4: explicit classical RK4 on the points, X_t = (X_aa - (X_aa . T) T) / |X_a|^2
 //   with spectral derivatives and no tangential velocity (the paper's comparison method; the
 //   points cluster); requires time.scheme = "rk4".
+//
+// Every formulation evolves one or more curves: [curve] or one [[filament]] table per curve
+// (they do not interact; a test case for the kernel's filament sets). Each formulation is its
+// own class below; the kernel's space::FilamentSet owns the slots of every curve.
 #include "strand/model.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
-#include <numbers>
 
 #include "strand/curve.hpp"
+#include "strand/filament.hpp"
 #include "strand/frame3d.hpp"
 #include "strand/plugin.hpp"
 
 namespace {
 
 using namespace strand;
+using space::Filament;
+using space::FilamentSet;
 
-enum class Formulation { kappa_omega, frenet, cartesian };
+// A curve as the diagnostics and snapshots see it.
+struct Shape {
+  Eigen::Matrix3Xd points;
+  Field kappa;
+  double length = 0.0, closure = 0.0;
+  space::Frame frame;  // empty for the Cartesian formulation
+};
+
+// One way of representing the curves in the state. The model owns the filament set and the
+// grid; a formulation states its fields, initial values, rates, stiff part and shape.
+class Formulation {
+ public:
+  virtual ~Formulation() = default;
+  virtual space::FilamentFields fields() const { return {}; }
+  // Overwrites a filament's variables in the set's initial state (default: keep the set's).
+  virtual void initialise(const SpectralGrid&, const Filament&, State&) {}
+  virtual void rhs(const SpectralGrid& grid, const Filament& f, const State& u, State& dudt) const = 0;
+  // The stiff fields, each a 1 x 1 diffusion block with symbol -(2 pi k / L)^2.
+  virtual std::vector<std::string> diffusive_fields() const { return {}; }
+  virtual bool has_closure() const { return true; }
+  virtual Shape shape(const SpectralGrid& grid, const Filament& f, const State& u) const {
+    const space::Reconstruction rec = f.reconstruct(grid, u);
+    const Field k1 = f.kappa1(u), k2 = f.kappa2(u);
+    return {rec.points, (k1.square() + k2.square()).sqrt(), f.length(u), rec.closure, rec.frame};
+  }
+  virtual void point_data(const Filament&, const State&, CurveGeometry&) const {}
+  virtual std::optional<std::string> breakdown(const SpectralGrid&, const Filament&, const State&) const {
+    return std::nullopt;
+  }
+  virtual std::string save_state() const { return {}; }
+  virtual void load_state(const std::string&) {}
+};
+
+// kappa1-kappa2-omega-L with U = kappa1, V = -kappa2, lambda3 = 0 (X_t = kappa N).
+class KappaOmega final : public Formulation {
+ public:
+  void rhs(const SpectralGrid& grid, const Filament& f, const State& u, State& dudt) const override {
+    const Field k1 = f.kappa1(u), k2 = f.kappa2(u);
+    const Field zero = Field::Zero(grid.size());
+    f.store(space::kinematics(grid, k1, k2, f.omega(u), f.length(u), k1, -k2, zero, f.anchor(u)), dudt);
+  }
+  std::vector<std::string> diffusive_fields() const override { return {"kappa1", "kappa2"}; }
+  void point_data(const Filament& f, const State& u, CurveGeometry& g) const override {
+    g.point_data.emplace_back("kappa1", f.kappa1(u));
+    g.point_data.emplace_back("kappa2", f.kappa2(u));
+    g.point_data.emplace_back("omega", f.omega(u));
+  }
+};
+
+// kappa-tau-L (eqs. (41)-(43) re-derived): kappa1 = kappa, kappa2 = 0, omega = tau, U = kappa,
+// V = 0 and the spin lambda3 that keeps N1 the principal normal.
+class Frenet final : public Formulation {
+ public:
+  explicit Frenet(double tail_limit) : tail_limit_(tail_limit) {}
+  space::FilamentFields fields() const override {
+    space::FilamentFields f;
+    f.kappa1 = "kappa", f.kappa2 = "", f.omega = "tau";
+    return f;
+  }
+
+  void initialise(const SpectralGrid& grid, const Filament& f, State& u) override {
+    // kappa = |X_a x X_aa| / |X_a|^3, tau = X_a . (X_aa x X_aaa) / |X_a x X_aa|^2 from the
+    // formula's exact derivatives; the anchor frame is the Frenet frame at alpha = 0.
+    const EqualArclengthCurve c = equal_arclength(f.formula(), grid.size());
+    auto kappa = f.field(u, "kappa");
+    auto tau = f.field(u, "tau");
+    for (int j = 0; j < grid.size(); ++j) {
+      const Eigen::Vector3d d1 = c.derivatives[0].col(j), d2 = c.derivatives[1].col(j), d3 = c.derivatives[2].col(j);
+      const Eigen::Vector3d b = d1.cross(d2);
+      if (b.norm() < 1e-12 * std::pow(d1.norm(), 3))
+        throw InputError(
+            fmt::format("frenet: the initial curve {} has zero curvature at a = {:.6g}, where the Frenet frame is "
+                        "undefined; use model.formulation = \"kappa-omega\"",
+                        f.key("x"), c.parameter[j]));
+      kappa[j] = b.norm() / std::pow(d1.norm(), 3);
+      tau[j] = d1.dot(d2.cross(d3)) / b.squaredNorm();
+    }
+    space::Anchor a;
+    a.x = c.points.col(0);
+    const Eigen::Vector3d d10 = c.derivatives[0].col(0), d20 = c.derivatives[1].col(0);
+    const Eigen::Vector3d t = d10.normalized();
+    const Eigen::Vector3d bn = d10.cross(d20).normalized();
+    a.frame.col(0) = t;
+    a.frame.col(1) = bn.cross(t);
+    a.frame.col(2) = bn;
+    f.write_anchor(a, u);
+    f.scalar(u, "L") = c.length;
+    initial_tau_tail_.resize(static_cast<std::size_t>(f.index()) + 1, 0.0);
+    initial_tau_tail_[static_cast<std::size_t>(f.index())] = tail_fraction(grid.forward(f.field(u, "tau")));
+  }
+
+  void rhs(const SpectralGrid& grid, const Filament& f, const State& u, State& dudt) const override {
+    const Field kappa = f.kappa1(u), tau = f.omega(u), zero = Field::Zero(grid.size());
+    const double length = f.length(u), s_alpha = length / grid.period();
+    const Field w = s_alpha * grid.antiderivative(kappa * kappa);
+    const Field lambda3 =
+        (2.0 * tau * grid.derivative(kappa) + kappa * grid.derivative(tau)) / (s_alpha * kappa) + tau * w;
+    f.store(space::kinematics(grid, kappa, zero, tau, length, kappa, zero, lambda3, f.anchor(u)), dudt);
+  }
+  std::vector<std::string> diffusive_fields() const override { return {"kappa", "tau"}; }
+  void point_data(const Filament& f, const State& u, CurveGeometry& g) const override {
+    g.point_data.emplace_back("tau", f.omega(u));
+  }
+
+  std::optional<std::string> breakdown(const SpectralGrid& grid, const Filament& f, const State& u) const override {
+    const Field kappa = f.kappa1(u);
+    Eigen::Index j = 0;
+    const double kmin = kappa.minCoeff(&j);
+    const double alpha = grid.nodes()[j];
+    const std::string which = f.suffix().empty() ? "" : " of " + f.name();
+    if (!(kmin > 0.0))
+      return fmt::format(
+          "frenet: the curvature{} reached zero (kappa = {:.3g} at alpha = {:.4g}); the Frenet frame and "
+          "the torsion are undefined there (paper Sec. 7.4) -- use model.formulation = \"kappa-omega\"",
+          which, kmin, alpha);
+    // Near a point where kappa -> 0 the torsion develops the 2 (tau kappa_s / kappa)_s
+    // singularity and loses resolution before anything is non-finite: stop when tau's spectral
+    // tail exceeds model.frenet_tail_limit (1%) of its amplitude (the kernel's generic limit is
+    // 5% on every field). For the fig12 curve at N = 256 the exact torsion, computed from the
+    // kappa-omega solution, passes 1% at t = 0.999: the stop is where tau stops being
+    // representable on the grid, not an artefact of the Frenet scheme.
+    const double tail = tail_fraction(grid.forward(f.omega(u)));
+    if (tail > std::max(tail_limit_, 2.0 * initial_tau_tail_.at(static_cast<std::size_t>(f.index()))))
+      return fmt::format(
+          "frenet: the torsion{} is no longer resolved (spectral tail {:.3g}) because the curvature is "
+          "nearly zero (min kappa = {:.3g} at alpha = {:.4g}): the Frenet formulation cannot pass a point "
+          "of vanishing curvature (paper Sec. 7.4) -- use model.formulation = \"kappa-omega\"",
+          which, tail, kmin, alpha);
+    return std::nullopt;
+  }
+
+  // The torsion's initial tail is the breakdown test's baseline: a restart must keep it.
+  std::string save_state() const override {
+    return std::string(reinterpret_cast<const char*>(initial_tau_tail_.data()),
+                       sizeof(double) * initial_tau_tail_.size());
+  }
+  void load_state(const std::string& bytes) override {
+    initial_tau_tail_.resize(bytes.size() / sizeof(double));
+    std::memcpy(static_cast<void*>(initial_tau_tail_.data()), bytes.data(), bytes.size());
+  }
+
+ private:
+  double tail_limit_;
+  std::vector<double> initial_tau_tail_;  // per filament
+};
+
+// Explicit RK4 on the points: X_t = kappa N (+ W T with the arclength tangential velocity).
+class Cartesian final : public Formulation {
+ public:
+  explicit Cartesian(bool arclength) : arclength_(arclength) {}
+  space::FilamentFields fields() const override {
+    space::FilamentFields f;
+    f.kind = space::FilamentFields::Kind::cartesian;
+    return f;
+  }
+  bool has_closure() const override { return false; }
+
+  void rhs(const SpectralGrid& grid, const Filament& f, const State& u, State& dudt) const override {
+    const int n = grid.size();
+    const Eigen::Matrix3Xd x = f.points(grid, u);
+    const Eigen::MatrixXd xa = curve_derivative(grid, x, f.shift(), 1), xaa = curve_derivative(grid, x, f.shift(), 2);
+    Eigen::Matrix3Xd v(3, n);
+    Field k2s(n);
+    for (int j = 0; j < n; ++j) {
+      const double s2 = xa.col(j).squaredNorm();
+      v.col(j) = (xaa.col(j) - xaa.col(j).dot(xa.col(j)) / s2 * xa.col(j)) / s2;  // kappa N = X_ss
+      k2s[j] = v.col(j).squaredNorm() * std::sqrt(s2);
+    }
+    if (arclength_) {
+      const Field w = grid.antiderivative(k2s);
+      for (int j = 0; j < n; ++j) v.col(j) += w[j] * xa.col(j).normalized();
+    }
+    for (const char* axis : {"x", "y", "z"}) {
+      const int d = axis[0] - 'x';
+      f.field(dudt, axis) = v.row(d).transpose().array();
+    }
+  }
+
+  Shape shape(const SpectralGrid& grid, const Filament& f, const State& u) const override {
+    Shape s;
+    s.points = f.points(grid, u);
+    const Eigen::MatrixXd d1 = curve_derivative(grid, s.points, f.shift(), 1);
+    const Eigen::MatrixXd d2 = curve_derivative(grid, s.points, f.shift(), 2);
+    s.kappa.resize(grid.size());
+    for (int j = 0; j < grid.size(); ++j) {
+      const Eigen::Vector3d a = d1.col(j), b = d2.col(j);
+      s.kappa[j] = a.cross(b).norm() / std::pow(a.norm(), 3);
+    }
+    s.length = curve_length(grid, s.points, f.shift());
+    return s;
+  }
+
+ private:
+  bool arclength_;
+};
 
 class Curvature3d final : public Model {
  public:
   void declare(ConfigSpec& spec) const override {
-    declare_curve_keys(spec, 3);
+    FilamentSet::declare(spec);
     spec.add("model.formulation", ValueType::string, std::string("kappa-omega"),
              "kappa-omega (kappa1-kappa2-omega-L, implicit diffusion), frenet (kappa-tau-L, eqs. (41)-(43)), or "
              "cartesian-rk4 (explicit RK4 on the points; needs time.scheme = \"rk4\")")
@@ -56,269 +257,117 @@ class Curvature3d final : public Model {
         .one_of({"none", "arclength"});
     spec.add("model.frenet_tail_limit", ValueType::real, 0.01,
              "frenet only: stop when the torsion's spectral tail (modes above 3N/8) exceeds this fraction of its "
-             "amplitude (or twice its initial value); the kernel's run.tail_limit still applies to every field");
+             "amplitude (or twice its initial value); the kernel's run.tail_limit still applies to every field")
+        .greater_than(0.0);
   }
 
   void configure(const Config& config, const SpectralGrid& grid) override {
     grid_ = std::make_unique<SpectralGrid>(grid);
-    curve_ = std::make_unique<CurveFormula>(read_curve(config, 3));
-    shift_ = curve_->shift;
-    if (std::abs(curve_->period - grid.period()) > 0.0) config.fail("curve.period", "must equal the grid period");
-    const std::string f = config.string("model.formulation");
-    formulation_ = f == "frenet"          ? Formulation::frenet
-                   : f == "cartesian-rk4" ? Formulation::cartesian
-                                          : Formulation::kappa_omega;
-    arclength_ = config.string("model.tangential") == "arclength";
-    frenet_tail_limit_ = config.real("model.frenet_tail_limit");
-    if (!(frenet_tail_limit_ > 0.0)) config.fail("model.frenet_tail_limit", "must be > 0");
+    const std::string name = config.string("model.formulation");
+    const bool cartesian = name == "cartesian-rk4";
     const std::string scheme = config.string("time.scheme");
-    if (formulation_ == Formulation::cartesian && scheme != "rk4")
+    if (cartesian && scheme != "rk4")
       config.fail("time.scheme",
                   fmt::format("model.formulation = \"cartesian-rk4\" is the explicit Runge-Kutta method on "
                               "the points: set time.scheme = \"rk4\" (got \"{}\")",
                               scheme));
-    if (formulation_ != Formulation::cartesian && scheme == "rk4")
+    if (!cartesian && scheme == "rk4")
       config.fail("time.scheme", fmt::format("model.formulation = \"{}\" is an IMEX formulation: choose an IMEX scheme "
                                              "such as \"sbdf4\" (\"rk4\" is for cartesian-rk4)",
-                                             f));
-    switch (formulation_) {
-      case Formulation::kappa_omega:
-        layout_ = std::make_shared<StateLayout>(StateLayout{space::curve_field_names(), space::curve_scalar_names()});
-        break;
-      case Formulation::frenet:
-        layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa", "tau"}, space::curve_scalar_names()});
-        break;
-      case Formulation::cartesian:
-        layout_ = std::make_shared<StateLayout>(StateLayout{{"x", "y", "z"}, {}});
-        break;
-    }
+                                             name));
+    if (cartesian)
+      formulation_ = std::make_unique<Cartesian>(config.string("model.tangential") == "arclength");
+    else if (name == "frenet")
+      formulation_ = std::make_unique<Frenet>(config.real("model.frenet_tail_limit"));
+    else
+      formulation_ = std::make_unique<KappaOmega>();
+    set_ = std::make_unique<FilamentSet>(config, grid, formulation_->fields());
+    stiff_length_.assign(set_->size(), 1.0);
   }
 
-  std::shared_ptr<const StateLayout> layout() const override { return layout_; }
+  std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
 
   State initial_state() override {
-    const int n = grid_->size();
-    const EqualArclengthCurve c = equal_arclength(*curve_, n);
-    State u(layout_, n);
-    if (formulation_ == Formulation::cartesian) {
-      const Eigen::MatrixXd y = periodic_part(c.points, shift_);
-      for (int d = 0; d < 3; ++d) u.field(d) = y.row(d).transpose().array();
-      return u;
-    }
-    if (formulation_ == Formulation::kappa_omega) {
-      const space::Intrinsic in = space::intrinsic(*grid_, c);
-      u.field(0) = in.kappa1;
-      u.field(1) = in.kappa2;
-      u.field(2) = in.omega;
-      u.scalar(0) = in.length;
-      space::write_anchor(u, 1, in.anchor);
-      return u;
-    }
-    // Frenet: kappa = |X_a x X_aa| / |X_a|^3, tau = X_a . (X_aa x X_aaa) / |X_a x X_aa|^2 from the
-    // formula's exact derivatives; the anchor frame is the Frenet frame at alpha = 0.
-    for (int j = 0; j < n; ++j) {
-      const Eigen::Vector3d d1 = c.derivatives[0].col(j), d2 = c.derivatives[1].col(j), d3 = c.derivatives[2].col(j);
-      const Eigen::Vector3d b = d1.cross(d2);
-      if (b.norm() < 1e-12 * std::pow(d1.norm(), 3))
-        throw InputError(
-            fmt::format("frenet: the initial curve has zero curvature at a = {:.6g}, where the Frenet "
-                        "frame is undefined; use model.formulation = \"kappa-omega\"",
-                        c.parameter[j]));
-      u.field(0)[j] = b.norm() / std::pow(d1.norm(), 3);
-      u.field(1)[j] = d1.dot(d2.cross(d3)) / b.squaredNorm();
-    }
-    space::Anchor a;
-    a.x = c.points.col(0);
-    const Eigen::Vector3d d10 = c.derivatives[0].col(0), d20 = c.derivatives[1].col(0);
-    const Eigen::Vector3d t = d10.normalized();
-    const Eigen::Vector3d bn = d10.cross(d20).normalized();
-    a.frame.col(0) = t;
-    a.frame.col(1) = bn.cross(t);
-    a.frame.col(2) = bn;
-    u.scalar(0) = c.length;
-    space::write_anchor(u, 1, a);
-    initial_tau_tail_ = tail_fraction(grid_->forward(u.field(1)));
+    State u = set_->initial_state(*grid_);
+    for (const Filament& f : *set_) formulation_->initialise(*grid_, f, u);
     return u;
   }
 
   void rhs(double, const State& u, State& dudt) override {
-    const int n = grid_->size();
-    if (formulation_ == Formulation::cartesian) {
-      cartesian_rhs(u, dudt);
-      return;
-    }
-    const double length = u.scalar(0);
-    const space::Anchor anchor = space::read_anchor(u, 1);
-    if (formulation_ == Formulation::kappa_omega) {
-      const Field k1 = u.field(0), k2 = u.field(1);
-      const space::Rates r = space::kinematics(*grid_, k1, k2, u.field(2), length, k1, -k2, Field::Zero(n), anchor);
-      space::store_rates(r, space::CurveSlots{0, 1, 2, 0, 1}, dudt);
-      return;
-    }
-    const Field kappa = u.field(0), tau = u.field(1);
-    const double s_alpha = length / grid_->period();
-    const Field w = s_alpha * grid_->antiderivative(kappa * kappa);
-    const Field lambda3 =
-        (2.0 * tau * grid_->derivative(kappa) + kappa * grid_->derivative(tau)) / (s_alpha * kappa) + tau * w;
-    const space::Rates r =
-        space::kinematics(*grid_, kappa, Field::Zero(n), tau, length, kappa, Field::Zero(n), lambda3, anchor);
-    dudt.field(0) = r.kappa1_t;
-    dudt.field(1) = r.omega_t;
-    dudt.scalar(0) = r.length_t;
-    for (int d = 0; d < 3; ++d) {
-      dudt.scalar(1 + d) = r.anchor_x_t[d];
-      dudt.scalar(4 + d) = r.anchor_frame_t(d, 0);
-      dudt.scalar(7 + d) = r.anchor_frame_t(d, 1);
-    }
+    for (const Filament& f : *set_) formulation_->rhs(*grid_, f, u, dudt);
   }
 
+  // Blocks filament-major: filament i's stiff fields are blocks i m .. i m + m - 1.
   std::vector<StiffBlock> stiff_blocks() const override {
-    if (formulation_ == Formulation::cartesian) return {};
-    return {{{0}}, {{1}}};
+    std::vector<StiffBlock> blocks;
+    for (const Filament& f : *set_)
+      for (const auto& field : formulation_->diffusive_fields()) blocks.push_back({{f.field_slot(field)}});
+    return blocks;
   }
-
-  void stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& a) const override {
-    const double q = grid_->wavenumber(k) * grid_->period() / u.scalar(0);  // 2 pi k / L
+  void prepare_stiff(const State& predicted) override {
+    for (const Filament& f : *set_) stiff_length_[static_cast<std::size_t>(f.index())] = f.length(predicted);
+  }
+  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
+    const std::size_t i = block / formulation_->diffusive_fields().size();
+    const double q = (*set_)[i].wavenumber(*grid_, k, stiff_length_[i]);  // 2 pi k / L_i
     a(0, 0) = -q * q;
   }
 
-  void project(State& u) override {
-    if (formulation_ != Formulation::cartesian) space::orthonormalise_anchor(u, 1);
-  }
+  void project(State& u) override { set_->project(u); }
 
   std::optional<std::string> breakdown(const State& u) const override {
-    if (formulation_ != Formulation::frenet) return std::nullopt;
-    const Field kappa = u.field(0);
-    Eigen::Index j = 0;
-    const double kmin = kappa.minCoeff(&j);
-    const double alpha = grid_->nodes()[j];
-    if (!(kmin > 0.0))
-      return fmt::format(
-          "frenet: the curvature reached zero (kappa = {:.3g} at alpha = {:.4g}); the Frenet frame and "
-          "the torsion are undefined there (paper Sec. 7.4) -- use model.formulation = \"kappa-omega\"",
-          kmin, alpha);
-    // Near a point where kappa -> 0 the torsion develops the 2 (tau kappa_s / kappa)_s
-    // singularity and loses resolution before anything is non-finite: stop when tau's spectral
-    // tail exceeds model.frenet_tail_limit (1%) of its amplitude (the kernel's generic limit is
-    // 5% on every field). For the fig12 curve at N = 256 the exact torsion, computed from the
-    // kappa-omega solution, passes 1% at t = 0.999: the stop is where tau stops being
-    // representable on the grid, not an artefact of the Frenet scheme.
-    const double tail = tail_fraction(grid_->forward(u.field(1)));
-    if (tail > std::max(frenet_tail_limit_, 2.0 * initial_tau_tail_))
-      return fmt::format(
-          "frenet: the torsion is no longer resolved (spectral tail {:.3g}) because the curvature is "
-          "nearly zero (min kappa = {:.3g} at alpha = {:.4g}): the Frenet formulation cannot pass a point "
-          "of vanishing curvature (paper Sec. 7.4) -- use model.formulation = \"kappa-omega\"",
-          tail, kmin, alpha);
+    for (const Filament& f : *set_)
+      if (auto why = formulation_->breakdown(*grid_, f, u)) return why;
     return std::nullopt;
   }
 
-  std::vector<std::string> diagnostic_names() const override {
-    std::vector<std::string> names{"L", "kappa_max", "kappa_min"};
-    if (formulation_ != Formulation::cartesian) names.emplace_back("closure");
-    if (closed()) names.emplace_back("writhe");
-    return names;
+  std::string save_state() const override { return formulation_->save_state(); }
+  void load_state(const std::string& bytes) override { formulation_->load_state(bytes); }
+
+  std::vector<Diagnostic> diagnostic_columns() const override {
+    std::vector<Diagnostic> columns;
+    for (const Filament& f : *set_) {
+      columns.push_back(f.column({"L", Role::accuracy}));
+      columns.push_back(f.column({"kappa_max", Role::accuracy, "kappa"}));
+      columns.push_back(f.column({"kappa_min", Role::info, "kappa"}));
+      if (formulation_->has_closure()) columns.push_back(f.column({"closure", Role::closure}));
+      if (f.closed()) columns.push_back(f.column({"writhe"}));
+    }
+    return columns;
   }
 
   std::vector<double> diagnostics(double, const State& u) override {
-    Eigen::Matrix3Xd points;
-    Field kappa;
-    double length = 0.0, closure = 0.0;
-    shape(u, points, kappa, length, closure);
-    std::vector<double> d{length, kappa.maxCoeff(), kappa.minCoeff()};
-    if (formulation_ != Formulation::cartesian) d.push_back(closure);
-    if (closed()) d.push_back(space::writhe(*grid_, points));
+    std::vector<double> d;
+    for (const Filament& f : *set_) {
+      const Shape s = formulation_->shape(*grid_, f, u);
+      d.insert(d.end(), {s.length, s.kappa.maxCoeff(), s.kappa.minCoeff()});
+      if (formulation_->has_closure()) d.push_back(s.closure);
+      if (f.closed()) d.push_back(space::writhe(*grid_, s.points));
+    }
     return d;
   }
 
   std::vector<CurveGeometry> geometry(const State& u) override {
-    CurveGeometry g;
-    Field kappa;
-    double length = 0.0, closure = 0.0;
-    Eigen::Matrix3Xd points;
-    shape(u, points, kappa, length, closure);
-    g.points = points;
-    g.closed = closed();
-    g.point_data = {{"alpha", grid_->nodes()}, {"kappa", kappa}};
-    if (formulation_ == Formulation::kappa_omega) {
-      g.point_data.emplace_back("kappa1", u.field(0));
-      g.point_data.emplace_back("kappa2", u.field(1));
-      g.point_data.emplace_back("omega", u.field(2));
-    } else if (formulation_ == Formulation::frenet) {
-      g.point_data.emplace_back("tau", u.field(1));
+    std::vector<CurveGeometry> curves;
+    for (const Filament& f : *set_) {
+      Shape s = formulation_->shape(*grid_, f, u);
+      CurveGeometry g;
+      g.name = f.name();
+      g.points = std::move(s.points);
+      g.closed = f.closed();
+      g.point_data = {{"alpha", grid_->nodes()}, {"kappa", s.kappa}};
+      formulation_->point_data(f, u, g);
+      if (s.frame.n1.cols() > 0) g.vector_data = {{"N1", s.frame.n1}, {"N2", s.frame.n2}};
+      curves.push_back(std::move(g));
     }
-    return {g};
+    return curves;
   }
 
  private:
-  bool closed() const { return shift_.norm() == 0.0; }
-
-  Eigen::Matrix3Xd cartesian_points(const State& u) const {
-    const int n = grid_->size();
-    Eigen::Matrix3Xd x(3, n);
-    const Field alpha = grid_->nodes();
-    for (int d = 0; d < 3; ++d) x.row(d) = (u.field(d) + shift_[d] * alpha / grid_->period()).matrix().transpose();
-    return x;
-  }
-
-  void cartesian_rhs(const State& u, State& dudt) const {
-    const int n = grid_->size();
-    Eigen::Matrix3Xd xa(3, n), xaa(3, n);
-    for (int d = 0; d < 3; ++d) {
-      Spectrum h = grid_->forward(u.field(d));
-      Spectrum h1 = h;
-      grid_->differentiate(h1, 1);
-      grid_->differentiate(h, 2);
-      xa.row(d) = (grid_->inverse(h1) + shift_[d] / grid_->period()).matrix().transpose();
-      xaa.row(d) = grid_->inverse(h).matrix().transpose();
-    }
-    Eigen::Matrix3Xd v(3, n);
-    Field k2s(n);
-    for (int j = 0; j < n; ++j) {
-      const double s2 = xa.col(j).squaredNorm();
-      v.col(j) = (xaa.col(j) - xaa.col(j).dot(xa.col(j)) / s2 * xa.col(j)) / s2;  // kappa N = X_ss
-      k2s[j] = v.col(j).squaredNorm() * std::sqrt(s2);
-    }
-    if (arclength_) {
-      const Field w = grid_->antiderivative(k2s);
-      for (int j = 0; j < n; ++j) v.col(j) += w[j] * xa.col(j).normalized();
-    }
-    for (int d = 0; d < 3; ++d) dudt.field(d) = v.row(d).transpose().array();
-  }
-
-  void shape(const State& u, Eigen::Matrix3Xd& points, Field& kappa, double& length, double& closure) const {
-    if (formulation_ == Formulation::cartesian) {
-      points = cartesian_points(u);
-      const Eigen::MatrixXd d1 = curve_derivative(*grid_, points, shift_, 1);
-      const Eigen::MatrixXd d2 = curve_derivative(*grid_, points, shift_, 2);
-      kappa.resize(points.cols());
-      for (Eigen::Index j = 0; j < points.cols(); ++j) {
-        const Eigen::Vector3d a = d1.col(j), b = d2.col(j);
-        kappa[j] = a.cross(b).norm() / std::pow(a.norm(), 3);
-      }
-      length = curve_length(*grid_, points, shift_);
-      closure = 0.0;
-      return;
-    }
-    length = u.scalar(0);
-    const int n = grid_->size();
-    const Field k1 = u.field(0);
-    const Field k2 = formulation_ == Formulation::kappa_omega ? Field(u.field(1)) : Field::Zero(n);
-    const Field w = formulation_ == Formulation::kappa_omega ? Field(u.field(2)) : Field(u.field(1));
-    const space::Reconstruction rec = space::reconstruct(*grid_, k1, k2, w, length, space::read_anchor(u, 1), shift_);
-    points = rec.points;
-    closure = rec.closure;
-    kappa = (k1.square() + k2.square()).sqrt();
-  }
-
-  std::shared_ptr<const StateLayout> layout_ =
-      std::make_shared<StateLayout>(StateLayout{space::curve_field_names(), space::curve_scalar_names()});
   std::unique_ptr<SpectralGrid> grid_;
-  std::unique_ptr<CurveFormula> curve_;
-  Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
-  Formulation formulation_ = Formulation::kappa_omega;
-  double initial_tau_tail_ = 0.0, frenet_tail_limit_ = 0.01;
-  bool arclength_ = false;
+  std::unique_ptr<Formulation> formulation_;
+  std::unique_ptr<FilamentSet> set_;
+  std::vector<double> stiff_length_;  // each filament's L, as prepare_stiff saw it
 };
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -62,17 +63,28 @@ void VortexSheet::configure(const Config& config, const SpectralGrid& grid) {
   s_ = config.real("model.S");
   formulation_ = config.string("model.formulation") == "theta-L" ? Formulation::theta_l : Formulation::kappa_l;
   grid_ = std::make_unique<SpectralGrid>(grid);
-  curve_ = std::make_unique<CurveFormula>(read_curve(config, 2));
-  if (curve_->period != grid.period()) config.fail("curve.period", "must equal the grid period");
+  curve_ = std::make_unique<CurveFormula>(read_one_curve(config, 2));
   if (curve_->shift.size() != 2 || curve_->shift[0] != 1.0 || curve_->shift[1] != 0.0)
     config.fail("curve.shift",
                 "the vortex sheet is periodic in x with period 1: set shift = [1.0, 0.0] (its Birkhoff-Rott "
                 "kernel cot pi (z - z') assumes that period)");
   gamma0_ = std::make_unique<Formula>(config, "model.gamma");
+  initial_length_ = equal_arclength(*curve_, grid.size()).length;
   br_ = std::make_unique<BirkhoffRott>(grid.size());
-  layout_ = formulation_ == Formulation::kappa_l
-                ? std::make_shared<StateLayout>(StateLayout{{"kappa", "gamma"}, {"L", "theta0", "x0", "y0"}})
-                : std::make_shared<StateLayout>(StateLayout{{"theta", "gamma"}, {"L", "x0", "y0"}});
+  if (formulation_ == Formulation::kappa_l) {
+    StateLayout layout{plane::frame_field_names(), plane::frame_scalar_names()};
+    layout.fields.emplace_back("gamma");
+    layout_ = std::make_shared<StateLayout>(std::move(layout));
+    frame_ = plane::frame_slots(*layout_);
+    shape_field_ = frame_.kappa;
+  } else {
+    layout_ = std::make_shared<StateLayout>(StateLayout{{"theta", "gamma"}, {"L", "x0", "y0"}});
+    shape_field_ = layout_->field("theta");
+    frame_.length = layout_->scalar("L");
+    frame_.x0 = layout_->scalar("x0");
+    frame_.y0 = layout_->scalar("y0");
+  }
+  gamma_field_ = layout_->field("gamma");
 }
 
 State VortexSheet::initial_state() {
@@ -81,13 +93,9 @@ State VortexSheet::initial_state() {
   State u(layout_, grid_->size());
   // gamma is a density per d alpha: gamma_new(alpha) = gamma_old(a(alpha)) da/dalpha keeps the
   // circulation of every piece of the sheet.
-  u.field(1) = (*gamma0_)(c.parameter) * c.dparameter;
-  u.scalar(0) = in.length;
+  u.field(gamma_field_) = (*gamma0_)(c.parameter) * c.dparameter;
   if (formulation_ == Formulation::kappa_l) {
-    u.field(0) = in.kappa;
-    u.scalar(1) = in.theta0;
-    u.scalar(2) = in.anchor[0];
-    u.scalar(3) = in.anchor[1];
+    plane::write(in, frame_, u);
   } else {
     // theta exactly from dX/da at each point, unwrapped; its periodic part is the field.
     const int n = grid_->size();
@@ -95,30 +103,31 @@ State VortexSheet::initial_state() {
     for (int j = 0; j < n; ++j) theta[j] = std::atan2(c.derivatives[0](1, j), c.derivatives[0](0, j));
     for (int j = 1; j < n; ++j) theta[j] -= two_pi * std::round((theta[j] - theta[j - 1]) / two_pi);
     winding_ = std::round(in.length * in.kappa.mean() / two_pi);
-    u.field(0) = theta - two_pi * winding_ * grid_->nodes() / grid_->period();
-    u.scalar(1) = in.anchor[0];
-    u.scalar(2) = in.anchor[1];
+    u.field(shape_field_) = theta - two_pi * winding_ * grid_->nodes() / grid_->period();
+    u.scalar(frame_.length) = in.length;
+    u.scalar(frame_.x0) = in.anchor[0];
+    u.scalar(frame_.y0) = in.anchor[1];
   }
   return u;
 }
 
 Kinematics VortexSheet::kinematics(const State& u) {
-  const double length = u.scalar(0);
+  const double length = u.scalar(frame_.length);
   const double s_alpha = length / grid_->period();
   Kinematics k;
   plane::Curve c;
   if (formulation_ == Formulation::kappa_l) {
-    k.kappa = u.field(0);
-    c = plane::reconstruct(*grid_, k.kappa, length, u.scalar(1), {u.scalar(2), u.scalar(3)}, shift_);
+    k.kappa = u.field(frame_.kappa);
+    c = plane::reconstruct(*grid_, u, frame_, shift_);
   } else {
-    const Field theta = u.field(0);
+    const Field theta = u.field(shape_field_);
     k.kappa = (grid_->derivative(theta) + two_pi * winding_ / grid_->period()) / s_alpha;
-    c = plane::reconstruct(*grid_, k.kappa, length, theta[0], {u.scalar(1), u.scalar(2)}, shift_);
+    c = plane::reconstruct(*grid_, k.kappa, length, theta[0], {u.scalar(frame_.x0), u.scalar(frame_.y0)}, shift_);
   }
   k.points = std::move(c.points);
   k.theta = std::move(c.theta);
   k.closure = c.closure;
-  const Field gamma = u.field(1);
+  const Field gamma = u.field(gamma_field_);
   br_->evaluate(k.points.row(0).transpose().array(), k.points.row(1).transpose().array(), gamma, grid_->period(), k.u,
                 k.v);
   const Field ct = k.theta.cos(), st = k.theta.sin();
@@ -128,37 +137,37 @@ Kinematics VortexSheet::kinematics(const State& u) {
 }
 
 void VortexSheet::rhs(double, const State& u, State& dudt) {
-  const double length = u.scalar(0);
+  const double length = u.scalar(frame_.length);
   const double s_alpha = length / grid_->period();
   const Kinematics k = kinematics(u);
-  const Field gamma = u.field(1);
+  const Field gamma = u.field(gamma_field_);
   Field tangential;
   if (formulation_ == Formulation::kappa_l) {
-    const plane::Rates r = plane::kappa_l_rates(*grid_, k.kappa, length, k.normal, u.scalar(1));
-    dudt.field(0) = r.kappa_t;
-    dudt.scalar(0) = r.length_t;
-    dudt.scalar(1) = r.theta0_t;
-    dudt.scalar(2) = r.anchor_t[0];
-    dudt.scalar(3) = r.anchor_t[1];
+    const plane::Rates r = plane::kappa_l_rates(*grid_, k.kappa, length, k.normal, u.scalar(frame_.theta0));
+    plane::store_rates(r, frame_, dudt);
     tangential = r.tangential;
   } else {
     const Field theta_a = s_alpha * k.kappa;
     const Field u_theta = theta_a * k.normal;
-    tangential = grid_->antiderivative(u_theta);                                     // eq. (98)
-    dudt.field(0) = (grid_->derivative(k.normal) + tangential * theta_a) / s_alpha;  // eq. (96)
-    dudt.scalar(0) = -grid_->period() * u_theta.mean();                              // eq. (95)
-    const Eigen::Vector2d n0(-std::sin(k.theta[0]), std::cos(k.theta[0]));           // T(0) = 0
-    dudt.scalar(1) = k.normal[0] * n0[0];
-    dudt.scalar(2) = k.normal[0] * n0[1];
+    tangential = grid_->antiderivative(u_theta);                                                // eq. (98)
+    dudt.field(shape_field_) = (grid_->derivative(k.normal) + tangential * theta_a) / s_alpha;  // eq. (96)
+    dudt.scalar(frame_.length) = -grid_->period() * u_theta.mean();                             // eq. (95)
+    const Eigen::Vector2d n0(-std::sin(k.theta[0]), std::cos(k.theta[0]));                      // T(0) = 0
+    dudt.scalar(frame_.x0) = k.normal[0] * n0[0];
+    dudt.scalar(frame_.y0) = k.normal[0] * n0[1];
   }
   // eq. (21) with A = 0, written as one spectral derivative so that int gamma is conserved.
   const Field flux = (tangential - k.tangential_w) * gamma / s_alpha + s_ * k.kappa;
-  dudt.field(1) = grid_->derivative(flux);
+  dudt.field(gamma_field_) = grid_->derivative(flux);
 }
 
-void VortexSheet::stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& a) const {
+std::vector<StiffBlock> VortexSheet::stiff_blocks() const { return {{{shape_field_, gamma_field_}}}; }
+
+void VortexSheet::prepare_stiff(const State& predicted) { stiff_length_ = predicted.scalar(frame_.length); }
+
+void VortexSheet::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
   if (k == grid_->size() / 2) return;  // the Nyquist mode: H and odd derivatives drop it
-  const double s_alpha = u.scalar(0) / grid_->period();
+  const double s_alpha = stiff_length_ / grid_->period();
   const double q = grid_->wavenumber(k);  // >= 0 for stored modes
   const std::complex<double> i(0.0, 1.0);
   if (formulation_ == Formulation::kappa_l) {
@@ -170,18 +179,23 @@ void VortexSheet::stiff_symbol(std::size_t, int k, const State& u, StiffMatrix& 
   }
 }
 
-std::optional<std::string> VortexSheet::refuse_scheme(const ImexScheme& scheme) const {
+std::optional<std::string> VortexSheet::refuse_scheme(const ImexScheme& scheme, double dt,
+                                                      const SpectralGrid& grid) const {
   // SBDF3/4 amplify purely imaginary stiff symbols iy per step for 0 < y < sqrt(15)/2 and
-  // 0 < y < 10 sqrt(2)/3 (NOTES.md); this stiff block is dispersive, so they are admitted with a
-  // warning only: README.md reports what SBDF4 does on fig09.
-  if (!scheme.explicit_rk() && !scheme.imaginary_axis_stable)
-    spdlog::warn(
-        "vortex_sheet: scheme {} amplifies on part of the imaginary axis and this model's stiff part is "
-        "dispersive (+-i sqrt(S/2) (2 pi k/L)^1.5); high modes grow (fig09 at dt = 1.25e-4 blows up with sbdf4 at t = "
-        "0.10 with the exponential "
-        "filter, t = 0.45 with the Krasny filter; plugins/vortex_sheet/README.md). sbdf2 and cnab2 are stable there",
-        scheme.name);
-  return std::nullopt;
+  // 0 < y < 10 sqrt(2)/3 (NOTES.md). This block's eigenvalues are +- i sqrt(S/2) |q|^1.5 / s_alpha^1.5
+  // (q = 2 pi k / P): dispersive, and at any useful dt some mode k has its y = dt |lambda_k| in the
+  // amplifying band (README.md: fig09 at dt = 1.25e-4 blows up with sbdf4 at t = 0.10).
+  if (scheme.explicit_rk() || scheme.imaginary_axis_stable || s_ == 0.0) return std::nullopt;
+  const double s_alpha = initial_length_ / grid.period();
+  const double q1 = grid.wavenumber(1);
+  const double y1 = dt * std::sqrt(s_ / 2.0) * std::pow(q1 / s_alpha, 1.5);
+  const double y_top = dt * std::sqrt(s_ / 2.0) * std::pow(grid.wavenumber(grid.size() / 2 - 1) / s_alpha, 1.5);
+  return fmt::format(
+      "{} amplifies on part of the imaginary axis (SBDF3: 0 < y < 1.94, SBDF4: 0 < y < 4.71 per step), and this "
+      "model's stiff block is dispersive: at dt = {:g} its modes have y = dt |lambda_k| from {:.3g} to {:.3g}, so some "
+      "grow every step (fig09 blows up with sbdf4 at t = 0.10; plugins/vortex_sheet/README.md); use cnab2, cnlf or "
+      "sbdf2, which are stable on the imaginary axis",
+      scheme.name, dt, y1, y_top);
 }
 
 void VortexSheet::project(State& u) {
@@ -195,15 +209,33 @@ void VortexSheet::project(State& u) {
   }
 }
 
-std::vector<std::string> VortexSheet::diagnostic_names() const {
-  return {"L", "kappa_max", "circulation", "y_amplitude", "min_neck", "closure", "energy"};
+std::vector<Diagnostic> VortexSheet::diagnostic_columns() const {
+  // Circulation is conserved to round-off (gamma_t is a derivative); the energy only to the
+  // scheme's error, so it is information, not a checked invariant.
+  return {{"L", Role::accuracy},
+          {"kappa_max", Role::accuracy},
+          {"circulation", Role::invariant},
+          {"y_amplitude"},
+          {"min_neck"},
+          {"closure", Role::closure},
+          {"energy"}};
+}
+
+std::string VortexSheet::save_state() const {
+  return std::string(reinterpret_cast<const char*>(&winding_), sizeof winding_);
+}
+
+void VortexSheet::load_state(const std::string& bytes) {
+  if (bytes.size() != sizeof winding_)
+    throw InputError("vortex_sheet: the checkpoint's model state is not this model's");
+  std::memcpy(&winding_, bytes.data(), sizeof winding_);
 }
 
 std::vector<double> VortexSheet::diagnostics(double, const State& u) {
   const Kinematics k = kinematics(u);
-  const double circulation = u.field(1).mean() * grid_->period();
+  const double circulation = u.field(gamma_field_).mean() * grid_->period();
   const auto y = k.points.row(1);
-  return {u.scalar(0),
+  return {u.scalar(frame_.length),
           k.kappa.abs().maxCoeff(),
           circulation,
           0.5 * (y.maxCoeff() - y.minCoeff()),
@@ -219,9 +251,9 @@ double VortexSheet::energy(const State& u) {
   // (int_0^P log|2 sin pi (a - a')/P| e^{2 pi i k a'/P} da' = -P/(2|k|) e^{2 pi i k a/P}), the second
   // is smooth (diagonal value log L) and the trapezoidal rule is spectrally accurate on it.
   const Kinematics k = kinematics(u);
-  const Field gamma = u.field(1);
+  const Field gamma = u.field(gamma_field_);
   const int n = grid_->size();
-  const double p = grid_->period(), h = grid_->spacing(), length = u.scalar(0);
+  const double p = grid_->period(), h = grid_->spacing(), length = u.scalar(frame_.length);
   const double circ = gamma.sum() * h;
   const Spectrum ghat = grid_->forward(gamma);
   double spectral = 0.0;
@@ -265,7 +297,7 @@ std::vector<CurveGeometry> VortexSheet::geometry(const State& u) {
   g.closed = false;
   g.point_data = {{"alpha", grid_->nodes()},
                   {"kappa", k.kappa},
-                  {"gamma", u.field(1)},
+                  {"gamma", u.field(gamma_field_)},
                   {"theta", k.theta},
                   {"normal_velocity", k.normal}};
   return {g};

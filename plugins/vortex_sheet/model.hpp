@@ -10,6 +10,7 @@
 #include "birkhoff_rott.hpp"
 #include "strand/curve.hpp"
 #include "strand/formula.hpp"
+#include "strand/frame2d.hpp"
 #include "strand/model.hpp"
 
 namespace strand::vortex_sheet {
@@ -32,11 +33,15 @@ class VortexSheet final : public Model {
   std::shared_ptr<const StateLayout> layout() const override { return layout_; }
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
-  std::vector<StiffBlock> stiff_blocks() const override { return {{{0, 1}}}; }
-  void stiff_symbol(std::size_t block, int k, const State& u, StiffMatrix& a) const override;
-  std::optional<std::string> refuse_scheme(const ImexScheme& scheme) const override;
+  std::vector<StiffBlock> stiff_blocks() const override;
+  void prepare_stiff(const State& predicted) override;
+  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
+  std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
+                                           const SpectralGrid& grid) const override;
   void project(State& u) override;
-  std::vector<std::string> diagnostic_names() const override;
+  std::string save_state() const override;
+  void load_state(const std::string& bytes) override;
+  std::vector<Diagnostic> diagnostic_columns() const override;
   std::vector<double> diagnostics(double t, const State& u) override;
   std::vector<CurveGeometry> geometry(const State& u) override;
 
@@ -49,7 +54,11 @@ class VortexSheet final : public Model {
  private:
   Formulation formulation_ = Formulation::kappa_l;
   double s_ = 0.0;
-  double winding_ = 0.0;  // theta-L: theta = field + 2 pi winding alpha / P
+  double winding_ = 0.0;                   // theta-L: theta = field + 2 pi winding alpha / P
+  double initial_length_ = 1.0;            // of the initial curve (refuse_scheme's estimate of s_alpha)
+  double stiff_length_ = 1.0;              // L of the state prepare_stiff saw
+  plane::FrameSlots frame_;                // kappa-L: all of it; theta-L: length, x0, y0
+  int shape_field_ = 0, gamma_field_ = 1;  // kappa (or theta) and gamma
   std::shared_ptr<const StateLayout> layout_;
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;

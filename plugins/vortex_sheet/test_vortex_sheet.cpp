@@ -61,7 +61,7 @@ Recorded run(VortexSheet& model, const std::string& toml) {
 }
 
 std::size_t diag_index(const VortexSheet& model, const std::string& name) {
-  const auto names = model.diagnostic_names();
+  const auto names = strand::names_of(model.diagnostic_columns());
   return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
@@ -157,7 +157,8 @@ TEST_SUITE("vortex_sheet") {
           const int dst = 1 - src;
           const cplx measured = grid.forward(f1.field(dst) - f0.field(dst))[kk] / (0.5 * eps);
           strand::StiffMatrix a = strand::StiffMatrix::Zero();
-          model.stiff_symbol(0, kk, u0, a);
+          model.prepare_stiff(u0);
+          model.stiff_symbol(0, kk, a);
           const cplx symbol = a(dst, src);
           rel.push_back(std::abs(measured - symbol) / std::abs(symbol));
         }

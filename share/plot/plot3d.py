@@ -1,17 +1,25 @@
 #!/usr/bin/python3
-"""3-D curve snapshots of a strand run folder: three projections and a 3-D view of every
-snapshot, and kappa, kappa1, kappa2 (when present) against arclength for the last snapshot.
+"""3-D curve snapshots of strand run folders: three projections and a 3-D view of every
+snapshot (one colour per curve, faint = early), and kappa, kappa1, kappa2, tau (those present)
+against arclength at the last snapshot.
 
-    /usr/bin/python3 share/plot/plot3d.py RUN_DIR [RUN_DIR ...]     # writes RUN_DIR/curves3d.png,
-                                                                    # RUN_DIR/kappa.png
+    /usr/bin/python3 share/plot/plot3d.py RUN_DIR [RUN_DIR ...]
+        # writes RUN_DIR/curves3d.png and RUN_DIR/kappa.png for each run
     /usr/bin/python3 share/plot/plot3d.py --overlay OUT.png FIELD RUN_DIR[=LABEL] ...
         # FIELD (e.g. kappa) of each run's last snapshot against arclength, on one axes (Fig. 13)
-(Debian's /usr/bin/python3 has numpy and matplotlib; the pyenv python3 on PATH may not.)
-Each snapshot is snapshots/snap_NNNNNN.csv with columns curve,x,y,z,<point fields>.
+
+Reads RUN_DIR/snapshots.pvd (the snapshot times) and the snapshots/snap_NNNNNN.vtp it lists: one
+polyline per curve (a closed curve repeats its first point; an open, periodic one does not), the
+curve names (field data curve_name) and the point data. Panels are titled with the run's folder
+name and the time. Needs numpy and matplotlib (Debian's /usr/bin/python3 has both; the pyenv
+python3 on PATH may not).
 """
+import argparse
 import glob
 import os
+import re
 import sys
+import xml.etree.ElementTree as ET
 
 import matplotlib
 
@@ -19,79 +27,203 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-
-def load(path):
-    d = np.genfromtxt(path, delimiter=",", names=True)
-    return d
+FIELDS = ("kappa", "kappa1", "kappa2", "tau")
+COLOURS = plt.rcParams["axes.prop_cycle"].by_key()["color"]
 
 
-def arclength(d):
-    x = np.array([d["x"], d["y"], d["z"]])
-    seg = np.linalg.norm(np.diff(np.concatenate([x, x[:, :1]], axis=1), axis=1), axis=0)
-    return np.concatenate([[0.0], np.cumsum(seg)[:-1]])
+def run_name(run):
+    """The run's name: its folder's base name (never a path)."""
+    return os.path.basename(os.path.normpath(os.path.abspath(run)))
+
+
+def _values(array, dtype=float):
+    return np.array((array.text or "").split(), dtype=dtype)
+
+
+def _strings(array):
+    """A VTK ASCII string array: character codes, each string ended by 0."""
+    out, chars = [], []
+    for code in _values(array, int):
+        if code == 0:
+            out.append("".join(chars))
+            chars = []
+        else:
+            chars.append(chr(code))
+    return out
+
+
+def load_vtp(path):
+    """The curves of one snapshot: [{"name", "closed", "points" (n x 3), "data" {name: n or n x 3}}]
+    and the time stored in the file (None when it has none)."""
+    root = ET.parse(path).getroot()
+    poly = root.find("PolyData")
+    piece = poly.find("Piece")
+    field = {a.get("Name"): a for a in poly.findall("FieldData/DataArray")}
+    names = _strings(field["curve_name"]) if "curve_name" in field else []
+    t = float(_values(field["TimeValue"])[0]) if "TimeValue" in field else None
+    points = _values(piece.find("Points/DataArray")).reshape(-1, 3)
+    point_data = {}
+    for a in piece.findall("PointData/DataArray"):
+        v = _values(a)
+        k = int(a.get("NumberOfComponents", "1"))
+        point_data[a.get("Name")] = v.reshape(-1, k) if k > 1 else v
+    cell = {a.get("Name"): _values(a, int) for a in piece.findall("CellData/DataArray")}
+    lines = {a.get("Name"): _values(a, int) for a in piece.findall("Lines/DataArray")}
+    curves, start = [], 0
+    for c, end in enumerate(lines.get("offsets", [])):
+        ids = lines["connectivity"][start:end]
+        start = end
+        repeats = len(ids) > 1 and ids[-1] == ids[0]
+        closed = bool(cell["closed"][c]) if "closed" in cell else repeats
+        if repeats:
+            ids = ids[:-1]
+        curves.append({
+            "name": names[c] if c < len(names) else f"curve {c}",
+            "closed": closed,
+            "points": points[ids],
+            "data": {k: v[ids] for k, v in point_data.items() if k != "curve"},
+        })
+    return curves, t
+
+
+def snapshots(run):
+    """[(t, vtp path)] of a run, in time order: from snapshots.pvd, else the .vtp files alone."""
+    pvd = os.path.join(run, "snapshots.pvd")
+    if os.path.exists(pvd):
+        with open(pvd) as f:
+            found = [(float(t), os.path.join(run, p))
+                     for t, p in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', f.read())]
+        return sorted(s for s in found if os.path.exists(s[1]))
+    found = []
+    for path in sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.vtp"))):
+        t = load_vtp(path)[1]
+        found.append((float("nan") if t is None else t, path))
+    return found
+
+
+def arclength(points):
+    """Arclength at each point from the first (the closing segment of a closed curve is not
+    counted: s stays in [0, L))."""
+    seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    return np.concatenate([[0.0], np.cumsum(seg)])
+
+
+def polyline(curve):
+    """The points to draw: a closed curve is joined back to its first point, an open one is not."""
+    p = curve["points"]
+    return np.vstack([p, p[:1]]) if curve["closed"] and len(p) > 1 else p
+
+
+def time_span(times):
+    return f"t = {times[0]:.4g}" if len(times) == 1 or times[0] == times[-1] else \
+        f"t = {times[0]:.4g} to {times[-1]:.4g}"
 
 
 def plot_run(run):
-    snaps = sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.csv")))
+    snaps = snapshots(run)
     if not snaps:
-        sys.exit(f"plot3d: no snapshots in {run}/snapshots")
-    fig = plt.figure(figsize=(14, 4))
+        sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+    name = run_name(run)
+    loaded = [(t, load_vtp(path)[0]) for t, path in snaps]
+    times = [t for t, _ in loaded]
+    span = time_span(times)
+    fig = plt.figure(figsize=(16, 4.6))
     axes = [fig.add_subplot(1, 4, i + 1) for i in range(3)] + [fig.add_subplot(1, 4, 4, projection="3d")]
-    colors = plt.cm.viridis(np.linspace(0, 1, len(snaps)))
-    for path, c in zip(snaps, colors):
-        d = load(path)
-        for ax, (i, j) in zip(axes[:3], [("x", "y"), ("x", "z"), ("y", "z")]):
-            ax.plot(np.append(d[i], d[i][0]), np.append(d[j], d[j][0]), color=c, lw=0.8)
-            ax.set_xlabel(i)
-            ax.set_ylabel(j)
-            ax.set_aspect("equal", adjustable="datalim")
-        axes[3].plot(np.append(d["x"], d["x"][0]), np.append(d["y"], d["y"][0]), np.append(d["z"], d["z"][0]),
-                     color=c, lw=0.8)
-    fig.suptitle(f"{run}: {len(snaps)} snapshots (dark = early)")
+    planes = [(0, 1), (0, 2), (1, 2)]
+    shade = np.linspace(0.25, 1.0, len(loaded)) if len(loaded) > 1 else [1.0]
+    for k, ((t, curves), alpha) in enumerate(zip(loaded, shade)):
+        last = k == len(loaded) - 1
+        for c, curve in enumerate(curves):
+            p = polyline(curve)
+            colour = COLOURS[c % len(COLOURS)]
+            label = curve["name"] if last else None
+            for ax, (i, j) in zip(axes[:3], planes):
+                ax.plot(p[:, i], p[:, j], color=colour, alpha=alpha, lw=1.2 if last else 0.7, label=label)
+            axes[3].plot(p[:, 0], p[:, 1], p[:, 2], color=colour, alpha=alpha, lw=1.2 if last else 0.7, label=label)
+    for ax, (i, j) in zip(axes[:3], planes):
+        ax.set_xlabel("xyz"[i])
+        ax.set_ylabel("xyz"[j])
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_title(f"{name}: {'xyz'[i]}-{'xyz'[j]}, {span}", fontsize=9)
+    allp = np.vstack([curve["points"] for _, curves in loaded for curve in curves])
+    centre, half = 0.5 * (allp.min(0) + allp.max(0)), 0.5 * max(np.ptp(allp, axis=0).max(), 1e-12)
+    for setter, c in zip((axes[3].set_xlim, axes[3].set_ylim, axes[3].set_zlim), centre):
+        setter(c - half, c + half)
+    axes[3].set_xlabel("x")
+    axes[3].set_ylabel("y")
+    axes[3].set_zlabel("z")
+    axes[3].set_title(f"{name}: 3-D, {span}", fontsize=9)
+    axes[3].legend(fontsize=8, loc="upper left")
+    fig.suptitle(f"{name}: {len(loaded)} snapshots, {span} (faint = early)", fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(run, "curves3d.png"), dpi=120)
+    curves_png = os.path.join(run, "curves3d.png")
+    fig.savefig(curves_png, dpi=120)
     plt.close(fig)
 
-    d = load(snaps[-1])
-    s = arclength(d)
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for name in ("kappa", "kappa1", "kappa2", "tau"):
-        if name in d.dtype.names:
-            ax.plot(s, d[name], label=name)
+    t, curves = loaded[-1]
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    styles = ["-", "--", "-.", ":"]
+    for c, curve in enumerate(curves):
+        s = arclength(curve["points"])
+        for f, field in enumerate(FIELDS):
+            if field in curve["data"] and curve["data"][field].ndim == 1:
+                label = field if len(curves) == 1 else f"{curve['name']}: {field}"
+                colour = COLOURS[f % len(COLOURS)] if len(curves) == 1 else COLOURS[c % len(COLOURS)]
+                ax.plot(s, curve["data"][field], styles[f % len(styles)] if len(curves) > 1 else "-",
+                        color=colour, label=label)
     ax.set_xlabel("arclength s")
-    ax.legend()
-    ax.set_title(f"{run}: last snapshot {os.path.basename(snaps[-1])}")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8)
+    ax.set_title(f"{name}, t = {t:.4g}", fontsize=10)
     fig.tight_layout()
-    fig.savefig(os.path.join(run, "kappa.png"), dpi=120)
+    kappa_png = os.path.join(run, "kappa.png")
+    fig.savefig(kappa_png, dpi=120)
     plt.close(fig)
-    print(f"wrote {run}/curves3d.png, {run}/kappa.png")
+    print(f"wrote {curves_png}, {kappa_png}")
 
 
 def overlay(out, field, runs):
-    fig, ax = plt.subplots(figsize=(7, 4))
+    fig, ax = plt.subplots(figsize=(7.5, 4.2))
+    times = []
     for spec in runs:
         run, _, label = spec.partition("=")
-        snaps = sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.csv")))
+        snaps = snapshots(run)
         if not snaps:
-            sys.exit(f"plot3d: no snapshots in {run}/snapshots")
-        d = load(snaps[-1])
-        ax.plot(arclength(d), d[field], label=label or run)
+            sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+        t, path = snaps[-1]
+        times.append(t)
+        curves = load_vtp(path)[0]
+        for curve in curves:
+            if field not in curve["data"]:
+                sys.exit(f"plot3d: {run_name(run)} has no point field {field!r} "
+                         f"(it has {', '.join(sorted(curve['data']))})")
+            text = label or run_name(run)
+            if len(curves) > 1:
+                text += f": {curve['name']}"
+            ax.plot(arclength(curve["points"]), curve["data"][field], label=f"{text} (t = {t:.4g})")
     ax.set_xlabel("arclength s")
     ax.set_ylabel(field)
-    ax.legend()
+    ax.legend(fontsize=8)
+    ax.set_title(f"{field} at the last snapshot, {time_span(sorted(times))}", fontsize=10)
     fig.tight_layout()
     fig.savefig(out, dpi=120)
     plt.close(fig)
     print(f"wrote {out}")
 
 
-if __name__ == "__main__":
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    if sys.argv[1] == "--overlay":
-        if len(sys.argv) < 5:
-            sys.exit(__doc__)
-        overlay(sys.argv[2], sys.argv[3], sys.argv[4:])
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+", metavar="RUN_DIR",
+                    help="run folders (with --overlay: RUN_DIR[=LABEL], the legend label)")
+    ap.add_argument("--overlay", nargs=2, metavar=("OUT.png", "FIELD"),
+                    help="plot FIELD of each run's last snapshot against arclength into OUT.png")
+    a = ap.parse_args(argv)
+    if a.overlay:
+        overlay(a.overlay[0], a.overlay[1], a.runs)
     else:
-        for r in sys.argv[1:]:
-            plot_run(r)
+        for run in a.runs:
+            plot_run(run)
+
+
+if __name__ == "__main__":
+    main()

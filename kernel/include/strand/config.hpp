@@ -2,13 +2,26 @@
 // type, default, meaning and allowed range; a Config (parsed TOML) is validated against it:
 // unknown keys (with the nearest valid key suggested), wrong types, out-of-range values and
 // missing required keys are InputErrors naming the file, line and key.
+//
+// Arrays of tables. A section may be declared an array of tables, written [[section]] once per
+// element (a model with several curves reads one [[filament]] table per curve):
+//   spec.add_table_array("filament", "one initial curve per table").at_least(1);
+//   spec.add("filament.x", ValueType::string, std::nullopt, "x(a) of the curve");
+// Keys declared under such a section apply to every element: validate() checks each element's
+// keys (type, range, choices), fills in defaults per element and requires, per element, every
+// key without a default that is not may_be_absent. In messages an element key is written
+// "filament[2].x" (1-based); in the accessors and --set it is addressed "filament.2.x" (the
+// form "filament[2].x" is accepted too). Config::count("filament") gives the number of tables.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -43,6 +56,20 @@ struct STRAND_API KeySpec {
   KeySpec& may_be_absent() { return optional = true, *this; }
 };
 
+// A section declared as an array of tables, with the number of tables it may have.
+struct STRAND_API TableArraySpec {
+  std::string name;  // "filament"
+  std::string doc;
+  std::size_t min_count = 0;             // 0: the array may be absent
+  std::optional<std::size_t> max_count;  // absent: no limit
+
+  TableArraySpec& at_least(std::size_t n) { return min_count = n, *this; }
+  TableArraySpec& at_most(std::size_t n) { return max_count = n, *this; }
+  TableArraySpec& exactly(std::size_t n) { return min_count = n, max_count = n, *this; }
+};
+
+class Config;
+
 class STRAND_API ConfigSpec {
  public:
   // Declares or re-declares a key (a later declaration replaces the earlier one, which lets
@@ -52,41 +79,76 @@ class STRAND_API ConfigSpec {
   KeySpec& add(std::string key, ValueType type, std::optional<Value> fallback, std::string doc);
   const KeySpec* find(std::string_view key) const;
   const std::vector<KeySpec>& keys() const { return keys_; }
+  // Every section with a declared key, and every declared table array, in declaration order.
   std::vector<std::string> sections() const;
+
+  // Declares (or re-declares, resetting its counts) section `name` as an array of tables
+  // [[name]]; keys "name.key" declared with add() then apply to every table. Chain
+  // at_least / at_most / exactly for the number of tables allowed (default: any, even none).
+  TableArraySpec& add_table_array(std::string name, std::string doc);
+  const TableArraySpec* find_table_array(std::string_view name) const;
+  const std::vector<TableArraySpec>& table_arrays() const { return table_arrays_; }
+
+  // A check of the whole config that validate() runs last, after the keys are checked and the
+  // defaults filled in (e.g. "exactly one of two forms is given"). Adding a check under a name
+  // already used replaces it, so declaring the same keys twice does not run a check twice.
+  using Check = std::function<void(const Config&)>;
+  void add_check(std::string name, Check check);
+  const std::vector<std::pair<std::string, Check>>& checks() const { return checks_; }
 
  private:
   std::vector<KeySpec> keys_;
+  std::vector<TableArraySpec> table_arrays_;
+  std::vector<std::pair<std::string, Check>> checks_;
 };
 
 class STRAND_API Config {
  public:
   Config();
   ~Config();
+  // A copy loses the source lines (toml++ does not copy them): where() of a copy names only the
+  // file. A move keeps them.
   Config(const Config&);
   Config& operator=(const Config&);
+  Config(Config&&) noexcept;
+  Config& operator=(Config&&) noexcept;
 
   static Config from_file(const std::string& path);
   static Config from_string(std::string_view text, std::string source_name);
 
-  // "section.key=value", value in TOML syntax (a bare word is taken as a string).
+  // "section.key=value", value in TOML syntax (a bare word is taken as a string);
+  // "section.N.key=value" sets a key of the N-th (1-based) [[section]] table, which must exist:
+  // --set cannot add tables ("--set filament.3.x=...: there are only 2 [[filament]] tables").
   void set(std::string_view assignment);
-  // Checks against the spec and fills in defaults. Throws InputError.
+  // Checks against the spec, fills in defaults (per table of a table array) and runs the
+  // spec's checks. Throws InputError.
   void validate(const ConfigSpec& spec);
 
+  // Every accessor takes "section.key" or, for a key of the N-th [[section]] table,
+  // "section.N.key" (N from 1).
   bool has(std::string_view key) const;
+  // The number of [[section]] tables; 0 when the section is absent or not an array of tables.
+  std::size_t count(std::string_view section) const;
+  // Whether the config text itself has the section (a [section] header, [[section]] tables or
+  // a key in it), as opposed to a section made only by defaults or --set.
+  bool written(std::string_view section) const;
   long long integer(std::string_view key) const;
   double real(std::string_view key) const;
   std::string string(std::string_view key) const;
   bool boolean(std::string_view key) const;
   std::vector<double> reals(std::string_view key) const;
 
-  // "file:line" of a key, or the file name when the key came from a default.
+  // "file:line" of a key, "--set <assignment>" when --set gave it, or, when the key came from a
+  // default, the file name ("file:line" of its [[section]] header for a table's key).
   std::string where(std::string_view key) const;
-  // Throws InputError "<file>:<line>: <key> = <value>: <message>".
+  // Throws InputError "<file>:<line>: <key> = <value>: <message>" (a table's key is written
+  // "filament[2].x").
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;
   const std::string& source() const { return source_; }
 
   // The resolved configuration as TOML; with a spec, every key carries its doc as a comment.
+  // Each table of a table array is a [[section]] block; a declared table array with no tables
+  // is shown as a commented-out template. The text parses back to the same values.
   std::string to_toml(const ConfigSpec* spec = nullptr) const;
 
  private:
@@ -104,10 +166,24 @@ STRAND_API std::string nearest(std::string_view word, const std::vector<std::str
 STRAND_API std::string did_you_mean(std::string_view word, const std::vector<std::string>& options,
                                     std::string_view open, std::string_view close);
 
-// The kernel's own keys: [grid] N; [time] dt, t_end, scheme; [output] every;
-// [run] blow-up limits. Models add theirs.
+// The kernel's own keys: [grid] N, period; [time] dt, t_end, scheme; [output] every,
+// diagnostics_every; [run] blow-up limits; [filter]. Models add theirs.
 STRAND_API void declare_kernel_keys(ConfigSpec& spec);
-// The 2-D/3-D initial-curve keys [curve] x, y (z), period, shift.
+// The 2-D/3-D initial-curve keys, in either of two forms: [curve] x, y (z), period, shift for
+// one curve, or one [[filament]] table per curve with the same keys (x, y (z) required in each
+// table; period and shift may be absent). The curve.x/y/z keys are may_be_absent; instead the
+// spec gets require_curves(config, dimension) as a check, so validate() demands exactly one form.
 STRAND_API void declare_curve_keys(ConfigSpec& spec, int dimension);
+// Exactly one form of the initial curves is given. Throws InputError
+//   "<file>: give the initial curve as [curve] (x, y) or as one or more [[filament]] tables"
+//     (x, y, z in 3-D) when neither is,
+//   "<file>:<line>: [curve] and [[filament]] both given; use one form" when a [curve] formula
+//     (x, y or z) and [[filament]] tables are both given (the line is the formula's), and
+//   "<file>: missing required key 'curve.x' (<doc>)" for [curve] without one of its formulas
+//     (a [curve] section written in the file counts as choosing that form).
+// A [curve] holding only defaults or period/shift next to [[filament]] tables is not a conflict
+// (the resolved config of a [[filament]] run has curve.period = 1.0). declare_curve_keys makes
+// validate() run it; calling it again is harmless.
+STRAND_API void require_curves(const Config& config, int dimension);
 
 }  // namespace strand

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "strand/api.hpp"
@@ -24,8 +25,17 @@ struct STRAND_API CurveFormula {
   Eigen::VectorXd operator()(double a) const;
 };
 
-// Reads [curve] x, y (z), period, shift.
-STRAND_API CurveFormula read_curve(const Config& config, int dimension);
+// The config tables of the initial curves: {"curve"} for the one-curve form, or
+// {"filament.1", "filament.2", ...} for [[filament]] tables (call require_curves first: it
+// checks that exactly one form is given).
+STRAND_API std::vector<std::string> curve_tables(const Config& config);
+// The period P of alpha shared by every curve: grid.period, or the curves' own period keys,
+// which must all agree (an InputError names the one that differs); 1 when none is given.
+STRAND_API double curve_period(const Config& config);
+// Reads one curve's x, y (z), shift from a table of curve_tables(); its period is curve_period.
+STRAND_API CurveFormula read_curve(const Config& config, int dimension, const std::string& table = "curve");
+// The initial curve of a one-curve model: [curve] or a single [[filament]] (more is an InputError).
+STRAND_API CurveFormula read_one_curve(const Config& config, int dimension);
 
 struct EqualArclengthCurve {
   Eigen::MatrixXd points;     // d x N, at alpha_j = j P / N

@@ -11,10 +11,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <string>
+#include <vector>
 
 #include "strand/api.hpp"
 #include "strand/curve.hpp"
 #include "strand/spectral.hpp"
+#include "strand/state.hpp"
 
 namespace strand::plane {
 
@@ -56,5 +59,20 @@ struct Intrinsic {
 STRAND_API Intrinsic intrinsic(const SpectralGrid& grid, const Eigen::MatrixXd& points, const Eigen::Vector2d& shift);
 // The same from a reparametrised formula, exact pointwise (the initial state of a model).
 STRAND_API Intrinsic intrinsic(const EqualArclengthCurve& curve);
+
+// Where one plane curve's kappa-L variables live in a State: the field kappa and the scalars L,
+// theta0, x0, y0 (named as below, with an optional suffix); models ask, never count.
+struct STRAND_API FrameSlots {
+  int kappa = -1, length = -1, theta0 = -1, x0 = -1, y0 = -1;
+};
+STRAND_API std::vector<std::string> frame_field_names(const std::string& suffix = "");   // kappa
+STRAND_API std::vector<std::string> frame_scalar_names(const std::string& suffix = "");  // L, theta0, x0, y0
+STRAND_API FrameSlots frame_slots(const StateLayout& layout, const std::string& suffix = "");
+// Writes a curve's intrinsic variables, or its rates, at its slots.
+STRAND_API void write(const Intrinsic& in, const FrameSlots& slots, State& u);
+STRAND_API void store_rates(const Rates& r, const FrameSlots& slots, State& dudt);
+// The curve a state's kappa-L variables describe.
+STRAND_API Curve reconstruct(const SpectralGrid& grid, const State& u, const FrameSlots& slots,
+                             const Eigen::Vector2d& shift);
 
 }  // namespace strand::plane

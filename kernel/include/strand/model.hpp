@@ -35,12 +35,32 @@ struct CurveGeometry {
   std::vector<std::pair<std::string, Eigen::Matrix3Xd>> vector_data;
 };
 
+// What a diagnostic column is for. The driver and scan-dt act on roles, never on names:
+//   closure    a reconstruction residual; the run stops when it grows by run.closure_limit
+//   accuracy   compared with a reference run by scan-dt (relative to the largest reference
+//              magnitude among the columns that share its `scale` group, or its own)
+//   invariant  conserved by the exact dynamics; its drift is reported in run.json and the run
+//              stops when it exceeds run.invariant_limit (if set)
+//   info       everything else
+enum class Role { info, closure, accuracy, invariant };
+struct Diagnostic {
+  Diagnostic(std::string name_, Role role_ = Role::info, std::string scale_ = {})
+      : name(std::move(name_)), role(role_), scale(std::move(scale_)) {}
+  std::string name;
+  Role role = Role::info;
+  std::string scale;  // accuracy: a group sharing one reference magnitude (kappa_max with kappa_min)
+};
+STRAND_API std::vector<std::string> names_of(const std::vector<Diagnostic>& columns);
+
 class STRAND_API Model {
  public:
   virtual ~Model() = default;
 
   // Declares every key the model reads ([model], and defaults of kernel keys it wants).
   virtual void declare(ConfigSpec& spec) const = 0;
+  // The period P of the parameter alpha, from the validated config (default: grid.period, or
+  // the period of the [curve] / every [[filament]], which must agree).
+  virtual double period(const Config& config) const;
   // Reads the validated configuration; throws InputError (via Config::fail) on bad values.
   virtual void configure(const Config& config, const SpectralGrid& grid) = 0;
   virtual std::shared_ptr<const StateLayout> layout() const = 0;
@@ -48,20 +68,38 @@ class STRAND_API Model {
 
   // The full time derivative of every field and scalar.
   virtual void rhs(double t, const State& u, State& dudt) = 0;
-  // The stiff blocks; fields in no block are treated explicitly.
+
+  // The stiff part, a linear operator block-diagonal in Fourier space. The kernel treats the
+  // blocks implicitly and every other field explicitly; blocks must not share a field (checked
+  // when the simulation is set up). Per step the kernel calls prepare_stiff(predicted) once,
+  // with the state whose scalars are the new ones and whose fields are the last level's (for a
+  // multistep scheme: u^n's fields, u^{n+1}'s scalars), and then stiff_symbol for every block
+  // and mode: the symbol is a pure function of what prepare_stiff saw, so a frozen coefficient
+  // taken from the fields (a mean tension, say) is well defined. A linear damping term -eta u
+  // belongs on a block's diagonal: treated explicitly it is unstable with CNLF, whose explicit
+  // leapfrog part amplifies any real negative eigenvalue.
   virtual std::vector<StiffBlock> stiff_blocks() const { return {}; }
-  // The stiff symbol A_k of block b at stored mode k (0..N/2). It may depend on the state's
-  // scalars (such as L) only: the kernel evaluates it with the new scalars before the solve.
-  virtual void stiff_symbol(std::size_t /*block*/, int /*k*/, const State& /*u*/, StiffMatrix& /*a*/) const {}
-  // Whether a scheme suits this model's stiff part (dispersive models refuse SBDF3/4, for
-  // example); returns the reason when it does not.
-  virtual std::optional<std::string> refuse_scheme(const ImexScheme& /*scheme*/) const { return std::nullopt; }
+  virtual void prepare_stiff(const State& /*predicted*/) {}
+  // The symbol A_k of block b at stored mode k (0..N/2), into the top-left m x m corner.
+  virtual void stiff_symbol(std::size_t /*block*/, int /*k*/, StiffMatrix& /*a*/) const {}
+  // Asked after configure: whether a scheme suits this model's stiff part at this dt and grid
+  // (a dispersive block refuses SBDF3/4, which amplify on the imaginary axis). Returns the
+  // reason for a refusal; the caller reports it (a query logs nothing).
+  virtual std::optional<std::string> refuse_scheme(const ImexScheme& /*scheme*/, double /*dt*/,
+                                                   const SpectralGrid& /*grid*/) const {
+    return std::nullopt;
+  }
   // Post-step projection (filters, redistribution, re-orthonormalising a frame).
   virtual void project(State& /*u*/) {}
   // Model-specific breakdown (e.g. a torsion singularity); a message stops the run.
   virtual std::optional<std::string> breakdown(const State& /*u*/) const { return std::nullopt; }
 
-  virtual std::vector<std::string> diagnostic_names() const = 0;
+  // The model's own state beyond the State vector (caches, baselines, winding numbers), saved
+  // in every checkpoint and restored before a restarted run continues.
+  virtual std::string save_state() const { return {}; }
+  virtual void load_state(const std::string& /*bytes*/) {}
+
+  virtual std::vector<Diagnostic> diagnostic_columns() const = 0;
   virtual std::vector<double> diagnostics(double t, const State& u) = 0;
   virtual std::vector<CurveGeometry> geometry(const State& u) = 0;
 };

@@ -65,8 +65,9 @@ class STRAND_API FlowModel : public Model {
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
-  void stiff_symbol(std::size_t block, int k, const State& u, StiffMatrix& a) const override;
-  std::vector<std::string> diagnostic_names() const override;
+  void prepare_stiff(const State& predicted) override;
+  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
+  std::vector<Diagnostic> diagnostic_columns() const override;
   std::vector<double> diagnostics(double t, const State& u) override;
   std::vector<CurveGeometry> geometry(const State& u) override;
 
@@ -108,6 +109,7 @@ class STRAND_API FlowModel : public Model {
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
   bool equal_arclength_ = true;
   mutable const Field* weights_ = nullptr;  // s_alpha of the curve being evaluated (Cartesian)
+  double stiff_length_ = 1.0;               // L of the state prepare_stiff saw
 };
 
 }  // namespace strand::plane

@@ -1,10 +1,15 @@
 // The time loop shared by the runner and the tests: fixed dt from the config, a diagnostics
-// row at t = 0, at every output time and at the last step reached; snapshots at output times;
-// blow-up detection (non-finite values, spectral-tail growth, the model's closure residual or
-// breakdown) that stops the run with a message and keeps the last good state.
+// row at t = 0, every output.diagnostics_every and at the last step reached; snapshots (and
+// checkpoints) every output.every; blow-up detection (non-finite values, spectral-tail growth,
+// the growth of every closure column, the drift of invariant columns beyond
+// run.invariant_limit, the model's breakdown) that stops the run with a message and keeps the
+// last good state. An exception from the model or a kernel solver during a step is not a
+// blow-up: the run stops as failed (runner exit 5), keeping the last good state; an
+// InputError propagates (exit 2).
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -22,37 +27,55 @@ namespace strand {
 
 struct RunSettings {
   int n = 0;
-  double dt = 0.0, t_end = 0.0, output_every = 0.0;
+  double period = 1.0;
+  double dt = 0.0, t_end = 0.0;
+  double output_every = 0.0;       // snapshots (and checkpoints)
+  double diagnostics_every = 0.0;  // diagnostics rows (output.diagnostics_every, default output.every)
   std::string scheme;
   double tail_limit = 0.0, closure_limit = 0.0;
+  std::optional<double> invariant_limit;
   Filter filter;
   static RunSettings from(const Config& config);
 };
 
 struct RunResult {
-  bool blew_up = false;
+  bool blew_up = false;      // a numerical failure: non-finite values, tail growth, closure, breakdown
+  bool failed = false;       // not numerical: a model's logic error or a solver that did not converge
   bool interrupted = false;  // stopped by Observer::stop_requested; the state reached is emitted
   std::string message;       // why the run stopped early
   double t = 0.0;            // time of the last good state
   long steps = 0;
   State last_good;
   double wall_seconds = 0.0;
+  // Largest drift of each invariant column from its initial value (relative to |initial|, or
+  // absolute when that is 0), over the diagnostics rows.
+  std::vector<std::pair<std::string, double>> invariant_drift;
 };
 
 // Everything a run needs to continue bit for bit: the step count from t = 0, the state, the
-// scheme's history and the blow-up baselines of the original start.
+// scheme's history, the blow-up baselines of the original start and the model's own state;
+// plus what identifies the computation (N, dt, scheme, a hash of the resolved config apart
+// from time.t_end), so a restart under another configuration is refused.
 struct Checkpoint {
   long step = 0;
   double t = 0.0;
-  double initial_closure = 0.0, initial_tail = 0.0;
+  int n = 0;
+  double dt = 0.0;
+  std::string scheme;
+  std::uint64_t config_hash = 0;
+  double initial_tail = 0.0;
+  std::vector<double> closure_baseline, invariant_baseline;
   Eigen::ArrayXd state;
-  std::string history;  // Stepper::save_history()
+  std::string history;      // Stepper::save_history()
+  std::string model_state;  // Model::save_state()
 };
 // A checkpoint file (binary, with the model's name); reading a missing or foreign file is an
 // InputError.
 STRAND_API void write_checkpoint(const std::filesystem::path& path, const std::string& model,
                                  const Checkpoint& checkpoint);
 STRAND_API Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model);
+// FNV-1a of the resolved configuration with time.t_end left out (the one key a restart may change).
+STRAND_API std::uint64_t config_hash(const Config& config);
 
 // Hooks for output and progress; all optional.
 struct Observer {
@@ -74,23 +97,30 @@ class STRAND_API Simulation {
   const SpectralGrid& grid() const { return *grid_; }
   const RunSettings& settings() const { return settings_; }
   Model& model() { return model_; }
-  std::vector<std::string> diagnostic_names() const;
+  const std::vector<Diagnostic>& diagnostic_columns() const { return columns_; }
+  std::vector<std::string> diagnostic_names() const { return names_of(columns_); }
   RunResult run(const Observer& observer = {});
   // Continues from a given state at time t0 (e.g. the last good state of an earlier run) up to
   // time.t_end, with the configured dt; blow-up limits are measured from this state.
   RunResult run(const State& initial, double t0, const Observer& observer = {});
   // Continues a run from its checkpoint up to time.t_end (which may have been extended); the
-  // result is the same, to the bit, as the run that was never stopped.
+  // result is the same, to the bit, as the run that was never stopped. A checkpoint of another
+  // N, dt, scheme or configuration is refused with an InputError.
   RunResult resume(const Checkpoint& checkpoint, const Observer& observer = {});
 
  private:
-  std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail) const;
+  std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail);
+  void set_baselines(const State& u, const std::vector<double>& diagnostics);
   RunResult advance(State u, double t0, long first_step, Stepper& stepper, const Observer& observer,
                     std::chrono::steady_clock::time_point start);
   Model& model_;
   RunSettings settings_;
+  std::uint64_t config_hash_ = 0;
   std::unique_ptr<SpectralGrid> grid_;
-  double initial_closure_ = 0.0, initial_tail_ = 0.0;
+  std::vector<Diagnostic> columns_;
+  std::vector<std::size_t> closures_, invariants_;  // column indices by role
+  std::vector<double> closure_baseline_, invariant_baseline_, invariant_drift_;
+  double initial_tail_ = 0.0;
 };
 
 // Declares kernel and model keys, validates, and returns the spec (for to_toml / printing).

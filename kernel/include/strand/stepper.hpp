@@ -3,8 +3,9 @@
 // Per step, at u^n: the model's full right-hand side F(u^n) and the stiff part A(u^n) u^n
 // (applied per Fourier mode from the model's symbol) give the explicit remainder
 // f = F - A u, so no model can forget a term. Scalars (L, anchors) have no stiff part and are
-// stepped first, by the explicit half of the same scheme; A is then evaluated with the new
-// scalars and (a_0 I - dt c_0 A_k) uhat_k = rhat_k solved per mode and block.
+// stepped first, by the explicit half of the same scheme; A is then evaluated (Model::
+// prepare_stiff) at the new scalars and the last level's fields, and
+// (a_0 I - dt c_0 A_k) uhat_k = rhat_k solved per mode and block.
 // Until s history levels exist, steps are taken by extrapolated IMEX Euler (Aitken-Neville on
 // 1, 2, .., p substeps), whose local error O(dt^{p+1}) keeps the scheme's order p.
 // A configured Fourier filter is applied to every field after each step.
@@ -21,6 +22,10 @@
 #include "strand/state.hpp"
 
 namespace strand {
+
+// Throws std::logic_error (a model bug) if a block couples 0 or more than 3 fields, names a field
+// the layout lacks, or shares a field with another block.
+STRAND_API void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout& layout);
 
 class STRAND_API Stepper {
  public:
