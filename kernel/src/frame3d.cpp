@@ -155,56 +155,6 @@ void require_closed(const Eigen::Matrix3Xd& points, const char* what) {
 
 }  // namespace
 
-std::vector<std::string> curve_field_names(const std::string& suffix) {
-  return {"kappa1" + suffix, "kappa2" + suffix, "omega" + suffix};
-}
-
-std::vector<std::string> curve_scalar_names(const std::string& suffix) {
-  std::vector<std::string> names{"L"};
-  for (const char* s : {"x0", "y0", "z0", "tx0", "ty0", "tz0", "n1x0", "n1y0", "n1z0"}) names.emplace_back(s);
-  for (auto& s : names) s += suffix;
-  return names;
-}
-
-CurveSlots curve_slots(const StateLayout& layout, const std::string& suffix) {
-  CurveSlots c;
-  c.kappa1 = layout.field("kappa1" + suffix);
-  c.kappa2 = layout.field("kappa2" + suffix);
-  c.omega = layout.field("omega" + suffix);
-  c.length = layout.scalar("L" + suffix);
-  c.anchor = layout.scalar("x0" + suffix);
-  return c;
-}
-
-Anchor read_anchor(const State& u, int first) {
-  Anchor a;
-  for (int d = 0; d < 3; ++d) {
-    a.x[d] = u.scalar(first + d);
-    a.frame(d, 0) = u.scalar(first + 3 + d);
-    a.frame(d, 1) = u.scalar(first + 6 + d);
-  }
-  a.frame.col(2) = a.frame.col(0).cross(a.frame.col(1));
-  return a;
-}
-
-void write_anchor(State& u, int first, const Anchor& a) {
-  for (int d = 0; d < 3; ++d) {
-    u.scalar(first + d) = a.x[d];
-    u.scalar(first + 3 + d) = a.frame(d, 0);
-    u.scalar(first + 6 + d) = a.frame(d, 1);
-  }
-}
-
-void orthonormalise_anchor(State& u, int first) {
-  Anchor a = read_anchor(u, first);
-  const Eigen::Vector3d t = a.frame.col(0).normalized();
-  const Eigen::Vector3d n1 = (a.frame.col(1) - a.frame.col(1).dot(t) * t).normalized();
-  a.frame.col(0) = t;
-  a.frame.col(1) = n1;
-  a.frame.col(2) = t.cross(n1);
-  write_anchor(u, first, a);
-}
-
 Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2, const FieldRef& omega,
                  double length, const FieldRef& u, const FieldRef& v, const FieldRef& lambda3, const Anchor& anchor,
                  const TangentialGauge& gauge) {
@@ -233,18 +183,6 @@ Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRe
   const Eigen::Vector3d big_lambda = lambda3[0] * t0 + r.lambda1[0] * n10 + r.lambda2[0] * n20;
   for (int c = 0; c < 3; ++c) r.anchor_frame_t.col(c) = big_lambda.cross(anchor.frame.col(c));
   return r;
-}
-
-void store_rates(const Rates& r, const CurveSlots& slots, State& dudt) {
-  dudt.field(slots.kappa1) = r.kappa1_t;
-  dudt.field(slots.kappa2) = r.kappa2_t;
-  dudt.field(slots.omega) = r.omega_t;
-  dudt.scalar(slots.length) = r.length_t;
-  for (int d = 0; d < 3; ++d) {
-    dudt.scalar(slots.anchor + d) = r.anchor_x_t[d];
-    dudt.scalar(slots.anchor + 3 + d) = r.anchor_frame_t(d, 0);
-    dudt.scalar(slots.anchor + 6 + d) = r.anchor_frame_t(d, 1);
-  }
 }
 
 Eigen::Matrix3Xd rotation_vector(const Frame& frame, const FieldRef& lambda1, const FieldRef& lambda2,
@@ -326,12 +264,6 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
             .matrix()
             .transpose();
   return rec;
-}
-
-Reconstruction reconstruct(const SpectralGrid& grid, const State& u, const CurveSlots& slots,
-                           const Eigen::Vector3d& shift, int refine) {
-  return reconstruct(grid, u.field(slots.kappa1), u.field(slots.kappa2), u.field(slots.omega), u.scalar(slots.length),
-                     read_anchor(u, slots.anchor), shift, refine);
 }
 
 Intrinsic intrinsic(const SpectralGrid& grid, const EqualArclengthCurve& curve) {

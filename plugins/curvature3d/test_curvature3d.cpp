@@ -43,9 +43,75 @@ z = "-0.59761430466719678*sin(a)"
 period = 6.283185307179586
 )toml";
 
+// Two circles as [[filament]] tables: radius 1 tilted about the origin, radius 0.5 in the plane
+// z = 2 around (3, -1, 2). Curve shortening moves each independently: r^2 = r0^2 - 2t.
+const char* two_circles = R"toml(
+[grid]
+N = 64
+period = 6.283185307179586
+[time]
+dt = 0.00005
+t_end = 0.1
+scheme = "sbdf4"
+[output]
+every = 0.05
+[[filament]]
+x = "0.89442719099991586*cos(a) + 0.35856858280031811*sin(a)"
+y = "-0.44721359549995793*cos(a) + 0.71713716560063623*sin(a)"
+z = "-0.59761430466719678*sin(a)"
+[[filament]]
+x = "3 + 0.5*cos(a)"
+y = "-1 + 0.5*sin(a)"
+z = "2"
+)toml";
+
 }  // namespace
 
 TEST_SUITE("curvature3d") {
+  TEST_CASE("two [[filament]] circles each shrink as r^2 = r0^2 - 2t, with per-filament columns") {
+    const Record s = run(two_circles);
+    REQUIRE(!s.result.blew_up);
+    for (const char* name : {"L_1", "L_2", "kappa_max_1", "closure_1", "closure_2", "writhe_2"}) {
+      CAPTURE(name);
+      CHECK(std::find(s.names.begin(), s.names.end(), name) != s.names.end());
+    }
+    CHECK(std::find(s.names.begin(), s.names.end(), "L") == s.names.end());  // suffixed when several
+    // At t = 0.1 the small circle's radius is 0.22 (kappa = 4.5): its error is SBDF4's, ~2.4e-8
+    // at dt = 2.5e-4 and falling 15x per halving (measured), so dt = 5e-5 keeps it below 1e-9.
+    for (double t : {0.05, 0.1}) {
+      CAPTURE(t);
+      const double l1 = 2 * pi * std::sqrt(1 - 2 * t), l2 = 2 * pi * std::sqrt(0.25 - 2 * t);
+      CHECK(std::abs(s.at(t, "L_1") - l1) < 1e-9 * l1);
+      CHECK(std::abs(s.at(t, "L_2") - l2) < 1e-9 * l2);
+      CHECK(std::abs(s.at(t, "kappa_max_2") - 1 / std::sqrt(0.25 - 2 * t)) < 1e-9 / std::sqrt(0.25 - 2 * t));
+    }
+    CHECK(max_of(s, "closure_2") < 1e-9);
+    // The error is the scheme's: doubling dt multiplies it by ~2^4.
+    const Record coarse = run(two_circles, {"time.dt=0.0001"});
+    const double l2 = 2 * pi * std::sqrt(0.05);
+    const double order = std::log2(std::abs(coarse.at(0.1, "L_2") - l2) / std::abs(s.at(0.1, "L_2") - l2));
+    MESSAGE("observed order of L_2 at t = 0.1 (dt = 1e-4 vs 5e-5): " << order);
+    CHECK(order > 3.5);
+  }
+
+  TEST_CASE("a second filament's centre stays where it is (absolute positions, not only shapes)") {
+    ModelPtr model = make_model(strand_plugin_entry());
+    Config config = Config::from_string(two_circles, "two.toml");
+    validated_spec(*model, config);
+    Simulation sim(*model, config);
+    const RunResult r = sim.run();
+    REQUIRE(!r.blew_up);
+    const std::vector<CurveGeometry> curves = model->geometry(r.last_good);
+    REQUIRE(curves.size() == 2);
+    CHECK(curves[0].name == "filament_1");
+    CHECK(curves[1].name == "filament_2");
+    CHECK(curves[1].vector_data.size() == 2);  // N1, N2 for ribbons
+    const Eigen::Vector3d centre = curves[1].points.rowwise().mean();
+    CHECK((centre - Eigen::Vector3d(3, -1, 2)).norm() < 1e-10);
+    const double radius = (curves[1].points.colwise() - centre).colwise().norm().maxCoeff();
+    CHECK(std::abs(radius - std::sqrt(0.25 - 0.2)) < 1e-9);
+  }
+
   TEST_CASE("a tilted unit circle shrinks as r^2 = 1 - 2t (kappa-omega)") {
     const Record s = run(tilted_circle);
     REQUIRE(!s.result.blew_up);

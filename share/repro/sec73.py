@@ -130,7 +130,8 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     kl = _run(runner, "fig09_kappaL", [every])
     tl = _run(runner, "fig09_thetaL", [every, "model.formulation=theta-L"])
     # --- the paper's scheme ---------------------------------------------------------------------------
-    s4 = {f: _run(runner, f"fig09_sbdf4_{f}", ["time.scheme=sbdf4", f"filter.kind={f}"])
+    # vortex_sheet refuses SBDF3/4 (dispersive block); the override runs it to show why.
+    s4 = {f: _run(runner, f"fig09_sbdf4_{f}", ["time.scheme=sbdf4", "time.override_refusal=true", f"filter.kind={f}"])
           for f in ("exponential", "krasny")}
     # --- resolution and time-step differences at t = 1.0 --------------------------------------------
     t1 = "time.t_end=1.0"

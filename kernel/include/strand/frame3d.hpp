@@ -36,8 +36,8 @@
 // (W(0) = 0 in the equal-arclength gauge) and e0_t = Lambda(0) x e0; it is stored as 9 state
 // scalars and re-orthonormalised after each step.
 //
-// Every helper works on one curve's fields, so a state may hold several curves (a vortex pair):
-// CurveSlots says where a curve's k1, k2, w fields and its L and anchor scalars live.
+// Every helper works on one curve's fields; where a curve's fields live in a State is the
+// business of space::FilamentSet (strand/filament.hpp).
 #pragma once
 
 #include <Eigen/Core>
@@ -57,25 +57,6 @@ struct STRAND_API Anchor {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();
 };
-
-// Where one curve lives in a State: field indices of k1, k2, w; scalar indices of L and of
-// the first of the anchor's 9 scalars (x, y, z, T, N1).
-struct STRAND_API CurveSlots {
-  int kappa1 = 0, kappa2 = 1, omega = 2;
-  int length = 0, anchor = 1;
-};
-
-// Names for a curve's fields and scalars, with an optional suffix ("" or "_1", "_2", ...):
-// fields kappa1, kappa2, omega; scalars L, x0, y0, z0, tx0, ty0, tz0, n1x0, n1y0, n1z0.
-STRAND_API std::vector<std::string> curve_field_names(const std::string& suffix = "");
-STRAND_API std::vector<std::string> curve_scalar_names(const std::string& suffix = "");
-// Slots of the curve with the given suffix in a layout built from the names above.
-STRAND_API CurveSlots curve_slots(const StateLayout& layout, const std::string& suffix = "");
-
-STRAND_API Anchor read_anchor(const State& u, int first_scalar);
-STRAND_API void write_anchor(State& u, int first_scalar, const Anchor& a);
-// Gram-Schmidt on the anchor's T and N1 (N2 = T x N1), in place.
-STRAND_API void orthonormalise_anchor(State& u, int first_scalar);
 
 // The tangential velocity's gauge (see the header comment).
 struct STRAND_API TangentialGauge {
@@ -101,9 +82,6 @@ STRAND_API Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, co
                             const FieldRef& omega, double length, const FieldRef& u, const FieldRef& v,
                             const FieldRef& lambda3, const Anchor& anchor, const TangentialGauge& gauge = {});
 
-// Writes a curve's rates into dudt at its slots.
-STRAND_API void store_rates(const Rates& r, const CurveSlots& slots, State& dudt);
-
 struct STRAND_API Frame {
   Eigen::Matrix3Xd t, n1, n2;  // unit vectors at the nodes
 };
@@ -127,8 +105,6 @@ struct STRAND_API Reconstruction {
 // X = X0 + shift alpha / P + s_alpha int T.
 STRAND_API Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRef& kappa2,
                                       const FieldRef& omega, double length, const Anchor& anchor,
-                                      const Eigen::Vector3d& shift, int refine = 0);
-STRAND_API Reconstruction reconstruct(const SpectralGrid& grid, const State& u, const CurveSlots& slots,
                                       const Eigen::Vector3d& shift, int refine = 0);
 
 struct STRAND_API Intrinsic {

@@ -46,7 +46,8 @@ struct PeriodicSolveStats {
   // from y (not the CG recurrence). Why preconditioned: the plain |r - (d_ss - c) y| / |r| has a
   // round-off floor of ~eps q_max^2 |y| / |r|, ~ N^2 (measured 2e-12 at N = 256, 3e-11 at 1024),
   // so a tolerance of 1e-13 on it is unattainable; M^-1 divides the high modes by q_k^2 and the
-  // floor drops to ~1e-15 for every N. For constant c (M = A) it is exactly the relative error of y.
+  // floor drops to ~1e-15 (a tolerance of 1e-15 is reached at s_alpha = 1 up to N = 1024, and at
+  // N = 4096 for most c). For constant c (M = A) it is exactly the relative error of y.
   double residual = 0.0;
 };
 
