@@ -129,6 +129,7 @@ int run(Options opt) {
   const strand::ConfigSpec spec = strand::validated_spec(*model, config);
   strand::Simulation sim(*model, config);
   const strand::RunSettings& rs = sim.settings();
+  if (checkpoint) sim.check_restart(*checkpoint);  // before the folder is touched
 
   const std::filesystem::path out_dir =
       opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;

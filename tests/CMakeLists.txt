@@ -9,12 +9,12 @@ function(strand_add_test name)
   doctest_discover_tests(${name} ADD_LABELS 1)
 endfunction()
 
-strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp)
+strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp)
 strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
-add_dependencies(test_runner runner strand_curvature2d)
+add_dependencies(test_runner runner strand_curvature2d strand_curvature3d strand_vortex_sheet)
 
 # Libraries that are deliberately broken plugins, for the loader's failure modes.
 add_library(broken_no_entry MODULE fixtures/no_entry.cpp)
@@ -23,6 +23,14 @@ target_link_libraries(broken_wrong_abi PRIVATE strand::kernel)
 set_target_properties(broken_no_entry broken_wrong_abi PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
   "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_runner broken_no_entry broken_wrong_abi)
+# A working model whose rhs throws a std::logic_error mid-run (the runner's exit 5), built by
+# hand as strand_add_model would: its name and its embedded default TOML defined here.
+add_library(strand_throws_midrun MODULE fixtures/throws_midrun.cpp)
+target_link_libraries(strand_throws_midrun PRIVATE strand::kernel)
+target_compile_definitions(strand_throws_midrun PRIVATE STRAND_MODEL_NAME="throws_midrun")
+set_target_properties(strand_throws_midrun PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+  "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(test_runner strand_throws_midrun)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
 

@@ -1,7 +1,12 @@
-// The runner end to end: the output folder of a completed run and of a run that blows up.
+// The runner end to end: the output folder of a completed run and of a run that blows up or
+// fails, restarts from a checkpoint (bit for bit, and refused under another computation), the
+// diagnostics and snapshot cadences.
 #include <doctest/doctest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,6 +36,45 @@ std::vector<std::string> lines(const fs::path& p) {
   std::ifstream in(p);
   for (std::string l; std::getline(in, l);) out.push_back(l);
   return out;
+}
+
+// A run's exit code and what it printed on stderr (stdout dropped); `env` prefixes the command
+// (e.g. "STRAND_PLUGIN_PATH=dir ").
+struct Outcome {
+  int code;
+  std::string err;
+};
+Outcome run_err(const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + STRAND_RUNNER + " -q " + args + " 2>&1 >/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string err;
+  std::array<char, 512> buf{};
+  while (fgets(buf.data(), buf.size(), p)) err += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+std::vector<std::string> split(const std::string& line, char sep) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string item; std::getline(ss, item, sep);) out.push_back(item);
+  return out;
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+// The files a bit-identical continuation must reproduce exactly.
+void check_identical(const fs::path& whole, const fs::path& parts, const std::string& last_snapshot) {
+  CHECK(read(whole / "diagnostics.csv") == read(parts / "diagnostics.csv"));
+  CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
+  REQUIRE(fs::exists(whole / "snapshots" / last_snapshot));
+  CHECK(read(whole / "snapshots" / last_snapshot) == read(parts / "snapshots" / last_snapshot));
 }
 
 }  // namespace
@@ -143,5 +187,185 @@ TEST_SUITE("runner") {
     CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
     CHECK(read(whole / "snapshots" / "snap_000016.csv") == read(parts / "snapshots" / "snap_000016.csv"));
     CHECK(run("--restart " + parts.string() + " --set grid.N=64") == 2);  // only t_end may change
+  }
+}
+
+TEST_SUITE("runner") {
+  TEST_CASE(
+      "a two-filament curvature3d run restarted from its checkpoint ends identical to the bit to one never stopped") {
+    const fs::path tmp = fs::temp_directory_path();
+    const fs::path config = tmp / "strand-e2e-two-filaments.toml";
+    // A unit circle in the plane spanned by (1, 0, 0) and (0, cos 0.5, sin 0.5), and a circle of
+    // radius 0.5 about (3, 0, 0) in the xy plane.
+    write(config, R"toml([grid]
+N = 64
+
+[time]
+dt = 0.0005
+t_end = 0.04
+scheme = "sbdf4"
+
+[output]
+every = 0.01
+
+[[filament]]
+x = "cos(2*pi*a)"
+y = "cos(0.5)*sin(2*pi*a)"
+z = "sin(0.5)*sin(2*pi*a)"
+
+[[filament]]
+x = "3 + 0.5*cos(2*pi*a)"
+y = "0.5*sin(2*pi*a)"
+z = "0"
+)toml");
+    const fs::path whole = tmp / "strand-e2e-3d-whole", parts = tmp / "strand-e2e-3d-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    const std::string args = "-m curvature3d -c " + config.string();
+    REQUIRE(run(args + " -o " + whole.string()) == 0);
+    REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
+    check_identical(whole, parts, "snap_000004.csv");
+    CHECK(read(parts / "run.json").find("\"status\": \"completed\"") != std::string::npos);
+
+    const auto diag = lines(whole / "diagnostics.csv");
+    REQUIRE(diag.size() == 6);  // header and t = 0, 0.01, ..., 0.04
+    const auto header = split(diag[0], ',');
+    for (const char* column : {"L_1", "L_2", "closure_1", "closure_2"}) {
+      CAPTURE(column);
+      CHECK(std::find(header.begin(), header.end(), column) != header.end());
+    }
+    const std::string vtp = read(whole / "snapshots" / "snap_000004.vtp");
+    CHECK(vtp.find("NumberOfLines=\"2\"") != std::string::npos);
+    CHECK(vtp.find("NumberOfPoints=\"128\"") != std::string::npos);  // 2 x 64
+
+    // Another grid, scheme or step is another computation: refused with one line naming it.
+    // Each is tried on its own copy of the finished folder (the next test case checks that a
+    // refused restart leaves its folder as it was).
+    const std::pair<std::string, std::string> refusals[] = {
+        {"--set grid.N=128", "grid.N"}, {"--set time.scheme=sbdf2", "time.scheme"}, {"--set time.dt=0.001", "time.dt"}};
+    for (const auto& [set, key] : refusals) {
+      CAPTURE(set);
+      const fs::path copy = tmp / "strand-e2e-3d-refused";
+      fs::remove_all(copy);
+      fs::copy(parts, copy, fs::copy_options::recursive);
+      const Outcome o = run_err("--restart " + copy.string() + " " + set);
+      CAPTURE(o.err);
+      CHECK(o.code == 2);
+      CHECK(o.err.rfind("error: ", 0) == 0);
+      CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+      CHECK(o.err.find(key) != std::string::npos);
+    }
+  }
+
+  TEST_CASE("a refused restart leaves the run folder as it was, so a plain restart still continues it") {
+    const fs::path tmp = fs::temp_directory_path();
+    const fs::path whole = tmp / "strand-e2e-refused-whole", parts = tmp / "strand-e2e-refused-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    const std::string args = "-m curvature2d -c " STRAND_TEST_DIR "/bad_inputs/good.toml";
+    REQUIRE(run(args + " --set time.t_end=0.02 -o " + whole.string()) == 0);
+    REQUIRE(run(args + " -o " + parts.string()) == 0);
+    const std::string config = read(parts / "config.toml"), diagnostics = read(parts / "diagnostics.csv");
+    CHECK(run("--restart " + parts.string() + " --set grid.N=128 --set time.t_end=0.02") == 2);
+    CHECK(read(parts / "config.toml") == config);
+    CHECK(read(parts / "diagnostics.csv") == diagnostics);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.02") == 0);
+    check_identical(whole, parts, "snap_000004.csv");
+  }
+
+  TEST_CASE("a vortex_sheet theta-L run restarted from its checkpoint ends identical to the bit") {
+    // The model's own state (the winding number of theta) travels in the checkpoint.
+    const fs::path tmp = fs::temp_directory_path();
+    const fs::path whole = tmp / "strand-e2e-sheet-whole", parts = tmp / "strand-e2e-sheet-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    const std::string args =
+        "-m vortex_sheet --set model.formulation=theta-L --set grid.N=64 --set time.dt=0.001 --set output.every=0.01";
+    REQUIRE(run(args + " --set time.t_end=0.04 -o " + whole.string()) == 0);
+    REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
+    check_identical(whole, parts, "snap_000004.csv");
+    CHECK(lines(whole / "diagnostics.csv").size() == 6);
+  }
+
+  TEST_CASE(
+      "a vortex_sheet theta-L run of a looped sheet (winding number 1) restarted from its checkpoint ends "
+      "identical to the bit") {
+    // The default sheet's theta does not wind (winding number 0, the value a model that forgot
+    // its state would also have); this trochoid's tangent turns once per period, so theta's
+    // periodic part is theta - 2 pi alpha / P and the restart needs the saved winding number.
+    const fs::path tmp = fs::temp_directory_path();
+    const fs::path whole = tmp / "strand-e2e-loop-whole", parts = tmp / "strand-e2e-loop-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    const std::string args =
+        "-m vortex_sheet --set model.formulation=theta-L --set grid.N=64 --set time.dt=0.001 --set output.every=0.01 "
+        "--set 'curve.x=\"a + 0.3*cos(2*pi*a)\"' --set 'curve.y=\"0.3*sin(2*pi*a)\"'";
+    REQUIRE(run(args + " --set time.t_end=0.04 -o " + whole.string()) == 0);
+    REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
+    check_identical(whole, parts, "snap_000004.csv");
+  }
+
+  TEST_CASE("a curvature3d frenet run restarted from its checkpoint ends identical to the bit") {
+    // The model's own state (each filament's initial torsion tail, the breakdown baseline)
+    // travels in the checkpoint.
+    const fs::path tmp = fs::temp_directory_path();
+    const fs::path whole = tmp / "strand-e2e-frenet-whole", parts = tmp / "strand-e2e-frenet-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    // The default curve (fig12) needs N = 128: at N = 64 its torsion is under-resolved at once.
+    const std::string args = "-m curvature3d --set model.formulation=frenet --set grid.N=128 --set output.every=0.01";
+    REQUIRE(run(args + " --set time.t_end=0.04 -o " + whole.string()) == 0);
+    REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
+    check_identical(whole, parts, "snap_000004.csv");
+    CHECK(read(parts / "run.json").find("\"status\": \"completed\"") != std::string::npos);
+  }
+}
+
+TEST_SUITE("runner") {
+  TEST_CASE("diagnostics rows and snapshots follow their own cadences") {
+    const fs::path out = fs::temp_directory_path() / "strand-e2e-cadence";
+    fs::remove_all(out);
+    // good.toml: dt = 0.001, t_end = 0.01, output.every = 0.005.
+    REQUIRE(run("-m curvature2d -c " STRAND_TEST_DIR
+                "/bad_inputs/good.toml --set output.every=0.005 --set output.diagnostics_every=0.001 -o " +
+                out.string()) == 0);
+    const auto diag = lines(out / "diagnostics.csv");
+    REQUIRE(diag.size() == 12);  // header and t = 0, 0.001, ..., 0.01
+    for (std::size_t i = 0; i <= 10; ++i) {
+      CAPTURE(i);
+      CHECK(std::stod(diag[i + 1]) == doctest::Approx(0.001 * static_cast<double>(i)).epsilon(1e-12));
+    }
+    std::vector<fs::path> vtp;
+    for (const auto& e : fs::directory_iterator(out / "snapshots"))
+      if (e.path().extension() == ".vtp") vtp.push_back(e.path().filename());
+    std::sort(vtp.begin(), vtp.end());
+    CHECK(vtp == std::vector<fs::path>{"snap_000000.vtp", "snap_000001.vtp", "snap_000002.vtp"});
+    const std::string pvd = read(out / "snapshots.pvd");
+    CHECK(count(pvd, "<DataSet ") == 3);
+    for (const char* t : {"timestep=\"0\"", "timestep=\"0.005", "timestep=\"0.01"}) {
+      CAPTURE(t);
+      CHECK(pvd.find(t) != std::string::npos);
+    }
+  }
+}
+
+TEST_SUITE("runner") {
+  TEST_CASE("a model that throws a logic error mid-run exits 5 with status failed, not 3 'blew up'") {
+    const fs::path out = fs::temp_directory_path() / "strand-e2e-throws";
+    fs::remove_all(out);
+    // fixtures/throws_midrun.cpp: U = kappa on a unit circle, dt = 0.001, output.every = 0.005;
+    // its rhs throws std::logic_error("fixture: ...") once t > 0.005.
+    const Outcome o = run_err("-m throws_midrun -o " + out.string(), "STRAND_PLUGIN_PATH=" STRAND_FIXTURE_DIR " ");
+    CAPTURE(o.err);
+    CHECK(o.code == 5);
+    CHECK(o.err.rfind("error: failed at t =", 0) == 0);
+    CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+    CHECK(o.err.find("fixture: throws_midrun's rhs throws once t > 0.005") != std::string::npos);
+    const std::string json = read(out / "run.json");
+    CHECK(json.find("\"status\": \"failed\"") != std::string::npos);
+    CHECK(json.find("\"status\": \"blew_up\"") == std::string::npos);
+    const auto diag = lines(out / "diagnostics.csv");
+    REQUIRE(diag.size() >= 2);
+    CHECK(std::stod(diag[1]) == 0.0);  // the t = 0 row, and the last good state kept
+    CHECK(std::stod(diag.back()) <= 0.006 + 1e-12);
   }
 }

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "rk4.hpp"
 #include "strand/curve.hpp"
 #include "strand/frame2d.hpp"
 
@@ -73,17 +74,7 @@ void check_against_cartesian(const CurveFormula& f) {
 // X(alpha = 0), theta(alpha = 0) and the whole curve must agree at the end.
 using Vector = Eigen::VectorXd;
 
-template <class Rhs>
-Vector rk4(Vector y, double dt, int steps, const Rhs& f) {
-  for (int i = 0; i < steps; ++i) {
-    const Vector k1 = f(y);
-    const Vector k2 = f(Vector(y + 0.5 * dt * k1));
-    const Vector k3 = f(Vector(y + 0.5 * dt * k2));
-    const Vector k4 = f(Vector(y + dt * k3));
-    y += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  return y;
-}
+using strand::testing::rk4;
 
 enum class AnchorLaw { kernel, frozen_angle, reversed_normal };
 

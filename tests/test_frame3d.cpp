@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "rk4.hpp"
 #include "strand/curve.hpp"
 #include "strand/frame3d.hpp"
 
@@ -140,17 +141,7 @@ void check_kinematics(const CurveFormula& c, int n) {
 // must agree at the end.
 using Vector = Eigen::VectorXd;
 
-template <class Rhs>
-Vector rk4(Vector y, double dt, int steps, const Rhs& f) {
-  for (int i = 0; i < steps; ++i) {
-    const Vector k1 = f(y);
-    const Vector k2 = f(Vector(y + 0.5 * dt * k1));
-    const Vector k3 = f(Vector(y + 0.5 * dt * k2));
-    const Vector k4 = f(Vector(y + dt * k3));
-    y += (dt / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  }
-  return y;
-}
+using strand::testing::rk4;
 
 Eigen::Map<Eigen::Matrix3Xd> block(Vector& y, int first, int n) { return {y.data() + first, 3, n}; }
 Eigen::Map<const Eigen::Matrix3Xd> block(const Vector& y, int first, int n) { return {y.data() + first, 3, n}; }

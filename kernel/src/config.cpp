@@ -646,6 +646,16 @@ std::string Config::to_toml(const ConfigSpec* spec) const {
   return out;
 }
 
+std::string Config::shown(std::string_view key) {
+  const auto first = key.find('.');
+  const auto second = first == std::string_view::npos ? first : key.find('.', first + 1);
+  if (second == std::string_view::npos) return std::string(key);
+  const std::string_view index = key.substr(first + 1, second - first - 1);
+  if (index.empty() || !std::all_of(index.begin(), index.end(), [](char c) { return std::isdigit(c) != 0; }))
+    return std::string(key);
+  return fmt::format("{}[{}].{}", key.substr(0, first), index, key.substr(second + 1));
+}
+
 void declare_kernel_keys(ConfigSpec& spec) {
   spec.add("grid.N", ValueType::integer, 128LL, "number of grid points per period (even)").at_least(8).at_most(1 << 20);
   spec.add("grid.period", ValueType::real, std::nullopt,

@@ -69,8 +69,8 @@ CurveFormula read_curve(const Config& config, int dimension, const std::string& 
   if (!gap.allFinite() || gap.norm() > 1e-8 * scale)
     config.fail(table + ".x",
                 fmt::format("X(period) - X(0) = ({:.6g}) differs from the shift by {:.3g}; the curve must "
-                            "close, or repeat with {}.shift",
-                            fmt::join(c(c.period) - c(0.0), ", "), gap.norm(), table == "curve" ? "curve" : "its"));
+                            "close, or repeat with {}",
+                            fmt::join(c(c.period) - c(0.0), ", "), gap.norm(), Config::shown(table + ".shift")));
   return c;
 }
 

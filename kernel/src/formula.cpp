@@ -31,7 +31,7 @@ std::string formula_text(const Config& config, const std::string& key) { return 
 }  // namespace
 
 Formula::Formula(const Config& config, const std::string& key)
-    : Formula(formula_text(config, key), fmt::format("{}: {}", config.where(key), key)) {}
+    : Formula(formula_text(config, key), fmt::format("{}: {}", config.where(key), Config::shown(key))) {}
 
 Formula::~Formula() = default;
 Formula::Formula(Formula&&) noexcept = default;

@@ -145,8 +145,7 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
   return advance(std::move(u), t0, 0, stepper, observer, start);
 }
 
-RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& observer) {
-  const auto start = std::chrono::steady_clock::now();
+void Simulation::check_restart(const Checkpoint& checkpoint) const {
   auto refuse = [](const std::string& what) {
     throw InputError(
         fmt::format("--restart: {}; a restart continues the same computation (only time.t_end may "
@@ -164,13 +163,20 @@ RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& obser
                        checkpoint.dt, settings_.dt));
   if (checkpoint.config_hash != config_hash_)
     refuse("the configuration differs from the one the checkpoint was written with");
-  State u(model_.layout(), grid_->size());
-  if (checkpoint.state.size() != u.data.size())
-    throw InputError(fmt::format("checkpoint holds {} values, but this model and grid need {}", checkpoint.state.size(),
-                                 u.data.size()));
+  const auto size = static_cast<Eigen::Index>(model_.layout()->fields.size()) * grid_->size() +
+                    static_cast<Eigen::Index>(model_.layout()->scalars.size());
+  if (checkpoint.state.size() != size)
+    throw InputError(
+        fmt::format("checkpoint holds {} values, but this model and grid need {}", checkpoint.state.size(), size));
   if (checkpoint.closure_baseline.size() != closures_.size() ||
       checkpoint.invariant_baseline.size() != invariants_.size())
     throw InputError("--restart: the checkpoint's diagnostics do not match this model's");
+}
+
+RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& observer) {
+  const auto start = std::chrono::steady_clock::now();
+  check_restart(checkpoint);
+  State u(model_.layout(), grid_->size());
   u.data = checkpoint.state;
   model_.load_state(checkpoint.model_state);
   closure_baseline_ = checkpoint.closure_baseline;

@@ -267,8 +267,10 @@ double VortexSheet::energy(const State& u) {
     er[j] = mag[j] * std::cos(two_pi * k.points(0, j));
     ei[j] = mag[j] * std::sin(two_pi * k.points(0, j));
   }
-  double smooth = 0.0;
-#pragma omp parallel for reduction(+ : smooth) schedule(dynamic, 16)
+  // Rows in parallel, summed in order afterwards: a reduction clause would sum in an order that
+  // depends on the threads' schedule, and runs would differ in the last bits.
+  Eigen::ArrayXd rows(n);
+#pragma omp parallel for schedule(dynamic, 16)
   for (int j = 0; j < n; ++j) {
     double row = 0.0;
     for (int l = 0; l < n; ++l) {
@@ -281,8 +283,10 @@ double VortexSheet::energy(const State& u) {
       const double sin_da = std::sin(std::numbers::pi * (j - l) / static_cast<double>(n));
       row += gamma[l] * 0.5 * std::log(sin_dz2 / (sin_da * sin_da));
     }
-    smooth += gamma[j] * row;
+    rows[j] = gamma[j] * row;
   }
+  double smooth = 0.0;
+  for (int j = 0; j < n; ++j) smooth += rows[j];
   smooth *= h * h;
   const double log_sin = log_sin_part + smooth;  // int int gamma gamma' log|sin pi dz|
   const double kinetic = -std::log(2.0) / (8.0 * std::numbers::pi) * circ * circ - log_sin / (4.0 * std::numbers::pi);

@@ -141,6 +141,8 @@ class STRAND_API Config {
   // "file:line" of a key, "--set <assignment>" when --set gave it, or, when the key came from a
   // default, the file name ("file:line" of its [[section]] header for a table's key).
   std::string where(std::string_view key) const;
+  // A key as messages show it: "filament.2.x" -> "filament[2].x"; other keys unchanged.
+  static std::string shown(std::string_view key);
   // Throws InputError "<file>:<line>: <key> = <value>: <message>" (a table's key is written
   // "filament[2].x").
   [[noreturn]] void fail(std::string_view key, std::string_view message) const;

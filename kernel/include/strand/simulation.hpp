@@ -107,6 +107,9 @@ class STRAND_API Simulation {
   // result is the same, to the bit, as the run that was never stopped. A checkpoint of another
   // N, dt, scheme or configuration is refused with an InputError.
   RunResult resume(const Checkpoint& checkpoint, const Observer& observer = {});
+  // Throws the InputError resume() would throw for this checkpoint (call it before touching
+  // the run's folder, so a refused restart leaves it as it was).
+  void check_restart(const Checkpoint& checkpoint) const;
 
  private:
   std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail);

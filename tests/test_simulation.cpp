@@ -1,0 +1,127 @@
+// The simulation driver's contracts, on scripted models whose diagnostics are known functions
+// of t: every closure column is checked, invariants' drift is reported and limited, a model's
+// exception is a failure (not a blow-up), overlapping stiff blocks are refused at set-up,
+// and diagnostics rows and snapshots follow their own cadences.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "strand/simulation.hpp"
+
+using namespace strand;
+
+namespace {
+
+// One field u with u_t = 0; diagnostics are scripted functions of t.
+class Scripted final : public Model {
+ public:
+  enum class Mode { closures, invariant, throws, overlap };
+  explicit Scripted(Mode mode) : mode_(mode) {}
+  void declare(ConfigSpec&) const override {}
+  void configure(const Config&, const SpectralGrid& grid) override { n_ = grid.size(); }
+  std::shared_ptr<const StateLayout> layout() const override { return layout_; }
+  State initial_state() override {
+    State u(layout_, n_);
+    u.data.setConstant(1.0);
+    return u;
+  }
+  void rhs(double t, const State&, State& dudt) override {
+    if (mode_ == Mode::throws && t > 0.0205) throw std::logic_error("scripted: a bug in the model");
+    dudt.data.setZero();
+  }
+  std::vector<StiffBlock> stiff_blocks() const override {
+    if (mode_ == Mode::overlap) return {{{0, 1}}, {{1}}};
+    return {};
+  }
+  std::vector<Diagnostic> diagnostic_columns() const override {
+    if (mode_ == Mode::invariant) return {{"mass", Role::invariant}, {"energy"}};
+    return {{"closure_1", Role::closure}, {"closure_2", Role::closure}};
+  }
+  std::vector<double> diagnostics(double t, const State&) override {
+    if (mode_ == Mode::invariant) return {2.0 * (1.0 + 1e-3 * t), t};
+    return {0.0, t};  // closure_2 grows by t; closure_1 never
+  }
+  std::vector<CurveGeometry> geometry(const State&) override { return {}; }
+
+ private:
+  Mode mode_;
+  int n_ = 0;
+  std::shared_ptr<const StateLayout> layout_ = std::make_shared<StateLayout>(StateLayout{{"u", "v"}, {}});
+};
+
+Config config(const std::string& extra = "") {
+  return Config::from_string(
+      "[grid]\nN = 16\n[time]\ndt = 0.01\nt_end = 0.1\nscheme = \"sbdf1\"\n[output]\nevery = 0.05\n"
+      "diagnostics_every = 0.01\n[run]\nclosure_limit = 0.035\n" +
+          extra,
+      "scripted.toml");
+}
+
+struct Rows {
+  std::vector<double> t;
+  int snapshots = 0;
+};
+
+RunResult run(Model& model, Config c, Rows* rows = nullptr) {
+  validated_spec(model, c);
+  Simulation sim(model, c);
+  Observer obs;
+  if (rows) {
+    obs.diagnostics = [rows](double t, const State&, const std::vector<double>&) { rows->t.push_back(t); };
+    obs.snapshot = [rows](double, const State&) { ++rows->snapshots; };
+  }
+  return sim.run(obs);
+}
+
+}  // namespace
+
+TEST_SUITE("simulation") {
+  TEST_CASE("every closure column is checked: the second one's growth stops the run and is named") {
+    Scripted model(Scripted::Mode::closures);
+    const RunResult r = run(model, config());
+    CHECK(r.blew_up);
+    CHECK_FALSE(r.failed);
+    CHECK(r.message.find("closure_2 grew from 0 to 0.04") != std::string::npos);
+    CHECK(r.t == doctest::Approx(0.03));
+  }
+
+  TEST_CASE("an invariant's drift is reported, and stops the run beyond run.invariant_limit") {
+    Scripted model(Scripted::Mode::invariant);
+    const RunResult free = run(model, config());
+    REQUIRE_FALSE(free.blew_up);
+    REQUIRE(free.invariant_drift.size() == 1);
+    CHECK(free.invariant_drift[0].first == "mass");
+    CHECK(free.invariant_drift[0].second == doctest::Approx(1e-4).epsilon(1e-6));  // 1e-3 t at t = 0.1
+    const RunResult limited = run(model, config("invariant_limit = 5e-5\n"));
+    CHECK(limited.blew_up);
+    CHECK(limited.message.find("invariant mass drifted") != std::string::npos);
+  }
+
+  TEST_CASE("an exception in the model is a failure with its message, not a blow-up; the last good state is kept") {
+    Scripted model(Scripted::Mode::throws);
+    const RunResult r = run(model, config());
+    CHECK(r.failed);
+    CHECK_FALSE(r.blew_up);
+    CHECK(r.message.find("scripted: a bug in the model") != std::string::npos);
+    CHECK(r.t == doctest::Approx(0.03));  // the step from 0.03 evaluated rhs at t > 0.0205
+    CHECK(r.last_good.all_finite());
+  }
+
+  TEST_CASE("overlapping stiff blocks are refused when the simulation is set up") {
+    Scripted model(Scripted::Mode::overlap);
+    Config c = config();
+    validated_spec(model, c);
+    CHECK_THROWS_WITH_AS(Simulation(model, c), doctest::Contains("both contain field 'v'"), std::logic_error);
+  }
+
+  TEST_CASE("diagnostics rows and snapshots follow their own cadences, both at the end") {
+    Scripted model(Scripted::Mode::invariant);
+    Rows rows;
+    const RunResult r = run(model, config(), &rows);
+    REQUIRE_FALSE(r.blew_up);
+    REQUIRE(rows.t.size() == 11);  // 0, 0.01, ..., 0.1
+    for (std::size_t i = 0; i < rows.t.size(); ++i) CHECK(rows.t[i] == doctest::Approx(0.01 * i));
+    CHECK(rows.snapshots == 3);  // 0, 0.05, 0.1
+  }
+}
