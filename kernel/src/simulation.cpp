@@ -82,9 +82,7 @@ void Simulation::set_baselines(const State& u, const std::vector<double>& diagno
   invariant_baseline_.clear();
   for (std::size_t i : closures_) closure_baseline_.push_back(diagnostics.at(i));
   for (std::size_t i : invariants_) invariant_baseline_.push_back(diagnostics.at(i));
-  initial_tail_ = 0.0;
-  for (int f = 0; f < u.field_count(); ++f)
-    initial_tail_ = std::max(initial_tail_, tail_fraction(grid_->forward(u.field(f))));
+  initial_tail_ = largest_tail_fraction(*grid_, u);
 }
 
 std::optional<std::string> Simulation::check(const State& u, const std::vector<double>& diagnostics, double tail) {

@@ -252,12 +252,25 @@ void Stepper::step(State& u, double t) {
       multistep(scheme_, history_, dt_, u);
   }
   model_.project(u);
-  const int m = grid_.modes();
-  Eigen::ArrayXcd uhat;
-  spectra(u, uhat);
-  last_tail_ = 0.0;
-  for (int f = 0; f < u.field_count(); ++f)
-    last_tail_ = std::max(last_tail_, tail_fraction(uhat.segment(static_cast<Eigen::Index>(f) * m, m)));
+  last_tail_ = largest_tail_fraction(grid_, u);
+}
+
+double largest_tail_fraction(const SpectralGrid& grid, const State& u) {
+  const int m = grid.modes();
+  const Eigen::Index start = (3 * (m - 1)) / 4;  // k > 3N/8, as tail_fraction
+  std::vector<double> total(static_cast<std::size_t>(u.field_count())), tail(total.size());
+  Spectrum hat(m);
+  double largest = 0.0;
+  for (int f = 0; f < u.field_count(); ++f) {
+    grid.forward(u.field(f), hat);
+    total[static_cast<std::size_t>(f)] = hat.abs2().sum();
+    tail[static_cast<std::size_t>(f)] = hat.tail(m - start).abs2().sum();
+    largest = std::max(largest, total[static_cast<std::size_t>(f)]);
+  }
+  const double floor = 1e-20 * largest + 1e-20;
+  double worst = 0.0;
+  for (std::size_t f = 0; f < total.size(); ++f) worst = std::max(worst, std::sqrt(tail[f] / (total[f] + floor)));
+  return worst;
 }
 
 }  // namespace strand

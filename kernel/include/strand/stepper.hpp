@@ -27,6 +27,11 @@ namespace strand {
 // the layout lacks, or shares a field with another block.
 STRAND_API void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout& layout);
 
+// The largest spectral-tail fraction (tail_fraction) over a state's fields, each field's energy
+// floored at (1e-10 x the largest field amplitude)^2: a field that is zero up to round-off
+// (the velocities of a rod at rest, kappa2 of a planar curve) is not all tail.
+STRAND_API double largest_tail_fraction(const SpectralGrid& grid, const State& u);
+
 class STRAND_API Stepper {
  public:
   Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& scheme, double dt, Filter filter = {});
