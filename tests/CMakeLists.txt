@@ -9,7 +9,7 @@ function(strand_add_test name)
   doctest_discover_tests(${name} ADD_LABELS 1)
 endfunction()
 
-strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp)
+strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
 strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -88,9 +88,9 @@ double Filament::wavenumber(const SpectralGrid& grid, int k, double length) cons
   return grid.wavenumber(k) * grid.period() / length;
 }
 
-Reconstruction Filament::reconstruct(const SpectralGrid& grid, const State& u) const {
+Reconstruction Filament::reconstruct(const SpectralGrid& grid, const State& u, int refine) const {
   if (kind_ == FilamentFields::Kind::frame)
-    return space::reconstruct(grid, kappa1(u), kappa2(u), omega(u), length(u), anchor(u), shift_);
+    return space::reconstruct(grid, kappa1(u), kappa2(u), omega(u), length(u), anchor(u), shift_, refine);
   Reconstruction rec;
   rec.points = points(grid, u);
   return rec;

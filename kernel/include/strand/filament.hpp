@@ -91,7 +91,8 @@ class STRAND_API Filament {
 
   // The curve this filament's state describes (frame: rebuilt by space::reconstruct from the
   // anchor; Cartesian: the stored points plus the shift, closure 0 and an empty frame).
-  Reconstruction reconstruct(const SpectralGrid& grid, const State& u) const;
+  // refine: Magnus sub-cells per grid cell (0: automatic, near round-off; space::reconstruct).
+  Reconstruction reconstruct(const SpectralGrid& grid, const State& u, int refine = 0) const;
   Eigen::Matrix3Xd points(const SpectralGrid& grid, const State& u) const;
 
  private:

@@ -1,0 +1,260 @@
+// Self-contact force of a closed rod: the law (see contact.hpp) and its cell-list evaluation.
+#include "strand/contact.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace strand {
+
+namespace {
+
+bool finite_nonnegative(double x) { return std::isfinite(x) && x >= 0.0; }
+
+// x^p for an integer p >= 1, by repeated squaring (a fixed operation count, no libm).
+double integer_power(double x, int p) {
+  double base = x, result = 1.0;
+  for (unsigned e = static_cast<unsigned>(p); e != 0; e >>= 1) {
+    if (e & 1u) result *= base;
+    base *= base;
+  }
+  return result;
+}
+
+std::uint64_t hash_cell(std::int64_t x, std::int64_t y, std::int64_t z) {
+  // splitmix64 finaliser of a linear combination of the three coordinates.
+  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B97F4A7C15ull ^
+                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
+                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull;
+  h ^= h >> 30;
+  h *= 0xBF58476D1CE4E5B9ull;
+  h ^= h >> 27;
+  h *= 0x94D049BB133111EBull;
+  h ^= h >> 31;
+  return h;
+}
+
+}  // namespace
+
+void ContactLaw::validate() const {
+  if (bands.empty()) throw std::invalid_argument("contact law: at least one band is needed");
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    const ContactBand& b = bands[k];
+    if (!std::isfinite(b.below) || b.below <= 0.0)
+      throw std::invalid_argument(fmt::format(
+          "contact band {}: below = {} must be a positive, finite distance (in units of ds)", k + 1, b.below));
+    if (k > 0 && !(b.below > bands[k - 1].below))
+      throw std::invalid_argument(
+          fmt::format("contact band {}: below = {} is not greater than band {}'s below = {} (bands must be sorted by "
+                      "ascending distance)",
+                      k + 1, b.below, k, bands[k - 1].below));
+    if (!finite_nonnegative(b.strength))
+      throw std::invalid_argument(
+          fmt::format("contact band {}: strength = {} must be finite and non-negative", k + 1, b.strength));
+  }
+  if (!finite_nonnegative(exclusion))
+    throw std::invalid_argument(fmt::format(
+        "contact law: exclusion = {} must be finite and non-negative (in units of ds; 0: automatic)", exclusion));
+  if (power < 2) throw std::invalid_argument(fmt::format("contact law: power = {} must be at least 2", power));
+  if (!finite_nonnegative(strength))
+    throw std::invalid_argument(fmt::format("contact law: strength = {} must be finite and non-negative", strength));
+  if (units != Units::grid && units != Units::length)
+    throw std::invalid_argument("contact law: units must be grid or length");
+}
+
+double ContactLaw::exclusion_radius() const { return exclusion > 0.0 ? exclusion : std::numbers::pi / 2 * outer(); }
+
+double ContactLaw::mollifier(double rho_grid) const {
+  for (const ContactBand& b : bands)
+    if (rho_grid < b.below) return b.strength;
+  return 0.0;
+}
+
+double ContactLaw::line_force(double rho_grid, double ds) const {
+  // I_n(θ) = ∫_0^θ cos^n = cos^(n-1) θ sin θ / n + (n-1)/n I_(n-2)(θ), I_0 = θ, I_1 = sin θ.
+  const auto cos_power_integral = [](int n, double theta) {
+    const double c = std::cos(theta), s = std::sin(theta);
+    const bool even = n % 2 == 0;
+    double value = even ? theta : s, cos_m1 = even ? c : c * c;  // I_(m-2), cos^(m-1) for m = 2 or 3
+    for (int m = even ? 2 : 3; m <= n; m += 2, cos_m1 *= c * c) value = cos_m1 * s / m + (m - 1.0) / m * value;
+    return value;
+  };
+  const double d = rho_grid * ds, c = units == Units::grid ? 1.0 / ds : 1.0;
+  double total = 0.0, previous = 0.0;
+  for (const ContactBand& b : bands) {
+    const double theta = b.below > rho_grid ? std::acos(rho_grid / b.below) : 0.0;
+    const double integral = cos_power_integral(power - 1, theta);
+    total += b.strength * 2 * (integral - previous);
+    previous = integral;
+  }
+  return strength * integer_power(1.0 / (c * d), power) * d * total;
+}
+
+ContactLaw ContactLaw::fig15() {
+  ContactLaw law;
+  law.bands = {{8.0, 0.1}, {12.0, 0.005}};
+  return law;
+}
+
+ContactLaw ContactLaw::fig16() {
+  ContactLaw law;
+  law.bands = {{8.0, 0.04}, {14.0, 0.004}};
+  return law;
+}
+
+SelfContact::SelfContact(ContactLaw law, Search search) : law_(std::move(law)), search_(search) { law_.validate(); }
+
+int SelfContact::find_cell(std::int64_t x, std::int64_t y, std::int64_t z) const {
+  const std::size_t mask = table_.size() - 1;
+  for (std::size_t s = hash_cell(x, y, z) & mask;; s = (s + 1) & mask) {
+    const Slot& slot = table_[s];
+    if (slot.cell < 0) return -1;
+    if (slot.x == x && slot.y == y && slot.z == z) return slot.cell;
+  }
+}
+
+// Hashes each point into the cube of side `side` containing it; cell_points_ lists the points
+// cell by cell (cell_start_[c] .. cell_start_[c + 1]), each cell's points in increasing index.
+void SelfContact::build_cells(const Eigen::Matrix3Xd& points, double side) {
+  const int n = static_cast<int>(points.cols());
+  // Load factor <= 1/2 (at most n distinct cells).
+  table_.assign(std::bit_ceil(static_cast<std::size_t>(2 * n)), Slot{0, 0, 0, -1});
+  coords_.resize(3 * static_cast<std::size_t>(n));
+  cell_of_.resize(n);
+  const std::size_t mask = table_.size() - 1;
+  int cells = 0;
+  for (int i = 0; i < n; ++i) {
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double q = std::floor(points(a, i) / side);
+      if (!(std::abs(q) < 0x1p60))
+        throw std::invalid_argument(
+            fmt::format("self-contact: point {} is {} band radii from the origin (too far for the cell list)", i, q));
+      c[a] = static_cast<std::int64_t>(q);
+      coords_[3 * i + a] = c[a];
+    }
+    std::size_t s = hash_cell(c[0], c[1], c[2]) & mask;
+    while (table_[s].cell >= 0 && !(table_[s].x == c[0] && table_[s].y == c[1] && table_[s].z == c[2]))
+      s = (s + 1) & mask;
+    if (table_[s].cell < 0) table_[s] = Slot{c[0], c[1], c[2], cells++};
+    cell_of_[i] = table_[s].cell;
+  }
+  // Counting sort by cell, stable: index order within each cell.
+  cell_start_.assign(cells + 1, 0);
+  for (int i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (int c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_points_.resize(n);
+  partners_.assign(cell_start_.begin(), cell_start_.end() - 1);  // fill cursors
+  for (int i = 0; i < n; ++i) cell_points_[partners_[cell_of_[i]]++] = i;
+  partners_.clear();
+  // The occupied cells among the 27 around each cell (its own included), looked up once per cell.
+  neighbour_start_.assign(cells + 1, 0);
+  neighbours_.clear();
+  for (int c = 0; c < cells; ++c) {
+    const std::int64_t* x = &coords_[3 * static_cast<std::size_t>(cell_points_[cell_start_[c]])];
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const int cell = find_cell(x[0] + dx, x[1] + dy, x[2] + dz);
+          if (cell >= 0) neighbours_.push_back(cell);
+        }
+    neighbour_start_[c + 1] = static_cast<int>(neighbours_.size());
+  }
+}
+
+const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, double ds) {
+  if (!std::isfinite(ds) || ds <= 0.0)
+    throw std::invalid_argument(fmt::format("self-contact: ds = {} must be positive and finite", ds));
+  if (!points.allFinite()) throw std::invalid_argument("self-contact: the points are not all finite");
+  const int n = static_cast<int>(points.cols());
+  force_.setZero(3, n);
+  stats_ = ContactStats{};
+  pairs_.clear();
+  if (n < 2) return force_;
+
+  const double range = law_.outer() * ds;  // search radius, in length
+  const double range2 = range * range;
+  // Pairs interact iff their periodic index separation k >= kmin (k < exclusion is excluded).
+  const double kmin_real = std::ceil(law_.exclusion_radius());
+  const int kmin = kmin_real > n ? n : static_cast<int>(kmin_real);
+  if (kmin > n / 2) return force_;  // every pair is excluded (k <= n/2)
+  const int p = law_.power;
+  const bool grid = law_.units == ContactLaw::Units::grid;
+  const double rho_scale = grid ? 1.0 / ds : 1.0;  // ρ = d · rho_scale
+  const double inv_rho_scale = grid ? ds : 1.0;    // 1/ρ = (1/d) · inv_rho_scale
+  const double ell = grid ? ds : 1.0;              // Φ = strength M ℓ ρ^(1-p)/(p-1)
+  const double force_scale = law_.strength * ds;   // trapezoidal weight ds of the σ sum
+  const double energy_scale = law_.strength * ell * ds * ds / (p - 1);
+  double min_d2 = std::numeric_limits<double>::infinity();
+
+  const auto excluded = [&](int i, int j) {
+    const int k = j - i;  // j > i
+    return std::min(k, n - k) < kmin;
+  };
+  // The pair (i, j > i): its distance is known to be below the range.
+  const auto interact = [&](int i, int j, const Eigen::Vector3d& r, double d2) {
+    const double d = std::sqrt(d2);
+    if (d == 0.0)
+      throw std::domain_error(fmt::format("self-contact: nodes {} and {} coincide (the rod has crossed itself)", i, j));
+    ++stats_.pairs;
+    pairs_.push_back({i, j});
+    if (d2 < min_d2) {
+      min_d2 = d2;
+      stats_.closest_i = i;
+      stats_.closest_j = j;
+    }
+    const double m = law_.mollifier(d / ds);
+    if (m == 0.0) return;
+    const double inv_d = 1.0 / d;
+    const double rho = d * rho_scale;
+    const double rp = integer_power(inv_d * inv_rho_scale, p);  // ρ^-p
+    const Eigen::Vector3d f = (force_scale * m * rp * inv_d) * r;
+    force_.col(i) += f;
+    force_.col(j) -= f;
+    stats_.energy += energy_scale * m * rp * rho;
+  };
+
+  if (search_ == Search::direct) {
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        if (excluded(i, j)) continue;
+        ++stats_.candidates;
+        const Eigen::Vector3d r = points.col(i) - points.col(j);
+        const double d2 = r.squaredNorm();
+        if (d2 < range2) interact(i, j, r, d2);
+      }
+  } else {
+    build_cells(points, range);
+    for (int i = 0; i < n; ++i) {
+      partners_.clear();
+      const int own = cell_of_[i];
+      for (int k = neighbour_start_[own]; k < neighbour_start_[own + 1]; ++k) {
+        const int cell = neighbours_[k];
+        // Each cell lists its points in increasing index: walk down to the first j <= i.
+        for (int q = cell_start_[cell + 1] - 1; q >= cell_start_[cell]; --q) {
+          const int j = cell_points_[q];
+          if (j <= i) break;
+          if (excluded(i, j)) continue;
+          ++stats_.candidates;
+          if ((points.col(i) - points.col(j)).squaredNorm() < range2) partners_.push_back(j);
+        }
+      }
+      std::sort(partners_.begin(), partners_.end());
+      for (int j : partners_) {
+        const Eigen::Vector3d r = points.col(i) - points.col(j);
+        interact(i, j, r, r.squaredNorm());
+      }
+    }
+  }
+  if (stats_.pairs > 0) stats_.min_distance = std::sqrt(min_d2) / ds;
+  stats_.max_force = n > 0 ? force_.colwise().norm().maxCoeff() : 0.0;
+  return force_;
+}
+
+}  // namespace strand
