@@ -328,7 +328,8 @@ void put_bytes(std::string& out, const std::string& bytes) {
   out += bytes;
 }
 void put_doubles(std::string& out, const double* values, std::size_t count) {
-  put_bytes(out, std::string(reinterpret_cast<const char*>(values), sizeof(double) * count));
+  // (an empty vector's data() may be null, which std::string(ptr, 0) must not see)
+  put_bytes(out, count ? std::string(reinterpret_cast<const char*>(values), sizeof(double) * count) : std::string());
 }
 }  // namespace
 
@@ -374,7 +375,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model
   auto get_doubles = [&] {
     const std::string raw = get_bytes();
     std::vector<double> v(raw.size() / sizeof(double));
-    std::memcpy(static_cast<void*>(v.data()), raw.data(), v.size() * sizeof(double));
+    if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), raw.data(), v.size() * sizeof(double));
     return v;
   };
   need(sizeof checkpoint_magic);

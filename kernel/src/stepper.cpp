@@ -47,7 +47,7 @@ template <class Array>
 void put(std::string& out, const Array& a) {
   const auto n = static_cast<std::uint64_t>(a.size());
   out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  out.append(reinterpret_cast<const char*>(a.data()), sizeof(typename Array::Scalar) * a.size());
+  if (a.size() > 0) out.append(reinterpret_cast<const char*>(a.data()), sizeof(typename Array::Scalar) * a.size());
 }
 template <class Array>
 void get(const std::string& in, std::size_t& pos, Array& a) {
@@ -58,7 +58,7 @@ void get(const std::string& in, std::size_t& pos, Array& a) {
   const std::size_t bytes = sizeof(typename Array::Scalar) * n;
   if (pos + bytes > in.size()) throw std::runtime_error("checkpoint: truncated stepper history");
   a.resize(static_cast<Eigen::Index>(n));
-  std::memcpy(static_cast<void*>(a.data()), in.data() + pos, bytes);
+  if (bytes > 0) std::memcpy(static_cast<void*>(a.data()), in.data() + pos, bytes);
   pos += bytes;
 }
 }  // namespace

@@ -180,12 +180,13 @@ class Frenet final : public Formulation {
 
   // The torsion's initial tail is the breakdown test's baseline: a restart must keep it.
   std::string save_state() const override {
+    if (initial_tau_tail_.empty()) return {};
     return std::string(reinterpret_cast<const char*>(initial_tau_tail_.data()),
                        sizeof(double) * initial_tau_tail_.size());
   }
   void load_state(const std::string& bytes) override {
     initial_tau_tail_.resize(bytes.size() / sizeof(double));
-    std::memcpy(static_cast<void*>(initial_tau_tail_.data()), bytes.data(), bytes.size());
+    if (!bytes.empty()) std::memcpy(static_cast<void*>(initial_tau_tail_.data()), bytes.data(), bytes.size());
   }
 
  private:
