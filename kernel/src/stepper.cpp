@@ -267,7 +267,7 @@ double largest_tail_fraction(const SpectralGrid& grid, const State& u) {
     tail[static_cast<std::size_t>(f)] = hat.tail(m - start).abs2().sum();
     largest = std::max(largest, total[static_cast<std::size_t>(f)]);
   }
-  const double floor = 1e-20 * largest + 1e-20;
+  const double floor = 1e-16 * largest + 1e-20;
   double worst = 0.0;
   for (std::size_t f = 0; f < total.size(); ++f) worst = std::max(worst, std::sqrt(tail[f] / (total[f] + floor)));
   return worst;

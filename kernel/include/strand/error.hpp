@@ -1,5 +1,7 @@
 // Exception types that cross the plugin boundary (default visibility, so a throw in a plugin
-// is caught in the runner under -fvisibility=hidden). Each maps to one runner exit code.
+// is caught in the runner under -fvisibility=hidden). Each maps to one runner exit code. Their
+// destructors are defined in the kernel, which makes it the one home of their vtables: an
+// exception thrown by a plugin stays valid after the plugin is unloaded while it propagates.
 #pragma once
 
 #include <stdexcept>
@@ -13,12 +15,14 @@ namespace strand {
 class STRAND_API InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& what) : std::runtime_error(what) {}
+  ~InputError() override;
 };
 
 // A plugin could not be found or loaded. Exit code 4.
 class STRAND_API PluginError : public std::runtime_error {
  public:
   explicit PluginError(const std::string& what) : std::runtime_error(what) {}
+  ~PluginError() override;
 };
 
 // A kernel solver that did not converge (e.g. the periodic variable-coefficient solve): not a
@@ -26,6 +30,7 @@ class STRAND_API PluginError : public std::runtime_error {
 class STRAND_API SolverError : public std::runtime_error {
  public:
   explicit SolverError(const std::string& what) : std::runtime_error(what) {}
+  ~SolverError() override;
 };
 
 }  // namespace strand

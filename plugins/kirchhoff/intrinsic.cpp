@@ -1,0 +1,142 @@
+#include "intrinsic.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace strand::kirchhoff {
+
+IntrinsicRod::IntrinsicRod(const SpectralGrid& grid, const Parameters& p) : p_(p), solver_(grid) {}
+
+space::FilamentFields IntrinsicRod::fields() const {
+  space::FilamentFields f;
+  f.fields = {"U", "V", "lambda3"};
+  f.scalars = {"Wbar"};
+  return f;
+}
+
+void IntrinsicRod::initialise(const SpectralGrid&, const space::Filament& f, const space::Intrinsic& in,
+                              const Eigen::Matrix3Xd&, State& u) const {
+  f.write(in, u);  // at rest: U = V = lambda3 = 0, W-bar = 0 (the set's zeros)
+}
+
+void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const State& u, const ExternalForce* force,
+                       State& dudt) {
+  const int n = grid.size();
+  const Field k1 = f.kappa1(u), k2 = f.kappa2(u), w = f.omega(u);
+  const Field uu = f.field(u, "U"), vv = f.field(u, "V"), l3 = f.field(u, "lambda3");
+  const double length = f.length(u), s_alpha = length / grid.period();
+  const double wbar = f.scalar(u, "Wbar");
+  auto d_s = [&](const Field& x) -> Field { return grid.derivative(x) / s_alpha; };
+  const space::Rates r = space::kinematics(grid, k1, k2, w, length, uu, vv, l3, f.anchor(u),
+                                           {space::TangentialGauge::Kind::material, wbar});
+  f.store(r, dudt);
+  Field g1 = Field::Zero(n), g2 = Field::Zero(n), gt = Field::Zero(n);
+  if (force) {
+    // The points and frame for the external force only: sub-cells in which the frame turns by
+    // up to 0.05 rad (6th-order Magnus, local error ~ 0.05^7 ~ 1e-9 per cell) instead of the
+    // diagnostics' 0.01 rad; this rebuild is done at every right-hand side.
+    const double rate = (k1.square() + k2.square() + w.square()).sqrt().maxCoeff() * s_alpha;
+    const int refine = std::max(1, static_cast<int>(std::ceil(rate * grid.spacing() / 0.05)));
+    const space::Reconstruction rec = f.reconstruct(grid, u, refine);
+    const Eigen::Matrix3Xd g = (*force)(rec.points);
+    for (int j = 0; j < n; ++j) {
+      g1[j] = g.col(j).dot(rec.frame.n1.col(j));
+      g2[j] = g.col(j).dot(rec.frame.n2.col(j));
+      gt[j] = g.col(j).dot(rec.frame.t.col(j));
+    }
+  }
+  const double bend = 1.0 / p_.gamma;
+  const Field k1s = d_s(k1), k2s = d_s(k2);
+  const Field f1 = -bend * k1s + (1.0 - bend) * w * k2;
+  const Field f2 = bend * k2s + (1.0 - bend) * w * k1;
+  const Field f1s = d_s(f1), f2s = d_s(f2);
+  const Field& l1 = r.lambda1;
+  const Field& l2 = r.lambda2;
+  const Field& wt = r.tangential;
+  Field rhs_t = 2.0 * k1 * f1s - 2.0 * k2 * f2s + k1s * f1 - k2s * f2 - w * (k1 * f2 + k2 * f1) -
+                (l1.square() + l2.square()) + k1 * g1 - k2 * g2;
+  if (force) rhs_t -= d_s(gt);
+  const Field c = k1.square() + k2.square();
+  tension_ = solver_.solve(c, rhs_t, s_alpha, tension_.size() == n ? &tension_ : nullptr);
+  const Field& ft = tension_;
+  f.field(dudt, "U") = f1s - w * f2 + k1 * ft + vv * l3 - wt * l2 - p_.eta1 * uu + g1;
+  f.field(dudt, "V") = f2s + w * f1 - k2 * ft - uu * l3 + wt * l1 - p_.eta1 * vv + g2;
+  f.field(dudt, "lambda3") = d_s(w) - p_.eta2 * l3;
+  f.scalar(dudt, "Wbar") = (-k1 * f1 + k2 * f2 + uu * l2 - vv * l1 + gt).mean() - p_.eta1 * wbar;
+}
+
+Rod IntrinsicRod::rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const {
+  const space::Reconstruction rec = f.reconstruct(grid, u);
+  Rod rod;
+  rod.points = rec.points;
+  rod.frame = rec.frame;
+  rod.kappa1 = f.kappa1(u);
+  rod.kappa2 = f.kappa2(u);
+  rod.omega = f.omega(u);
+  rod.lambda3 = f.field(u, "lambda3");
+  rod.length = f.length(u);
+  rod.closure = rec.closure;
+  const Field uu = f.field(u, "U"), vv = f.field(u, "V");
+  const double s_alpha = rod.length / grid.period();
+  // W = W-bar + int (U k1 - V k2) ds with mean W-bar, as the kinematics use it.
+  const Field a = s_alpha * grid.antiderivative(uu * rod.kappa1 - vv * rod.kappa2);
+  const Field wt = f.scalar(u, "Wbar") + a - a.mean();
+  rod.velocity.resize(3, grid.size());
+  for (int j = 0; j < grid.size(); ++j)
+    rod.velocity.col(j) = uu[j] * rec.frame.n1.col(j) + vv[j] * rec.frame.n2.col(j) + wt[j] * rec.frame.t.col(j);
+  return rod;
+}
+
+std::vector<StiffBlock> IntrinsicRod::stiff_blocks(const space::Filament& f) const {
+  return {{{f.field_slot("kappa1"), f.field_slot("U")}},
+          {{f.field_slot("kappa2"), f.field_slot("V")}},
+          {{f.field_slot("omega"), f.field_slot("lambda3")}}};
+}
+
+void IntrinsicRod::stiff_symbol(std::size_t block, double q, StiffMatrix& a) const {
+  const double bend = 1.0 / p_.gamma;
+  switch (block) {
+    case 0:
+      a(0, 1) = -q * q;
+      a(1, 0) = bend * q * q;
+      a(1, 1) = -p_.eta1;
+      break;
+    case 1:
+      a(0, 1) = q * q;
+      a(1, 0) = -bend * q * q;
+      a(1, 1) = -p_.eta1;
+      break;
+    default:
+      a(0, 1) = std::complex<double>(0.0, q);
+      a(1, 0) = std::complex<double>(0.0, q);
+      a(1, 1) = -p_.eta2;
+  }
+}
+
+void IntrinsicRod::project(const SpectralGrid& grid, const space::Filament& f, State& u) const {
+  f.orthonormalise(u);
+  // The derivatives are first derivatives applied twice, which drop the Nyquist mode: nothing
+  // controls it, so remove it (as the stiff symbols, zero there, assume).
+  Spectrum hat(grid.modes());
+  for (const char* name : {"kappa1", "kappa2", "omega", "U", "V", "lambda3"}) {
+    auto field = f.field(u, name);
+    grid.forward(field, hat);
+    hat[grid.modes() - 1] = 0.0;
+    grid.inverse(hat, field);
+  }
+}
+
+std::string IntrinsicRod::save_state() const {
+  if (tension_.size() == 0) return {};
+  return std::string(reinterpret_cast<const char*>(tension_.data()), sizeof(double) * tension_.size());
+}
+
+void IntrinsicRod::load_state(const std::string& bytes) {
+  tension_.resize(static_cast<Eigen::Index>(bytes.size() / sizeof(double)));
+  if (!bytes.empty()) std::memcpy(static_cast<void*>(tension_.data()), bytes.data(), bytes.size());
+}
+
+}  // namespace strand::kirchhoff

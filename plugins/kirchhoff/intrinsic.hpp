@@ -1,0 +1,59 @@
+// kirchhoff, intrinsic formulation: per rod the fields kappa1, kappa2, omega (the material
+// frame's curvatures and twist), U, V (normal velocities), lambda3 (spin rate) and the scalars
+// L (fixed), the anchor, and W-bar (the mean tangential velocity: sliding of the closed rod
+// along itself). kirchhoff-derivation.md §0-§4, in the kernel's material gauge:
+//   W = W-bar + int (U k1 - V k2) ds, lambda1 = -V_s - U w + W k2, lambda2 = U_s - V w + W k1,
+//   k1_t = lambda2_s + w lambda1 - k2 lambda3,  k2_t = lambda1_s + k1 lambda3 - w lambda2,
+//   w_t = lambda3_s + k2 lambda2 - k1 lambda1                      (space::kinematics)
+//   F1 = -k1_s / G + (1 - 1/G) w k2,  F2 = k2_s / G + (1 - 1/G) w k1
+//   U_t = F1_s - w F2 + k1 F_T + V lambda3 - W lambda2 - eta1 U + g1
+//   V_t = F2_s + w F1 - k2 F_T - U lambda3 + W lambda1 - eta1 V + g2
+//   lambda3_t = w_s - eta2 lambda3
+//   W-bar_t = < -k1 F1 + k2 F2 + U lambda2 - V lambda1 + gT > - eta1 W-bar
+//   F_T,ss - (k1^2 + k2^2) F_T = 2 k1 F1_s - 2 k2 F2_s + k1_s F1 - k2_s F2 - w (k1 F2 + k2 F1)
+//                                - (lambda1^2 + lambda2^2) + k1 g1 - k2 g2 - gT_s
+// (the tension, solved every right-hand side by the kernel's PeriodicSolver).
+// Stiff blocks per rod, q = 2 pi k / L, linearised at leading order in q (kappa1_t ~ U_ss,
+// U_t ~ -kappa1_ss / G, kappa2_t ~ -V_ss, V_t ~ kappa2_ss / G, omega_t ~ lambda3_s,
+// lambda3_t ~ omega_s), damping on the diagonal:
+//   (kappa1, U): [[0, -q^2], [q^2 / G, -eta1]]     eigenvalues ~ +- i q^2 / sqrt(G): bending waves
+//   (kappa2, V): [[0,  q^2], [-q^2 / G, -eta1]]
+//   (omega, lambda3): [[0, i q], [i q, -eta2]]       twist waves, +- i q
+// All three are dispersive. The second derivatives are formed as two first derivatives (the
+// Nyquist mode dropped), so the symbols vanish at k = N/2 and project() removes that mode.
+#pragma once
+
+#include <memory>
+
+#include "rod.hpp"
+#include "strand/periodic_solver.hpp"
+
+namespace strand::kirchhoff {
+
+class IntrinsicRod final : public Formulation {
+ public:
+  IntrinsicRod(const SpectralGrid& grid, const Parameters& p);
+  space::FilamentFields fields() const override;
+  void initialise(const SpectralGrid& grid, const space::Filament& f, const space::Intrinsic& in,
+                  const Eigen::Matrix3Xd& points, State& u) const override;
+  void rhs(const SpectralGrid& grid, const space::Filament& f, const State& u, const ExternalForce* force,
+           State& dudt) override;
+  Rod rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const override;
+  std::vector<StiffBlock> stiff_blocks(const space::Filament& f) const override;
+  void stiff_symbol(std::size_t block, double q, StiffMatrix& a) const override;
+  void project(const SpectralGrid& grid, const space::Filament& f, State& u) const override;
+
+  // The last tension solved is the warm start of the next solve: a checkpoint carries it, so a
+  // restarted run takes the same iterations.
+  std::string save_state() const override;
+  void load_state(const std::string& bytes) override;
+  const Field& tension() const { return tension_; }
+  const PeriodicSolver& solver() const { return solver_; }
+
+ private:
+  Parameters p_;
+  PeriodicSolver solver_;
+  Field tension_;
+};
+
+}  // namespace strand::kirchhoff

@@ -1,0 +1,352 @@
+// kirchhoff: the twisted elastic rod with damping, body force and self-contact (paper Sec. 4,
+// 6.3, 7.5; equations re-derived in ../shared/paper/kirchhoff-derivation.md).
+//
+//   runner --model kirchhoff --config share/configs/rod.toml      # Fig. 15, the clover
+//   runner --model kirchhoff --config share/configs/fig16.toml    # Fig. 16, the plectoneme
+//   runner --model kirchhoff --set model.formulation=cartesian-rk4 --set time.scheme=rk4 ...
+//
+// Two formulations of one closed inextensible rod (intrinsic.hpp, cartesian.hpp):
+//   intrinsic (default): kappa1, kappa2, omega, U, V, lambda3 fields, L, anchor, W-bar; the
+//     stiff bending and twist waves implicit per Fourier mode, dispersive: schemes that
+//     amplify on the imaginary axis (SBDF3/4) are refused.
+//   cartesian-rk4: X, X_t, the material normal N1 and the spin evolved directly with
+//     explicit RK4 (the independent reference; dt ~ h^2 by the bending waves).
+// Initial state: the centreline from [curve] (or one [[filament]]), at rest, with the material
+// frame whose twist density is [model] omega (a formula in a); with [model] link, omega is
+// scaled so that Tw + Wr = link; without, Tw + Wr must be an integer (the frame must close).
+#include "strand/model.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <numbers>
+
+#include "cartesian.hpp"
+#include "intrinsic.hpp"
+#include "strand/contact.hpp"
+#include "strand/curve.hpp"
+#include "strand/filament.hpp"
+#include "strand/formula.hpp"
+#include "strand/plugin.hpp"
+
+namespace strand::kirchhoff {
+
+namespace {
+constexpr double two_pi = 2.0 * std::numbers::pi;
+}
+
+class Kirchhoff final : public Model {
+ public:
+  void declare(ConfigSpec& spec) const override {
+    space::FilamentSet::declare(spec);
+    spec.add("model.formulation", ValueType::string, std::string("intrinsic"),
+             "intrinsic (kappa1-kappa2-omega-L with U, V, lambda3, W-bar; implicit bending and twist waves) or "
+             "cartesian-rk4 (X, X_t, N1 and the spin evolved directly with explicit RK4; needs time.scheme = \"rk4\")")
+        .one_of({"intrinsic", "cartesian-rk4"});
+    spec.add("model.gamma", ValueType::real, 1.0,
+             "twist-to-bend ratio Gamma of M = kappa B / Gamma + omega T (bending stiffness 1/Gamma, twist 1)")
+        .greater_than(0.0);
+    spec.add("model.eta1", ValueType::real, 0.0, "translational damping eta1 (X_tt = F_s - eta1 X_t + g)")
+        .at_least(0.0);
+    spec.add("model.eta2", ValueType::real, 0.0, "spin damping eta2 (lambda3_t = omega_s - eta2 lambda3)")
+        .at_least(0.0);
+    spec.add("model.omega", ValueType::string, std::string("0"),
+             "initial twist density omega(a) of the material frame, a formula in the curve's parameter a");
+    spec.add("model.link", ValueType::real, std::nullopt,
+             "if given, omega is scaled so that Tw + Wr equals this link number, an integer (otherwise Tw + Wr of "
+             "omega must be one, or the material frame does not close)")
+        .may_be_absent();
+    spec.add("model.body_force", ValueType::real_array, std::vector<double>{0.0, 0.0, 0.0},
+             "uniform body force g per unit length (world components)")
+        .at_least(3)
+        .at_most(3);
+    spec.add("contact.kind", ValueType::string, std::string("none"),
+             "self-contact: none, or paper (Sec. 6.3: a d^-10 repulsion between points far apart in arclength, with "
+             "a step mollifier in two distance bands)")
+        .one_of({"none", "paper"});
+    spec.add("contact.inner", ValueType::real, 8.0,
+             "paper: inner band radius, in units of the grid spacing L/N (strength inner_strength below it)")
+        .greater_than(0.0);
+    spec.add("contact.outer", ValueType::real, 12.0,
+             "paper: outer band radius in units of L/N (outer_strength between inner and outer, 0 beyond)")
+        .greater_than(0.0);
+    spec.add("contact.inner_strength", ValueType::real, 0.1, "paper: mollifier M inside the inner band").at_least(0.0);
+    spec.add("contact.outer_strength", ValueType::real, 0.005, "paper: mollifier M in the outer band").at_least(0.0);
+    spec.add("contact.diameter", ValueType::real, 6.0,
+             "paper: the rod's diameter d0 in units of L/N (the paper: 6): the force per unit partner length is "
+             "stiffness M(d) (d0/d)^10, repulsive")
+        .greater_than(0.0);
+    spec.add("contact.stiffness", ValueType::real, 10000.0,
+             "paper: the force scale at d = d0 per unit of M (the paper's M alone gives no usable force in either "
+             "unit of d; strand/contact.hpp)")
+        .greater_than(0.0);
+    spec.add("run.link_jump", ValueType::real, 0.5,
+             "stop (the rod passed through itself) when Tw + Wr moves this far from its initial value")
+        .greater_than(0.0);
+  }
+
+  void configure(const Config& config, const SpectralGrid& grid) override {
+    grid_ = std::make_unique<SpectralGrid>(grid);
+    p_.gamma = config.real("model.gamma");
+    p_.eta1 = config.real("model.eta1");
+    p_.eta2 = config.real("model.eta2");
+    const auto g = config.reals("model.body_force");
+    p_.body_force = Eigen::Vector3d(g[0], g[1], g[2]);
+    cartesian_ = config.string("model.formulation") == "cartesian-rk4";
+    const std::string scheme = config.string("time.scheme");
+    if (cartesian_ && scheme != "rk4")
+      config.fail("time.scheme", "model.formulation = \"cartesian-rk4\" is explicit: set time.scheme = \"rk4\"");
+    if (!cartesian_ && scheme == "rk4")
+      config.fail("time.scheme",
+                  "the intrinsic formulation treats the bending waves implicitly: choose an IMEX scheme such as "
+                  "\"cnab2\" (explicit \"rk4\" is for model.formulation = \"cartesian-rk4\")");
+    if (cartesian_)
+      formulation_ = std::make_unique<CartesianRod>(grid, p_);
+    else
+      formulation_ = std::make_unique<IntrinsicRod>(grid, p_);
+    set_ = std::make_unique<space::FilamentSet>(config, grid, formulation_->fields());
+    if (set_->size() != 1)
+      config.fail("filament.2.x", fmt::format("kirchhoff evolves one rod; {} [[filament]] tables given", set_->size()));
+    if (!(*set_)[0].closed())
+      config.fail(config.count("filament") ? "filament.1.shift" : "curve.shift",
+                  "the rod must be closed (an open, periodic rod has no defined link number): remove shift");
+    omega_ = std::make_unique<Formula>(config, "model.omega");
+    if (config.has("model.link")) {
+      link_target_ = config.real("model.link");
+      if (*link_target_ != std::round(*link_target_))
+        config.fail("model.link",
+                    "must be an integer: the material frame of a closed rod closes only when Tw + Wr is one");
+    }
+    config_source_ = config.where("model.omega");
+    link_jump_ = config.real("run.link_jump");
+    if (config.string("contact.kind") == "paper") {
+      const double inner = config.real("contact.inner"), outer = config.real("contact.outer");
+      if (!(inner < outer))
+        config.fail("contact.outer",
+                    fmt::format("the outer band must lie beyond the inner one (contact.inner = {})", inner));
+      ContactLaw law;
+      law.bands = {{inner, config.real("contact.inner_strength")}, {outer, config.real("contact.outer_strength")}};
+      law.strength = config.real("contact.stiffness") * std::pow(config.real("contact.diameter"), law.power);
+      contact_ = std::make_unique<SelfContact>(law);
+    }
+  }
+
+  std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
+                                           const SpectralGrid& grid) const override {
+    if (scheme.explicit_rk()) return std::nullopt;
+    // Bending waves: eigenvalues +- i q^2 / sqrt(Gamma), q = 2 pi k / L, L from the initial curve.
+    const double q = grid.wavenumber(grid.size() / 2 - 1) * grid.period() / initial_length();
+    const double y = dt * q * q / std::sqrt(p_.gamma);
+    if (!scheme.imaginary_axis_stable)
+      return fmt::format(
+          "{} amplifies on part of the imaginary axis and the rod's bending waves are dispersive (+- i q^2 / "
+          "sqrt(Gamma)): at dt = {:g} the modes span y = dt q^2 / sqrt(Gamma) up to {:.3g}, through the band where it "
+          "grows (SBDF3: y < 1.94, SBDF4: y < 4.71); use sbdf2",
+          scheme.name, dt, y);
+    // A Crank-Nicolson implicit part (some c_j != 0, j >= 1) leaves the stiff modes undamped,
+    // alternating in sign from step to step, and the explicit remainder (the twist couplings
+    // omega U_s, ...) extrapolated from such alternating levels amplifies them. Measured: cnab2
+    // grows from round-off on a steady twisted ring (N = 64, Tw = 1) and blows up by t = 0.24 at
+    // dt = 0.01 and by t = 0.22 at dt = 0.001 alike; cnlf blows up on Fig. 15 by t = 0.5 at the
+    // paper's dt. SBDF's implicit part damps the stiff limit (its amplification -> 0).
+    for (int j = 1; j <= scheme.steps; ++j)
+      if (scheme.c[static_cast<std::size_t>(j)] != 0.0)
+        return fmt::format(
+            "{} has a Crank-Nicolson implicit part that leaves the rod's stiff bending and twist waves undamped "
+            "(y up to {:.3g} at dt = {:g}); their coupling through the explicit twist terms then grows from round-off "
+            "(cnab2 on a steady twisted ring blows up by t = 0.24 at any dt, cnlf on Fig. 15 by t = 0.5); use sbdf2",
+            scheme.name, y, dt);
+    return std::nullopt;
+  }
+
+  std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
+
+  State initial_state() override {
+    State u = set_->initial_state(*grid_);
+    const space::Filament& f = (*set_)[0];
+    const EqualArclengthCurve c = equal_arclength(f.formula(), grid_->size());
+    space::Intrinsic in = material_frame(c);
+    formulation_->initialise(*grid_, f, in, c.points, u);
+    const Rod rod = formulation_->rod(*grid_, f, u);
+    initial_link_ = twist(rod) + space::writhe(*grid_, rod.points);
+    return u;
+  }
+
+  void rhs(double, const State& u, State& dudt) override {
+    const space::Filament& f = (*set_)[0];
+    const bool body = p_.body_force.squaredNorm() > 0.0;
+    if (!contact_ && !body) {
+      formulation_->rhs(*grid_, f, u, nullptr, dudt);
+      return;
+    }
+    const double ds = length_of(u) / grid_->size();
+    const ExternalForce force = [&](const Eigen::Matrix3Xd& points) {
+      Eigen::Matrix3Xd g = Eigen::Matrix3Xd::Zero(3, points.cols());
+      if (body) g.colwise() += p_.body_force;
+      if (contact_) g += contact_->force(points, ds);
+      return g;
+    };
+    formulation_->rhs(*grid_, f, u, &force, dudt);
+  }
+
+  std::vector<StiffBlock> stiff_blocks() const override { return formulation_->stiff_blocks((*set_)[0]); }
+  void prepare_stiff(const State& predicted) override { stiff_length_ = (*set_)[0].length(predicted); }
+  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
+    if (k == grid_->size() / 2) return;  // odd derivatives applied twice drop the Nyquist mode
+    formulation_->stiff_symbol(block, (*set_)[0].wavenumber(*grid_, k, stiff_length_), a);
+  }
+  void project(State& u) override { formulation_->project(*grid_, (*set_)[0], u); }
+
+  std::optional<std::string> breakdown(const State&) const override { return crossing_; }
+
+  std::string save_state() const override {
+    std::string out(reinterpret_cast<const char*>(&initial_link_), sizeof initial_link_);
+    return out + formulation_->save_state();
+  }
+  void load_state(const std::string& bytes) override {
+    if (bytes.size() < sizeof initial_link_)
+      throw InputError("kirchhoff: the checkpoint's model state is not this model's");
+    std::memcpy(&initial_link_, bytes.data(), sizeof initial_link_);
+    formulation_->load_state(bytes.substr(sizeof initial_link_));
+  }
+
+  std::vector<Diagnostic> diagnostic_columns() const override {
+    // Without damping, body force or contact the energy is conserved: an invariant.
+    const bool conservative = p_.eta1 == 0.0 && p_.eta2 == 0.0 && p_.body_force.squaredNorm() == 0.0 && !contact_;
+    std::vector<Diagnostic> c{{"L", Role::accuracy},
+                              {"kappa_max", Role::accuracy, "kappa"},
+                              {"kappa_min", Role::info, "kappa"},
+                              {"twist"},
+                              {"writhe"},
+                              {"link", Role::invariant},
+                              {"energy", conservative ? Role::invariant : Role::info},
+                              {"kinetic"},
+                              {"bending"},
+                              {"twisting"},
+                              {"dissipation"}};
+    if (contact_) c.insert(c.end(), {{"contact_energy"}, {"contact_distance"}});
+    if (!cartesian_) c.emplace_back("closure", Role::closure);
+    return c;
+  }
+
+  std::vector<double> diagnostics(double t, const State& u) override {
+    const Rod rod = formulation_->rod(*grid_, (*set_)[0], u);
+    const Field kappa = (rod.kappa1.square() + rod.kappa2.square()).sqrt();
+    const double ds = rod.length / grid_->size();
+    const double tw = twist(rod), wr = space::writhe(*grid_, rod.points);
+    const double kinetic = 0.5 * ds * (rod.velocity.colwise().squaredNorm().sum() + rod.lambda3.square().sum());
+    const double bending = 0.5 * ds * kappa.square().sum() / p_.gamma;
+    const double twisting = 0.5 * ds * rod.omega.square().sum();
+    double distance = NAN, contact_energy = 0.0;
+    if (contact_) {
+      contact_->force(rod.points, ds);
+      distance = contact_->stats().min_distance;
+      contact_energy = contact_->stats().energy;
+    }
+    // The rate at which the damping takes energy: dE/dt = -dissipation + int g . X_t ds.
+    const double dissipation =
+        ds * (p_.eta1 * rod.velocity.colwise().squaredNorm().sum() + p_.eta2 * rod.lambda3.square().sum());
+    std::vector<double> d{rod.length,
+                          kappa.maxCoeff(),
+                          kappa.minCoeff(),
+                          tw,
+                          wr,
+                          tw + wr,
+                          kinetic + bending + twisting + contact_energy,
+                          kinetic,
+                          bending,
+                          twisting,
+                          dissipation};
+    if (contact_) d.insert(d.end(), {contact_energy, distance});
+    if (!cartesian_) d.push_back(rod.closure);
+    if (std::abs(tw + wr - initial_link_) > link_jump_) {
+      std::string where;
+      if (contact_)
+        where = fmt::format(" near s = {:.4g} and s = {:.4g} (closest pair, {:.3g} grid spacings apart)",
+                            contact_->stats().closest_i * ds, contact_->stats().closest_j * ds, distance);
+      crossing_ = fmt::format(
+          "the rod passed through itself by t = {:.6g}: Tw + Wr jumped from {:.6g} to {:.6g}{}; strengthen the "
+          "contact ([contact]) or reduce time.dt",
+          t, initial_link_, tw + wr, where);
+    }
+    return d;
+  }
+
+  std::vector<CurveGeometry> geometry(const State& u) override {
+    const Rod rod = formulation_->rod(*grid_, (*set_)[0], u);
+    CurveGeometry g;
+    g.name = "rod";
+    g.points = rod.points;
+    g.closed = true;
+    g.point_data = {{"alpha", grid_->nodes()}, {"kappa", (rod.kappa1.square() + rod.kappa2.square()).sqrt()},
+                    {"kappa1", rod.kappa1},    {"kappa2", rod.kappa2},
+                    {"omega", rod.omega},      {"lambda3", rod.lambda3}};
+    g.vector_data = {{"N1", rod.frame.n1}, {"N2", rod.frame.n2}, {"velocity", rod.velocity}};
+    return {g};
+  }
+
+ private:
+  static double twist(const Rod& rod) { return rod.omega.mean() * rod.length / two_pi; }
+  double length_of(const State& u) const { return (*set_)[0].length(u); }
+  double initial_length() const { return equal_arclength((*set_)[0].formula(), grid_->size()).length; }
+
+  // The material frame with twist density omega(a): the constant-twist frame of the centreline
+  // (twist w0, space::intrinsic) rotated about T by phi, phi_s = omega - w0, phi(0) = 0, so
+  // kappa1 + i kappa2 -> e^{i phi} (kappa1 + i kappa2). phi closes (mod 2 pi) iff
+  // (1/2 pi) int (omega - w0) ds is an integer, i.e. iff Tw + Wr is.
+  space::Intrinsic material_frame(const EqualArclengthCurve& c) const {
+    space::Intrinsic in = space::intrinsic(*grid_, c);
+    const double length = in.length, s_alpha = length / grid_->period();
+    Field omega = (*omega_)(c.parameter);
+    const double w0 = in.omega.mean();
+    const double wr = space::writhe(*grid_, c.points);
+    if (link_target_) {
+      const double tw = omega.mean() * length / two_pi;
+      const double want = *link_target_ - wr;
+      if (tw != 0.0)
+        omega *= want / tw;
+      else
+        omega += want * two_pi / length;
+    }
+    const double turns = (omega.mean() - w0) * length / two_pi;
+    if (std::abs(turns - std::round(turns)) > 1e-6)
+      throw InputError(
+          fmt::format("{}: model.omega: Tw + Wr = {:.10g} + {:.10g} = {:.10g} is not an integer, so the material frame "
+                      "of the closed "
+                      "rod does not close; give model.link (omega is then scaled to it) or an omega with that total",
+                      config_source_, omega.mean() * length / two_pi, wr, omega.mean() * length / two_pi + wr));
+    const Field phi = s_alpha * grid_->integral(omega - w0);
+    const Field cs = phi.cos(), sn = phi.sin();
+    const Field k1 = in.kappa1 * cs - in.kappa2 * sn, k2 = in.kappa2 * cs + in.kappa1 * sn;
+    in.kappa1 = k1;
+    in.kappa2 = k2;
+    in.omega = omega;
+    for (Eigen::Index j = 0; j < in.frame.n1.cols(); ++j) {
+      const Eigen::Vector3d n1 = in.frame.n1.col(j), n2 = in.frame.n2.col(j);
+      in.frame.n1.col(j) = cs[j] * n1 + sn[j] * n2;
+      in.frame.n2.col(j) = cs[j] * n2 - sn[j] * n1;
+    }
+    return in;
+  }
+
+  Parameters p_;
+  bool cartesian_ = false;
+  std::unique_ptr<SpectralGrid> grid_;
+  std::unique_ptr<Formulation> formulation_;
+  std::unique_ptr<space::FilamentSet> set_;
+  std::unique_ptr<Formula> omega_;
+  std::optional<double> link_target_;
+  std::string config_source_;
+  std::unique_ptr<SelfContact> contact_;
+  double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
+  std::optional<std::string> crossing_;
+};
+
+}  // namespace strand::kirchhoff
+
+STRAND_REGISTER_MODEL(strand::kirchhoff::Kirchhoff,
+                      "Kirchhoff elastic rod with twist, damping and self-contact (kappa1-kappa2-omega-L with U, V, "
+                      "lambda3; paper Sec. 4, 6.3, 7.5)",
+                      strand_kirchhoff_default_toml)
