@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -145,7 +146,14 @@ Field PeriodicSolver::solve(const FieldRef& c, const FieldRef& rhs, double s_alp
   }
   // Here and after every restart v.r is the true residual and v.z = M^-1 v.r.
   int it = 0;
+  // A right-hand side that is round-off (a rod at rest) is white noise: its exact solution's
+  // residual is then eps times the condition number (q_max^2 / s_alpha^2 + max c) / mean c,
+  // not the tolerance. When a whole restart cycle makes no progress below that floor, accept.
+  const double floor = 1e3 * std::numeric_limits<double>::epsilon() * (v.q2[m - 1] + c.maxCoeff()) / cbar * bnorm;
+  double previous = std::numeric_limits<double>::infinity();
   while (znorm > target && it < max_iterations_) {
+    if (znorm <= floor && znorm > 0.5 * previous) break;
+    previous = znorm;
     const int it_start = it;
     double rho = dot(v.r, v.z);
     v.p = v.z;
@@ -171,7 +179,7 @@ Field PeriodicSolver::solve(const FieldRef& c, const FieldRef& rhs, double s_alp
   }
   last_.iterations = it;
   last_.residual = znorm / bnorm;
-  if (!(znorm <= target))
+  if (!(znorm <= target) && !(znorm <= floor))
     throw SolverError(
         fmt::format("periodic solve did not converge: preconditioned relative residual {:.3g} after {} iterations "
                     "(tolerance {:.3g}, N = {}, "

@@ -192,7 +192,7 @@ class Kirchhoff final : public Model {
   }
 
   std::vector<StiffBlock> stiff_blocks() const override { return formulation_->stiff_blocks((*set_)[0]); }
-  void prepare_stiff(const State& predicted) override { stiff_length_ = (*set_)[0].length(predicted); }
+  void prepare_stiff(const State& predicted) override { stiff_length_ = length_of(predicted); }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
     if (k == grid_->size() / 2) return;  // odd derivatives applied twice drop the Nyquist mode
     formulation_->stiff_symbol(block, (*set_)[0].wavenumber(*grid_, k, stiff_length_), a);
@@ -289,7 +289,11 @@ class Kirchhoff final : public Model {
 
  private:
   static double twist(const Rod& rod) { return rod.omega.mean() * rod.length / two_pi; }
-  double length_of(const State& u) const { return (*set_)[0].length(u); }
+  // L: the frame's scalar (intrinsic) or the measured material length (Cartesian state "L").
+  double length_of(const State& u) const {
+    const space::Filament& f = (*set_)[0];
+    return cartesian_ ? f.scalar(u, "L") : f.length(u);
+  }
   double initial_length() const { return equal_arclength((*set_)[0].formula(), grid_->size()).length; }
 
   // The material frame with twist density omega(a): the constant-twist frame of the centreline

@@ -1,0 +1,64 @@
+// Cost of the kirchhoff rod: the whole Fig. 15 run (the plugin's default experiment: N = 256,
+// dt = 0.00125, 9600 steps of sbdf2, contact on, diagnostics every 0.1) and the same without
+// contact; the intrinsic step beside the Cartesian RK4 step at N = 64 .. 512, and the stable
+// step of each (the explicit one from the measured dt ~ 12 / N^2 of plugins/kirchhoff's test,
+// the intrinsic one is the paper's dt, stable here).
+//   build/bin/bench_kirchhoff
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "strand/plugin.hpp"
+#include "strand/record.hpp"
+#include "strand/simulation.hpp"
+#include "strand/stepper.hpp"
+
+extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
+
+namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Seconds per step of one formulation at N, past its start-up.
+double step_seconds(int n, const std::vector<std::string>& sets, double dt) {
+  using namespace strand;
+  ModelPtr model = make_model(strand_plugin_entry());
+  Config config = Config::from_string(strand_plugin_entry()->default_toml, "default.toml");
+  config.set("grid.N=" + std::to_string(n));
+  for (const auto& s : sets) config.set(s);
+  validated_spec(*model, config);
+  Simulation sim(*model, config);
+  State u = model->initial_state();
+  Stepper stepper(*model, sim.grid(), scheme_by_name(config.string("time.scheme")), dt);
+  for (int i = 0; i < 5; ++i) stepper.step(u, i * dt);
+  const int steps = 200;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < steps; ++i) stepper.step(u, i * dt);
+  return seconds_since(t0) / steps;
+}
+}  // namespace
+
+int main() {
+  using namespace strand;
+  for (const char* contact : {"paper", "none"}) {
+    ModelPtr model = make_model(strand_plugin_entry());
+    const auto t0 = std::chrono::steady_clock::now();
+    const Record r = record(*model, strand_plugin_entry()->default_toml, {std::string("contact.kind=") + contact});
+    std::printf("Fig. 15 (default experiment), contact %s: t = %g in %ld steps, wall %.3f s%s\n", contact, r.result.t,
+                r.result.steps, seconds_since(t0), r.result.blew_up ? " (stopped early)" : "");
+  }
+  std::printf(
+      "\n    N  intrinsic step [us]  cartesian-rk4 step [us]  explicit dt_max  steps per unit time, explicit / "
+      "intrinsic at dt = 0.00125\n");
+  for (int n : {64, 128, 256, 512}) {
+    const double intrinsic = step_seconds(n, {"contact.kind=none"}, 0.00125);
+    // The measured RK4 limit dt N^2 ~ 12 (test_cartesian.cpp); timed at half of it.
+    const double dt_explicit = 12.0 / (static_cast<double>(n) * n);
+    const double cartesian =
+        step_seconds(n, {"contact.kind=none", "model.formulation=cartesian-rk4", "time.scheme=rk4"}, 0.5 * dt_explicit);
+    std::printf("%5d  %19.1f  %23.1f  %15.3g  %.2g (wall per unit time %.1fx)\n", n, intrinsic * 1e6, cartesian * 1e6,
+                dt_explicit, 0.00125 / dt_explicit, (cartesian / dt_explicit) / (intrinsic / 0.00125));
+  }
+  return 0;
+}
