@@ -5,6 +5,8 @@ against arclength at the last snapshot.
 
     /usr/bin/python3 share/plot/plot3d.py RUN_DIR [RUN_DIR ...]
         # writes RUN_DIR/curves3d.png and RUN_DIR/kappa.png for each run
+    /usr/bin/python3 share/plot/plot3d.py RUN_DIR --gallery 0,1.6,2.1,2.6,4,12 --history twist,writhe,energy
+        # also RUN_DIR/gallery.png (3-D panels at those times) and RUN_DIR/history.png
     /usr/bin/python3 share/plot/plot3d.py --overlay OUT.png FIELD RUN_DIR[=LABEL] ...
         # FIELD (e.g. kappa) of each run's last snapshot against arclength, on one axes (Fig. 13)
 
@@ -211,18 +213,75 @@ def overlay(out, field, runs):
     print(f"wrote {out}")
 
 
+def gallery(run, times):
+    """RUN/gallery.png: one 3-D panel per requested time (the nearest snapshot), the curve drawn
+    thick like a tube, on common axes (the paper's Figs. 15, 16)."""
+    snaps = snapshots(run)
+    if not snaps:
+        sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+    picked = [min(snaps, key=lambda s: abs(s[0] - t)) for t in times]
+    loaded = [(t, load_vtp(path)[0]) for t, path in picked]
+    allp = np.vstack([curve["points"] for _, curves in loaded for curve in curves])
+    centre, half = 0.5 * (allp.min(0) + allp.max(0)), 0.5 * max(np.ptp(allp, axis=0).max(), 1e-12)
+    cols = min(len(loaded), 4)
+    rows = (len(loaded) + cols - 1) // cols
+    fig = plt.figure(figsize=(4 * cols, 4 * rows))
+    for k, (t, curves) in enumerate(loaded):
+        ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
+        for c, curve in enumerate(curves):
+            p = polyline(curve)
+            ax.plot(p[:, 0], p[:, 1], p[:, 2], color=COLOURS[c % len(COLOURS)], lw=4, solid_capstyle="round")
+        for setter, mid in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
+            setter(mid - half, mid + half)
+        ax.set_title(f"{run_name(run)}, t = {t:.4g}", fontsize=10)
+    fig.tight_layout()
+    out = os.path.join(run, "gallery.png")
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    print(f"wrote {out}")
+
+
+def history(run, columns):
+    """RUN/history.png: the named diagnostics.csv columns against t, one axes each."""
+    with open(os.path.join(run, "diagnostics.csv")) as f:
+        header = f.readline().strip().split(",")
+        rows = np.array([[float(v) for v in line.split(",")] for line in f if line.strip()])
+    missing = [c for c in columns if c not in header]
+    if missing:
+        sys.exit(f"plot3d: {run_name(run)} has no diagnostics {', '.join(missing)} (it has {', '.join(header[1:])})")
+    fig, axes = plt.subplots(1, len(columns), figsize=(4 * len(columns), 3.4), squeeze=False)
+    for ax, column in zip(axes[0], columns):
+        ax.plot(rows[:, 0], rows[:, header.index(column)])
+        ax.set_xlabel("t")
+        ax.set_ylabel(column)
+        ax.set_title(f"{run_name(run)}: {column}", fontsize=10)
+    fig.tight_layout()
+    out = os.path.join(run, "history.png")
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    print(f"wrote {out}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR",
                     help="run folders (with --overlay: RUN_DIR[=LABEL], the legend label)")
     ap.add_argument("--overlay", nargs=2, metavar=("OUT.png", "FIELD"),
                     help="plot FIELD of each run's last snapshot against arclength into OUT.png")
+    ap.add_argument("--gallery", metavar="T1,T2,...",
+                    help="also write RUN_DIR/gallery.png: a 3-D panel at each of these times (nearest snapshot)")
+    ap.add_argument("--history", metavar="COLUMN,...",
+                    help="also write RUN_DIR/history.png: these diagnostics against t (e.g. twist,writhe,energy)")
     a = ap.parse_args(argv)
     if a.overlay:
         overlay(a.overlay[0], a.overlay[1], a.runs)
-    else:
-        for run in a.runs:
-            plot_run(run)
+        return
+    for run in a.runs:
+        plot_run(run)
+        if a.gallery:
+            gallery(run, [float(t) for t in a.gallery.split(",")])
+        if a.history:
+            history(run, a.history.split(","))
 
 
 if __name__ == "__main__":
