@@ -117,10 +117,19 @@ Eigen::Matrix3Xd reference_normal(const Eigen::Matrix3Xd& t) {
 }
 
 // Values of a field at alpha_j + delta, from its spectrum (the trigonometric interpolant).
-void shifted(const SpectralGrid& grid, const Spectrum& fhat, double delta, Spectrum& work, Eigen::Ref<Field> out) {
+// The phase factors e^{i k delta} that shift a spectrum by delta (the Nyquist mode keeps its
+// real part times cos, as the trigonometric interpolant does).
+void shift_phases(const SpectralGrid& grid, double delta, Spectrum& phase) {
   const int half = grid.size() / 2;
-  for (int k = 0; k < half; ++k) work[k] = fhat[k] * std::polar(1.0, grid.wavenumber(k) * delta);
-  work[half] = fhat[half].real() * std::cos(grid.wavenumber(half) * delta);
+  for (int k = 0; k < half; ++k) phase[k] = std::polar(1.0, grid.wavenumber(k) * delta);
+  phase[half] = std::cos(grid.wavenumber(half) * delta);
+}
+
+void shifted(const SpectralGrid& grid, const Spectrum& fhat, const Spectrum& phase, Spectrum& work,
+             Eigen::Ref<Field> out) {
+  const int half = grid.size() / 2;
+  work.head(half) = fhat.head(half) * phase.head(half);
+  work[half] = fhat[half].real() * phase[half];
   grid.inverse(work, out);
 }
 
@@ -209,14 +218,15 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
   // Body components (w, k2, k1) of the Darboux vector at the three Gauss points of every sub-cell.
   const double c[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
   const Spectrum hat[3] = {grid.forward(omega), grid.forward(kappa2), grid.forward(kappa1)};
-  Spectrum work(grid.modes());
+  Spectrum work(grid.modes()), phase(grid.modes());
   std::vector<Eigen::Matrix3Xd> body(static_cast<std::size_t>(refine * 3), Eigen::Matrix3Xd(3, n));
   Field tmp(n);
   for (int i = 0; i < refine; ++i)
     for (int gp = 0; gp < 3; ++gp) {
       auto& b = body[static_cast<std::size_t>(i * 3 + gp)];
+      shift_phases(grid, (i + c[gp]) * delta, phase);  // once for the three fields
       for (int f = 0; f < 3; ++f) {
-        shifted(grid, hat[f], (i + c[gp]) * delta, work, tmp);
+        shifted(grid, hat[f], phase, work, tmp);
         b.row(f) = s_alpha * tmp.matrix().transpose();
       }
     }

@@ -107,6 +107,7 @@ class Kirchhoff final : public Model {
     else
       formulation_ = std::make_unique<IntrinsicRod>(grid, p_);
     set_ = std::make_unique<space::FilamentSet>(config, grid, formulation_->fields());
+    initial_length_ = equal_arclength((*set_)[0].formula(), grid.size()).length;
     if (set_->size() != 1)
       config.fail("filament.2.x", fmt::format("kirchhoff evolves one rod; {} [[filament]] tables given", set_->size()));
     if (!(*set_)[0].closed())
@@ -137,7 +138,7 @@ class Kirchhoff final : public Model {
                                            const SpectralGrid& grid) const override {
     if (scheme.explicit_rk()) return std::nullopt;
     // Bending waves: eigenvalues +- i q^2 / sqrt(Gamma), q = 2 pi k / L, L from the initial curve.
-    const double q = grid.wavenumber(grid.size() / 2 - 1) * grid.period() / initial_length();
+    const double q = grid.wavenumber(grid.size() / 2 - 1) * grid.period() / initial_length_;
     const double y = dt * q * q / std::sqrt(p_.gamma);
     if (!scheme.imaginary_axis_stable)
       return fmt::format(
@@ -164,7 +165,9 @@ class Kirchhoff final : public Model {
   std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
 
   State initial_state() override {
-    State u = set_->initial_state(*grid_);
+    // The formulations write every slot; the curve is reparametrised once, here.
+    State u(set_->layout(), grid_->size());
+    u.data.setZero();
     const space::Filament& f = (*set_)[0];
     const EqualArclengthCurve c = equal_arclength(f.formula(), grid_->size());
     space::Intrinsic in = material_frame(c);
@@ -294,7 +297,6 @@ class Kirchhoff final : public Model {
     const space::Filament& f = (*set_)[0];
     return cartesian_ ? f.scalar(u, "L") : f.length(u);
   }
-  double initial_length() const { return equal_arclength((*set_)[0].formula(), grid_->size()).length; }
 
   // The material frame with twist density omega(a): the constant-twist frame of the centreline
   // (twist w0, space::intrinsic) rotated about T by phi, phi_s = omega - w0, phi(0) = 0, so
@@ -345,6 +347,7 @@ class Kirchhoff final : public Model {
   std::string config_source_;
   std::unique_ptr<SelfContact> contact_;
   double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
+  double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   std::optional<std::string> crossing_;
 };
 
