@@ -47,8 +47,6 @@ class IntrinsicRod final : public Formulation {
   // restarted run takes the same iterations.
   std::string save_state() const override;
   void load_state(const std::string& bytes) override;
-  const Field& tension() const { return tension_; }
-  const PeriodicSolver& solver() const { return solver_; }
 
  private:
   Parameters p_;

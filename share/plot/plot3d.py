@@ -103,6 +103,20 @@ def snapshots(run):
     return found
 
 
+def require_snapshots(run):
+    """snapshots(run), or exit with a message naming the folder when it has none."""
+    snaps = snapshots(run)
+    if not snaps:
+        sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+    return snaps
+
+
+def cube(loaded):
+    """Centre and half side of a cube holding every curve of the loaded snapshots (equal 3-D axes)."""
+    allp = np.vstack([curve["points"] for _, curves in loaded for curve in curves])
+    return 0.5 * (allp.min(0) + allp.max(0)), 0.5 * max(np.ptp(allp, axis=0).max(), 1e-12)
+
+
 def arclength(points):
     """Arclength at each point from the first (the closing segment of a closed curve is not
     counted: s stays in [0, L))."""
@@ -122,9 +136,7 @@ def time_span(times):
 
 
 def plot_run(run):
-    snaps = snapshots(run)
-    if not snaps:
-        sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+    snaps = require_snapshots(run)
     name = run_name(run)
     loaded = [(t, load_vtp(path)[0]) for t, path in snaps]
     times = [t for t, _ in loaded]
@@ -147,8 +159,7 @@ def plot_run(run):
         ax.set_ylabel("xyz"[j])
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_title(f"{name}: {'xyz'[i]}-{'xyz'[j]}, {span}", fontsize=9)
-    allp = np.vstack([curve["points"] for _, curves in loaded for curve in curves])
-    centre, half = 0.5 * (allp.min(0) + allp.max(0)), 0.5 * max(np.ptp(allp, axis=0).max(), 1e-12)
+    centre, half = cube(loaded)
     for setter, c in zip((axes[3].set_xlim, axes[3].set_ylim, axes[3].set_zlim), centre):
         setter(c - half, c + half)
     axes[3].set_xlabel("x")
@@ -189,9 +200,7 @@ def overlay(out, field, runs):
     times = []
     for spec in runs:
         run, _, label = spec.partition("=")
-        snaps = snapshots(run)
-        if not snaps:
-            sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+        snaps = require_snapshots(run)
         t, path = snaps[-1]
         times.append(t)
         curves = load_vtp(path)[0]
@@ -216,13 +225,10 @@ def overlay(out, field, runs):
 def gallery(run, times):
     """RUN/gallery.png: one 3-D panel per requested time (the nearest snapshot), the curve drawn
     thick like a tube, on common axes (the paper's Figs. 15, 16)."""
-    snaps = snapshots(run)
-    if not snaps:
-        sys.exit(f"plot3d: no snapshots in {run} (snapshots.pvd, snapshots/snap_*.vtp)")
+    snaps = require_snapshots(run)
     picked = [min(snaps, key=lambda s: abs(s[0] - t)) for t in times]
     loaded = [(t, load_vtp(path)[0]) for t, path in picked]
-    allp = np.vstack([curve["points"] for _, curves in loaded for curve in curves])
-    centre, half = 0.5 * (allp.min(0) + allp.max(0)), 0.5 * max(np.ptp(allp, axis=0).max(), 1e-12)
+    centre, half = cube(loaded)
     cols = min(len(loaded), 4)
     rows = (len(loaded) + cols - 1) // cols
     fig = plt.figure(figsize=(4 * cols, 4 * rows))
