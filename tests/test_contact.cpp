@@ -296,35 +296,39 @@ TEST_SUITE("contact") {
     CHECK(total <= 1e-14 * gross);
   }
 
-  TEST_CASE("the cell list finds exactly the pairs the brute force finds and the same force bit for bit") {
+  TEST_CASE("the block and cell searches find exactly the pairs the brute force finds and the same force bit for bit") {
     for (unsigned seed : {1u, 2u, 3u}) {
       CAPTURE(seed);
       const Eigen::Matrix3Xd x = random_curve(2000, seed);
       const double ds = polygon_length(x) / x.cols();
       for (const ContactLaw& law : {ContactLaw::fig15(), ContactLaw::fig16()}) {
-        SelfContact cells(law), direct(law, SelfContact::Search::direct);
-        const Eigen::Matrix3Xd g = cells.force(x, ds);
+        SelfContact direct(law, SelfContact::Search::direct);
         const Eigen::Matrix3Xd& h = direct.force(x, ds);
         const std::vector<ContactPair> expected = brute_pairs(x, ds, law);
         REQUIRE(expected.size() > 100);
-        CHECK(cells.pairs() == expected);
         CHECK(direct.pairs() == expected);
-        CHECK(cells.stats().pairs == static_cast<long>(expected.size()));
-        // Same summation order: bit-identical force, energy and statistics.
-        CHECK((g.array() == h.array()).all());
-        CHECK(cells.stats().energy == direct.stats().energy);
-        CHECK(cells.stats().min_distance == direct.stats().min_distance);
-        CHECK(cells.stats().closest_i == direct.stats().closest_i);
-        CHECK(cells.stats().closest_j == direct.stats().closest_j);
-        // The search visits a small fraction of the N(N-1)/2 pairs.
-        CHECK(cells.stats().candidates < direct.stats().candidates / 10);
-        // And agrees with the independent sum.
-        const double diff = max_norm(g - brute_force(x, ds, law)) / max_norm(g);
-        MESSAGE(expected.size(), " pairs, ", cells.stats().candidates, " candidates (direct ",
-                direct.stats().candidates, "), vs independent sum ", diff, " relative");
-        CHECK(diff <= 1e-12);
-        // Bit-reproducible: a second evaluation (reusing the cell list's buffers) is identical.
-        CHECK((cells.force(x, ds).array() == g.array()).all());
+        for (SelfContact::Search search : {SelfContact::Search::blocks, SelfContact::Search::cells}) {
+          CAPTURE(static_cast<int>(search));
+          SelfContact fast(law, search);
+          const Eigen::Matrix3Xd g = fast.force(x, ds);
+          CHECK(fast.pairs() == expected);
+          CHECK(fast.stats().pairs == static_cast<long>(expected.size()));
+          // Same summation order: bit-identical force, energy and statistics.
+          CHECK((g.array() == h.array()).all());
+          CHECK(fast.stats().energy == direct.stats().energy);
+          CHECK(fast.stats().min_distance == direct.stats().min_distance);
+          CHECK(fast.stats().closest_i == direct.stats().closest_i);
+          CHECK(fast.stats().closest_j == direct.stats().closest_j);
+          // The search visits a small fraction of the N(N-1)/2 pairs.
+          CHECK(fast.stats().candidates < direct.stats().candidates / 10);
+          // And agrees with the independent sum.
+          const double diff = max_norm(g - brute_force(x, ds, law)) / max_norm(g);
+          MESSAGE(expected.size(), " pairs, ", fast.stats().candidates, " candidates (direct ",
+                  direct.stats().candidates, "), vs independent sum ", diff, " relative");
+          CHECK(diff <= 1e-12);
+          // Bit-reproducible: a second evaluation (reusing the search's buffers) is identical.
+          CHECK((fast.force(x, ds).array() == g.array()).all());
+        }
       }
     }
   }

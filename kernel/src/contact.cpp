@@ -168,6 +168,32 @@ void SelfContact::build_cells(const Eigen::Matrix3Xd& points, double side) {
   }
 }
 
+// Bounding spheres of runs of block_size consecutive nodes, and for each block the blocks
+// J >= I (ascending) that may hold a node within `range` of one of its nodes.
+void SelfContact::build_blocks(const Eigen::Matrix3Xd& points, double range) {
+  const int n = static_cast<int>(points.cols());
+  const int blocks = (n + block_size - 1) / block_size;
+  centres_.resize(3, blocks);
+  radii_.resize(blocks);
+  for (int b = 0; b < blocks; ++b) {
+    const int first = b * block_size, count = std::min(n, first + block_size) - first;
+    const Eigen::Vector3d c = points.middleCols(first, count).rowwise().mean();
+    centres_.col(b) = c;
+    radii_[b] = (points.middleCols(first, count).colwise() - c).colwise().norm().maxCoeff();
+  }
+  near_start_.assign(blocks + 1, 0);
+  near_.clear();
+  // A margin of 1e-12 of the reach keeps the test conservative under round-off; the pair test
+  // (d^2 < range^2) decides.
+  for (int a = 0; a < blocks; ++a) {
+    for (int b = a; b < blocks; ++b) {
+      const double reach = (radii_[a] + radii_[b] + range) * (1.0 + 1e-12);
+      if ((centres_.col(a) - centres_.col(b)).squaredNorm() < reach * reach) near_.push_back(b);
+    }
+    near_start_[a + 1] = static_cast<int>(near_.size());
+  }
+}
+
 const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, double ds) {
   if (!std::isfinite(ds) || ds <= 0.0)
     throw std::invalid_argument(fmt::format("self-contact: ds = {} must be positive and finite", ds));
@@ -229,6 +255,21 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
         const double d2 = r.squaredNorm();
         if (d2 < range2) interact(i, j, r, d2);
       }
+  } else if (search_ == Search::blocks) {
+    build_blocks(points, range);
+    for (int i = 0; i < n; ++i) {
+      const int own = i / block_size;
+      for (int k = near_start_[own]; k < near_start_[own + 1]; ++k) {
+        const int block = near_[k];
+        for (int j = std::max(i + 1, block * block_size), end = std::min(n, (block + 1) * block_size); j < end; ++j) {
+          if (excluded(i, j)) continue;
+          ++stats_.candidates;
+          const Eigen::Vector3d r = points.col(i) - points.col(j);
+          const double d2 = r.squaredNorm();
+          if (d2 < range2) interact(i, j, r, d2);
+        }
+      }
+    }
   } else {
     build_cells(points, range);
     for (int i = 0; i < n; ++i) {

@@ -16,13 +16,22 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 
 Field row(const Eigen::Matrix3Xd& m, int d) { return m.row(d).transpose().array(); }
 
-// exp of the skew matrix of v (Rodrigues), an exact rotation.
+// exp of the skew matrix of v (Rodrigues), an exact rotation. Below 0.25 rad the two
+// coefficients come from their Taylor series (truncation < 0.25^12/13! ~ 1e-17): the
+// reconstruction calls this once per sub-cell, where libm's sincos was a tenth of a rod run.
 Eigen::Matrix3d rotation(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
+  const double a2 = v.squaredNorm();
   Eigen::Matrix3d k;
   k << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  if (angle < 1e-8) return Eigen::Matrix3d::Identity() + k + 0.5 * k * k;  // error O(angle^3) ~ 1e-24
-  const double s = std::sin(angle) / angle, c = (1.0 - std::cos(angle)) / (angle * angle);
+  double s, c;  // sin(a)/a and (1 - cos(a))/a^2
+  if (a2 < 0.0625) {
+    s = 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0 * (1.0 - a2 / 110.0))));
+    c = 0.5 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0 * (1.0 - a2 / 132.0)))));
+  } else {
+    const double angle = std::sqrt(a2);
+    s = std::sin(angle) / angle;
+    c = (1.0 - std::cos(angle)) / a2;
+  }
   return Eigen::Matrix3d::Identity() + s * k + c * k * k;
 }
 
@@ -116,20 +125,13 @@ Eigen::Matrix3Xd reference_normal(const Eigen::Matrix3Xd& t) {
   return m;
 }
 
-// Values of a field at alpha_j + delta, from its spectrum (the trigonometric interpolant).
-// The phase factors e^{i k delta} that shift a spectrum by delta (the Nyquist mode keeps its
-// real part times cos, as the trigonometric interpolant does).
-void shift_phases(const SpectralGrid& grid, double delta, Spectrum& phase) {
-  const int half = grid.size() / 2;
-  for (int k = 0; k < half; ++k) phase[k] = std::polar(1.0, grid.wavenumber(k) * delta);
-  phase[half] = std::cos(grid.wavenumber(half) * delta);
-}
-
+// Values at alpha_j + delta of the trigonometric interpolant of fhat, given the phase factors
+// e^{i k delta} (the Nyquist mode keeps its real part times cos(k delta)).
 void shifted(const SpectralGrid& grid, const Spectrum& fhat, const Spectrum& phase, Spectrum& work,
              Eigen::Ref<Field> out) {
   const int half = grid.size() / 2;
   work.head(half) = fhat.head(half) * phase.head(half);
-  work[half] = fhat[half].real() * phase[half];
+  work[half] = fhat[half].real() * phase[half].real();
   grid.inverse(work, out);
 }
 
@@ -209,26 +211,36 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
   const double s_alpha = length / grid.period();
   const double h = grid.spacing();
   if (refine <= 0) {
-    // Sub-cells small enough that the frame turns by at most 0.01 rad in each: the Magnus
-    // method's local error, ~angle^7, then stays near round-off.
+    // Sub-cells small enough that the frame turns by at most 0.03 rad in each: the Magnus
+    // method's local error, ~angle^7, then stays at round-off (measured on a writhed rod's
+    // curvatures: |dX| 1.8e-9, 3e-11, 5e-13, 3e-14 for 0.24, 0.12, 0.06, 0.03 rad per sub-cell).
     const double rate = (omega.square() + kappa1.square() + kappa2.square()).sqrt().maxCoeff() * s_alpha;
-    refine = std::clamp(static_cast<int>(std::ceil(rate * h / 0.01)), 1, 128);
+    refine = std::clamp(static_cast<int>(std::ceil(rate * h / 0.03)), 1, 128);
   }
   const double delta = h / refine;
-  // Body components (w, k2, k1) of the Darboux vector at the three Gauss points of every sub-cell.
+  // Body components (w, k2, k1) of the Darboux vector at the three Gauss points of every
+  // sub-cell, stored sub-cell after sub-cell in the order the integration reads them.
   const double c[3] = {0.5 - std::sqrt(15.0) / 10.0, 0.5, 0.5 + std::sqrt(15.0) / 10.0};
-  const Spectrum hat[3] = {grid.forward(omega), grid.forward(kappa2), grid.forward(kappa1)};
-  Spectrum work(grid.modes()), phase(grid.modes());
-  std::vector<Eigen::Matrix3Xd> body(static_cast<std::size_t>(refine * 3), Eigen::Matrix3Xd(3, n));
+  const Spectrum hat[3] = {s_alpha * grid.forward(omega), s_alpha * grid.forward(kappa2),
+                           s_alpha * grid.forward(kappa1)};
+  // The shift (i + c) delta's phase factors by recurrence in i: e^{i k delta} per sub-cell
+  // (round-off grows like refine * eps), not sincos per sub-cell and mode.
+  Spectrum step(grid.modes()), work(grid.modes());
+  Spectrum phase[3] = {Spectrum(grid.modes()), Spectrum(grid.modes()), Spectrum(grid.modes())};
+  for (int k = 0; k < grid.modes(); ++k) {
+    step[k] = std::polar(1.0, grid.wavenumber(k) * delta);
+    for (int gp = 0; gp < 3; ++gp) phase[gp][k] = std::polar(1.0, grid.wavenumber(k) * c[gp] * delta);
+  }
+  const int stages = 3 * refine;
+  Eigen::Matrix3Xd body(3, static_cast<Eigen::Index>(n) * stages);
   Field tmp(n);
   for (int i = 0; i < refine; ++i)
     for (int gp = 0; gp < 3; ++gp) {
-      auto& b = body[static_cast<std::size_t>(i * 3 + gp)];
-      shift_phases(grid, (i + c[gp]) * delta, phase);  // once for the three fields
       for (int f = 0; f < 3; ++f) {
-        shifted(grid, hat[f], phase, work, tmp);
-        b.row(f) = s_alpha * tmp.matrix().transpose();
+        shifted(grid, hat[f], phase[gp], work, tmp);
+        for (int j = 0; j < n; ++j) body(f, static_cast<Eigen::Index>(j) * stages + 3 * i + gp) = tmp[j];
       }
+      phase[gp] *= step;
     }
   // R = [T N1 N2] solves R_alpha = R B(alpha), B the skew matrix of the body vector b; its
   // transpose solves Z' = -B Z, to which the 6th-order Magnus method with Gauss points (Blanes,
@@ -244,9 +256,8 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
     rec.frame.n1.col(j) = r.col(1);
     rec.frame.n2.col(j) = r.col(2);
     for (int i = 0; i < refine; ++i) {
-      const Eigen::Vector3d a1 = -body[static_cast<std::size_t>(i * 3)].col(j);
-      const Eigen::Vector3d a2 = -body[static_cast<std::size_t>(i * 3 + 1)].col(j);
-      const Eigen::Vector3d a3 = -body[static_cast<std::size_t>(i * 3 + 2)].col(j);
+      const Eigen::Index at = static_cast<Eigen::Index>(j) * stages + 3 * i;
+      const Eigen::Vector3d a1 = -body.col(at), a2 = -body.col(at + 1), a3 = -body.col(at + 2);
       const Eigen::Vector3d b1 = delta * a2, b2 = (sq15 * delta / 3.0) * (a3 - a1),
                             b3 = (10.0 * delta / 3.0) * (a3 - 2.0 * a2 + a1);
       const Eigen::Vector3d c1 = b1.cross(b2);

@@ -35,11 +35,11 @@ void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
   f.store(r, dudt);
   Field g1 = Field::Zero(n), g2 = Field::Zero(n), gt = Field::Zero(n);
   if (force) {
-    // The points and frame for the external force only: sub-cells in which the frame turns by
-    // up to 0.05 rad (6th-order Magnus, local error ~ 0.05^7 ~ 1e-9 per cell) instead of the
-    // diagnostics' 0.01 rad; this rebuild is done at every right-hand side.
+    // The points and frame for the external force only, rebuilt at every right-hand side: sub-
+    // cells in which the frame turns by up to 0.1 rad (6th-order Magnus; the points' error is
+    // ~1e-11 of L, space::reconstruct's measurement) instead of the diagnostics' 0.03 rad.
     const double rate = (k1.square() + k2.square() + w.square()).sqrt().maxCoeff() * s_alpha;
-    const int refine = std::max(1, static_cast<int>(std::ceil(rate * grid.spacing() / 0.05)));
+    const int refine = std::max(1, static_cast<int>(std::ceil(rate * grid.spacing() / 0.1)));
     const space::Reconstruction rec = f.reconstruct(grid, u, refine);
     const Eigen::Matrix3Xd g = (*force)(rec.points);
     for (int j = 0; j < n; ++j) {
@@ -119,13 +119,15 @@ void IntrinsicRod::stiff_symbol(std::size_t block, double q, StiffMatrix& a) con
 void IntrinsicRod::project(const SpectralGrid& grid, const space::Filament& f, State& u) const {
   f.orthonormalise(u);
   // The derivatives are first derivatives applied twice, which drop the Nyquist mode: nothing
-  // controls it, so remove it (as the stiff symbols, zero there, assume).
-  Spectrum hat(grid.modes());
+  // controls it, so remove it (as the stiff symbols, zero there, assume). Its coefficient is
+  // the alternating mean, so this needs no transform.
+  const int n = grid.size();
   for (const char* name : {"kappa1", "kappa2", "omega", "U", "V", "lambda3"}) {
     auto field = f.field(u, name);
-    grid.forward(field, hat);
-    hat[grid.modes() - 1] = 0.0;
-    grid.inverse(hat, field);
+    double alternating = 0.0;
+    for (int j = 0; j < n; ++j) alternating += j % 2 == 0 ? field[j] : -field[j];
+    alternating /= n;
+    for (int j = 0; j < n; ++j) field[j] -= j % 2 == 0 ? alternating : -alternating;
   }
 }
 

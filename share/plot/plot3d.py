@@ -222,23 +222,56 @@ def overlay(out, field, runs):
     print(f"wrote {out}")
 
 
+def tube(ax, curve, radius, colour, sides=12):
+    """Draws a closed rod as a tube of the given radius around its centreline. With the material
+    normal N1 in the point data (the kirchhoff model writes it) a dark stripe runs along N1, so
+    the tube shows the rod's twist; without it, the tube is plain."""
+    p = curve["points"]
+    data = curve["data"]
+    if "N1" in data and "N2" in data:
+        n1, n2 = data["N1"], data["N2"]
+    else:  # any smooth normal pair: the tangent's rotation of a fixed axis
+        t = np.gradient(p, axis=0)
+        t /= np.linalg.norm(t, axis=1, keepdims=True)
+        ref = np.where(np.abs(t[:, 2:3]) < 0.9, [[0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0]])
+        n1 = np.cross(t, ref)
+        n1 /= np.linalg.norm(n1, axis=1, keepdims=True)
+        n2 = np.cross(t, n1)
+    close = (lambda a: np.vstack([a, a[:1]])) if curve["closed"] else (lambda a: a)
+    p, n1, n2 = close(p), close(n1), close(n2)
+    theta = np.linspace(0.0, 2.0 * np.pi, sides + 1)
+    ring = np.cos(theta)[None, :, None] * n1[:, None, :] + np.sin(theta)[None, :, None] * n2[:, None, :]
+    surface = p[:, None, :] + radius * ring
+    base = np.array(matplotlib.colors.to_rgb(colour))
+    stripe = np.cos(0.5 * (theta[:-1] + theta[1:])) > np.cos(np.pi / sides + 1e-9)  # the face on N1
+    faces = np.where(stripe[None, :, None], 0.35 * base, base)
+    faces = np.broadcast_to(faces, (len(p) - 1, sides, 3))
+    ax.plot_surface(surface[..., 0], surface[..., 1], surface[..., 2], facecolors=faces, shade=True,
+                    linewidth=0, antialiased=False, rstride=1, cstride=1)
+
+
 def gallery(run, times):
-    """RUN/gallery.png: one 3-D panel per requested time (the nearest snapshot), the curve drawn
-    thick like a tube, on common axes (the paper's Figs. 15, 16)."""
+    """RUN/gallery.png: one 3-D panel per requested time (the nearest snapshot), each curve drawn
+    as a tube of radius 3 grid spacings (the paper's rod radius, Sec. 7.5) with a stripe along the
+    material normal N1 where the snapshot has it, on common axes (the paper's Figs. 15, 16)."""
     snaps = require_snapshots(run)
     picked = [min(snaps, key=lambda s: abs(s[0] - t)) for t in times]
     loaded = [(t, load_vtp(path)[0]) for t, path in picked]
     centre, half = cube(loaded)
     cols = min(len(loaded), 4)
     rows = (len(loaded) + cols - 1) // cols
-    fig = plt.figure(figsize=(4 * cols, 4 * rows))
+    fig = plt.figure(figsize=(4.2 * cols, 4.6 * rows))
     for k, (t, curves) in enumerate(loaded):
         ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
         for c, curve in enumerate(curves):
-            p = polyline(curve)
-            ax.plot(p[:, 0], p[:, 1], p[:, 2], color=COLOURS[c % len(COLOURS)], lw=4, solid_capstyle="round")
+            radius = 3.0 * arclength(polyline(curve))[-1] / len(curve["points"])
+            tube(ax, curve, radius, COLOURS[c % len(COLOURS)])
         for setter, mid in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
             setter(mid - half, mid + half)
+        ax.set_box_aspect((1, 1, 1))
+        ax.set_xlabel("x")
+        ax.set_ylabel("y")
+        ax.set_zlabel("z")
         ax.set_title(f"{run_name(run)}, t = {t:.4g}", fontsize=10)
     fig.tight_layout()
     out = os.path.join(run, "gallery.png")

@@ -54,14 +54,17 @@
 // Pairs farther apart in arclength than πR are not bounded by the curvature: they are the
 // genuine contacts (the two arms of a hairpin).
 //
-// Search. Points are hashed into cubes of side D ds; each point visits the 27 cubes around its
-// own, so the cost is O(N) for a bounded number of neighbours per point (O(N²) only when the
-// whole curve is packed within a few band radii). Pairs are visited as (i, j > i) in increasing
-// i and, for each i, in increasing j; each pair's force is computed once and added to g_i and
-// subtracted from g_j, so every node's sum runs over its partners in increasing index order:
-// the result is bit-reproducible, independent of the hashing, and bit-identical to
-// Search::direct (the O(N²) loop over all pairs, kept as a reference). Newton's third law holds
-// pair by pair exactly; the total force is zero to round-off.
+// Search. Search::blocks (the default) bounds each run of 16 consecutive nodes by a sphere and
+// tests pairs only between blocks whose spheres come within D ds: (N/16)²/2 sphere tests, then
+// the near pairs. Search::cells hashes the points into cubes of side D ds and visits the 27
+// cubes around each point's own: O(N) for a bounded number of neighbours per point, at a larger
+// constant (share/bench/bench_contact measures both). Search::direct is the O(N²) loop over all
+// pairs, kept as a reference. Every search visits pairs as (i, j > i) in increasing i and, for
+// each i, in increasing j; each pair's force is computed once and added to g_i and subtracted
+// from g_j, so every node's sum runs over its partners in increasing index order: the three
+// results are bit-identical and bit-reproducible. Newton's third law holds pair by pair
+// exactly; the total force is zero to round-off. (O(N²) in any search only when the whole
+// curve is packed within a few band radii.)
 #pragma once
 
 #include <Eigen/Core>
@@ -135,10 +138,10 @@ struct ContactPair {
 
 class STRAND_API SelfContact {
  public:
-  enum class Search { cells, direct };
+  enum class Search { blocks, cells, direct };
 
   // Validates the law (std::invalid_argument).
-  explicit SelfContact(ContactLaw law, Search search = Search::cells);
+  explicit SelfContact(ContactLaw law, Search search = Search::blocks);
 
   // Force per unit length at each node (3 x N, world components) of the closed curve `points`
   // (3 x N, equal arclength spacing ds). The reference stays valid until the next call. Throws
@@ -157,6 +160,8 @@ class STRAND_API SelfContact {
     std::int64_t x, y, z;
     int cell;  // -1: empty
   };
+  static constexpr int block_size = 16;
+  void build_blocks(const Eigen::Matrix3Xd& points, double range);
   void build_cells(const Eigen::Matrix3Xd& points, double side);
   int find_cell(std::int64_t x, std::int64_t y, std::int64_t z) const;
 
@@ -170,6 +175,10 @@ class STRAND_API SelfContact {
   std::vector<std::int64_t> coords_;  // 3 per point
   std::vector<int> cell_of_, cell_start_, cell_points_, neighbour_start_, neighbours_;
   std::vector<int> partners_;
+  // Blocks of consecutive nodes, reused between calls.
+  Eigen::Matrix3Xd centres_;
+  Eigen::VectorXd radii_;
+  std::vector<int> near_start_, near_;
 };
 
 }  // namespace strand
