@@ -257,17 +257,24 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
       }
   } else if (search_ == Search::blocks) {
     build_blocks(points, range);
+    // For j > i the pair is excluded unless kmin <= j - i <= n - kmin: one index interval per i,
+    // so the distance loop below has no branch and vectorises (one block's d^2 at a time).
+    double d2s[block_size];
     for (int i = 0; i < n; ++i) {
       const int own = i / block_size;
+      const double xi = points(0, i), yi = points(1, i), zi = points(2, i);
       for (int k = near_start_[own]; k < near_start_[own + 1]; ++k) {
         const int block = near_[k];
-        for (int j = std::max(i + 1, block * block_size), end = std::min(n, (block + 1) * block_size); j < end; ++j) {
-          if (excluded(i, j)) continue;
-          ++stats_.candidates;
-          const Eigen::Vector3d r = points.col(i) - points.col(j);
-          const double d2 = r.squaredNorm();
-          if (d2 < range2) interact(i, j, r, d2);
+        const int first = std::max({i + std::max(kmin, 1), block * block_size}),
+                  end = std::min({n, (block + 1) * block_size, i + n - kmin + 1});
+        if (first >= end) continue;
+        stats_.candidates += end - first;
+        for (int j = first; j < end; ++j) {
+          const double dx = xi - points(0, j), dy = yi - points(1, j), dz = zi - points(2, j);
+          d2s[j - first] = dx * dx + dy * dy + dz * dz;
         }
+        for (int j = first; j < end; ++j)
+          if (d2s[j - first] < range2) interact(i, j, points.col(i) - points.col(j), d2s[j - first]);
       }
     }
   } else {

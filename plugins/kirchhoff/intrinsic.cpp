@@ -36,10 +36,11 @@ void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
   Field g1 = Field::Zero(n), g2 = Field::Zero(n), gt = Field::Zero(n);
   if (force) {
     // The points and frame for the external force only, rebuilt at every right-hand side: sub-
-    // cells in which the frame turns by up to 0.1 rad (6th-order Magnus; the points' error is
-    // ~1e-11 of L, space::reconstruct's measurement) instead of the diagnostics' 0.03 rad.
+    // cells in which the frame turns by up to 0.25 rad (6th-order Magnus; the points' error is
+    // ~2e-9 of L, space::reconstruct's measurement, far below the step's) instead of the
+    // diagnostics' 0.03 rad.
     const double rate = (k1.square() + k2.square() + w.square()).sqrt().maxCoeff() * s_alpha;
-    const int refine = std::max(1, static_cast<int>(std::ceil(rate * grid.spacing() / 0.1)));
+    const int refine = std::max(1, static_cast<int>(std::ceil(rate * grid.spacing() / 0.25)));
     const space::Reconstruction rec = f.reconstruct(grid, u, refine);
     const Eigen::Matrix3Xd g = (*force)(rec.points);
     for (int j = 0; j < n; ++j) {

@@ -7,11 +7,14 @@ with what the runs measure beside what the paper reports.
 
     /usr/bin/python3 share/repro/sec75.py [build-dir]
 """
+import glob
 import json
 import os
 import shutil
 import subprocess
 import sys
+
+import numpy as np
 
 from common import REPO, git_head, read_csv, runner_env
 
@@ -19,6 +22,42 @@ RUNS = {
     "rod": ("share/configs/rod.toml", "Fig. 15", "0,1.6,2.1,2.6,4,12", 1.6, "clover"),
     "fig16": ("share/configs/fig16.toml", "Fig. 16", "0,1.2,2.4,2.8,4,6,12", 1.2, "plectoneme"),
 }
+
+
+# The damping pairs (eta1, eta2) of the end-state study; the paper gives none and reports that
+# they change the rate, not the end state.
+DAMPING = ((0.5, 0.5), (0.5, 2.0), (2.0, 2.0), (0.5, 0.05))
+
+
+def end_state(run):
+    """What the last snapshot's centreline is: the share of nodes with a partner closer than 12
+    grid spacings (pairs nearer than (pi/2) 12 in index excluded, as the contact law does), the
+    interwinding order |<exp(2 pi i (i + j) / N)>| over those pairs (1 when they pair node i with
+    c - i all along: two antiparallel arms, a plectoneme), the strongest Fourier mode of kappa(s)
+    (3 for a three-lobed clover), and a name from those."""
+    last = sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.csv")))[-1]
+    rows = read_csv(last)
+    x = np.array([[r["x"], r["y"], r["z"]] for r in rows])
+    n = len(x)
+    ds = np.linalg.norm(np.roll(x, -1, 0) - x, axis=1).sum() / n
+    i, j = np.indices((n, n))
+    k = np.abs(i - j)
+    near = (np.linalg.norm(x[:, None] - x[None], axis=2) < 12 * ds) & (np.minimum(k, n - k) > np.pi / 2 * 12)
+    pairs = (i + j)[near] % n
+    order = float(np.abs(np.exp(2j * np.pi * pairs / n).mean())) if pairs.size else 0.0
+    kappa = np.array([r["kappa"] for r in rows])
+    mode = int(np.argmax(np.abs(np.fft.rfft(kappa - kappa.mean()))[1:n // 4]) + 1)
+    name = "plectoneme (interwound)" if order > 0.9 else "clover (three lobes)" if mode == 3 else f"lobed (mode {mode})"
+    return {"contact": float(near.any(1).mean()), "order": order, "mode": mode, "name": name}
+
+
+def run_rod(runner, config, out, sets=()):
+    shutil.rmtree(out, ignore_errors=True)
+    cmd = [runner, "-q", "--model", "kirchhoff", "--config", os.path.join(REPO, config), "--output", out]
+    for s in sets:
+        cmd += ["--set", s]
+    subprocess.run(cmd, env=runner_env(), check=True)
+    return read_csv(os.path.join(out, "diagnostics.csv"))
 
 
 def scan(runner, n, sets):
@@ -38,24 +77,28 @@ def main():
     runner = os.path.join(build, "bin", "runner")
     report = os.path.join(REPO, "share", "report", "kirchhoff")
     os.makedirs(report, exist_ok=True)
-    rows = []
+    rows, study = [], []
     for name, (config, figure, times, paper_start, paper_end) in RUNS.items():
         out = os.path.join(REPO, "runs", "sec75", name)
-        shutil.rmtree(out, ignore_errors=True)
-        subprocess.run([runner, "-q", "--model", "kirchhoff", "--config", os.path.join(REPO, config), "--output", out],
-                       env=runner_env(), check=True)
+        d = run_rod(runner, config, out)
         subprocess.run(["/usr/bin/python3", os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--gallery", times,
                         "--history", "twist,writhe,link,energy,contact_distance"], check=True)
         for kind in ("gallery", "history"):
             shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
-        d = read_csv(os.path.join(out, "diagnostics.csv"))
         start = next(r["t"] for r in d if r["kappa_max"] > 1.5)
         link = max(abs(r["link"] - d[0]["link"]) for r in d)
         closest = min(r["contact_distance"] for r in d)
         closure = max(r["closure"] for r in d)
         end = d[-1]
-        rows.append(f"| {figure} (`{config}`) | {paper_start} / {start:.2g} | {paper_end} | {link:.2g} | {closest:.3g} "
-                    f"| {closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} |")
+        state = end_state(out)
+        rows.append(f"| {figure} (`{config}`) | {paper_start} / {start:.2g} | {paper_end} / {state['name']} | {link:.2g} "
+                    f"| {closest:.3g} | {closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} |")
+        for eta1, eta2 in DAMPING:
+            sets = [f"model.eta1={eta1!r}", f"model.eta2={eta2!r}"]
+            tail = run_rod(runner, config, os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"), sets)[-1]
+            e = end_state(os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"))
+            study.append(f"| {figure} | {eta1:g} | {eta2:g} | {e['name']} | {e['order']:.2f} | {e['contact']:.2f} | "
+                         f"{e['mode']} | {tail['writhe']:.3f} | {tail['energy']:.4g} | {tail['kinetic']:.2g} |")
     explicit = ["model.formulation=cartesian-rk4", "time.scheme=rk4", "ref:model.formulation=intrinsic",
                 "ref:time.scheme=sbdf2"]
     table = []
@@ -68,17 +111,30 @@ def main():
                      f"{intrinsic * n * n / 12.0:.3g} |")
     text = f"""# Sec. 7.5: the Kirchhoff rod (generated by share/repro/sec75.py at {git_head()})
 
-N = 256, dt = 0.00125, sbdf2, Gamma = 1, eta1 = eta2 = 0.5 (not given in the paper), contact
-stiffness M(d) (d0/d)^10 with d0 = 6 grid spacings (the configs explain each choice).
-"Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1).
+N = 256, dt = 0.00125, sbdf2, Gamma = 1, contact stiffness M(d) (d0/d)^10 with d0 = 6 grid
+spacings; damping eta1 = eta2 = 0.5 for Fig. 15, eta1 = 0.5, eta2 = 2 for Fig. 16 (the paper gives
+none; the study below shows why Fig. 16's matters). The configs explain each choice.
+"Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1). The end state is named
+from the last snapshot by `end_state()` in this script: interwound order > 0.9 is a plectoneme;
+otherwise kappa(s)'s strongest mode 3 is a three-lobed clover.
 
-| run | writhing starts, paper / here | paper's end state | max \\|Lk - Lk(0)\\| | closest strands [L/N] | max closure | Tw(12) | Wr(12) | E(12) |
+| run | writhing starts, paper / here | end state, paper / here | max \\|Lk - Lk(0)\\| | closest strands [L/N] | max closure | Tw(12) | Wr(12) | E(12) |
 |---|---|---|---|---|---|---|---|---|
 """ + "\n".join(rows) + """
 
 The link number is conserved to SBDF2's time error (it falls 4x when dt halves), not to 1e-3;
-the closure gap likewise. The end states are in the galleries: compare them with the paper's
-figures by eye (`rod_gallery.png`, `fig16_gallery.png`).
+the closure gap likewise. The galleries (`rod_gallery.png`, `fig16_gallery.png`) draw the rod as
+a tube of radius 3 grid spacings with a dark stripe along the material normal N1.
+
+## The end state against the damping
+
+Each run to t = 12 with only (eta1, eta2) changed. Interwound order: |<exp(2 pi i (i + j)/N)>|
+over node pairs (i, j) closer than 12 grid spacings (1: two antiparallel arms); contact share:
+nodes with such a partner; kappa mode: the strongest Fourier mode of kappa(s).
+
+| run | eta1 | eta2 | end state | interwound order | contact share | kappa mode | Wr(12) | E(12) | kinetic(12) |
+|---|---|---|---|---|---|---|---|---|---|
+""" + "\n".join(study) + """
 
 ## Largest stable dt (runner scan-dt, share/docs/stability.md; share/configs/rod_stability.toml)
 
