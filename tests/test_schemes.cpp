@@ -1,9 +1,14 @@
 // Every scheme's observed order, on linear stiff problems with exact solutions: a diffusive
 // 1x1 block and a dispersive 2x2 block, both with an explicit part and a symbol that depends
-// on an explicitly evolved scalar (as the kappa-L symbols depend on L).
+// on an explicitly evolved scalar (as the kappa-L symbols depend on L); the additive
+// Runge-Kutta pairs also on forced (Prothero-Robinson) blocks in the stiff regime |lambda| dt >> 1.
+// The pairs' tables are checked against the order conditions, and the stability properties the
+// models' refusals ask about against the tables.
 #include <doctest/doctest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
 #include "strand/scheme.hpp"
@@ -92,8 +97,79 @@ class LinearTest final : public Model {
   double length_ = 1.0;
 };
 
-double error_at(LinearTest& m, const ImexScheme& scheme, int steps, double t_end) {
-  const SpectralGrid grid(16, 2.0 * std::numbers::pi);
+// A stiff mode driven by a smooth forcing: u_t = A (u - phi) + phi_t + c (u - phi), exact
+// u = phi, with the stiff part A u treated implicitly and the rest (-A phi + phi_t + c (u - phi))
+// explicitly. phi excites the modes k = 1 and k = K = 30, the second with amplitude 1/K^2, so the
+// explicit forcing is of order one in both while the second mode has |lambda| dt = L K^2 dt
+// >> 1 (22 to 45 at the steps used): its solution is the quasi-static response to the forcing,
+// where an implicit part of low stage order loses accuracy. Diffusive: A = D L d^2/da^2;
+// dispersive: the 2x2 rotation block of LinearTest (eigenvalues +- i L k^2).
+class ForcedStiff final : public Model {
+ public:
+  explicit ForcedStiff(bool dispersive) : dispersive_(dispersive), grid_(64, 2.0 * std::numbers::pi) {
+    layout_ = std::make_shared<StateLayout>(
+        StateLayout{dispersive ? std::vector<std::string>{"u", "v"} : std::vector<std::string>{"u"}, {"L"}});
+  }
+  void declare(ConfigSpec&) const override {}
+  void configure(const Config&, const SpectralGrid&) override {}
+  std::shared_ptr<const StateLayout> layout() const override { return layout_; }
+  State initial_state() override { return exact(0.0); }
+  // phi and phi_t at time t, for field f.
+  Field phi(int f, double t, bool rate) const {
+    const Field a = grid_.nodes();
+    const double w1 = f == 0 ? 1.0 : 2.0, w2 = f == 0 ? 3.0 : 0.5, s = 1.0 / (K * K);
+    if (rate) return w1 * std::cos(w1 * t) * a.cos() - s * w2 * std::sin(w2 * t) * (K * a).sin();
+    return std::sin(w1 * t) * a.cos() + s * std::cos(w2 * t) * (K * a).sin() + 0.2;
+  }
+  void rhs(double t, const State& u, State& dudt) override {
+    const double L = u.scalar(0);
+    const int nf = dispersive_ ? 2 : 1;
+    for (int f = 0; f < nf; ++f) {
+      const Field e = u.field(f) - phi(f, t, false);
+      Field ae;  // A (u - phi)
+      if (!dispersive_)
+        ae = D * L * grid_.derivative(e, 2);
+      else
+        ae = (f == 0 ? -1.0 : 1.0) * D * L * grid_.derivative(u.field(1 - f) - phi(1 - f, t, false), 2);
+      dudt.field(f) = ae + phi(f, t, true) + c * e;
+    }
+    dudt.scalar(0) = lambda * L;
+  }
+  std::vector<StiffBlock> stiff_blocks() const override {
+    if (dispersive_) return {{{0, 1}}};
+    return {{{0}}};
+  }
+  void prepare_stiff(const State& predicted) override { length_ = predicted.scalar(0); }
+  void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
+    const double q = D * length_ * k * k;
+    if (dispersive_) {
+      a(0, 1) = q;
+      a(1, 0) = -q;
+    } else {
+      a(0, 0) = -q;
+    }
+  }
+  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
+  std::vector<double> diagnostics(double, const State&) override { return {}; }
+  std::vector<CurveGeometry> geometry(const State&) override { return {}; }
+  State exact(double t) const {
+    State s(layout_, grid_.size());
+    for (int f = 0; f < s.field_count(); ++f) s.field(f) = phi(f, t, false);
+    s.scalar(0) = std::exp(lambda * t);
+    return s;
+  }
+  static constexpr double D = 1.0, K = 30.0, c = -0.4, lambda = 0.5;
+
+ private:
+  bool dispersive_;
+  SpectralGrid grid_;
+  std::shared_ptr<StateLayout> layout_;
+  double length_ = 1.0;
+};
+
+template <class M>
+double error_at(M& m, const ImexScheme& scheme, int steps, double t_end, int n = 16) {
+  const SpectralGrid grid(n, 2.0 * std::numbers::pi);
   const double dt = t_end / steps;
   Stepper stepper(m, grid, scheme, dt);
   State u = m.initial_state();
@@ -116,9 +192,179 @@ void check_orders(bool dispersive) {
   }
 }
 
+// Order conditions of an additive Runge-Kutta pair with shared b and c (Kennedy & Carpenter
+// 2003, Sec. 3): for every rooted tree of order <= p with its inner vertices coloured explicit
+// or implicit, b . Phi = 1 / gamma(tree). The leaves reduce to c because both tables have row
+// sums c (checked first).
+struct Tables {
+  Eigen::MatrixXd e, i;
+  Eigen::VectorXd c;
+};
+Tables tables(const ArkTableau& t) {
+  const int s = t.stages;
+  Tables out{Eigen::MatrixXd(s, s), Eigen::MatrixXd(s, s), Eigen::VectorXd(s)};
+  for (int r = 0; r < s; ++r) {
+    out.c[r] = t.c[static_cast<std::size_t>(r)];
+    for (int k = 0; k < s; ++k) {
+      out.e(r, k) = t.ae[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)];
+      out.i(r, k) = t.ai[static_cast<std::size_t>(r)][static_cast<std::size_t>(k)];
+    }
+  }
+  return out;
+}
+// The largest |b . Phi - 1/gamma| over the coloured trees of order q exactly.
+double order_defect(const Tables& t, const Eigen::VectorXd& b, int q) {
+  const Eigen::VectorXd& c = t.c;
+  const std::array<const Eigen::MatrixXd*, 2> a{&t.e, &t.i};
+  double worst = 0.0;
+  auto check = [&](double value, double exact) { worst = std::max(worst, std::abs(value - exact)); };
+  if (q == 1) check(b.sum(), 1.0);
+  if (q == 2) check(b.dot(c), 0.5);
+  if (q == 3) {
+    check(b.dot(c.cwiseProduct(c)), 1.0 / 3.0);
+    for (const auto* x : a) check(b.dot(*x * c), 1.0 / 6.0);
+  }
+  if (q == 4) {
+    check(b.dot(c.cwiseProduct(c).cwiseProduct(c)), 0.25);
+    for (const auto* x : a) {
+      check(b.dot(c.cwiseProduct(*x * c)), 1.0 / 8.0);
+      check(b.dot(*x * c.cwiseProduct(c)), 1.0 / 12.0);
+      for (const auto* y : a) check(b.dot(*x * (*y * c)), 1.0 / 24.0);
+    }
+  }
+  return worst;
+}
+
+// |R(iy)| of a Runge-Kutta table on y' = lambda y, R(z) = 1 + z b^T (I - z A)^{-1} 1.
+double rk_amplification(const Eigen::MatrixXd& a, const Eigen::VectorXd& b, std::complex<double> z) {
+  const auto s = a.rows();
+  const Eigen::MatrixXcd m = Eigen::MatrixXcd::Identity(s, s) - z * a.cast<std::complex<double>>();
+  const Eigen::VectorXcd x = m.partialPivLu().solve(Eigen::VectorXcd::Ones(s));
+  return std::abs(1.0 + z * b.cast<std::complex<double>>().dot(x));
+}
+// The largest root of sum_j (a_j - z b_j - w c_j) zeta^{s-j} for a multistep scheme: explicit
+// part alone (w = 0) or implicit part alone (z = 0).
+double multistep_amplification(const ImexScheme& s, std::complex<double> z, std::complex<double> w) {
+  const int n = s.steps;
+  std::vector<std::complex<double>> p(static_cast<std::size_t>(n + 1));
+  for (int j = 0; j <= n; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    p[u] = s.a[u] - z * s.b[u] - w * s.c[u];
+  }
+  Eigen::MatrixXcd companion = Eigen::MatrixXcd::Zero(n, n);
+  for (int j = 0; j < n; ++j) companion(0, j) = -p[static_cast<std::size_t>(j + 1)] / p[0];
+  for (int j = 1; j < n; ++j) companion(j, j - 1) = 1.0;
+  return companion.eigenvalues().cwiseAbs().maxCoeff();
+}
+double explicit_amplification(const ImexScheme& s, double y) {
+  const std::complex<double> z(0.0, y);
+  if (s.multistep()) return multistep_amplification(s, z, 0.0);
+  if (s.additive_rk()) {
+    const Tables t = tables(*s.ark);
+    Eigen::VectorXd b(t.c.size());
+    for (int k = 0; k < b.size(); ++k) b[k] = s.ark->b[static_cast<std::size_t>(k)];
+    return rk_amplification(t.e, b, z);
+  }
+  // rk4: 1 + z + z^2/2 + z^3/6 + z^4/24
+  return std::abs(1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0);
+}
+double implicit_amplification(const ImexScheme& s, std::complex<double> w) {
+  if (s.multistep()) return multistep_amplification(s, 0.0, w);
+  const Tables t = tables(*s.ark);
+  Eigen::VectorXd b(t.c.size());
+  for (int k = 0; k < b.size(); ++k) b[k] = s.ark->b[static_cast<std::size_t>(k)];
+  return rk_amplification(t.i, b, w);
+}
+
+// Errors at 20, 40, 80, 160 and 320 steps to t = 1 on a forced stiff block.
+std::vector<double> forced_errors(bool dispersive, const ImexScheme& scheme) {
+  ForcedStiff m(dispersive);
+  std::vector<double> errors;
+  for (int n = 20; n <= 320; n *= 2) {
+    errors.push_back(error_at(m, scheme, n, 1.0, 64));
+    MESSAGE(std::string(scheme.name), (dispersive ? " forced dispersive" : " forced diffusive"), ": ", n,
+            " steps (|lambda| dt = ", 900.0 / n, "), error ", errors.back());
+  }
+  return errors;
+}
+
 }  // namespace
 
 TEST_SUITE("schemes") {
+  TEST_CASE("every additive Runge-Kutta pair satisfies the order conditions of its order and embedding") {
+    for (const auto& scheme : schemes()) {
+      if (!scheme.additive_rk()) continue;
+      CAPTURE(scheme.name);
+      const ArkTableau& tab = *scheme.ark;
+      const Tables t = tables(tab);
+      const int s = tab.stages;
+      Eigen::VectorXd b(s), bhat(s);
+      for (int k = 0; k < s; ++k)
+        b[k] = tab.b[static_cast<std::size_t>(k)], bhat[k] = tab.bhat[static_cast<std::size_t>(k)];
+      // Shape: explicit strictly lower, ESDIRK with an explicit first stage and one diagonal
+      // value, stiffly accurate (last implicit row = b), both row sums = c, entries past s zero.
+      for (int r = 0; r < s; ++r) {
+        CHECK(std::abs(t.e.row(r).sum() - t.c[r]) < 1e-15);
+        CHECK(std::abs(t.i.row(r).sum() - t.c[r]) < 1e-15);
+        for (int k = r; k < s; ++k) CHECK(t.e(r, k) == 0.0);
+        for (int k = r + 1; k < s; ++k) CHECK(t.i(r, k) == 0.0);
+        CHECK(t.i(r, r) == (r == 0 ? 0.0 : t.i(1, 1)));
+      }
+      CHECK((t.i.row(s - 1).transpose() - b).cwiseAbs().maxCoeff() == 0.0);
+      for (int k = s; k < ArkTableau::max_stages; ++k) CHECK(tab.b[static_cast<std::size_t>(k)] == 0.0);
+      for (int q = 1; q <= scheme.order; ++q) {
+        CAPTURE(q);
+        CHECK(order_defect(t, b, q) < 1e-14);
+      }
+      for (int q = 1; q <= tab.embedded_order; ++q) {
+        CAPTURE(q);
+        CHECK(order_defect(t, bhat, q) < 1e-14);
+      }
+      // The embedding is of exactly its order, so b - bhat estimates the error.
+      CHECK(order_defect(t, bhat, tab.embedded_order + 1) > 1e-4);
+    }
+  }
+
+  TEST_CASE("the stability properties in the scheme table are those of its coefficients") {
+    for (const auto& scheme : schemes()) {
+      CAPTURE(scheme.name);
+      // explicit_imaginary_limit: stable below it, amplifying just past it (or at once for 0).
+      const double limit = scheme.explicit_imaginary_limit;
+      for (int k = 1; k < 50 && limit > 0.0; ++k) {
+        const double y = k * limit / 50.0;
+        CAPTURE(y);
+        CHECK(explicit_amplification(scheme, y) <= 1.0 + 1e-9);
+      }
+      const double past = limit > 0.0 ? 1.02 * limit : 0.1;
+      CHECK(explicit_amplification(scheme, past) > 1.0 + 1e-9);
+      if (scheme.explicit_rk()) continue;
+      // imaginary_axis_stable and stiff_decay of the implicit part.
+      double worst = 0.0;
+      for (double y = 1e-3; y < 1e4; y *= 1.05)
+        worst = std::max(worst, implicit_amplification(scheme, std::complex<double>(0.0, y)));
+      CHECK((worst <= 1.0 + 1e-9) == scheme.imaginary_axis_stable);
+      CHECK((implicit_amplification(scheme, -1e6) < 0.5) == scheme.stiff_decay);
+    }
+  }
+
+  // In the stiff regime the pairs lose order (their stage order is 2): measured from 20 to 320
+  // steps, ark324 converges at order 2.2 (|lambda| dt = 45 .. 5.6) and ark436 stays near 4e-6
+  // up to |lambda| dt ~ 10 before its order recovers (Kennedy & Carpenter 2003, Sec. 2.3, on
+  // stage order). What holds for all: no instability at |lambda| dt = 45 on either axis, and
+  // convergence through the transition.
+  TEST_CASE("the additive Runge-Kutta pairs stay stable and converge on forced blocks with |lambda| dt >> 1") {
+    for (const auto& scheme : schemes()) {
+      if (!scheme.additive_rk()) continue;
+      CAPTURE(scheme.name);
+      for (bool dispersive : {false, true}) {
+        CAPTURE(dispersive);
+        const std::vector<double> e = forced_errors(dispersive, scheme);
+        CHECK(e.front() < 1e-2);
+        CHECK(e.back() < e.front() / 16.0);
+      }
+    }
+  }
+
   TEST_CASE("every scheme shows its design order on a diffusive block with an L-dependent symbol") {
     check_orders(false);
   }

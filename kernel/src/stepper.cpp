@@ -40,7 +40,10 @@ Stepper::Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& schem
 
 Stepper::~Stepper() = default;
 
-void Stepper::reset() { history_.clear(); }
+void Stepper::reset() {
+  history_.clear();
+  first_valid_ = false;
+}
 
 namespace {
 template <class Array>
@@ -132,6 +135,7 @@ State Stepper::stiff_part(const State& u) const {
 
 Stepper::Level Stepper::evaluate(const State& u, double t) {
   model_.rhs(t, u, scratch_);
+  ++rhs_evaluations_;
   Level lv;
   spectra(u, lv.u_hat);
   spectra(scratch_, lv.f_hat);
@@ -142,7 +146,7 @@ Stepper::Level Stepper::evaluate(const State& u, double t) {
   return lv;
 }
 
-void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const {
+Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const {
   const int m = grid_.modes();
   Eigen::ArrayXcd uhat = rhs_hat / a0;            // fields outside every block
   if (!blocks_.empty()) model_.prepare_stiff(u);  // u: the new scalars, the last level's fields
@@ -168,11 +172,20 @@ void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, Stat
       for (Eigen::Index i = 0; i < size; ++i) uhat[fields[static_cast<std::size_t>(i)] * m + k] = x[i];
     }
   }
+  return uhat;
+}
+
+void Stepper::to_fields(Eigen::ArrayXcd uhat, State& u) const {
+  const int m = grid_.modes();
   for (int f = 0; f < u.field_count(); ++f) {
     auto spectrum = uhat.segment(static_cast<Eigen::Index>(f) * m, m);
     filter_.apply(spectrum, grid_.size());
     grid_.inverse(spectrum, u.field(f));
   }
+}
+
+void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const {
+  to_fields(solve_modes(rhs_hat, a0, c0dt, u), u);
 }
 
 void Stepper::multistep(const ImexScheme& s, const std::deque<Level>& history, double h, State& u) const {
@@ -227,20 +240,74 @@ void Stepper::runge_kutta(State& u, double t) {
   model_.rhs(t + 0.5 * dt_, v, k3);
   v.data = u.data + dt_ * k3.data;
   model_.rhs(t + dt_, v, k4);
+  rhs_evaluations_ += 4;
   u.data += (dt_ / 6.0) * (k1.data + 2.0 * k2.data + 2.0 * k3.data + k4.data);
   if (filter_.kind != FilterKind::none) {
-    const int m = grid_.modes();
     Eigen::ArrayXcd uhat;
     spectra(u, uhat);
-    for (int f = 0; f < u.field_count(); ++f) {
-      auto spectrum = uhat.segment(static_cast<Eigen::Index>(f) * m, m);
-      filter_.apply(spectrum, grid_.size());
-      grid_.inverse(spectrum, u.field(f));
-    }
+    to_fields(std::move(uhat), u);
   }
 }
 
+void Stepper::additive_rk(State& u, double t, double h) {
+  const ArkTableau& tab = *scheme_.ark;
+  const auto s = static_cast<std::size_t>(tab.stages);
+  stages_.resize(s);
+  // A retried step (same state and time) has the same first stage.
+  if (!(first_valid_ && first_time_ == t && first_input_.data.size() == u.data.size() &&
+        (first_input_.data == u.data).all())) {
+    stages_[0] = evaluate(u, t);
+    first_input_ = u;
+    first_time_ = t;
+    first_valid_ = true;
+  }
+  const Level& first = stages_[0];
+  State v = u;  // the stage state: its scalars are the stage's, its fields the previous stage's
+  for (std::size_t i = 1; i < s; ++i) {
+    Eigen::ArrayXcd rhs = first.u_hat;
+    Eigen::ArrayXd scalars = first.scalars;
+    for (std::size_t j = 0; j < i; ++j) {
+      const double ae = h * tab.ae[i][j], ai = h * tab.ai[i][j];
+      if (ae != 0.0) rhs += ae * stages_[j].f_hat, scalars += ae * stages_[j].scalar_rates;
+      if (ai != 0.0) rhs += ai * stages_[j].g_hat;
+    }
+    v.scalars() = scalars;  // explicit: scalars carry no stiff part
+    const Eigen::ArrayXcd uhat = tab.ai[i][i] != 0.0 ? solve_modes(rhs, 1.0, h * tab.ai[i][i], v) : rhs;
+    const int m = grid_.modes();
+    for (int f = 0; f < v.field_count(); ++f)
+      grid_.inverse(uhat.segment(static_cast<Eigen::Index>(f) * m, m), v.field(f));
+    stages_[i] = evaluate(v, t + tab.c[i] * h);
+  }
+  // u^{n+1} = u^n + h sum b_i F(U_i); the error estimate h sum (b_i - bhat_i) F(U_i).
+  Eigen::ArrayXcd next = first.u_hat, err = Eigen::ArrayXcd::Zero(first.u_hat.size());
+  Eigen::ArrayXd scalars = first.scalars, scalar_err = Eigen::ArrayXd::Zero(first.scalars.size());
+  for (std::size_t i = 0; i < s; ++i) {
+    const Level& lv = stages_[i];
+    const double b = h * tab.b[i], d = h * (tab.b[i] - tab.bhat[i]);
+    if (b != 0.0) next += b * (lv.f_hat + lv.g_hat), scalars += b * lv.scalar_rates;
+    if (d != 0.0) err += d * (lv.f_hat + lv.g_hat), scalar_err += d * lv.scalar_rates;
+  }
+  u.scalars() = scalars;
+  to_fields(std::move(next), u);
+  error_ = State(u.layout_ptr(), u.size());
+  const int m = grid_.modes();
+  for (int f = 0; f < u.field_count(); ++f)
+    grid_.inverse(err.segment(static_cast<Eigen::Index>(f) * m, m), error_.field(f));
+  error_.scalars() = scalar_err;
+}
+
+void Stepper::step(State& u, double t, double h) {
+  if (!scheme_.embedded()) throw std::logic_error(fmt::format("Stepper: {} has no variable-step form", scheme_.name));
+  additive_rk(u, t, h);
+  model_.project(u);
+  last_tail_ = largest_tail_fraction(grid_, u);
+}
+
 void Stepper::step(State& u, double t) {
+  if (scheme_.additive_rk()) {
+    step(u, t, dt_);
+    return;
+  }
   if (scheme_.explicit_rk()) {
     runge_kutta(u, t);
   } else {

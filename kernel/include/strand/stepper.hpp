@@ -1,4 +1,5 @@
-// Advances a model's state with an IMEX multistep scheme (or explicit rk4).
+// Advances a model's state with an IMEX multistep scheme, an additive Runge-Kutta pair (or
+// explicit rk4).
 //
 // Per step, at u^n: the model's full right-hand side F(u^n) and the stiff part A(u^n) u^n
 // (applied per Fourier mode from the model's symbol) give the explicit remainder
@@ -8,7 +9,11 @@
 // (a_0 I - dt c_0 A_k) uhat_k = rhat_k solved per mode and block.
 // Until s history levels exist, steps are taken by extrapolated IMEX Euler (Aitken-Neville on
 // 1, 2, .., p substeps), whose local error O(dt^{p+1}) keeps the scheme's order p.
-// A configured Fourier filter is applied to every field after each step.
+// An additive Runge-Kutta step evaluates F, A u and f at each stage U_i; a stage's scalars are
+// the explicit table's combination, A is evaluated at them (and the previous stage's fields) and
+// (I - dt ai_ii A_k) Uhat_k = rhat_k solved per mode and block. The step's embedded error
+// estimate dt sum_i (b_i - bhat_i) F(U_i) is kept for the step-size controller.
+// A configured Fourier filter is applied to every field after each step (not to the stages).
 #pragma once
 
 #include <deque>
@@ -40,6 +45,13 @@ class STRAND_API Stepper {
 
   // Advances u from t to t + dt.
   void step(State& u, double t);
+  // Advances u from t to t + h with an embedded (additive Runge-Kutta) scheme; last_error()
+  // then holds the step's local error estimate. A repeated call from the same u and t (a
+  // rejected step retried) reuses the first stage.
+  void step(State& u, double t, double h);
+  const State& last_error() const { return error_; }
+  // Right-hand-side evaluations (Model::rhs calls) so far.
+  long rhs_evaluations() const { return rhs_evaluations_; }
   // Forgets the history (the next steps are start-up steps again).
   void reset();
   // The history as bytes, and back (for checkpoints: a restored stepper continues bit for bit).
@@ -55,7 +67,13 @@ class STRAND_API Stepper {
  private:
   struct Level;  // one history level: spectra of u, f, A u; scalars and their rates
   Level evaluate(const State& u, double t);
+  // (a0 I - c0dt A_k) uhat_k = rhs_k per mode and block, A prepared at u; fields outside every
+  // block get rhs / a0.
+  Eigen::ArrayXcd solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const;
+  // The filtered fields of a spectrum into u.
+  void to_fields(Eigen::ArrayXcd uhat, State& u) const;
   void solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const;
+  void additive_rk(State& u, double t, double h);
   void multistep(const ImexScheme& s, const std::deque<Level>& history, double h, State& u) const;
   void extrapolated_start(State& u, double t);
   void runge_kutta(State& u, double t);
@@ -69,7 +87,12 @@ class STRAND_API Stepper {
   Filter filter_;  // applied to every field's spectrum after each solve
   std::vector<StiffBlock> blocks_;
   std::deque<Level> history_;  // newest first
-  State scratch_;
+  std::vector<Level> stages_;  // additive_rk: the last step's stages
+  State first_input_;          // additive_rk: the state (and time) stages_[0] was evaluated at
+  double first_time_ = 0.0;
+  bool first_valid_ = false;
+  State scratch_, error_;
+  long rhs_evaluations_ = 0;
   double last_tail_ = 0.0;
 };
 
