@@ -144,21 +144,21 @@ class Kirchhoff final : public Model {
       return fmt::format(
           "{} amplifies on part of the imaginary axis and the rod's bending waves are dispersive (+- i q^2 / "
           "sqrt(Gamma)): at dt = {:g} the modes span y = dt q^2 / sqrt(Gamma) up to {:.3g}, through the band where it "
-          "grows (SBDF3: y < 1.94, SBDF4: y < 4.71); use sbdf2",
+          "grows (SBDF3: y < 1.94, SBDF4: y < 4.71); use ark324 or sbdf2",
           scheme.name, dt, y);
-    // A Crank-Nicolson implicit part (some c_j != 0, j >= 1) leaves the stiff modes undamped,
-    // alternating in sign from step to step, and the explicit remainder (the twist couplings
-    // omega U_s, ...) extrapolated from such alternating levels amplifies them. Measured: cnab2
-    // grows from round-off on a steady twisted ring (N = 64, Tw = 1) and blows up by t = 0.24 at
-    // dt = 0.01 and by t = 0.22 at dt = 0.001 alike; cnlf blows up on Fig. 15 by t = 0.5 at the
-    // paper's dt. SBDF's implicit part damps the stiff limit (its amplification -> 0).
-    for (int j = 1; j <= scheme.steps; ++j)
-      if (scheme.c[static_cast<std::size_t>(j)] != 0.0)
-        return fmt::format(
-            "{} has a Crank-Nicolson implicit part that leaves the rod's stiff bending and twist waves undamped "
-            "(y up to {:.3g} at dt = {:g}); their coupling through the explicit twist terms then grows from round-off "
-            "(cnab2 on a steady twisted ring blows up by t = 0.24 at any dt, cnlf on Fig. 15 by t = 0.5); use sbdf2",
-            scheme.name, y, dt);
+    // A Crank-Nicolson implicit part leaves the stiff modes undamped, alternating in sign from
+    // step to step, and the explicit remainder (the twist couplings omega U_s, ...) extrapolated
+    // from such alternating levels amplifies them. Measured: cnab2 grows from round-off on a
+    // steady twisted ring (N = 64, Tw = 1) and blows up by t = 0.24 at dt = 0.01 and by t = 0.22
+    // at dt = 0.001 alike; cnlf blows up on Fig. 15 by t = 0.5 at the paper's dt. SBDF's and the
+    // L-stable ARK pairs' implicit parts damp the stiff limit.
+    if (!scheme.stiff_decay)
+      return fmt::format(
+          "{} has a Crank-Nicolson implicit part that leaves the rod's stiff bending and twist waves undamped "
+          "(y up to {:.3g} at dt = {:g}); their coupling through the explicit twist terms then grows from round-off "
+          "(cnab2 on a steady twisted ring blows up by t = 0.24 at any dt, cnlf on Fig. 15 by t = 0.5); use ark324 or "
+          "sbdf2",
+          scheme.name, y, dt);
     return std::nullopt;
   }
 

@@ -82,22 +82,31 @@ z = "0"
     CHECK(std::abs(r.at(1.0, "kappa_min") - 1.0) < 1e-10);
   }
 
-  TEST_CASE("without damping the energy is conserved to the scheme's order (sbdf2: 2)") {
-    const Record a = run(perturbed_ring);
-    const Record b = run(perturbed_ring, {"time.dt=0.001"});
-    REQUIRE(!a.result.blew_up);
-    REQUIRE(!b.result.blew_up);
-    const double da = energy_drift(a), db = energy_drift(b);
-    const double order = std::log2(da / db);
-    MESSAGE("relative energy drift over t in [0, 0.5]: " << da << " (dt = 0.002), " << db << " (dt = 0.001); order "
-                                                         << order);
-    CHECK(order > 1.7);
-    CHECK(db < 3e-6);                    // measured 1.4e-6
-    CHECK(a.at(0.5, "kinetic") > 1e-6);  // the ring did move
-    // Tw + Wr is conserved by the exact flow; the discrete one to the scheme's order too.
-    const double la = std::abs(a.at(0.5, "link") - 1.0), lb = std::abs(b.at(0.5, "link") - 1.0);
-    MESSAGE("link drift at t = 0.5: " << la << ", " << lb << "; order " << std::log2(la / lb));
-    CHECK(std::log2(la / lb) > 1.7);
+  TEST_CASE("without damping the energy and Tw + Wr are conserved to the scheme's order (sbdf2: 2, ark324: 3)") {
+    struct Case {
+      const char* scheme;
+      double dt, min_order, max_fine_drift;  // the drift bounds: twice the measured value
+    };
+    for (const Case c : {Case{"sbdf2", 0.002, 1.7, 3e-6}, Case{"ark324", 0.004, 2.6, 2e-6}}) {
+      const std::string name = c.scheme;
+      CAPTURE(name);
+      const std::string scheme = std::string("time.scheme=") + c.scheme;
+      const Record a = run(perturbed_ring, {scheme, "time.dt=" + std::to_string(c.dt)});
+      const Record b = run(perturbed_ring, {scheme, "time.dt=" + std::to_string(c.dt / 2)});
+      REQUIRE(!a.result.blew_up);
+      REQUIRE(!b.result.blew_up);
+      const double da = energy_drift(a), db = energy_drift(b);
+      const double order = std::log2(da / db);
+      MESSAGE(name << ": relative energy drift over t in [0, 0.5]: " << da << " (dt = " << c.dt << "), " << db
+                   << " (dt / 2); order " << order);
+      CHECK(order > c.min_order);
+      CHECK(db < c.max_fine_drift);
+      CHECK(a.at(0.5, "kinetic") > 1e-6);  // the ring did move
+      // Tw + Wr is conserved by the exact flow; the discrete one to the scheme's order too.
+      const double la = std::abs(a.at(0.5, "link") - 1.0), lb = std::abs(b.at(0.5, "link") - 1.0);
+      MESSAGE(name << ": link drift at t = 0.5: " << la << ", " << lb << "; order " << std::log2(la / lb));
+      CHECK(std::log2(la / lb) > c.min_order);
+    }
   }
 
   TEST_CASE("with damping the energy falls at the rate eta1 int |X_t|^2 + eta2 int lambda3^2") {
