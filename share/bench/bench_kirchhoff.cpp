@@ -1,10 +1,12 @@
 // Cost of the kirchhoff rod: the whole Fig. 15 run (the plugin's default experiment: N = 256,
-// dt = 0.00125, 9600 steps of sbdf2, contact on, diagnostics every 0.1) and the same without
-// contact; the intrinsic step beside the Cartesian RK4 step at N = 64 .. 512, and the stable
-// step of each (the explicit one from the measured dt ~ 12 / N^2 of plugins/kirchhoff's test,
-// the intrinsic one is the paper's dt, stable here).
+// dt = 0.00125, 9600 steps, contact on, diagnostics every 0.1) with ark324 (the default) and
+// sbdf2, and the same without contact; the intrinsic step beside the Cartesian RK4 step at N = 64 .. 512, and the
+// stable step of each (the explicit one from the measured dt ~ 12 / N^2 of plugins/kirchhoff's test, the intrinsic one
+// is the paper's dt, stable here).
 //   build/bin/bench_kirchhoff
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -41,15 +43,22 @@ double step_seconds(int n, const std::vector<std::string>& sets, double dt) {
 
 int main() {
   using namespace strand;
-  for (const char* contact : {"paper", "none"}) {
-    ModelPtr model = make_model(strand_plugin_entry());
-    const auto t0 = std::chrono::steady_clock::now();
-    const Record r = record(*model, strand_plugin_entry()->default_toml, {std::string("contact.kind=") + contact});
-    std::printf("Fig. 15 (default experiment), contact %s: t = %g in %ld steps, wall %.3f s%s\n", contact, r.result.t,
-                r.result.steps, seconds_since(t0), r.result.blew_up ? " (stopped early)" : "");
-  }
+  // The default (ark324, 4 right-hand sides a step) and sbdf2 (1), both at the paper's dt.
+  for (const char* scheme : {"ark324", "sbdf2"})
+    for (const char* contact : {"paper", "none"}) {
+      ModelPtr model = make_model(strand_plugin_entry());
+      const auto t0 = std::chrono::steady_clock::now();
+      const Record r = record(*model, strand_plugin_entry()->default_toml,
+                              {std::string("contact.kind=") + contact, std::string("time.scheme=") + scheme});
+      double link = 0.0;
+      for (double v : r.column("link")) link = std::max(link, std::abs(v - 5.0));
+      std::printf(
+          "Fig. 15 (default experiment), %s, contact %s: t = %g in %ld steps, wall %.3f s, max |link - 5| %.2g%s\n",
+          scheme, contact, r.result.t, r.result.steps, seconds_since(t0), link,
+          r.result.blew_up ? " (stopped early)" : "");
+    }
   std::printf(
-      "\n    N  intrinsic step [us]  cartesian-rk4 step [us]  explicit dt_max  steps per unit time, explicit / "
+      "\n    N  ark324 step [us]  cartesian-rk4 step [us]  explicit dt_max  steps per unit time, explicit / "
       "intrinsic at dt = 0.00125\n");
   for (int n : {64, 128, 256, 512}) {
     const double intrinsic = step_seconds(n, {"contact.kind=none"}, 0.00125);
@@ -57,7 +66,7 @@ int main() {
     const double dt_explicit = 12.0 / (static_cast<double>(n) * n);
     const double cartesian =
         step_seconds(n, {"contact.kind=none", "model.formulation=cartesian-rk4", "time.scheme=rk4"}, 0.5 * dt_explicit);
-    std::printf("%5d  %19.1f  %23.1f  %15.3g  %.2g (wall per unit time %.1fx)\n", n, intrinsic * 1e6, cartesian * 1e6,
+    std::printf("%5d  %16.1f  %23.1f  %15.3g  %.2g (wall per unit time %.1fx)\n", n, intrinsic * 1e6, cartesian * 1e6,
                 dt_explicit, 0.00125 / dt_explicit, (cartesian / dt_explicit) / (intrinsic / 0.00125));
   }
   return 0;

@@ -268,7 +268,7 @@ def gallery(run, times):
             tube(ax, curve, radius, COLOURS[c % len(COLOURS)])
         for setter, mid in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
             setter(mid - half, mid + half)
-        ax.set_box_aspect((1, 1, 1))
+        ax.set_box_aspect((1, 1, 1), zoom=0.88)  # room for the z label
         ax.set_xlabel("x")
         ax.set_ylabel("y")
         ax.set_zlabel("z")
