@@ -5,6 +5,20 @@ project(strand VERSION 0.1.0 LANGUAGES CXX)
 option(STRAND_BUILD_TESTS "Build the doctest suites and register them with CTest" ON)
 option(STRAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STRAND_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# The Python module, on when pybind11 is found. Not with the sanitizers: an ASan-instrumented
+# extension loads only into a python3 started with the ASan runtime preloaded, which then
+# reports CPython's own allocations; the C++ under the module is the kernel and the plugins,
+# which the sanitizer build's doctest suites exercise.
+if(NOT STRAND_SANITIZE)
+  # Debian's python3 (its dist-packages has numpy and is where cmake --install puts the module),
+  # not a pyenv or venv python that comes first on PATH.
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+option(STRAND_PYTHON "Build the strand Python module (pybind11)" ${pybind11_FOUND})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -67,6 +81,12 @@ if(STRAND_BUILD_TESTS)
 endif()
 if(STRAND_BUILD_BENCHMARKS)
   add_subdirectory(share/bench)
+endif()
+if(STRAND_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "STRAND_PYTHON needs pybind11 (Debian: pybind11-dev python3-pybind11)")
+  endif()
+  add_subdirectory(runner/python)
 endif()
 
 install(DIRECTORY share/configs share/plot DESTINATION ${CMAKE_INSTALL_DATADIR}/strand)

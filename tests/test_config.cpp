@@ -284,9 +284,9 @@ TEST_SUITE("config") {
     require_curves(tables, 3);
     // Neither form.
     CHECK(error_of(Config::from_string("[grid]\nN = 64\n", "n.toml"), s) ==
-          "n.toml: give the initial curve as [curve] (x, y, z) or as one or more [[filament]] tables");
+          "n.toml: give the initial curve as [curve] (x, y, z or points) or as one or more [[filament]] tables");
     CHECK(error_of(Config::from_string("[grid]\nN = 64\n", "n.toml"), spec()) ==
-          "n.toml: give the initial curve as [curve] (x, y) or as one or more [[filament]] tables");
+          "n.toml: give the initial curve as [curve] (x, y or points) or as one or more [[filament]] tables");
     // Both forms.
     Config both = Config::from_string(std::string("[curve]\nx = \"cos(a)\"\n") + two_filaments, "b.toml");
     CHECK(error_of(both, s) == "b.toml:2: [curve] and [[filament]] both given; use one form");

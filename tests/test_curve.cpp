@@ -1,8 +1,11 @@
 // Equal-arclength reparametrisation and Cartesian geometry against closed forms.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <vector>
 
 #include "strand/config.hpp"
 #include "strand/curve.hpp"
@@ -55,6 +58,43 @@ TEST_SUITE("curve") {
     CHECK(in.kappa.maxCoeff() == doctest::Approx(142.885).epsilon(2e-4));
     // Pointwise curvature from the formula agrees with differentiating the resolved points.
     CHECK((in.kappa - plane_curvature(g, c.points, shift)).abs().maxCoeff() < 1e-5 * 142.9);
+  }
+
+  TEST_CASE("points of a curve, interpolated, reparametrise to the formula's curve with spectral convergence") {
+    // Samples X(j P / M), equally spaced in a (far from equal arclength), closed and x-periodic. The trigonometric
+    // interpolant of an analytic curve converges geometrically in M: the equal-arclength curve, its length and the
+    // curvature from its derivatives approach the formula's, to round-off at M = 256.
+    for (const bool periodic : {false, true}) {
+      CAPTURE(periodic);
+      const Eigen::Vector2d shift = periodic ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d::Zero();
+      // An ellipse about its focus, r = 1 / (1 + 0.6 cos theta), theta = 2 pi a: Fourier
+      // coefficients ~ (1/3)^k.
+      const CurveFormula f =
+          periodic ? formula("a + 0.1*sin(2*pi*a)/(1 + 0.6*cos(2*pi*a))", "0.2*cos(2*pi*a)/(1 + 0.6*cos(2*pi*a))", 1.0,
+                             shift)
+                   : formula("cos(2*pi*a)/(1 + 0.6*cos(2*pi*a))", "sin(2*pi*a)/(1 + 0.6*cos(2*pi*a))", 1.0);
+      const auto exact = equal_arclength(f, 128);
+      const Eigen::ArrayXd kappa = plane::intrinsic(exact).kappa;
+      std::vector<double> errors;
+      for (const int m : {16, 32, 64, 256}) {
+        Eigen::MatrixXd points(2, m);
+        for (int j = 0; j < m; ++j) points.col(j) = f(static_cast<double>(j) / m);
+        CurveFormula sampled;
+        sampled.samples = std::make_shared<const SampledCurve>(points, 1.0, shift);
+        sampled.period = 1.0;
+        sampled.shift = shift;
+        CHECK(sampled.dimension() == 2);
+        CHECK((sampled(3.0 / m) - points.col(3)).norm() < 1e-14);  // through every point
+        const auto c = equal_arclength(sampled, 128);
+        const double error =
+            std::max({(c.points - exact.points).cwiseAbs().maxCoeff(), std::abs(c.length - exact.length),
+                      (plane::intrinsic(c).kappa - kappa).abs().maxCoeff() / kappa.abs().maxCoeff()});
+        MESSAGE("M = " << m << ": largest difference from the formula's curve " << error);
+        errors.push_back(error);
+      }
+      for (std::size_t i = 1; i + 1 < errors.size(); ++i) CHECK(errors[i] < 0.1 * errors[i - 1]);
+      CHECK(errors.back() < 1e-12);
+    }
   }
 
   TEST_CASE("Cartesian curvature, length and area of a circle of radius 2") {

@@ -275,6 +275,16 @@ std::string format_node(const toml::node& n) {
   return "(a table)";
 }
 
+// A value as a message quotes it: a long array (the points of a curve) by its first values and
+// its length, so that the message stays one readable line.
+std::string format_quoted(const toml::node& n) {
+  const toml::array* a = n.as_array();
+  if (!a || a->size() <= 8) return format_node(n);
+  std::string out = "[";
+  for (std::size_t i = 0; i < 3; ++i) out += format_node(*a->get(i)) + ", ";
+  return out + fmt::format("... ({} values)]", a->size());
+}
+
 void insert_value(toml::table& section, const std::string& name, const Value& v) {
   std::visit(
       [&](const auto& x) {
@@ -331,6 +341,13 @@ Config Config::from_string(std::string_view text, std::string source_name) {
     throw InputError(fmt::format("{}:{}:{}: malformed TOML: {}", c.source_, e.source().begin.line,
                                  e.source().begin.column, e.description()));
   }
+  return c;
+}
+
+Config Config::from_table(const toml::table& table, std::string source_name) {
+  Config c;
+  c.source_ = std::move(source_name);
+  *c.table_ = table;
   return c;
 }
 
@@ -401,8 +418,8 @@ void Config::validate(const ConfigSpec& spec) {
                                      did_you_mean(ref.shown(), options, "'", "'")));
       }
       if (!matches(k->type, node))
-        throw InputError(fmt::format("{}: {} = {}: must be {}", where(ref.canonical()), ref.shown(), format_node(node),
-                                     type_name(k->type)));
+        throw InputError(fmt::format("{}: {} = {}: must be {}", where(ref.canonical()), ref.shown(),
+                                     format_quoted(node), type_name(k->type)));
     }
   };
   for (auto&& [sec_key, sec_node] : *table_) {
@@ -567,7 +584,11 @@ std::string Config::where_line(std::size_t line) const { return fmt::format("{}:
 
 std::string Config::where(std::string_view key) const {
   const KeyRef ref = parse_key(key);
-  if (auto it = overrides_.find(ref.canonical()); it != overrides_.end()) return fmt::format("--set {}", it->second);
+  if (auto it = overrides_.find(ref.canonical()); it != overrides_.end()) {
+    // (an assignment of a curve's points is named by its key alone)
+    if (it->second.size() > 80) return fmt::format("--set {}=...", ref.canonical());
+    return fmt::format("--set {}", it->second);
+  }
   if (const toml::node* n = lookup(*table_, ref))
     if (std::string at = located(*n, source_); !at.empty()) return at;
   if (ref.element)  // a default, or a missing key, of a table: the table's header
@@ -579,7 +600,7 @@ std::string Config::where(std::string_view key) const {
 void Config::fail(std::string_view key, std::string_view message) const {
   const KeyRef ref = parse_key(key);
   const toml::node* n = lookup(*table_, ref);
-  if (n) throw InputError(fmt::format("{}: {} = {}: {}", where(key), ref.shown(), format_node(*n), message));
+  if (n) throw InputError(fmt::format("{}: {} = {}: {}", where(key), ref.shown(), format_quoted(*n), message));
   throw InputError(fmt::format("{}: {}: {}", where(key), ref.shown(), message));
 }
 
@@ -702,45 +723,71 @@ void declare_curve_keys(ConfigSpec& spec, int dimension) {
   const char* axes[] = {"x", "y", "z"};
   const char* period_doc = "period P of the parameter a (and of alpha); default grid.period, else 1";
   const char* shift_doc = "period vector p with X(a + P) = X(a) + p; absent for a closed curve";
-  // [curve]: one curve. Its formulas are required by require_curves, not by the key itself,
-  // since [[filament]] tables may give the curves instead.
-  for (int d = 0; d < dimension; ++d)
-    spec.add(fmt::format("curve.{}", axes[d]), ValueType::string, std::nullopt, curve_doc(axes[d])).may_be_absent();
-  spec.add("curve.period", ValueType::real, std::nullopt, period_doc).greater_than(0.0).may_be_absent();
-  spec.add("curve.shift", ValueType::real_array, std::nullopt, shift_doc)
-      .at_least(dimension)
-      .at_most(dimension)
-      .may_be_absent();
-  // [[filament]]: one table per curve, instead of [curve].
-  spec.add_table_array("filament", "one initial curve per [[filament]] table (instead of [curve])");
-  for (int d = 0; d < dimension; ++d)
-    spec.add(fmt::format("filament.{}", axes[d]), ValueType::string, std::nullopt, curve_doc(axes[d]));
-  spec.add("filament.period", ValueType::real, std::nullopt, period_doc).greater_than(0.0).may_be_absent();
-  spec.add("filament.shift", ValueType::real_array, std::nullopt, shift_doc)
-      .at_least(dimension)
-      .at_most(dimension)
-      .may_be_absent();
+  const std::string points_doc = fmt::format(
+      "the curve as M points instead of formulas: {} of X(a_j), a_j = j P / M (M even, >= 4; "
+      "equally spaced in a, not necessarily in arclength), trigonometrically interpolated",
+      dimension == 3 ? "x0, y0, z0, x1, ..." : "x0, y0, x1, y1, ...");
+  // The formulas and points of both forms are may_be_absent: require_curves (run as the spec's
+  // check) demands one form, and in it either every formula or the points.
+  for (const char* table : {"curve", "filament"}) {
+    if (std::string_view(table) == "filament")
+      spec.add_table_array("filament", "one initial curve per [[filament]] table (instead of [curve])");
+    for (int d = 0; d < dimension; ++d)
+      spec.add(fmt::format("{}.{}", table, axes[d]), ValueType::string, std::nullopt, curve_doc(axes[d]))
+          .may_be_absent();
+    spec.add(fmt::format("{}.points", table), ValueType::real_array, std::nullopt, points_doc)
+        .at_least(4 * dimension)
+        .may_be_absent();
+    spec.add(fmt::format("{}.period", table), ValueType::real, std::nullopt, period_doc)
+        .greater_than(0.0)
+        .may_be_absent();
+    spec.add(fmt::format("{}.shift", table), ValueType::real_array, std::nullopt, shift_doc)
+        .at_least(dimension)
+        .at_most(dimension)
+        .may_be_absent();
+  }
   spec.add_check("curves", [dimension](const Config& config) { require_curves(config, dimension); });
 }
 
 void require_curves(const Config& config, int dimension) {
   const char* axes[] = {"x", "y", "z"};
   const int dims = std::clamp(dimension, 1, 3);
-  std::vector<std::string> given;
-  for (int d = 0; d < dims; ++d)
-    if (config.has(fmt::format("curve.{}", axes[d]))) given.push_back(fmt::format("curve.{}", axes[d]));
-  if (config.count("filament") > 0) {
-    if (!given.empty())
-      throw InputError(fmt::format("{}: [curve] and [[filament]] both given; use one form", config.where(given[0])));
+  auto given = [&](const std::string& table) {
+    std::vector<std::string> keys;
+    for (int d = 0; d < dims; ++d)
+      if (config.has(fmt::format("{}.{}", table, axes[d]))) keys.push_back(fmt::format("{}.{}", table, axes[d]));
+    if (config.has(table + ".points")) keys.push_back(table + ".points");
+    return keys;
+  };
+  // One curve's table: every formula, or the points.
+  auto complete = [&](const std::string& table, const std::string& where_missing) {
+    const std::vector<std::string> keys = given(table);
+    if (config.has(table + ".points")) {
+      if (keys.size() > 1)
+        throw InputError(fmt::format("{}: {} and {} both given; give the curve's formulas or its points",
+                                     config.where(keys[0]), Config::shown(keys[0]), Config::shown(table + ".points")));
+      return;
+    }
+    for (int d = 0; d < dims; ++d)
+      if (!config.has(fmt::format("{}.{}", table, axes[d])))
+        throw InputError(fmt::format("{}: missing required key '{}' ({})", where_missing,
+                                     Config::shown(fmt::format("{}.{}", table, axes[d])), curve_doc(axes[d])));
+  };
+  const std::size_t tables = config.count("filament");
+  if (tables > 0) {
+    if (const auto keys = given("curve"); !keys.empty())
+      throw InputError(fmt::format("{}: [curve] and [[filament]] both given; use one form", config.where(keys[0])));
+    for (std::size_t i = 1; i <= tables; ++i) {
+      const std::string table = fmt::format("filament.{}", i);
+      complete(table, config.where(table + ".x"));
+    }
     return;
   }
-  if (given.empty() && !config.written("curve"))
-    throw InputError(fmt::format("{}: give the initial curve as [curve] ({}) or as one or more [[filament]] tables",
-                                 config.source(), dims == 3 ? "x, y, z" : "x, y"));
-  for (int d = 0; d < dims; ++d)
-    if (!config.has(fmt::format("curve.{}", axes[d])))
-      throw InputError(
-          fmt::format("{}: missing required key 'curve.{}' ({})", config.source(), axes[d], curve_doc(axes[d])));
+  if (given("curve").empty() && !config.written("curve"))
+    throw InputError(
+        fmt::format("{}: give the initial curve as [curve] ({} or points) or as one or more [[filament]] tables",
+                    config.source(), dims == 3 ? "x, y, z" : "x, y"));
+  complete("curve", config.source());
 }
 
 }  // namespace strand

@@ -10,7 +10,23 @@
 
 namespace strand {
 
+SampledCurve::SampledCurve(const Eigen::MatrixXd& points, double period, const Eigen::VectorXd& shift)
+    : grid_(std::make_unique<SpectralGrid>(static_cast<int>(points.cols()), period)), shift_(shift) {
+  const Eigen::MatrixXd y = periodic_part(points, shift);
+  for (Eigen::Index d = 0; d < points.rows(); ++d) spectra_.push_back(grid_->forward(y.row(d).transpose().array()));
+}
+SampledCurve::~SampledCurve() = default;
+
+Eigen::VectorXd SampledCurve::operator()(double a) const {
+  Eigen::VectorXd x = shift_ * (a / grid_->period());
+  for (int d = 0; d < dimension(); ++d) x[d] += grid_->interpolate(spectra_[static_cast<std::size_t>(d)], a);
+  return x;
+}
+
+int CurveFormula::dimension() const { return samples ? samples->dimension() : static_cast<int>(coordinates.size()); }
+
 Eigen::VectorXd CurveFormula::operator()(double a) const {
+  if (samples) return (*samples)(a);
   Eigen::VectorXd x(coordinates.size());
   for (std::size_t d = 0; d < coordinates.size(); ++d) x[static_cast<Eigen::Index>(d)] = coordinates[d](a);
   return x;
@@ -52,16 +68,35 @@ CurveFormula read_one_curve(const Config& config, int dimension) {
   return read_curve(config, dimension, tables.front());
 }
 
+namespace {
+// The points of key (x0, y0, (z0,) x1, ...) as a d x M matrix; a later [curve] file reads into the same.
+Eigen::MatrixXd points_of(const Config& config, const std::string& key, int dimension) {
+  const std::vector<double> v = config.reals(key);
+  const auto d = static_cast<std::size_t>(dimension);
+  if (v.size() % d != 0)
+    config.fail(key, fmt::format("{} values are not a whole number of {}-D points", v.size(), dimension));
+  const auto m = static_cast<Eigen::Index>(v.size() / d);
+  if (m % 2 != 0) config.fail(key, fmt::format("{} points: the number of points must be even", m));
+  return Eigen::Map<const Eigen::MatrixXd>(v.data(), dimension, m);
+}
+}  // namespace
+
 CurveFormula read_curve(const Config& config, int dimension, const std::string& table) {
   CurveFormula c;
   const char* axes[] = {"x", "y", "z"};
-  for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("{}.{}", table, axes[d]));
   c.period = curve_period(config);
   c.shift = Eigen::VectorXd::Zero(dimension);
   if (config.has(table + ".shift")) {
     const auto s = config.reals(table + ".shift");
     for (int d = 0; d < dimension; ++d) c.shift[d] = s[static_cast<std::size_t>(d)];
   }
+  if (config.has(table + ".points")) {
+    // The interpolant repeats with the shift by construction: nothing to check.
+    c.samples =
+        std::make_shared<const SampledCurve>(points_of(config, table + ".points", dimension), c.period, c.shift);
+    return c;
+  }
+  for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("{}.{}", table, axes[d]));
   // A curve that does not close (or does not repeat with its shift) is a config error, not a
   // numerical surprise later.
   const Eigen::VectorXd gap = c(c.period) - c(0.0) - c.shift;
@@ -94,7 +129,7 @@ Eigen::MatrixXd curve_derivative(const SpectralGrid& grid, const Eigen::MatrixXd
 }
 
 EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
-  const int dim = static_cast<int>(curve.coordinates.size());
+  const int dim = curve.dimension();
   const double period = curve.period;
   int m = 1024;
   while (m < 4 * n) m *= 2;
@@ -102,8 +137,7 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
   const Eigen::ArrayXd a = fine.nodes();
   Eigen::MatrixXd pts(dim, m);
   for (int j = 0; j < m; ++j) pts.col(j) = curve(a[j]);
-  const Eigen::MatrixXd xa = curve_derivative(fine, pts, curve.shift, 1);
-  const Eigen::ArrayXd speed = xa.colwise().norm().transpose().array();
+  Eigen::MatrixXd xa = curve_derivative(fine, pts, curve.shift, 1);
   std::array<std::vector<Spectrum>, 3> derivative_hat;
   for (int order = 1; order <= 3; ++order) {
     const Eigen::MatrixXd d = order == 1 ? xa : curve_derivative(fine, pts, curve.shift, order);
@@ -112,6 +146,18 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
       derivative_hat[static_cast<std::size_t>(order - 1)].push_back(fine.forward(row));
     }
   }
+  if (curve.samples) {
+    // A sampled curve has no modes above M/2: there the fine spectra hold only the round-off of
+    // evaluating its interpolant, which the derivatives amplify by k^order (it made a circle's
+    // curvature from 64 points wrong by 4e-11).
+    const Eigen::Index band = curve.samples->size() / 2 + 1;
+    for (auto& orders : derivative_hat)
+      for (auto& h : orders)
+        if (h.size() > band) h.tail(h.size() - band).setZero();
+    for (int c = 0; c < dim; ++c)
+      xa.row(c) = fine.inverse(derivative_hat[0][static_cast<std::size_t>(c)]).matrix().transpose();
+  }
+  const Eigen::ArrayXd speed = xa.colwise().norm().transpose().array();
   const double mean_speed = speed.mean();
   const Spectrum speed_hat = fine.forward(speed);
   const Spectrum arc_hat = fine.forward(fine.antiderivative(speed));

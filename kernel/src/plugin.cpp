@@ -47,6 +47,13 @@ fs::path executable_dir() {
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   return ec ? fs::current_path() : exe.parent_path();
 }
+// The folder of libstrand_kernel.so: a program that is not the runner (Python, with the module
+// anywhere) finds the plugins installed or built beside the kernel it loaded.
+fs::path kernel_dir() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&executable_dir), &info) == 0 || !info.dli_fname) return {};
+  return fs::absolute(info.dli_fname).parent_path();
+}
 std::string file_name(const std::string& model) { return "strand_" + model + ".so"; }
 }  // namespace
 
@@ -61,6 +68,7 @@ PluginLoader::PluginLoader() {
     }
   }
   path_.push_back(executable_dir() / ".." / STRAND_PLUGIN_SUBDIR);
+  if (const fs::path kernel = kernel_dir(); !kernel.empty()) path_.push_back(kernel / "strand" / "plugins");
   path_.emplace_back(STRAND_INSTALL_PLUGIN_DIR);
   for (auto& p : path_) p = p.lexically_normal();
   path_.erase(std::unique(path_.begin(), path_.end()), path_.end());

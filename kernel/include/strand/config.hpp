@@ -115,6 +115,9 @@ class STRAND_API Config {
 
   static Config from_file(const std::string& path);
   static Config from_string(std::string_view text, std::string source_name);
+  // A config built by a program (the Python module's dict): its keys have no lines, so messages
+  // name only source_name ("config dict: time.dt = -1.0: value must be > 0").
+  static Config from_table(const toml::table& table, std::string source_name);
 
   // "section.key=value", value in TOML syntax (a bare word is taken as a string);
   // "section.N.key=value" sets a key of the N-th (1-based) [[section]] table, which must exist:
@@ -171,18 +174,21 @@ STRAND_API std::string did_you_mean(std::string_view word, const std::vector<std
 // The kernel's own keys: [grid] N, period; [time] dt, t_end, scheme; [output] every,
 // diagnostics_every; [run] blow-up limits; [filter]. Models add theirs.
 STRAND_API void declare_kernel_keys(ConfigSpec& spec);
-// The 2-D/3-D initial-curve keys, in either of two forms: [curve] x, y (z), period, shift for
-// one curve, or one [[filament]] table per curve with the same keys (x, y (z) required in each
-// table; period and shift may be absent). The curve.x/y/z keys are may_be_absent; instead the
-// spec gets require_curves(config, dimension) as a check, so validate() demands exactly one form.
+// The 2-D/3-D initial-curve keys, in either of two forms: [curve] x, y (z), points, period, shift
+// for one curve, or one [[filament]] table per curve with the same keys (in each table x, y (z)
+// or points; period and shift may be absent). The formulas and points are may_be_absent;
+// instead the spec gets require_curves(config, dimension) as a check, so validate() demands
+// exactly one form and, in each of its tables, either every formula or the points.
 STRAND_API void declare_curve_keys(ConfigSpec& spec, int dimension);
 // Exactly one form of the initial curves is given. Throws InputError
-//   "<file>: give the initial curve as [curve] (x, y) or as one or more [[filament]] tables"
-//     (x, y, z in 3-D) when neither is,
+//   "<file>: give the initial curve as [curve] (x, y or points) or as one or more [[filament]]
+//     tables" (x, y, z in 3-D) when neither is,
 //   "<file>:<line>: [curve] and [[filament]] both given; use one form" when a [curve] formula
 //     (x, y or z) and [[filament]] tables are both given (the line is the formula's), and
 //   "<file>: missing required key 'curve.x' (<doc>)" for [curve] without one of its formulas
-//     (a [curve] section written in the file counts as choosing that form).
+//     (a [curve] section written in the file counts as choosing that form), and likewise
+//     "<file>:<line>: missing required key 'filament[2].x' (<doc>)" for a table,
+//   "<file>:<line>: curve.x and curve.points both given; give the curve's formulas or its points".
 // A [curve] holding only defaults or period/shift next to [[filament]] tables is not a conflict
 // (the resolved config of a [[filament]] run has curve.period = 1.0). declare_curve_keys makes
 // validate() run it; calling it again is harmless.

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,33 @@ namespace strand {
 
 class Config;
 
-// A curve X(a), a in [0, P), closed (shift = 0) or periodic with X(a + P) = X(a) + shift.
+// A curve given by M points X(a_j), a_j = j P / M, equally spaced in its parameter a (not
+// necessarily in arclength): the trigonometric interpolant of its periodic part
+// X(a) - shift a / P (mode M/2 as a cosine), so that X passes through every point.
+class STRAND_API SampledCurve {
+ public:
+  // points: d x M, M even and >= 4.
+  SampledCurve(const Eigen::MatrixXd& points, double period, const Eigen::VectorXd& shift);
+  ~SampledCurve();
+  int dimension() const { return static_cast<int>(spectra_.size()); }
+  int size() const { return grid_->size(); }  // M
+  Eigen::VectorXd operator()(double a) const;
+
+ private:
+  std::unique_ptr<SpectralGrid> grid_;
+  std::vector<Spectrum> spectra_;  // of each coordinate's periodic part
+  Eigen::VectorXd shift_;
+};
+
+// A curve X(a), a in [0, P), closed (shift = 0) or periodic with X(a + P) = X(a) + shift, given
+// by formulas or by points (read_curve builds either; equal_arclength treats them alike).
 struct STRAND_API CurveFormula {
-  std::vector<Formula> coordinates;  // 2 or 3
+  std::vector<Formula> coordinates;             // 2 or 3 formulas, or none when `samples` is set
+  std::shared_ptr<const SampledCurve> samples;  // the curve's points
   double period = 1.0;
   Eigen::VectorXd shift;  // zero vector for a closed curve
   bool closed() const { return shift.norm() == 0.0; }
+  int dimension() const;
   Eigen::VectorXd operator()(double a) const;
 };
 
@@ -32,7 +54,9 @@ STRAND_API std::vector<std::string> curve_tables(const Config& config);
 // The period P of alpha shared by every curve: grid.period, or the curves' own period keys,
 // which must all agree (an InputError names the one that differs); 1 when none is given.
 STRAND_API double curve_period(const Config& config);
-// Reads one curve's x, y (z), shift from a table of curve_tables(); its period is curve_period.
+// Reads one curve's x, y (z) or points, and shift, from a table of curve_tables(); its period is
+// curve_period. Points that are not a whole number of d-vectors, or an odd number of them, are
+// an InputError.
 STRAND_API CurveFormula read_curve(const Config& config, int dimension, const std::string& table = "curve");
 // The initial curve of a one-curve model: [curve] or a single [[filament]] (more is an InputError).
 STRAND_API CurveFormula read_one_curve(const Config& config, int dimension);

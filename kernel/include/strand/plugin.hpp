@@ -70,7 +70,9 @@ struct PluginInfo {
 class STRAND_API PluginLoader {
  public:
   // Search path: $STRAND_PLUGIN_PATH (colon-separated), then <exe>/../lib/strand/plugins (the
-  // build tree and a relocated install), then the configured install prefix.
+  // build tree and a relocated install), then <folder of libstrand_kernel.so>/strand/plugins
+  // (the same for the runner; for another program, such as python3 with the strand module, the
+  // plugins beside the kernel it loaded), then the configured install prefix.
   PluginLoader();
   explicit PluginLoader(std::vector<std::filesystem::path> search_path);
   const std::vector<std::filesystem::path>& search_path() const { return path_; }

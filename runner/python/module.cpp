@@ -1,0 +1,472 @@
+// The strand Python module: the kernel's Simulation and plugin loader driven from Python, with
+// numpy arrays in and out. Nothing here steps or evaluates physics: a run is Simulation::run
+// (or Simulation::resume when a run continues), exactly what the runner calls, so a config gives
+// the same numbers to the bit in both.
+//
+// Every run() builds a fresh model instance and kernel Simulation with time.t_end = until and
+// continues from the previous run's in-memory checkpoint, i.e. the runner's --restart path
+// (bit-identical to an uninterrupted run, tested by the kernel). The GIL is released while
+// the kernel steps; it is taken back for the callback and, every 20 ms, to let a SIGINT raise
+// KeyboardInterrupt, which stops the run after the current step as SIGINT stops the runner.
+#include <fmt/format.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <toml++/toml.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strand/config.hpp"
+#include "strand/error.hpp"
+#include "strand/output.hpp"
+#include "strand/plugin.hpp"
+#include "strand/simulation.hpp"
+
+namespace py = pybind11;
+
+namespace {
+
+// The exception types (module attributes, alive as long as the module).
+struct Exceptions {
+  PyObject *error, *config, *plugin, *blow_up, *failed;
+};
+Exceptions exceptions{};
+
+PyObject* new_exception(py::module_& m, const char* name, py::handle bases, const char* doc) {
+  PyObject* type = PyErr_NewExceptionWithDoc(fmt::format("strand.{}", name).c_str(), doc, bases.ptr(), nullptr);
+  if (!type) throw py::error_already_set();
+  m.attr(name) = py::handle(type);
+  return type;
+}
+
+// ---- Python values to TOML ----------------------------------------------------------------
+
+// An int or a numpy integer (an ndarray's type has __index__ too, for its 0-d arrays).
+bool is_integer(py::handle v) {
+  return !py::isinstance<py::bool_>(v) && !py::isinstance<py::array>(v) && PyIndex_Check(v.ptr());
+}
+bool is_sequence(py::handle v) {
+  return py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::isinstance<py::array>(v);
+}
+
+[[noreturn]] void unsupported(const std::string& source, const std::string& key, py::handle v) {
+  throw strand::InputError(
+      fmt::format("{}: {}: a {} cannot be a config value (numbers, strings, booleans, "
+                  "arrays of numbers, and tables)",
+                  source, key, py::str(py::type::of(v).attr("__name__")).cast<std::string>()));
+}
+
+// A list or array of numbers, flattened (an M x d array of points becomes x0, y0, (z0,) x1, ...).
+std::vector<double> numbers(const std::string& source, const std::string& key, py::handle v) {
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
+  if (!a) unsupported(source, key, v);
+  return {a.data(), a.data() + a.size()};
+}
+
+void put(toml::table& table, const std::string& name, py::handle v, const std::string& source, const std::string& key);
+
+toml::table table_of(const py::dict& d, const std::string& source, const std::string& prefix) {
+  toml::table t;
+  for (auto [k, v] : d) {
+    const auto name = py::str(k).cast<std::string>();
+    put(t, name, v, source, prefix.empty() ? name : prefix + "." + name);
+  }
+  return t;
+}
+
+void put(toml::table& table, const std::string& name, py::handle v, const std::string& source, const std::string& key) {
+  if (py::isinstance<py::bool_>(v)) {
+    table.insert_or_assign(name, v.cast<bool>());
+  } else if (is_integer(v)) {
+    table.insert_or_assign(name, v.cast<std::int64_t>());
+  } else if (py::isinstance<py::float_>(v)) {
+    table.insert_or_assign(name, v.cast<double>());
+  } else if (py::isinstance<py::str>(v)) {
+    table.insert_or_assign(name, v.cast<std::string>());
+  } else if (py::isinstance<py::dict>(v)) {
+    table.insert_or_assign(name, table_of(v.cast<py::dict>(), source, key));
+  } else if (is_sequence(v) && py::len(v) > 0 && py::isinstance<py::dict>(v.cast<py::sequence>()[0])) {
+    toml::array tables;  // [[name]] tables
+    std::size_t i = 0;
+    for (auto e : v.cast<py::sequence>()) {
+      ++i;
+      if (!py::isinstance<py::dict>(e)) unsupported(source, fmt::format("{}[{}]", key, i), e);
+      tables.push_back(table_of(e.cast<py::dict>(), source, fmt::format("{}[{}]", key, i)));
+    }
+    table.insert_or_assign(name, std::move(tables));
+  } else if (is_sequence(v)) {
+    toml::array arr;
+    for (double x : numbers(source, key, v)) arr.push_back(x);
+    table.insert_or_assign(name, std::move(arr));
+  } else {
+    unsupported(source, key, v);
+  }
+}
+
+// A number in TOML syntax: the shortest text that reads back to the same double.
+std::string toml_real(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x < 0 ? "-inf" : "inf";
+  std::string s = fmt::format("{}", x);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s;
+}
+
+// A value in TOML syntax, for Config::set (the runner's --set section.key=value).
+std::string toml_text(const std::string& key, py::handle v) {
+  const auto real = toml_real;
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+  if (is_integer(v)) return fmt::format("{}", v.cast<std::int64_t>());
+  if (py::isinstance<py::float_>(v)) return real(v.cast<double>());
+  if (py::isinstance<py::str>(v)) {
+    std::string out = "\"";
+    for (char c : v.cast<std::string>()) {
+      if (c == '"' || c == '\\')
+        out += '\\', out += c;
+      else if (static_cast<unsigned char>(c) < 0x20)
+        out += fmt::format("\\u{:04x}", static_cast<int>(c));
+      else
+        out += c;
+    }
+    return out + "\"";
+  }
+  if (is_sequence(v)) {
+    std::string out = "[";
+    for (double x : numbers("set", key, v)) out += (out.size() > 1 ? ", " : "") + real(x);
+    return out + "]";
+  }
+  unsupported("set", key, v);
+}
+
+// config: None (the model's default experiment), a path, or a dict; then the set overrides.
+strand::Config make_config(const strand::PluginInfo& info, const py::object& config, const py::object& set) {
+  strand::Config c;
+  if (config.is_none())
+    c = strand::Config::from_string(info.default_toml, info.name + " default.toml");
+  else if (py::isinstance<py::dict>(config))
+    c = strand::Config::from_table(table_of(config.cast<py::dict>(), "config dict", ""), "config dict");
+  else
+    c = strand::Config::from_file(py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>());
+  if (!set.is_none())
+    for (auto [k, v] : set.cast<py::dict>()) {
+      const auto key = py::str(k).cast<std::string>();
+      c.set(key + "=" + toml_text(key, v));
+    }
+  return c;
+}
+
+// ---- arrays out ---------------------------------------------------------------------------
+
+py::array_t<double> vector_array(const Eigen::ArrayXd& a) {
+  py::array_t<double> out(a.size());
+  std::copy(a.data(), a.data() + a.size(), out.mutable_data());
+  return out;
+}
+
+// A 3 x N column-major matrix is N x 3 in row-major order: one point per row.
+py::array_t<double> points_array(const Eigen::Matrix3Xd& m) {
+  py::array_t<double> out({static_cast<py::ssize_t>(m.cols()), py::ssize_t{3}});
+  std::copy(m.data(), m.data() + m.size(), out.mutable_data());
+  return out;
+}
+
+struct Curve {
+  std::string name;
+  bool closed = true;
+  py::array_t<double> points;
+  py::dict fields, vectors;
+};
+
+py::list curves_of(const std::vector<strand::CurveGeometry>& geometry) {
+  py::list out;
+  for (const auto& g : geometry) {
+    Curve c{g.name, g.closed, points_array(g.points), {}, {}};
+    for (const auto& [name, values] : g.point_data) c.fields[py::str(name)] = vector_array(values);
+    for (const auto& [name, values] : g.vector_data) c.vectors[py::str(name)] = points_array(values);
+    out.append(py::cast(std::move(c)));
+  }
+  return out;
+}
+
+// ---- the simulation -----------------------------------------------------------------------
+
+class PySimulation {
+ public:
+  PySimulation(std::string model, const py::object& config, const py::object& set)
+      : model_name_(std::move(model)),
+        info_(loader_.info(model_name_)),
+        model_(std::make_unique<strand::LoadedModel>(loader_.create(model_name_))) {
+    config_ = make_config(info_, config, set);
+    spec_ = strand::validated_spec(**model_, config_);
+    strand::Simulation sim(**model_, config_);  // configures the model: its errors surface here
+    names_ = sim.diagnostic_names();
+    state_ = (*model_)->initial_state();
+  }
+
+  // Continues the run in a folder holding checkpoint.bin and config.toml (the runner's output
+  // folder, or one written by checkpoint()).
+  static std::unique_ptr<PySimulation> restart(const py::object& path) {
+    const std::filesystem::path dir = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+    std::string model;
+    strand::Checkpoint c = strand::read_checkpoint(dir / "checkpoint.bin", model);
+    auto sim = std::make_unique<PySimulation>(model, py::str((dir / "config.toml").string()), py::none());
+    strand::Simulation(**sim->model_, sim->config_).check_restart(c);  // refuses another computation
+    sim->t_ = c.t;
+    sim->steps_ = c.step;
+    sim->state_.data = c.state;
+    sim->checkpoint_ = std::move(c);
+    return sim;
+  }
+
+  void run(std::optional<double> until, std::optional<double> every, const py::object& callback) {
+    if (stopped_) {
+      PyErr_SetString(exceptions.error, fmt::format("the run stopped: {}", stop_message_).c_str());
+      throw py::error_already_set();
+    }
+    if (running_.exchange(true)) throw std::runtime_error("this Simulation is already running");
+    struct Done {
+      std::atomic<bool>& flag;
+      ~Done() { flag = false; }
+    } done{running_};
+
+    strand::Config config = config_;
+    const double t_end = until.value_or(config.real("time.t_end"));
+    if (until && !(*until > t_)) {
+      if (*until == t_) return;
+      throw strand::InputError(fmt::format("run(until = {}): the simulation is already at t = {}", *until, t_));
+    }
+    if (!until && t_end <= t_) return;
+    config.set(fmt::format("time.t_end={}", toml_real(t_end)));
+    if (every) config.set(fmt::format("output.diagnostics_every={}", toml_real(*every)));
+    // A fresh instance, configured once as in the runner.
+    auto model = std::make_unique<strand::LoadedModel>(loader_.create(model_name_));
+    strand::validated_spec(**model, config);
+    strand::Simulation sim(**model, config);
+
+    std::optional<py::error_already_set> raised;  // by the callback, or KeyboardInterrupt
+    auto last_signal_check = std::chrono::steady_clock::now();
+    strand::Observer obs;
+    obs.diagnostics = [&](double t, const strand::State& u, const std::vector<double>& d) {
+      rows_t_.push_back(t);
+      rows_.push_back(d);
+      if (callback.is_none() || raised) return;
+      py::gil_scoped_acquire gil;
+      try {
+        py::dict diagnostics;
+        for (std::size_t i = 0; i < d.size(); ++i) diagnostics[py::str(names_[i])] = d[i];
+        callback(t, diagnostics, curves_of((*model)->geometry(u)));
+      } catch (py::error_already_set& e) {
+        raised.emplace(std::move(e));
+      }
+    };
+    obs.checkpoint = [&](const strand::Checkpoint& c) { checkpoint_ = c; };
+    obs.stop_requested = [&] {
+      if (raised) return true;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_signal_check < std::chrono::milliseconds(20)) return false;
+      last_signal_check = now;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) raised.emplace();  // fetches the KeyboardInterrupt
+      return raised.has_value();
+    };
+
+    strand::RunResult result;
+    {
+      py::gil_scoped_release release;
+      if (checkpoint_) {
+        // The in-memory checkpoint continues this object's own run: between run() calls only
+        // time.t_end and output.diagnostics_every (every) may change, neither of which changes
+        // the steps, so its hash is carried over; anything else is still refused by resume.
+        strand::Checkpoint c = *checkpoint_;
+        if (c.config_hash == strand::config_hash(config_)) c.config_hash = strand::config_hash(config);
+        result = sim.resume(c, obs);
+      } else {
+        result = sim.run(obs);
+      }
+    }
+    config_ = std::move(config);
+    model_ = std::move(model);
+    t_ = result.t;
+    steps_ = result.steps;
+    state_ = std::move(result.last_good);
+    if (raised) throw std::move(*raised);
+    if (result.blew_up || result.failed) {
+      stopped_ = true;
+      stop_message_ = result.message;
+      py::object e =
+          py::reinterpret_borrow<py::object>(result.blew_up ? exceptions.blow_up : exceptions.failed)(result.message);
+      e.attr("t") = result.t;
+      e.attr("steps") = result.steps;
+      e.attr("state") = state();
+      e.attr("curves") = curves();
+      PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(e.ptr())), e.ptr());
+      throw py::error_already_set();
+    }
+  }
+
+  // Writes dir/checkpoint.bin, dir/config.toml and dir/diagnostics.csv (the rows of this
+  // object): a folder that restart() and `runner --restart` continue.
+  void checkpoint(const py::object& path) const {
+    if (!checkpoint_)
+      throw strand::InputError(
+          "checkpoint: nothing to save before the first run() (a new Simulation with this config starts there)");
+    const std::filesystem::path dir = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
+    strand::OutputFolder folder(dir);
+    folder.write_config(config_text());
+    folder.set_diagnostic_names(names_);
+    for (std::size_t i = 0; i < rows_.size(); ++i) folder.add_diagnostics(rows_t_[i], rows_[i]);
+    strand::write_checkpoint(dir / "checkpoint.bin", model_name_, *checkpoint_);
+  }
+
+  py::array_t<double> state() const { return vector_array(state_.data); }
+  py::dict fields() const {
+    py::dict out;
+    for (int f = 0; f < state_.field_count(); ++f)
+      out[py::str(state_.layout().fields[static_cast<std::size_t>(f)])] = vector_array(state_.field(f));
+    return out;
+  }
+  py::dict scalars() const {
+    py::dict out;
+    for (int s = 0; s < state_.scalar_count(); ++s)
+      out[py::str(state_.layout().scalars[static_cast<std::size_t>(s)])] = state_.scalar(s);
+    return out;
+  }
+  py::list curves() const { return curves_of((*model_)->geometry(state_)); }
+  py::array_t<double> diagnostics() const {
+    py::array_t<double> out({static_cast<py::ssize_t>(rows_.size()), static_cast<py::ssize_t>(names_.size() + 1)});
+    auto a = out.mutable_unchecked<2>();
+    for (std::size_t i = 0; i < rows_.size(); ++i) {
+      a(i, 0) = rows_t_[i];
+      for (std::size_t j = 0; j < names_.size(); ++j) a(i, j + 1) = rows_[i][j];
+    }
+    return out;
+  }
+  std::vector<std::string> diagnostic_names() const {
+    std::vector<std::string> out{"t"};
+    out.insert(out.end(), names_.begin(), names_.end());
+    return out;
+  }
+  std::string config_text() const {
+    return fmt::format("# resolved configuration of a {} run (defaults filled in)\n", model_name_) +
+           config_.to_toml(&spec_);
+  }
+  const std::string& model() const { return model_name_; }
+  double t() const { return t_; }
+  long steps() const { return steps_; }
+
+ private:
+  strand::PluginLoader loader_;
+  std::string model_name_;
+  strand::PluginInfo info_;
+  std::unique_ptr<strand::LoadedModel> model_;  // the last run's (the geometry of the state)
+  strand::Config config_;                       // validated; time.t_end and output.diagnostics_every of the last run
+  strand::ConfigSpec spec_;
+  std::vector<std::string> names_;
+  strand::State state_;
+  double t_ = 0.0;
+  long steps_ = 0;
+  std::optional<strand::Checkpoint> checkpoint_;
+  std::vector<double> rows_t_;
+  std::vector<std::vector<double>> rows_;
+  bool stopped_ = false;
+  std::string stop_message_;
+  std::atomic<bool> running_ = false;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(strand, m) {
+  m.doc() =
+      "strand: curvature-driven curves and filaments without the stiffness of curvature (Hou, Klapper & Si "
+      "1998), driven from Python. The runs are the kernel's and the plugins' (the runner's), with numpy arrays "
+      "in and out.";
+  m.attr("__version__") = strand::version;
+
+  const py::handle runtime_error(PyExc_RuntimeError), value_error(PyExc_ValueError);
+  exceptions.error = new_exception(m, "Error", runtime_error, "Base of strand's errors.");
+  exceptions.config = new_exception(m, "ConfigError", py::make_tuple(py::handle(exceptions.error), value_error),
+                                    "Bad input: a config key, a formula, a value (the runner's exit code 2).");
+  exceptions.plugin =
+      new_exception(m, "PluginError", py::handle(exceptions.error), "A model plugin could not be loaded (exit 4).");
+  exceptions.blow_up = new_exception(
+      m, "BlowUp", py::handle(exceptions.error),
+      "The run blew up (a numerical failure; exit 3). Attributes: t, steps, state and curves of the last good state.");
+  exceptions.failed = new_exception(m, "RunFailed", py::handle(exceptions.error),
+                                    "The run failed for a reason that is not numerical: an error in a model, a solver "
+                                    "that did not converge (exit 5). Attributes as BlowUp.");
+  // The same mapping and messages as the runner's main().
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const strand::InputError& e) {
+      PyErr_SetString(exceptions.config, e.what());
+    } catch (const strand::PluginError& e) {
+      PyErr_SetString(exceptions.plugin, e.what());
+    } catch (const strand::SolverError& e) {
+      PyErr_SetString(exceptions.failed, e.what());
+    } catch (const std::logic_error& e) {
+      PyErr_SetString(exceptions.failed,
+                      fmt::format("internal error (a bug in a model or the kernel): {}", e.what()).c_str());
+    }
+  });
+
+  m.def(
+      "models", [] { return strand::PluginLoader().available(); },
+      "The names of the model plugins found (STRAND_PLUGIN_PATH, then beside the kernel, then the install prefix).");
+  m.def(
+      "summary", [](const std::string& model) { return strand::PluginLoader().info(model).summary; }, py::arg("model"),
+      "The model's one-line summary.");
+  m.def(
+      "default_config",
+      [](const std::string& model) {
+        return py::module_::import("tomllib").attr("loads")(strand::PluginLoader().info(model).default_toml);
+      },
+      py::arg("model"), "The model's default experiment (what runs without a config) as a dict.");
+
+  py::class_<Curve>(m, "Curve", "One curve of a state: points (N x 3), its intrinsic fields and vectors.")
+      .def_readonly("name", &Curve::name)
+      .def_readonly("closed", &Curve::closed)
+      .def_readonly("points", &Curve::points, "N x 3 (z = 0 for a plane curve)")
+      .def_readonly("fields", &Curve::fields, "name -> N values (kappa, ...)")
+      .def_readonly("vectors", &Curve::vectors, "name -> N x 3 (the frame vectors N1, N2, ...)")
+      .def("__repr__", [](const Curve& c) {
+        return fmt::format("<strand.Curve {} of {} points, fields {}>", c.name, c.points.shape(0),
+                           py::str(py::list(c.fields.attr("keys")())).cast<std::string>());
+      });
+
+  py::class_<PySimulation>(m, "Simulation",
+                           "A run of one model. config: None (the model's default experiment), a TOML file, or a "
+                           "dict of sections (a curve's points may be an M x d array: {'curve': {'points': X}}); "
+                           "set: overrides {'section.key': value}, as the runner's --set.")
+      .def(py::init<std::string, const py::object&, const py::object&>(), py::arg("model"),
+           py::arg("config") = py::none(), py::arg("set") = py::none())
+      .def_static("restart", &PySimulation::restart, py::arg("path"),
+                  "Continues the run saved in a folder (checkpoint(), or the runner's output folder).")
+      .def("run", &PySimulation::run, py::arg("until") = py::none(), py::arg("every") = py::none(),
+           py::arg("callback") = py::none(),
+           "Advances to time `until` (default time.t_end), with a diagnostics row every `every` (default "
+           "output.diagnostics_every), calling callback(t, diagnostics, curves) at each row (curves: strand.Curve "
+           "per filament). Raises BlowUp or RunFailed with the last good state; an exception in the callback or a "
+           "KeyboardInterrupt stops the run after the current step (the state reached is kept: run() continues "
+           "it) and propagates.")
+      .def("checkpoint", &PySimulation::checkpoint, py::arg("path"),
+           "Writes checkpoint.bin, config.toml and diagnostics.csv into the folder `path`.")
+      .def_property_readonly("model", &PySimulation::model)
+      .def_property_readonly("t", &PySimulation::t, "time reached")
+      .def_property_readonly("steps", &PySimulation::steps, "steps taken from t = 0")
+      .def_property_readonly("state", &PySimulation::state,
+                             "the state vector: every field (N values each), then the scalars")
+      .def_property_readonly("fields", &PySimulation::fields, "the state's fields, name -> N values")
+      .def_property_readonly("scalars", &PySimulation::scalars, "the state's scalars, name -> value")
+      .def_property_readonly("curves", &PySimulation::curves, "the state's curves (strand.Curve)")
+      .def_property_readonly("diagnostics", &PySimulation::diagnostics,
+                             "every diagnostics row so far: t, then the columns of diagnostic_names[1:]")
+      .def_property_readonly("diagnostic_names", &PySimulation::diagnostic_names)
+      .def_property_readonly("config", &PySimulation::config_text, "the resolved configuration (TOML, documented)");
+}

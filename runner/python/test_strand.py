@@ -1,0 +1,302 @@
+"""pytest suite of the strand Python module (registered with CTest: ctest -L python).
+
+Environment (set by CTest): PYTHONPATH names the module's folder, STRAND_RUNNER the runner,
+STRAND_SOURCE_DIR the repository, STRAND_FIXTURE_DIR the test plugins of tests/fixtures.
+"""
+import csv
+import os
+import signal
+import subprocess
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import strand
+
+SOURCE = Path(os.environ.get("STRAND_SOURCE_DIR", Path(__file__).resolve().parents[2]))
+RUNNER = os.environ.get("STRAND_RUNNER", str(SOURCE / "build" / "bin" / "runner"))
+FIXTURES = os.environ.get("STRAND_FIXTURE_DIR", str(SOURCE / "build" / "tests" / "fixtures"))
+
+
+def runner(*args):
+    """Runs the runner; returns (exit code, its 'error: ' line without the prefix or '')."""
+    proc = subprocess.run([RUNNER, "-q", *args], capture_output=True, text=True)
+    errors = [line for line in proc.stderr.splitlines() if line.startswith("error: ")]
+    return proc.returncode, errors[-1][len("error: "):] if errors else ""
+
+
+def runner_rows(tmp_path, *args):
+    """diagnostics.csv of a runner run: the header and the rows as floats (parsed exactly)."""
+    code, message = runner("--output", str(tmp_path / "runner"), *args)
+    assert code == 0, message
+    with open(tmp_path / "runner" / "diagnostics.csv") as f:
+        table = list(csv.reader(f))
+    return table[0], np.array([[float(x) for x in row] for row in table[1:]])
+
+
+def sets(*assignments):
+    """--set arguments (numbers) for the runner and the same overrides as a dict for strand."""
+    args = [a for s in assignments for a in ("--set", s)]
+    return args, {k: float(v) for k, v in (s.split("=", 1) for s in assignments)}
+
+
+def test_models_lists_every_plugin_folder(monkeypatch):
+    # Found beside the kernel the module loaded, without STRAND_PLUGIN_PATH.
+    monkeypatch.delenv("STRAND_PLUGIN_PATH", raising=False)
+    folders = {p.name for p in (SOURCE / "plugins").iterdir() if (p / "CMakeLists.txt").exists()}
+    assert folders <= set(strand.models())
+    assert "curvature2d" in folders
+
+
+@pytest.mark.parametrize("model, config, assignments", [
+    ("curvature2d", None, ["time.t_end=0.01"]),
+    ("curvature3d", SOURCE / "share/configs/two_circles.toml", ["time.t_end=0.02", "output.every=0.005"]),
+    ("kirchhoff", SOURCE / "share/configs/rod.toml", ["time.t_end=0.05", "output.every=0.01"]),
+])
+def test_a_run_gives_the_runners_diagnostics_to_the_bit(tmp_path, model, config, assignments):
+    args, overrides = sets(*assignments)
+    header, rows = runner_rows(tmp_path, "--model", model, *(["--config", str(config)] if config else []), *args)
+    sim = strand.Simulation(model, config=config, set=overrides)
+    sim.run()
+    assert sim.diagnostic_names == header
+    assert sim.diagnostics.shape == rows.shape
+    assert np.array_equal(sim.diagnostics, rows)
+
+
+def test_a_run_continued_by_run_calls_and_a_restart_is_the_uninterrupted_run(tmp_path):
+    whole = strand.Simulation("curvature2d", set={"time.t_end": 0.01})
+    whole.run()
+    parts = strand.Simulation("curvature2d", set={"time.t_end": 0.01})
+    parts.run(until=0.003)
+    parts.run(until=0.006)
+    parts.checkpoint(tmp_path / "saved")
+    again = strand.Simulation.restart(tmp_path / "saved")
+    assert again.t == parts.t and np.array_equal(again.state, parts.state)
+    again.run(until=0.01)
+    parts.run(until=0.01)
+    assert np.array_equal(parts.state, whole.state)
+    assert np.array_equal(again.state, whole.state)
+    assert np.array_equal(parts.diagnostics[-1], whole.diagnostics[-1])
+    # The runner continues the saved folder to the same end.
+    code, message = runner("--restart", str(tmp_path / "saved"), "--set", "time.t_end=0.01")
+    assert code == 0, message
+    with open(tmp_path / "saved" / "diagnostics.csv") as f:
+        last = [float(x) for x in list(csv.reader(f))[-1]]
+    assert np.array_equal(last, whole.diagnostics[-1])
+
+
+def test_a_config_dict_is_the_same_run_as_its_toml():
+    config = strand.default_config("curvature2d")
+    config["time"]["t_end"] = 0.004
+    from_dict = strand.Simulation("curvature2d", config=config)
+    from_file = strand.Simulation("curvature2d", set={"time.t_end": 0.004})
+    from_dict.run()
+    from_file.run()
+    assert np.array_equal(from_dict.diagnostics, from_file.diagnostics)
+
+
+def test_the_callback_gets_t_the_diagnostics_and_the_curves():
+    seen = []
+    sim = strand.Simulation("curvature3d", config=SOURCE / "share/configs/two_circles.toml")
+    sim.run(until=0.01, every=0.0025, callback=lambda t, d, curves: seen.append((t, d, curves)))
+    assert [t for t, _, _ in seen] == pytest.approx([0, 0.0025, 0.005, 0.0075, 0.01], abs=1e-12)
+    t, d, curves = seen[-1]
+    assert list(d) == sim.diagnostic_names[1:]
+    assert [float(d[k]) for k in d] == list(sim.diagnostics[-1, 1:])
+    assert [c.name for c in curves] == ["filament_1", "filament_2"]
+    for c, r0 in zip(curves, (1.0, 0.5)):
+        assert c.points.shape == (64, 3)
+        assert "kappa1" in c.fields and c.fields["kappa1"].shape == (64,)
+        # A circle shrinking by curvature: r^2 = r0^2 - 2t about its fixed centre.
+        centre = c.points.mean(axis=0)
+        assert np.linalg.norm(c.points - centre, axis=1) == pytest.approx(np.sqrt(r0**2 - 2 * t), rel=1e-8)
+
+
+def test_an_exception_in_the_callback_stops_the_run_which_continues_afterwards():
+    def stop(t, d, curves):
+        if t > 0.002:
+            raise StopIteration("enough")
+
+    sim = strand.Simulation("curvature2d", set={"time.t_end": 0.006})
+    with pytest.raises(StopIteration, match="enough"):
+        sim.run(every=0.001, callback=stop)
+    assert 0.002 < sim.t < 0.006
+    sim.run()
+    whole = strand.Simulation("curvature2d", set={"time.t_end": 0.006})
+    whole.run()
+    assert np.array_equal(sim.state, whole.state)
+
+
+def test_keyboard_interrupt_stops_the_run_cleanly_and_it_continues():
+    sim = strand.Simulation("kirchhoff", config=SOURCE / "share/configs/rod.toml")  # Fig. 15: 3 s
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        sim.run()
+    timer.join()
+    assert 0 < sim.t < 12.0 and np.isfinite(sim.state).all()
+    stopped_at = sim.t
+    sim.run(until=stopped_at + 0.01)
+    assert sim.t == pytest.approx(stopped_at + 0.01, abs=2e-3)
+
+
+def test_bad_input_is_a_config_error_with_the_runners_message(tmp_path):
+    bad = SOURCE / "tests/bad_inputs/typo_key.toml"
+    code, message = runner("--model", "curvature2d", "--config", str(bad))
+    assert code == 2
+    with pytest.raises(strand.ConfigError) as e:
+        strand.Simulation("curvature2d", config=bad)
+    assert str(e.value) == message
+    code, message = runner("--model", "curvature2d", "--set", "time.dt=-1")
+    with pytest.raises(strand.ConfigError) as e:
+        strand.Simulation("curvature2d", set={"time.dt": -1})
+    assert str(e.value) == message
+    # A dict names itself, without lines.
+    with pytest.raises(strand.ConfigError, match=r"^config dict: time.dt = -1.0: value must be > 0$"):
+        config = strand.default_config("curvature2d")
+        config["time"]["dt"] = -1.0
+        strand.Simulation("curvature2d", config=config)
+    assert issubclass(strand.ConfigError, ValueError) and issubclass(strand.ConfigError, strand.Error)
+
+
+def test_an_unknown_model_is_a_plugin_error_with_the_runners_message():
+    code, message = runner("--model", "no_such_model")
+    assert code == 4
+    with pytest.raises(strand.PluginError) as e:
+        strand.Simulation("no_such_model")
+    # The same line but for the folders searched, which start from the program's own folder.
+    def without_folders(m):
+        return m.split(" not in ")[0], m.split(";")[-1]
+
+    assert without_folders(str(e.value)) == without_folders(message)
+
+
+def test_a_blow_up_raises_blowup_with_the_last_good_state(tmp_path):
+    bad = SOURCE / "tests/bad_inputs/blows_up.toml"
+    code, message = runner("--model", "curvature2d", "--config", str(bad), "--output", str(tmp_path / "r"))
+    assert code == 3
+    sim = strand.Simulation("curvature2d", config=bad)
+    with pytest.raises(strand.BlowUp) as e:
+        sim.run()
+    assert str(e.value) == message
+    assert e.value.t == sim.t == 0.0 and e.value.steps == 0
+    initial = strand.Simulation("curvature2d", config=bad)
+    assert np.array_equal(e.value.state, initial.state)
+    assert e.value.curves[0].points.shape == (64, 3)
+    with pytest.raises(strand.Error, match="the run stopped"):
+        sim.run()
+
+
+def test_a_model_error_mid_run_raises_runfailed(monkeypatch, tmp_path):
+    monkeypatch.setenv("STRAND_PLUGIN_PATH", FIXTURES)
+    code, message = runner("--model", "throws_midrun", "--output", str(tmp_path / "r"))
+    assert code == 5
+    sim = strand.Simulation("throws_midrun")
+    with pytest.raises(strand.RunFailed) as e:
+        sim.run()
+    assert str(e.value) == message and e.value.t == sim.t
+
+
+def circle_config(points=None, n=64):
+    curve = {"points": points} if points is not None else {"x": "cos(a)", "y": "sin(a)"}
+    return {"grid": {"N": n, "period": 2 * np.pi}, "time": {"dt": 1e-4, "t_end": 0.01},
+            "output": {"every": 0.005}, "curve": curve}
+
+
+def close(a, b, tolerance):
+    """Largest difference relative to the largest magnitude."""
+    return np.abs(np.asarray(a) - np.asarray(b)).max() <= tolerance * np.abs(np.asarray(b)).max()
+
+
+def test_a_numpy_circle_is_the_formula_circle():
+    # The exact circle: kappa = 1, L = 2 pi, points on it at equal arclength. The formula's
+    # curvature carries ~2e-11 of round-off (its fine-grid second derivative), the points ~1e-13.
+    a = 2 * np.pi * np.arange(64) / 64
+    circle = np.column_stack([np.cos(a), np.sin(a)])
+    from_points = strand.Simulation("curvature2d", config=circle_config(circle))
+    from_formula = strand.Simulation("curvature2d", config=circle_config())
+    assert np.abs(from_points.fields["kappa"] - 1).max() < 1e-12
+    assert np.abs(from_formula.fields["kappa"] - 1).max() < 1e-10
+    assert from_points.scalars["L"] == pytest.approx(2 * np.pi, abs=1e-13)
+    assert close(from_points.state, from_formula.state, 1e-10)
+    exact = np.column_stack([np.cos(a), np.sin(a), np.zeros(64)])
+    assert np.abs(from_points.curves[0].points - exact).max() < 1e-13
+    assert np.abs(from_formula.curves[0].points - exact).max() < 1e-10
+    from_points.run()
+    from_formula.run()
+    assert close(from_points.diagnostics, from_formula.diagnostics, 1e-10)
+    length = from_points.diagnostics[:, from_points.diagnostic_names.index("L")]
+    assert length == pytest.approx(2 * np.pi * np.sqrt(1 - 2 * from_points.diagnostics[:, 0]), rel=1e-10)
+
+
+@pytest.mark.parametrize("model, dimension", [("curvature2d", 2), ("curvature3d", 3)])
+def test_points_of_a_curve_in_any_parametrisation_are_reparametrised_like_its_formula(model, dimension):
+    # Points equally spaced in a but not in arclength; interpolated spectrally they are the
+    # curve, and reparametrised they give the formula's state to the formula's own round-off.
+    x, y, z = "2*cos(a) + 0.3*cos(3*a)", "sin(a) + 0.2*sin(2*a)", "0.4*sin(a)"
+    a = 2 * np.pi * np.arange(256) / 256
+    points = np.column_stack([2 * np.cos(a) + 0.3 * np.cos(3 * a), np.sin(a) + 0.2 * np.sin(2 * a),
+                              0.4 * np.sin(a)])[:, :dimension]
+    formula = dict(zip("xyz"[:dimension], (x, y, z)))
+    config = circle_config(n=128)
+    config["curve"] = formula
+    from_formula = strand.Simulation(model, config=config)
+    config["curve"] = {"points": points}
+    from_points = strand.Simulation(model, config=config)
+    assert close(from_points.state, from_formula.state, 1e-10)
+    assert close(from_points.curves[0].points, from_formula.curves[0].points, 1e-10)
+
+
+def test_bad_points_are_config_errors():
+    with pytest.raises(strand.ConfigError, match=r"config dict: curve.points = \[1.0, 1.0, 1.0, \.\.\. \(15 values\)\]: "
+                                                  r"15 values are not a whole number of 2-D points"):
+        strand.Simulation("curvature2d", config=circle_config(np.ones(15)))
+    with pytest.raises(strand.ConfigError, match=r"7 points: the number of points must be even"):
+        strand.Simulation("curvature2d", config=circle_config(np.ones((7, 2))))
+    both = circle_config(np.ones((8, 2)))
+    both["curve"]["x"] = "cos(a)"
+    with pytest.raises(strand.ConfigError, match="curve.x and curve.points both given"):
+        strand.Simulation("curvature2d", config=both)
+
+
+def test_two_simulations_in_two_threads_give_the_serial_results():
+    def make():
+        return strand.Simulation("kirchhoff", config=SOURCE / "share/configs/rod.toml", set={"time.t_end": 0.1})
+
+    serial = make()
+    serial.run()
+    sims = [make(), make()]
+    threads = [threading.Thread(target=s.run) for s in sims]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for s in sims:
+        assert np.array_equal(s.diagnostics, serial.diagnostics)
+
+
+def test_the_gil_is_released_while_the_kernel_steps():
+    # While a run (about half a second: Fig. 15 to t = 2) goes on in a thread, this thread keeps running Python:
+    # the longest pause between its iterations stays far below the run's length.
+    sim = strand.Simulation("kirchhoff", config=SOURCE / "share/configs/rod.toml", set={"time.t_end": 2.0})
+    span = {}
+
+    def work():
+        span["start"] = time.perf_counter()
+        sim.run()
+        span["end"] = time.perf_counter()
+
+    thread = threading.Thread(target=work)
+    stamps = []
+    thread.start()
+    while thread.is_alive():
+        stamps.append(time.perf_counter())
+    thread.join()
+    inside = np.array([s for s in stamps if span["start"] < s < span["end"]])
+    length = span["end"] - span["start"]
+    assert length > 0.1
+    gaps = np.diff(np.concatenate([[span["start"]], inside, [span["end"]]]))
+    assert gaps.max() < 0.5 * length

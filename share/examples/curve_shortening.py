@@ -1,0 +1,44 @@
+"""Curve shortening of a plane curve, driven from Python and plotted (in a notebook: inline).
+
+An ellipse-like curve given as numpy points (equally spaced in its parameter, not in
+arclength: the kernel interpolates and reparametrises them) shrinks by X_t = kappa n. The
+callback collects the curves; the diagnostics give L(t) and the area, which for any closed
+curve falls at exactly dA/dt = -2 pi (the turning number times 2 pi): the figure shows both.
+
+    PYTHONPATH=build/python /usr/bin/python3 share/examples/curve_shortening.py --output runs/examples
+"""
+import matplotlib.pyplot as plt
+import numpy as np
+
+import strand
+from example_common import output_dir
+
+out = output_dir(__doc__)
+a = 2 * np.pi * np.arange(128) / 128
+points = np.column_stack([2 * np.cos(a) + 0.3 * np.cos(3 * a), np.sin(a) + 0.2 * np.sin(2 * a)])
+sim = strand.Simulation("curvature2d", config={
+    "grid": {"N": 128, "period": 2 * np.pi},
+    "time": {"dt": 2e-4, "t_end": 0.5, "scheme": "sbdf4"},
+    "output": {"every": 0.05},
+    "curve": {"points": points},
+})
+shapes = []
+sim.run(every=0.05, callback=lambda t, d, curves: shapes.append((t, curves[0].points)))
+
+names = sim.diagnostic_names
+t, length, area = (sim.diagnostics[:, names.index(k)] for k in ("t", "L", "area"))
+rate = np.polyfit(t, area, 1)[0]
+fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
+for ti, p in shapes:
+    ax.plot(*np.vstack([p, p[:1]])[:, :2].T, color=plt.cm.viridis(ti / t[-1]), lw=1)
+ax.plot(*np.vstack([points, points[:1]]).T, "k.", ms=2, label="the numpy points")
+ax.set_aspect("equal")
+ax.set_title("X_t = kappa n, every 0.05")
+ax.legend(loc="lower right")
+bx.plot(t, length, label="L")
+bx.plot(t, area, label=f"area (slope {rate:.6f}; exact -2 pi = {-2 * np.pi:.6f})")
+bx.set_xlabel("t")
+bx.legend()
+fig.tight_layout()
+fig.savefig(out / "curve_shortening.png", dpi=120)
+print(f"area rate {rate:.8f} (exact {-2 * np.pi:.8f}); figure {out / 'curve_shortening.png'}")
