@@ -25,6 +25,11 @@ if(STRAND_BUILD_TESTS)
   set_tests_properties("python: the pytest suite of the strand module (runner/python/test_strand.py)" PROPERTIES
     LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;STRAND_RUNNER=$<TARGET_FILE:runner>;STRAND_SOURCE_DIR=${CMAKE_SOURCE_DIR};STRAND_FIXTURE_DIR=${CMAKE_BINARY_DIR}/tests/fixtures")
+  add_test(NAME "python: the installed module imports from the prefix and runs the installed plugins"
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/check_install.sh" "${CMAKE_BINARY_DIR}" "${STRAND_PYTHON_INSTALL_DIR}"
+                   "${Python_EXECUTABLE}")
+  set_tests_properties("python: the installed module imports from the prefix and runs the installed plugins" PROPERTIES
+    LABELS "python;install")
   # The examples, each writing its figures into the build tree.
   foreach(example curve_shortening parameter_scan twisted_ring)
     add_test(NAME "python: share/examples/${example}.py runs and writes its figure"

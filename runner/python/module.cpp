@@ -450,7 +450,7 @@ PYBIND11_MODULE(strand, m) {
                   "Continues the run saved in a folder (checkpoint(), or the runner's output folder).")
       .def("run", &PySimulation::run, py::arg("until") = py::none(), py::arg("every") = py::none(),
            py::arg("callback") = py::none(),
-           "Advances to time `until` (default time.t_end), with a diagnostics row every `every` (default "
+           "Advances to time `until` (default time.t_end; the first step at or after it), with a diagnostics row every `every` (default "
            "output.diagnostics_every), calling callback(t, diagnostics, curves) at each row (curves: strand.Curve "
            "per filament). Raises BlowUp or RunFailed with the last good state; an exception in the callback or a "
            "KeyboardInterrupt stops the run after the current step (the state reached is kept: run() continues "

@@ -1,9 +1,10 @@
 """Curve shortening of a plane curve, driven from Python and plotted (in a notebook: inline).
 
-An ellipse-like curve given as numpy points (equally spaced in its parameter, not in
-arclength: the kernel interpolates and reparametrises them) shrinks by X_t = kappa n. The
-callback collects the curves; the diagnostics give L(t) and the area, which for any closed
-curve falls at exactly dA/dt = -2 pi (the turning number times 2 pi): the figure shows both.
+A three-lobed curve r = 1 + 0.25 cos 3 theta, given as numpy points equally spaced in theta
+(not in arclength: the kernel interpolates and reparametrises them), shrinks by
+X_t = kappa n: it rounds and vanishes at t = A0 / (2 pi) = 0.516 (Gage-Hamilton-Grayson). The
+callback collects the curves; the diagnostics give L(t) and the area, which for any simple
+closed curve falls at exactly dA/dt = -2 pi: the figure shows both, the script prints the rate.
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/curve_shortening.py --output runs/examples
 """
@@ -15,10 +16,11 @@ from example_common import output_dir
 
 out = output_dir(__doc__)
 a = 2 * np.pi * np.arange(128) / 128
-points = np.column_stack([2 * np.cos(a) + 0.3 * np.cos(3 * a), np.sin(a) + 0.2 * np.sin(2 * a)])
+r = 1 + 0.25 * np.cos(3 * a)
+points = np.column_stack([r * np.cos(a), r * np.sin(a)])
 sim = strand.Simulation("curvature2d", config={
     "grid": {"N": 128, "period": 2 * np.pi},
-    "time": {"dt": 2e-4, "t_end": 0.5, "scheme": "sbdf4"},
+    "time": {"dt": 2e-4, "t_end": 0.45, "scheme": "sbdf4"},
     "output": {"every": 0.05},
     "curve": {"points": points},
 })

@@ -15,8 +15,7 @@ from example_common import output_dir
 
 out = output_dir(__doc__)
 t_end = 0.25
-exact = 2 * np.pi * np.sqrt(1 - 2 * t_end)
-steps = 0.01 / 2.0 ** np.arange(5)
+steps = 0.005 / 2.0 ** np.arange(5)  # each divides t_end
 fig, ax = plt.subplots(figsize=(6, 4.5))
 for scheme in ("sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnab2"):
     errors = []
@@ -25,10 +24,13 @@ for scheme in ("sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnab2"):
             "grid": {"N": 32, "period": 2 * np.pi},
             "time": {"dt": dt, "t_end": t_end, "scheme": scheme},
             "output": {"every": t_end},
+            # kappa L = 2 pi holds only to the scheme's error here: the closure gap is that error.
+            "run": {"closure_limit": 0.1},
             "curve": {"x": "cos(a)", "y": "sin(a)"},
         })
         sim.run()
-        errors.append(abs(sim.diagnostics[-1, sim.diagnostic_names.index("L")] - exact))
+        t, length = sim.diagnostics[-1, 0], sim.diagnostics[-1, sim.diagnostic_names.index("L")]
+        errors.append(abs(length - 2 * np.pi * np.sqrt(1 - 2 * t)))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     print(f"{scheme:6s} error at dt = {steps[-1]:.3g}: {errors[-1]:.3g}; observed orders "
           + " ".join(f"{p:.2f}" for p in orders))

@@ -4,8 +4,9 @@ callback's data, by the intrinsic and the independent Cartesian formulation.
 A ring (Gamma = 1) with total twist 2, above Michell's threshold sqrt(3)/Gamma = 1.73, and a
 1e-4 out-of-plane perturbation: the bending energy's departure from the ring's pi/Gamma grows
 as exp(s t). The callback records the departure and the largest height |z| of the centreline;
-a least-squares line through log(departure) over 1 <= t <= 3 gives s, for both formulations
-(which share no code beyond the kernel); the height grows at s/2 (the energy is quadratic in it).
+a least-squares line through log(departure) over 2.5 <= t <= 5 gives s, for both formulations
+(which share no code beyond the kernel); the height grows at about s/2 (the energy is
+quadratic in it).
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/twisted_ring.py --output runs/examples
 """
@@ -18,14 +19,14 @@ from example_common import output_dir
 out = output_dir(__doc__)
 ring = {
     "grid": {"N": 32, "period": 2 * np.pi},
-    "time": {"dt": 5e-4, "t_end": 3.0, "scheme": "sbdf2"},
-    "output": {"every": 3.0},
+    "time": {"dt": 5e-4, "t_end": 5.0, "scheme": "sbdf2"},
+    "output": {"every": 5.0},
     "model": {"gamma": 1.0, "omega": "1", "link": 2.0},
     "curve": {"x": "cos(a) + 1e-4*cos(2*a)", "y": "sin(a)", "z": "1e-4*sin(2*a)"},
 }
-formulations = {"intrinsic": {}, "cartesian-rk4": {"model.formulation": "cartesian-rk4", "time.scheme": "rk4"}}
+formulations = {"intrinsic": ({}, "-"), "cartesian-rk4": ({"model.formulation": "cartesian-rk4", "time.scheme": "rk4"}, ":")}
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.5))
-for name, overrides in formulations.items():
+for name, (overrides, style) in formulations.items():
     t, departure, height = [], [], []
 
     def record(ti, d, curves):
@@ -36,15 +37,15 @@ for name, overrides in formulations.items():
     sim = strand.Simulation("kirchhoff", config=ring, set=overrides)
     sim.run(every=0.05, callback=record)
     t, departure, height = map(np.array, (t, departure, height))
-    window = (t >= 1.0) & (t <= 3.0)
+    window = t >= 2.5
     rate, offset = np.polyfit(t[window], np.log(departure[window]), 1)
     height_rate = np.polyfit(t[window], np.log(height[window]), 1)[0]
-    print(f"{name:14s} growth rate of the bending departure {rate:.4f}, of the height {height_rate:.4f}")
-    ax.semilogy(t, departure, label=f"{name}: fitted rate {rate:.4f}")
+    print(f"{name:14s} growth rate of the bending departure {rate:.6f}, of the height {height_rate:.6f}")
+    ax.semilogy(t, departure, style, lw=2, label=f"{name}: fitted rate {rate:.4f}")
     ax.semilogy(t[window], np.exp(offset + rate * t[window]), "k--", lw=0.8)
-    bx.semilogy(t, height, label=f"{name}: rate {height_rate:.4f}")
+    bx.semilogy(t, height, style, lw=2, label=f"{name}: rate {height_rate:.4f}")
 ax.set_xlabel("t")
-ax.set_title("|bending energy - pi/Gamma| (fit over 1 <= t <= 3 dashed)")
+ax.set_title("|bending energy - pi/Gamma| (fit over t >= 2.5 dashed)")
 ax.legend()
 bx.set_xlabel("t")
 bx.set_title("largest |z| of the centreline")
