@@ -61,20 +61,22 @@ TEST_SUITE("curve") {
   }
 
   TEST_CASE("points of a curve, interpolated, reparametrise to the formula's curve with spectral convergence") {
-    // Samples X(j P / M), equally spaced in a (far from equal arclength), closed and x-periodic. The trigonometric
-    // interpolant of an analytic curve converges geometrically in M: the equal-arclength curve, its length and the
-    // curvature from its derivatives approach the formula's, to round-off at M = 256.
+    // Samples X(j P / M), equally spaced in a (far from equal arclength), closed and x-periodic.
+    // The trigonometric interpolant of an analytic curve converges geometrically in M: the
+    // equal-arclength points and the length approach the formula's, to round-off at M = 256.
+    // The curvature is checked against the closed form of the ellipse (the formula's own
+    // curvature carries ~1e-10 of round-off from its fine-grid second derivative, the
+    // band-limited points' ~5e-12).
     for (const bool periodic : {false, true}) {
       CAPTURE(periodic);
       const Eigen::Vector2d shift = periodic ? Eigen::Vector2d(1.0, 0.0) : Eigen::Vector2d::Zero();
-      // An ellipse about its focus, r = 1 / (1 + 0.6 cos theta), theta = 2 pi a: Fourier
-      // coefficients ~ (1/3)^k.
+      // An ellipse about its focus, r = 1 / (1 + 0.6 cos theta), theta = 2 pi a (semi-axes
+      // A = 1/0.64, B = 1/0.8, centre (-0.6 A, 0)): Fourier coefficients ~ (1/3)^k.
       const CurveFormula f =
           periodic ? formula("a + 0.1*sin(2*pi*a)/(1 + 0.6*cos(2*pi*a))", "0.2*cos(2*pi*a)/(1 + 0.6*cos(2*pi*a))", 1.0,
                              shift)
                    : formula("cos(2*pi*a)/(1 + 0.6*cos(2*pi*a))", "sin(2*pi*a)/(1 + 0.6*cos(2*pi*a))", 1.0);
       const auto exact = equal_arclength(f, 128);
-      const Eigen::ArrayXd kappa = plane::intrinsic(exact).kappa;
       std::vector<double> errors;
       for (const int m : {16, 32, 64, 256}) {
         Eigen::MatrixXd points(2, m);
@@ -87,13 +89,24 @@ TEST_SUITE("curve") {
         CHECK((sampled(3.0 / m) - points.col(3)).norm() < 1e-14);  // through every point
         const auto c = equal_arclength(sampled, 128);
         const double error =
-            std::max({(c.points - exact.points).cwiseAbs().maxCoeff(), std::abs(c.length - exact.length),
-                      (plane::intrinsic(c).kappa - kappa).abs().maxCoeff() / kappa.abs().maxCoeff()});
+            std::max((c.points - exact.points).cwiseAbs().maxCoeff(), std::abs(c.length - exact.length));
         MESSAGE("M = " << m << ": largest difference from the formula's curve " << error);
         errors.push_back(error);
+        if (!periodic && m == 256) {
+          // kappa = (X^2 / A^4 + y^2 / B^4)^(-3/2) / (A^2 B^2), X from the centre.
+          const double a2 = 1 / (0.64 * 0.64), b2 = 1 / 0.64;
+          const Eigen::ArrayXd x = c.points.row(0).transpose().array() + 0.6 * std::sqrt(a2);
+          const Eigen::ArrayXd y = c.points.row(1).transpose().array();
+          const Eigen::ArrayXd kappa = (x * x / (a2 * a2) + y * y / (b2 * b2)).pow(-1.5) / (a2 * b2);
+          // Round-off amplified by the second derivative up to the band: (M/2)^2 eps ~ 4e-12.
+          CHECK((plane::intrinsic(c).kappa - kappa).abs().maxCoeff() < 1e-11);
+          MESSAGE("curvature: from the points " << (plane::intrinsic(c).kappa - kappa).abs().maxCoeff()
+                                                << ", from the formula "
+                                                << (plane::intrinsic(exact).kappa - kappa).abs().maxCoeff());
+        }
       }
       for (std::size_t i = 1; i + 1 < errors.size(); ++i) CHECK(errors[i] < 0.1 * errors[i - 1]);
-      CHECK(errors.back() < 1e-12);
+      CHECK(errors.back() < 1e-13);
     }
   }
 

@@ -316,6 +316,11 @@ class PySimulation {
     if (!checkpoint_)
       throw strand::InputError(
           "checkpoint: nothing to save before the first run() (a new Simulation with this config starts there)");
+    if (stopped_) {
+      // The scheme's history has moved past the last good state: there is no checkpoint of it.
+      PyErr_SetString(exceptions.error, fmt::format("checkpoint: the run stopped: {}", stop_message_).c_str());
+      throw py::error_already_set();
+    }
     const std::filesystem::path dir = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
     strand::OutputFolder folder(dir);
     folder.write_config(config_text());
@@ -450,7 +455,8 @@ PYBIND11_MODULE(strand, m) {
                   "Continues the run saved in a folder (checkpoint(), or the runner's output folder).")
       .def("run", &PySimulation::run, py::arg("until") = py::none(), py::arg("every") = py::none(),
            py::arg("callback") = py::none(),
-           "Advances to time `until` (default time.t_end; the first step at or after it), with a diagnostics row every `every` (default "
+           "Advances to time `until` (default time.t_end; the first step at or after it), with a diagnostics row every "
+           "`every` (default "
            "output.diagnostics_every), calling callback(t, diagnostics, curves) at each row (curves: strand.Curve "
            "per filament). Raises BlowUp or RunFailed with the last good state; an exception in the callback or a "
            "KeyboardInterrupt stops the run after the current step (the state reached is kept: run() continues "

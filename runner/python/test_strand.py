@@ -188,6 +188,8 @@ def test_a_blow_up_raises_blowup_with_the_last_good_state(tmp_path):
     assert e.value.curves[0].points.shape == (64, 3)
     with pytest.raises(strand.Error, match="the run stopped"):
         sim.run()
+    with pytest.raises(strand.Error, match="checkpoint: the run stopped"):
+        sim.checkpoint(tmp_path / "saved")
 
 
 def test_a_model_error_mid_run_raises_runfailed(monkeypatch, tmp_path):
