@@ -173,6 +173,20 @@ TEST_SUITE("config") {
           "(pi available))");
   }
 
+  TEST_CASE("a [[filament]] table gives its curve by formulas or by points, not both") {
+    Config points = Config::from_string(
+        "[[filament]]\nx = \"cos(a)\"\ny = \"sin(a)\"\nz = \"0\"\n[[filament]]\n"
+        "points = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0]\n",
+        "p.toml");
+    CHECK(error_of(points, filament_spec()) == "(no error)");
+    Config both = Config::from_string(
+        "[[filament]]\nx = \"cos(a)\"\ny = \"sin(a)\"\nz = \"0\"\n[[filament]]\nz = \"0\"\n"
+        "points = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0]\n",
+        "b.toml");
+    CHECK(error_of(both, filament_spec()) ==
+          "b.toml:6: filament[2].z and filament[2].points both given; give the curve's formulas or its points");
+  }
+
   TEST_CASE("the number of tables is checked against the declared bounds") {
     ConfigSpec two = filament_spec();
     two.add_table_array("filament", "one vortex filament per table").exactly(2);

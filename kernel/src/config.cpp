@@ -759,8 +759,9 @@ void require_curves(const Config& config, int dimension) {
     if (config.has(table + ".points")) keys.push_back(table + ".points");
     return keys;
   };
-  // One curve's table: every formula, or the points.
-  auto complete = [&](const std::string& table, const std::string& where_missing) {
+  // One curve's table: every formula, or the points (a missing formula of a [[filament]] table
+  // is located at the table's header, one of [curve] at the file).
+  auto complete = [&](const std::string& table, bool element) {
     const std::vector<std::string> keys = given(table);
     if (config.has(table + ".points")) {
       if (keys.size() > 1)
@@ -769,25 +770,23 @@ void require_curves(const Config& config, int dimension) {
       return;
     }
     for (int d = 0; d < dims; ++d)
-      if (!config.has(fmt::format("{}.{}", table, axes[d])))
-        throw InputError(fmt::format("{}: missing required key '{}' ({})", where_missing,
-                                     Config::shown(fmt::format("{}.{}", table, axes[d])), curve_doc(axes[d])));
+      if (const std::string key = fmt::format("{}.{}", table, axes[d]); !config.has(key))
+        throw InputError(fmt::format("{}: missing required key '{}' ({})",
+                                     element ? config.where(key) : config.source(), Config::shown(key),
+                                     curve_doc(axes[d])));
   };
   const std::size_t tables = config.count("filament");
   if (tables > 0) {
     if (const auto keys = given("curve"); !keys.empty())
       throw InputError(fmt::format("{}: [curve] and [[filament]] both given; use one form", config.where(keys[0])));
-    for (std::size_t i = 1; i <= tables; ++i) {
-      const std::string table = fmt::format("filament.{}", i);
-      complete(table, config.where(table + ".x"));
-    }
+    for (std::size_t i = 1; i <= tables; ++i) complete(fmt::format("filament.{}", i), true);
     return;
   }
   if (given("curve").empty() && !config.written("curve"))
     throw InputError(
         fmt::format("{}: give the initial curve as [curve] ({} or points) or as one or more [[filament]] tables",
                     config.source(), dims == 3 ? "x, y, z" : "x, y"));
-  complete("curve", config.source());
+  complete("curve", false);
 }
 
 }  // namespace strand
