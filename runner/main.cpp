@@ -139,14 +139,16 @@ int run(Options opt) {
   folder.set_diagnostic_names(sim.diagnostic_names());
   if (checkpoint) folder.resume(checkpoint->t);
   if (!opt.quiet)
-    spdlog::info("{}: N = {}, dt = {:g}, t_end = {:g}, scheme {}; writing {}", opt.model, rs.n, rs.dt, rs.t_end,
-                 rs.scheme, out_dir.string());
+    spdlog::info(
+        "{}: N = {}, dt = {:g}{}, t_end = {:g}, scheme {}; writing {}", opt.model, rs.n, rs.dt,
+        rs.adaptive ? fmt::format(" (adaptive, rtol = {:g}, atol = {:g})", rs.limits.rtol, rs.limits.atol) : "",
+        rs.t_end, rs.scheme, out_dir.string());
 
-  Progress progress(rs.t_end, rs.dt, opt.quiet);
+  Progress progress(rs.t_end, opt.quiet);
   strand::Observer obs;
   obs.diagnostics = [&](double t, const strand::State&, const std::vector<double>& d) { folder.add_diagnostics(t, d); };
   obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
-  obs.progress = [&](double t, long step, long total) { progress.update(t, step, total); };
+  obs.progress = [&](double t, long step, long total, double dt) { progress.update(t, step, total, dt); };
   obs.stop_requested = [] { return stop_signal != 0; };
   obs.checkpoint = [&](const strand::Checkpoint& c) { write_checkpoint(out_dir / "checkpoint.bin", opt.model, c); };
   std::signal(SIGINT, request_stop);
@@ -159,15 +161,16 @@ int run(Options opt) {
     drift += fmt::format("{}{}: {:.6g}", drift.empty() ? "" : ", ", json_string(name), value);
   folder.write_run_json(fmt::format(
       "{{\n  \"strand_version\": {},\n  \"model\": {},\n  \"config\": {},\n  \"status\": {},\n  \"message\": {},\n"
-      "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"N\": {},\n  \"dt\": {:.17g},\n  \"scheme\": {},\n"
+      "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"rejected_steps\": {},\n  \"rhs_evaluations\": {},\n"
+      "  \"N\": {},\n  \"dt\": {:.17g},\n  \"adaptive\": {},\n  \"scheme\": {},\n"
       "  \"invariant_drift\": {{{}}},\n  \"wall_seconds\": {:.6f}\n}}\n",
       json_string(strand::version), json_string(opt.model), json_string(opt.config.empty() ? "(default)" : opt.config),
       json_string(result.blew_up       ? "blew_up"
                   : result.failed      ? "failed"
                   : result.interrupted ? "interrupted"
                                        : "completed"),
-      json_string(result.message), result.t, result.steps, rs.n, rs.dt, json_string(rs.scheme), drift,
-      result.wall_seconds));
+      json_string(result.message), result.t, result.steps, result.rejected_steps, result.rhs_evaluations, rs.n, rs.dt,
+      rs.adaptive, json_string(rs.scheme), drift, result.wall_seconds));
   if (result.interrupted) {
     std::cerr << "error: " << result.message << "; the output holds the state reached\n";
     return interrupted;
@@ -181,8 +184,8 @@ int run(Options opt) {
     return failed;
   }
   if (!opt.quiet)
-    spdlog::info("done: t = {:g} in {} steps, {:.3f} s; output in {}", result.t, result.steps, result.wall_seconds,
-                 out_dir.string());
+    spdlog::info("done: t = {:g} in {} steps ({} rejected, {} right-hand sides), {:.3f} s; output in {}", result.t,
+                 result.steps, result.rejected_steps, result.rhs_evaluations, result.wall_seconds, out_dir.string());
   return ok;
 }
 

@@ -191,6 +191,38 @@ TEST_SUITE("runner") {
 }
 
 TEST_SUITE("runner") {
+  TEST_CASE("an adaptive run restarted from its checkpoint ends identical to the bit to one never stopped") {
+    const fs::path whole = fs::temp_directory_path() / "strand-e2e-adaptive-whole",
+                   parts = fs::temp_directory_path() / "strand-e2e-adaptive-parts";
+    for (const auto& out : {whole, parts}) fs::remove_all(out);
+    // The checkpoint must carry the controller's proposal and memory and the step counts.
+    const std::string adaptive =
+        "-m curvature2d --set 'time.scheme=\"ark324\"' --set time.adaptive=true "
+        "--set time.rtol=1e-7 --set time.dt=1e-5 ";
+    REQUIRE(run(adaptive + "--set time.t_end=0.08 -o " + whole.string()) == 0);
+    REQUIRE(run(adaptive + "--set time.t_end=0.04 -o " + parts.string()) == 0);
+    REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.08") == 0);
+    check_identical(whole, parts, "snap_000016.csv");
+    // The counts of the continued run are those of the run never stopped.
+    auto line_of = [](const std::string& json, const std::string& key) {
+      const auto at = json.find("\"" + key + "\"");
+      return at == std::string::npos ? std::string() : json.substr(at, json.find('\n', at) - at);
+    };
+    for (const char* key : {"steps", "rejected_steps", "rhs_evaluations"}) {
+      CAPTURE(key);
+      CHECK(!line_of(read(whole / "run.json"), key).empty());
+      CHECK(line_of(read(whole / "run.json"), key) == line_of(read(parts / "run.json"), key));
+    }
+    // Rows land on their times exactly, and the dt column holds the steps taken.
+    const auto diag = lines(whole / "diagnostics.csv");
+    REQUIRE(diag.size() > 3);
+    CHECK(diag[0].substr(diag[0].rfind(',')) == ",dt");
+    CHECK(std::stod(split(diag[2], ',')[0]) == 0.005);    // output.every = 0.005
+    CHECK(std::stod(split(diag[2], ',').back()) > 1e-5);  // grown from the first step
+  }
+}
+
+TEST_SUITE("runner") {
   TEST_CASE(
       "a two-filament curvature3d run restarted from its checkpoint ends identical to the bit to one never stopped") {
     const fs::path tmp = fs::temp_directory_path();

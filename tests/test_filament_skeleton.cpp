@@ -106,7 +106,7 @@ TEST_SUITE("filament") {
     strand::Config c = strand::Config::from_string(config, "skeleton.toml");
     strand::validated_spec(model, c);
     strand::Simulation sim(model, c);
-    CHECK(sim.diagnostic_names() == std::vector<std::string>{"L_1", "closure_1", "L_2", "closure_2"});
+    CHECK(sim.diagnostic_names() == std::vector<std::string>{"L_1", "closure_1", "L_2", "closure_2", "dt"});
     const strand::RunResult r = sim.run();
     REQUIRE(!r.blew_up);
     const double t = r.t;

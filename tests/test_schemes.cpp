@@ -365,6 +365,32 @@ TEST_SUITE("schemes") {
     }
   }
 
+  TEST_CASE("the embedded error estimate tracks the embedded solution's true local error within a factor of 10") {
+    for (const auto& scheme : schemes()) {
+      if (!scheme.embedded()) continue;
+      for (bool dispersive : {false, true}) {
+        LinearTest m(dispersive);
+        const SpectralGrid grid(16, 2.0 * std::numbers::pi);
+        for (double h : {0.2, 0.1, 0.05, 0.025}) {
+          CAPTURE(scheme.name);
+          CAPTURE(dispersive);
+          CAPTURE(h);
+          Stepper stepper(m, grid, scheme, h);
+          State u = m.initial_state();
+          stepper.step(u, 0.0, h);
+          const Eigen::ArrayXd estimate = stepper.last_error().data;
+          const Eigen::ArrayXd embedded = u.data - estimate;  // the embedded solution
+          const double truth = (embedded - m.exact(h).data).abs().maxCoeff();
+          const double ratio = estimate.abs().maxCoeff() / truth;
+          MESSAGE(std::string(scheme.name), dispersive ? " dispersive" : " diffusive", " h = ", h,
+                  ": estimate / true local error = ", ratio);
+          CHECK(ratio > 0.1);
+          CHECK(ratio < 10.0);
+        }
+      }
+    }
+  }
+
   TEST_CASE("every scheme shows its design order on a diffusive block with an L-dependent symbol") {
     check_orders(false);
   }

@@ -683,7 +683,16 @@ void declare_kernel_keys(ConfigSpec& spec) {
            "period P of the parameter alpha shared by every curve (default: the curve's or every filament's period)")
       .greater_than(0.0)
       .may_be_absent();
-  spec.add("time.dt", ValueType::real, 1e-3, "fixed time step").greater_than(0.0);
+  spec.add("time.dt", ValueType::real, 1e-3, "fixed time step (with time.adaptive: the first step)").greater_than(0.0);
+  spec.add("time.adaptive", ValueType::boolean, false,
+           "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ark324, ark436)");
+  spec.add("time.rtol", ValueType::real, 1e-6, "adaptive: relative tolerance per step").greater_than(0.0);
+  spec.add("time.atol", ValueType::real, 1e-9, "adaptive: absolute tolerance per step").greater_than(0.0);
+  spec.add("time.dt_min", ValueType::real, 1e-12, "adaptive: a step below this stops the run (exit 3)")
+      .greater_than(0.0);
+  spec.add("time.dt_max", ValueType::real, std::nullopt, "adaptive: the largest step (default: time.t_end)")
+      .greater_than(0.0)
+      .may_be_absent();
   spec.add("time.t_end", ValueType::real, 1.0, "end time of the run").greater_than(0.0);
   std::vector<std::string> names;
   for (const auto& s : schemes()) names.emplace_back(s.name);

@@ -26,6 +26,11 @@ RunSettings RunSettings::from(const Config& config) {
   s.diagnostics_every =
       config.has("output.diagnostics_every") ? config.real("output.diagnostics_every") : s.output_every;
   s.scheme = config.string("time.scheme");
+  s.adaptive = config.boolean("time.adaptive");
+  s.limits.rtol = config.real("time.rtol");
+  s.limits.atol = config.real("time.atol");
+  s.limits.dt_min = config.real("time.dt_min");
+  s.limits.dt_max = config.has("time.dt_max") ? config.real("time.dt_max") : s.t_end;
   s.tail_limit = config.real("run.tail_limit");
   s.closure_limit = config.real("run.closure_limit");
   if (config.has("run.invariant_limit")) s.invariant_limit = config.real("run.invariant_limit");
@@ -58,6 +63,12 @@ std::uint64_t config_hash(const Config& config) {
 Simulation::Simulation(Model& model, const Config& config) : model_(model), settings_(RunSettings::from(config)) {
   if (settings_.n % 2 != 0) config.fail("grid.N", "must be even");
   const ImexScheme& scheme = scheme_by_name(settings_.scheme);
+  if (settings_.adaptive && !scheme.embedded())
+    config.fail("time.scheme", fmt::format("time.adaptive needs a scheme with an error estimate (ark213, ark324, "
+                                           "ark436); {} has no variable-step form",
+                                           settings_.scheme));
+  if (settings_.adaptive && settings_.limits.dt_min > settings_.limits.dt_max)
+    config.fail("time.dt_min", fmt::format("exceeds time.dt_max = {:g}", settings_.limits.dt_max));
   settings_.period = model.period(config);
   grid_ = std::make_unique<SpectralGrid>(settings_.n, settings_.period);
   model_.configure(config, *grid_);
@@ -72,6 +83,7 @@ Simulation::Simulation(Model& model, const Config& config) : model_(model), sett
     if (columns_[i].role == Role::closure) closures_.push_back(i);
     if (columns_[i].role == Role::invariant) invariants_.push_back(i);
   }
+  columns_.emplace_back("dt");  // the step that reached the row's time (0 at the start)
   config_hash_ = config_hash(config);
 }
 
@@ -121,6 +133,13 @@ std::optional<std::string> Simulation::check(const State& u, const std::vector<d
   return model_.breakdown(u);
 }
 
+namespace {
+std::vector<double> with_step(std::vector<double> diagnostics, double dt) {
+  diagnostics.push_back(dt);
+  return diagnostics;
+}
+}  // namespace
+
 RunResult Simulation::run(const Observer& observer) { return run(model_.initial_state(), 0.0, observer); }
 
 RunResult Simulation::run(const State& initial, double t0, const Observer& observer) {
@@ -137,10 +156,10 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
     result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   }
-  if (observer.diagnostics) observer.diagnostics(t0, u, diag);
+  if (observer.diagnostics) observer.diagnostics(t0, u, with_step(diag, 0.0));
   if (observer.snapshot) observer.snapshot(t0, u);
   Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), settings_.dt, settings_.filter);
-  return advance(std::move(u), t0, 0, stepper, observer, start);
+  return advance(std::move(u), t0, nullptr, stepper, observer, start);
 }
 
 void Simulation::check_restart(const Checkpoint& checkpoint) const {
@@ -183,7 +202,7 @@ RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& obser
   initial_tail_ = checkpoint.initial_tail;
   Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), settings_.dt, settings_.filter);
   stepper.load_history(checkpoint.history);
-  return advance(std::move(u), 0.0, checkpoint.step, stepper, observer, start);
+  return advance(std::move(u), 0.0, &checkpoint, stepper, observer, start);
 }
 
 namespace {
@@ -201,43 +220,58 @@ struct Cadence {
 };
 }  // namespace
 
-// Steps first_step + 1 .. up to t_end, t_n = t0 + n dt (so a resumed run computes the very
-// same times as the run it continues).
-RunResult Simulation::advance(State u, double t0, long first_step, Stepper& stepper, const Observer& observer,
+// Fixed step: steps first_step + 1 .. up to t_end, t_n = t0 + n dt (so a resumed run computes
+// the very same times as the run it continues). Adaptive: steps of the controller's size, each
+// clipped to land on the next row or snapshot time (or halved when two steps reach it, so no
+// sliver is left), until t_end.
+RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Stepper& stepper, const Observer& observer,
                               std::chrono::steady_clock::time_point start) {
   RunResult result;
   const double dt = settings_.dt;
-  const long total = std::max(1L, static_cast<long>(std::ceil((settings_.t_end - t0) / dt - 1e-9)));
+  const bool adaptive = settings_.adaptive;
+  const long first_step = resumed ? resumed->step : 0;
+  const long total = adaptive ? 0 : std::max(1L, static_cast<long>(std::ceil((settings_.t_end - t0) / dt - 1e-9)));
+  std::optional<StepController> control;
+  if (adaptive) {
+    control.emplace(settings_.limits, stepper.scheme().ark->embedded_order, dt);
+    if (resumed) control->load(resumed->controller);
+  }
+  long rejected = resumed ? resumed->rejected_steps : 0;
+  const long rhs_before = resumed ? resumed->rhs_evaluations : 0;
   auto save = [&](long n, double t, const State& s) {
     if (!observer.checkpoint) return;
     Checkpoint c;
     c.step = n, c.t = t, c.n = settings_.n, c.dt = dt, c.scheme = settings_.scheme, c.config_hash = config_hash_;
+    c.rejected_steps = rejected, c.rhs_evaluations = rhs_before + stepper.rhs_evaluations();
     c.initial_tail = initial_tail_;
     c.closure_baseline = closure_baseline_;
     c.invariant_baseline = invariant_baseline_;
     c.state = s.data;
     c.history = stepper.save_history();
+    if (control) c.controller = control->save();
     c.model_state = model_.save_state();
     observer.checkpoint(c);
   };
   auto finish = [&](RunResult& r) {
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.rejected_steps = rejected;
+    r.rhs_evaluations = rhs_before + stepper.rhs_evaluations();
     for (std::size_t c = 0; c < invariants_.size(); ++c)
       r.invariant_drift.emplace_back(columns_[invariants_[c]].name, invariant_drift_[c]);
     return r;
   };
-  const double t_first = t0 + first_step * dt;
+  const double t_first = adaptive && resumed ? resumed->t : t0 + first_step * dt;
   Cadence snapshots(t0, settings_.output_every, t_first, dt), rows(t0, settings_.diagnostics_every, t_first, dt);
   if (first_step == 0) save(0, t0, u);
   std::vector<double> diag;
   double t_row = t_first, t_snapshot = t_first;  // times of the last row and snapshot emitted
   State good = u;
-  double t_good = t_first;
+  double t_good = t_first, h_good = 0.0;  // the last good state, its time and the step that reached it
   // Emits what the state at t still lacks (a row, a snapshot and, unless the stepper's history
   // has moved past it, a checkpoint) when a run ends.
   auto emit_final = [&](long n, double t, const State& s, bool checkpoint) {
     if (t_row != t) {
-      if (observer.diagnostics) observer.diagnostics(t, s, model_.diagnostics(t, s));
+      if (observer.diagnostics) observer.diagnostics(t, s, with_step(model_.diagnostics(t, s), h_good));
       t_row = t;
     }
     if (t_snapshot != t) {
@@ -246,12 +280,46 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
       t_snapshot = t;
     }
   };
-  for (long n = first_step + 1; n <= total; ++n) {
-    const double t_prev = t0 + (n - 1) * dt;
-    const double t = t0 + n * dt;
+  auto of_total = [&](long n) { return adaptive ? fmt::format("step {}", n) : fmt::format("step {} of {}", n, total); };
+  for (long n = first_step + 1; adaptive ? t_good < settings_.t_end : n <= total; ++n) {
+    const double t_prev = adaptive ? t_good : t0 + (n - 1) * dt;
+    double t = t0 + n * dt, h = dt;
+    bool last = !adaptive && n == total;
     std::optional<std::string> numerical, failure;
     try {
-      stepper.step(u, t_prev);
+      if (!adaptive) {
+        stepper.step(u, t_prev);
+      } else {
+        const double target = std::min({rows.next, snapshots.next, settings_.t_end});
+        const double wanted = control->proposed();
+        for (;;) {
+          h = control->proposed();
+          const bool lands = t_prev + h >= target;
+          if (lands)
+            h = target - t_prev;
+          else if (t_prev + 2.0 * h > target)
+            h = 0.5 * (target - t_prev);
+          State trial = u;
+          stepper.step(trial, t_prev, h);
+          if (control->judge(h, control->norm(stepper.last_error(), u, trial))) {
+            u = std::move(trial);
+            t = lands ? target : t_prev + h;
+            // A step shortened to land on an output time says nothing against the longer one.
+            if (h < wanted) control->at_least(wanted);
+            break;
+          }
+          ++rejected;
+          if (control->proposed() < settings_.limits.dt_min) {
+            numerical = fmt::format(
+                "the step fell to {:.3g}, below time.dt_min = {:g}, at t = {:.6g} (time.rtol = "
+                "{:g}, time.atol = {:g} cannot be met)",
+                control->proposed(), settings_.limits.dt_min, t_prev, settings_.limits.rtol, settings_.limits.atol);
+            t = t_prev;
+            break;
+          }
+        }
+        last = t >= settings_.t_end;
+      }
     } catch (const InputError&) {
       throw;
     } catch (const SolverError& e) {
@@ -259,9 +327,9 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
     } catch (const std::exception& e) {
       failure = fmt::format("the model failed (an error in the model, not a numerical blow-up): {}", e.what());
     }
-    const bool row_now = rows.due(t, dt) || n == total;
-    const bool snapshot_now = snapshots.due(t, dt) || n == total;
-    if (!failure) {
+    const bool row_now = rows.due(t, h) || last;
+    const bool snapshot_now = snapshots.due(t, h) || last;
+    if (!failure && !numerical) {
       try {
         if (row_now) diag = model_.diagnostics(t, u);
         numerical = check(u, row_now ? diag : std::vector<double>{}, stepper.last_tail_fraction());
@@ -279,8 +347,8 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
     if (failure || numerical) {
       (failure ? result.failed : result.blew_up) = true;
       result.message =
-          fmt::format("{} at t = {:.6g} (step {} of {}): {}; keeping the last good state, t = {:.6g}",
-                      failure ? "failed" : "blew up", t, n, total, failure ? *failure : *numerical, t_good);
+          fmt::format("{} at t = {:.6g} ({}): {}; keeping the last good state, t = {:.6g}",
+                      failure ? "failed" : "blew up", t, of_total(n), failure ? *failure : *numerical, t_good);
       emit_final(n - 1, t_good, good, false);
       result.t = t_good;
       result.steps = n - 1;
@@ -288,37 +356,38 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
       return finish(result);
     }
     if (row_now) {
-      if (observer.diagnostics) observer.diagnostics(t, u, diag);
+      if (observer.diagnostics) observer.diagnostics(t, u, with_step(diag, h));
       t_row = t;
-      rows.passed(t, dt);
+      rows.passed(t, h);
     }
     if (snapshot_now) {
       if (observer.snapshot) observer.snapshot(t, u);
       save(n, t, u);
       t_snapshot = t;
-      snapshots.passed(t, dt);
+      snapshots.passed(t, h);
     }
     good = u;
     t_good = t;
-    if (observer.progress) observer.progress(t, n, total);
+    h_good = h;
+    result.steps = n;
+    if (observer.progress) observer.progress(t, n, total, h);
     if (observer.stop_requested && observer.stop_requested()) {
       result.interrupted = true;
-      result.message = fmt::format("interrupted at t = {:.6g} (step {} of {})", t, n, total);
+      result.message = fmt::format("interrupted at t = {:.6g} ({})", t, of_total(n));
       emit_final(n, t, u, true);
       result.t = t;
-      result.steps = n;
       result.last_good = std::move(good);
       return finish(result);
     }
   }
   result.t = t_good;
-  result.steps = total;
+  if (!adaptive) result.steps = total;
   result.last_good = std::move(good);
   return finish(result);
 }
 
 namespace {
-constexpr char checkpoint_magic[8] = {'S', 'T', 'R', 'A', 'N', 'D', 'C', '2'};
+constexpr char checkpoint_magic[8] = {'S', 'T', 'R', 'A', 'N', 'D', 'C', '3'};
 template <class T>
 void put(std::string& out, const T& v) {
   out.append(reinterpret_cast<const char*>(&v), sizeof v);
@@ -337,6 +406,8 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& mode
   std::string out(checkpoint_magic, sizeof checkpoint_magic);
   put_bytes(out, model);
   put(out, static_cast<std::int64_t>(c.step));
+  put(out, static_cast<std::int64_t>(c.rejected_steps));
+  put(out, static_cast<std::int64_t>(c.rhs_evaluations));
   put(out, c.t);
   put(out, static_cast<std::int64_t>(c.n));
   put(out, c.dt);
@@ -347,6 +418,7 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& mode
   put_doubles(out, c.invariant_baseline.data(), c.invariant_baseline.size());
   put_doubles(out, c.state.data(), static_cast<std::size_t>(c.state.size()));
   put_bytes(out, c.history);
+  put_bytes(out, c.controller);
   put_bytes(out, c.model_state);
   write_atomically(path, out);
 }
@@ -384,9 +456,13 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model
   pos = sizeof checkpoint_magic;
   Checkpoint c;
   model = get_bytes();
-  std::int64_t step = 0, n = 0;
+  std::int64_t step = 0, n = 0, rejected = 0, evaluations = 0;
   get(step);
   c.step = step;
+  get(rejected);
+  c.rejected_steps = rejected;
+  get(evaluations);
+  c.rhs_evaluations = evaluations;
   get(c.t);
   get(n);
   c.n = static_cast<int>(n);
@@ -399,6 +475,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model
   const std::vector<double> state = get_doubles();
   c.state = Eigen::Map<const Eigen::ArrayXd>(state.data(), static_cast<Eigen::Index>(state.size()));
   c.history = get_bytes();
+  c.controller = get_bytes();
   c.model_state = get_bytes();
   return c;
 }

@@ -118,7 +118,7 @@ TEST_SUITE("curvature2d") {
     long steps = 0;
     Observer obs;
     obs.diagnostics = [&](double t, const State&, const std::vector<double>&) { times.push_back(t); };
-    obs.progress = [&](double, long step, long) { steps = step; };
+    obs.progress = [&](double, long step, long, double) { steps = step; };
     obs.stop_requested = [&] { return steps == 3; };
     const RunResult r = sim.run(obs);
     CHECK(r.interrupted);

@@ -1,5 +1,8 @@
-// The time loop shared by the runner and the tests: fixed dt from the config, a diagnostics
-// row at t = 0, every output.diagnostics_every and at the last step reached; snapshots (and
+// The time loop shared by the runner and the tests: fixed dt from the config, or with
+// time.adaptive the step of a StepController (strand/controller.hpp), rejected steps retried and
+// each step clipped to land on the next output time; a diagnostics row (with the step that
+// reached it in the last column, `dt`) at t = 0, every output.diagnostics_every and at the last
+// step reached; snapshots (and
 // checkpoints) every output.every; blow-up detection (non-finite values, spectral-tail growth,
 // the growth of every closure column, the drift of invariant columns beyond
 // run.invariant_limit, the model's breakdown) that stops the run with a message and keeps the
@@ -18,6 +21,7 @@
 
 #include "strand/api.hpp"
 #include "strand/config.hpp"
+#include "strand/controller.hpp"
 #include "strand/model.hpp"
 #include "strand/spectral.hpp"
 #include "strand/state.hpp"
@@ -32,6 +36,8 @@ struct RunSettings {
   double output_every = 0.0;       // snapshots (and checkpoints)
   double diagnostics_every = 0.0;  // diagnostics rows (output.diagnostics_every, default output.every)
   std::string scheme;
+  bool adaptive = false;
+  StepLimits limits;  // adaptive: tolerances and step bounds
   double tail_limit = 0.0, closure_limit = 0.0;
   std::optional<double> invariant_limit;
   Filter filter;
@@ -44,7 +50,9 @@ struct RunResult {
   bool interrupted = false;  // stopped by Observer::stop_requested; the state reached is emitted
   std::string message;       // why the run stopped early
   double t = 0.0;            // time of the last good state
-  long steps = 0;
+  long steps = 0;            // accepted steps
+  long rejected_steps = 0;   // adaptive: steps retried with a smaller dt
+  long rhs_evaluations = 0;
   State last_good;
   double wall_seconds = 0.0;
   // Largest drift of each invariant column from its initial value (relative to |initial|, or
@@ -58,6 +66,7 @@ struct RunResult {
 // from time.t_end), so a restart under another configuration is refused.
 struct Checkpoint {
   long step = 0;
+  long rejected_steps = 0, rhs_evaluations = 0;
   double t = 0.0;
   int n = 0;
   double dt = 0.0;
@@ -67,6 +76,7 @@ struct Checkpoint {
   std::vector<double> closure_baseline, invariant_baseline;
   Eigen::ArrayXd state;
   std::string history;      // Stepper::save_history()
+  std::string controller;   // StepController::save() (adaptive runs)
   std::string model_state;  // Model::save_state()
 };
 // A checkpoint file (binary, with the model's name); reading a missing or foreign file is an
@@ -81,7 +91,8 @@ STRAND_API std::uint64_t config_hash(const Config& config);
 struct Observer {
   std::function<void(double t, const State& u, const std::vector<double>& diagnostics)> diagnostics;
   std::function<void(double t, const State& u)> snapshot;
-  std::function<void(double t, long step, long total)> progress;
+  // total: the number of steps of a fixed-step run (0 when adaptive); dt: the last step.
+  std::function<void(double t, long step, long total, double dt)> progress;
   // Polled after every step (e.g. a SIGINT flag): true stops the run cleanly.
   std::function<bool()> stop_requested;
   // Called at t = 0, at every output time and on a stop request.
@@ -114,7 +125,7 @@ class STRAND_API Simulation {
  private:
   std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail);
   void set_baselines(const State& u, const std::vector<double>& diagnostics);
-  RunResult advance(State u, double t0, long first_step, Stepper& stepper, const Observer& observer,
+  RunResult advance(State u, double t0, const Checkpoint* resumed, Stepper& stepper, const Observer& observer,
                     std::chrono::steady_clock::time_point start);
   Model& model_;
   RunSettings settings_;
