@@ -145,16 +145,7 @@ class Scanner {
       reference_ = ref;
     }
     const Outcome& ref = *reference_;
-    o.error = 0.0;
-    for (std::size_t i = 0; i < columns_.size(); ++i) {
-      if (columns_[i].role != Role::accuracy) continue;
-      double scale = std::abs(ref.row[i]);
-      if (!columns_[i].scale.empty())
-        for (std::size_t j = 0; j < columns_.size(); ++j)
-          if (columns_[j].scale == columns_[i].scale) scale = std::max(scale, std::abs(ref.row[j]));
-      const double e = o.row.empty() ? NAN : std::abs(o.row[i] - ref.row[i]) / scale;
-      o.error = std::isnan(e) ? e : std::max(o.error, e);
-    }
+    o.error = accuracy_error(columns_, o.row, ref.row);
     o.accurate = o.error <= opt_.tolerance;
     if (!o.accurate)
       o.message = fmt::format("bounded, but differs from the reference by {:.3g} (relative; tolerance {:g})", o.error,

@@ -124,4 +124,14 @@ TEST_SUITE("simulation") {
     for (std::size_t i = 0; i < rows.t.size(); ++i) CHECK(rows.t[i] == doctest::Approx(0.01 * i));
     CHECK(rows.snapshots == 3);  // 0, 0.05, 0.1
   }
+
+  TEST_CASE("the accuracy error is the largest relative difference of the accuracy columns, by scale group") {
+    const std::vector<Diagnostic> columns = {
+        {"L", Role::accuracy}, {"kappa_max", Role::accuracy, "kappa"}, {"kappa_min", Role::info, "kappa"}, {"dt"}};
+    const std::vector<double> reference = {2.0, 3.0, -5.0, 0.1}, row = {2.02, 3.1, 0.0, 0.2};
+    // L: 0.02 / 2 = 0.01; kappa_max: 0.1 / max(|3|, |-5|) = 0.02; kappa_min and dt not compared.
+    CHECK(accuracy_error(columns, row, reference) == doctest::Approx(0.02));
+    CHECK(std::isnan(accuracy_error(columns, {2.0}, reference)));  // a short row
+    CHECK(std::isnan(accuracy_error({{"dt"}}, {1.0}, {2.0})));     // nothing to compare
+  }
 }

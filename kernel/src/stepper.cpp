@@ -289,10 +289,10 @@ void Stepper::additive_rk(State& u, double t, double h) {
   }
   u.scalars() = scalars;
   to_fields(std::move(next), u);
+  // The filter is linear and applied to both solutions, so the kept step's error estimate is
+  // the filtered difference: the controller does not chase modes the filter removes.
   error_ = State(u.layout_ptr(), u.size());
-  const int m = grid_.modes();
-  for (int f = 0; f < u.field_count(); ++f)
-    grid_.inverse(err.segment(static_cast<Eigen::Index>(f) * m, m), error_.field(f));
+  to_fields(std::move(err), error_);
   error_.scalars() = scalar_err;
 }
 

@@ -8,3 +8,7 @@ endforeach()
 # The kernel's self-contact force (strand/contact.hpp): cell list against the direct O(N^2) loop.
 add_executable(bench_contact bench_contact.cpp)
 target_link_libraries(bench_contact PRIVATE strand::kernel)
+# Work-precision of the schemes on fig06, fig12 and fig09 (loads the plugins by name).
+add_executable(bench_work_precision bench_work_precision.cpp)
+target_link_libraries(bench_work_precision PRIVATE strand::kernel)
+target_compile_definitions(bench_work_precision PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

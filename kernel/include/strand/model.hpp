@@ -51,6 +51,12 @@ struct Diagnostic {
   std::string scale;  // accuracy: a group sharing one reference magnitude (kappa_max with kappa_min)
 };
 STRAND_API std::vector<std::string> names_of(const std::vector<Diagnostic>& columns);
+// The error of a run against a reference run, as scan-dt and the work-precision benchmark
+// measure it: the largest |q - q_ref| / S over the accuracy columns q of the two rows at the
+// same time, S the largest |reference value| among the columns of q's scale group (its own
+// when it has none). NaN if no column is an accuracy column or a row is short.
+STRAND_API double accuracy_error(const std::vector<Diagnostic>& columns, const std::vector<double>& row,
+                                 const std::vector<double>& reference);
 
 class STRAND_API Model {
  public:

@@ -1,0 +1,151 @@
+// bench_work_precision: error at time.t_end against wall time and right-hand-side evaluations
+// for fixed-step SBDF4 and SBDF2, adaptive ark324 / ark436 and the Cartesian explicit rk4
+// reference, on fig06 (star, N = 1024, t = 0.2), fig12 (N = 512, t = 1.0) and fig09 (t = 1.4).
+// The error is the one scan-dt uses (strand::accuracy_error: the model's accuracy columns
+// against a reference run, here adaptive ark436 at rtol = atol = 1e-11 (fig09: 1e-9); the
+// Cartesian runs, with the equal-arclength tangential velocity, against a Cartesian run at half
+// their step).
+//   cmake --build build --target bench_work_precision
+//   build/bin/bench_work_precision [fig06] [fig12] [fig09] > share/report/work_precision.csv
+// Prints one CSV row per run: case, method, parameter (dt or rtol), error, wall seconds,
+// rhs evaluations, accepted and rejected steps.
+#include <fmt/format.h>
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "strand/config.hpp"
+#include "strand/plugin.hpp"
+#include "strand/simulation.hpp"
+
+namespace {
+
+struct Outcome {
+  std::vector<double> row;
+  strand::RunResult result;
+  std::vector<strand::Diagnostic> columns;
+};
+
+Outcome run(const strand::PluginLoader& loader, const std::string& model, const std::string& config_file,
+            const std::vector<std::string>& sets) {
+  strand::LoadedModel m = loader.create(model);
+  strand::Config config = strand::Config::from_file(config_file);
+  for (const auto& s : sets) config.set(s);
+  strand::validated_spec(*m, config);
+  strand::Simulation sim(*m, config);
+  Outcome o;
+  strand::Observer obs;
+  obs.diagnostics = [&](double, const strand::State&, const std::vector<double>& d) { o.row = d; };
+  o.result = sim.run(obs);
+  o.columns = sim.diagnostic_columns();
+  return o;
+}
+
+struct Case {
+  std::string name, model, config;
+  std::vector<std::string> sets;       // common to every run
+  std::vector<std::string> cartesian;  // the Cartesian reference's formulation keys (empty: none)
+  std::vector<double> sbdf4, sbdf2, rk4;
+  double rk4_reference;  // the Cartesian runs' own reference dt
+  std::vector<double> rtols;
+  double reference_rtol;
+};
+
+void bench(const strand::PluginLoader& loader, const Case& c) {
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> all = c.sets;
+    all.insert(all.end(), extra.begin(), extra.end());
+    return all;
+  };
+  const auto tol = [](double r) {
+    return std::vector<std::string>{fmt::format("time.rtol={:g}", r), fmt::format("time.atol={:g}", r)};
+  };
+  auto adaptive = [&](const char* scheme, double rtol) {
+    std::vector<std::string> s = {fmt::format("time.scheme=\"{}\"", scheme), "time.adaptive=true", "time.dt=1e-6"};
+    for (auto& t : tol(rtol)) s.push_back(t);
+    return with(s);
+  };
+  const Outcome ref = run(loader, c.model, c.config, adaptive("ark436", c.reference_rtol));
+  if (ref.result.blew_up || ref.result.failed) {
+    fmt::print(stderr, "{}: the reference run stopped: {}\n", c.name, ref.result.message);
+    return;
+  }
+  auto report = [&](const std::string& method, double parameter, const std::vector<std::string>& sets,
+                    const Outcome& ref) {
+    const Outcome o = run(loader, c.model, c.config, sets);
+    const bool done = !o.result.blew_up && !o.result.failed;
+    // The row in the reference's column order (the Cartesian formulation has other columns).
+    std::vector<double> row(ref.columns.size(), NAN);
+    for (std::size_t i = 0; i < ref.columns.size(); ++i)
+      for (std::size_t j = 0; j < o.columns.size() && j < o.row.size(); ++j)
+        if (o.columns[j].name == ref.columns[i].name) row[i] = o.row[j];
+    const double error = done ? strand::accuracy_error(ref.columns, row, ref.row) : NAN;
+    fmt::print("{},{},{:g},{:.6e},{:.4f},{},{},{}\n", c.name, method, parameter, error, o.result.wall_seconds,
+               o.result.rhs_evaluations, o.result.steps, o.result.rejected_steps);
+    std::fflush(stdout);
+  };
+  for (double dt : c.sbdf4) report("sbdf4", dt, with({"time.scheme=\"sbdf4\"", fmt::format("time.dt={:g}", dt)}), ref);
+  for (double dt : c.sbdf2) report("sbdf2", dt, with({"time.scheme=\"sbdf2\"", fmt::format("time.dt={:g}", dt)}), ref);
+  for (const char* scheme : {"ark324", "ark436"})
+    for (double r : c.rtols) report(fmt::format("{}-adaptive", scheme), r, adaptive(scheme, r), ref);
+  if (c.rk4.empty()) return;
+  // The Cartesian formulation against its own converged run (on fig12 its L(1.0) differs from
+  // the intrinsic one's: see the report).
+  auto cartesian = [&](double dt) {
+    std::vector<std::string> s = c.cartesian;
+    s.push_back("time.scheme=\"rk4\"");
+    s.push_back(fmt::format("time.dt={:g}", dt));
+    return with(s);
+  };
+  const Outcome cref = run(loader, c.model, c.config, cartesian(c.rk4_reference));
+  for (double dt : c.rk4) report("cartesian-rk4", dt, cartesian(dt), cref);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const strand::PluginLoader loader;
+  const std::vector<Case> cases = {
+      {"fig06",
+       "curvature2d",
+       STRAND_SOURCE_DIR "/share/configs/fig06.toml",
+       {"grid.N=1024", "time.t_end=0.2", "run.closure_limit=0.001"},
+       {},
+       {1e-4, 5e-5, 2.5e-5, 1.25e-5},
+       {5e-5, 2.5e-5, 1.25e-5},
+       {},
+       0.0,
+       {1e-5, 1e-6, 1e-7, 1e-8},
+       1e-11},
+      {"fig12",
+       "curvature3d",
+       STRAND_SOURCE_DIR "/share/configs/fig12.toml",
+       {"grid.N=512", "time.t_end=1.0"},
+       {"model.formulation=\"cartesian-rk4\"", "model.tangential=\"arclength\"", "filter.kind=\"none\""},
+       {2e-3, 1e-3, 5e-4, 2.5e-4},
+       {5e-4, 2.5e-4, 1.25e-4},
+       {2.5e-5},
+       1.25e-5,
+       {1e-5, 1e-6, 1e-7, 1e-8},
+       1e-11},
+      {"fig09",
+       "vortex_sheet",
+       STRAND_SOURCE_DIR "/share/configs/fig09.toml",
+       {},
+       {},
+       {},
+       {2.5e-4, 1.25e-4},
+       {},
+       0.0,
+       {1e-5, 1e-6, 1e-7},
+       1e-9},
+  };
+  fmt::print("case,method,parameter,error,wall_seconds,rhs_evaluations,steps,rejected_steps\n");
+  for (const auto& c : cases) {
+    bool wanted = argc == 1;
+    for (int i = 1; i < argc; ++i) wanted = wanted || c.name == argv[i];
+    if (wanted) bench(loader, c);
+  }
+  return 0;
+}
