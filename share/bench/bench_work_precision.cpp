@@ -3,7 +3,8 @@
 // reference, on fig06 (star, N = 1024, t = 0.2), fig12 (N = 512, t = 1.0) and fig09 (t = 1.4).
 // The error is the one scan-dt uses (strand::accuracy_error: the model's accuracy columns
 // against a reference run, here adaptive ark436 at rtol = atol = 1e-11 (fig09: 1e-9); the
-// Cartesian runs, with the equal-arclength tangential velocity, against a Cartesian run at half
+// Cartesian runs, with the equal-arclength tangential velocity and the configured filter (without
+// it its points grow a grid-scale instability), against a Cartesian run at half
 // their step).
 //   cmake --build build --target bench_work_precision
 //   build/bin/bench_work_precision [fig06] [fig12] [fig09] > share/report/work_precision.csv
@@ -122,7 +123,7 @@ int main(int argc, char** argv) {
        "curvature3d",
        STRAND_SOURCE_DIR "/share/configs/fig12.toml",
        {"grid.N=512", "time.t_end=1.0"},
-       {"model.formulation=\"cartesian-rk4\"", "model.tangential=\"arclength\"", "filter.kind=\"none\""},
+       {"model.formulation=\"cartesian-rk4\"", "model.tangential=\"arclength\""},
        {2e-3, 1e-3, 5e-4, 2.5e-4},
        {5e-4, 2.5e-4, 1.25e-4},
        {2.5e-5},
@@ -138,7 +139,7 @@ int main(int argc, char** argv) {
        {2.5e-4, 1.25e-4},
        {},
        0.0,
-       {1e-5, 1e-6, 1e-7},
+       {1e-5, 1e-6, 3e-7, 1e-7},
        1e-9},
   };
   fmt::print("case,method,parameter,error,wall_seconds,rhs_evaluations,steps,rejected_steps\n");

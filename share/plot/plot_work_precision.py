@@ -60,17 +60,23 @@ def targets(rows):
         c = cheapest(f12, {"cartesian-rk4"}, 1e-6, "wall_seconds")
         if a and f:
             out.append(f"- fig12, error <= 1e-6: adaptive {describe(a)}; best fixed step {describe(f)}: "
-                       f"**{f['wall_seconds'] / a['wall_seconds']:.1f}x** less wall time (target > 1x)")
+                       f"wall-time ratio fixed / adaptive **{f['wall_seconds'] / a['wall_seconds']:.2f}** (target > 1)")
+        cart = [r for r in f12 if r["method"] == "cartesian-rk4"]
         if a and c:
-            out.append(f"- fig12: Cartesian {describe(c)} (error against its own converged run): "
+            out.append(f"- fig12: Cartesian {describe(c)} (error against its own run at half the step): "
                        f"**{c['wall_seconds'] / a['wall_seconds']:.1f}x** the adaptive wall time (target 10x)")
+        elif a and cart:
+            c = min(cart, key=lambda r: r["wall_seconds"])
+            out.append(f"- fig12: no Cartesian run reached 1e-6; the cheapest, {describe(c)} (against its own run at "
+                       f"half the step), took {c['wall_seconds'] / a['wall_seconds']:.1f}x the adaptive wall time")
     f09 = [r for r in rows if r["case"] == "fig09"]
     base = [r for r in f09 if r["method"] == "sbdf2" and r["parameter"] == 1.25e-4]
     if base and not math.isnan(base[0]["error"]):
         a = cheapest(f09, adaptive, base[0]["error"], "wall_seconds")
         if a:
             out.append(f"- fig09 to t = 1.4: configured {describe(base[0])}; adaptive at that accuracy "
-                       f"{describe(a)}: **{base[0]['wall_seconds'] / a['wall_seconds']:.1f}x** less wall time")
+                       f"{describe(a)}: wall-time ratio SBDF2 / adaptive **{base[0]['wall_seconds'] / a['wall_seconds']:.2f}** "
+                       "(target > 1)")
         else:
             out.append(f"- fig09: no adaptive run reached the configured SBDF2 run's error {base[0]['error']:.2e}")
     return out
