@@ -185,7 +185,7 @@ void check_orders(bool dispersive) {
     const double e1 = error_at(m, scheme, 40, 1.0);
     const double e2 = error_at(m, scheme, 80, 1.0);
     const double observed = std::log2(e1 / e2);
-    MESSAGE(std::string(scheme.name), (dispersive ? " dispersive" : " diffusive"), ": errors ", e1, ", ", e2,
+    MESSAGE(std::string(scheme.name), std::string(dispersive ? " dispersive" : " diffusive"), ": errors ", e1, ", ", e2,
             " -> order ", observed);
     CHECK(e2 < 0.1);  // converging, not merely of the right slope
     CHECK(std::abs(observed - scheme.order) < 0.3);
@@ -282,7 +282,7 @@ std::vector<double> forced_errors(bool dispersive, const ImexScheme& scheme) {
   std::vector<double> errors;
   for (int n = 20; n <= 320; n *= 2) {
     errors.push_back(error_at(m, scheme, n, 1.0, 64));
-    MESSAGE(std::string(scheme.name), (dispersive ? " forced dispersive" : " forced diffusive"), ": ", n,
+    MESSAGE(std::string(scheme.name), std::string(dispersive ? " forced dispersive" : " forced diffusive"), ": ", n,
             " steps (|lambda| dt = ", 900.0 / n, "), error ", errors.back());
   }
   return errors;
@@ -382,7 +382,7 @@ TEST_SUITE("schemes") {
           const Eigen::ArrayXd embedded = u.data - estimate;  // the embedded solution
           const double truth = (embedded - m.exact(h).data).abs().maxCoeff();
           const double ratio = estimate.abs().maxCoeff() / truth;
-          MESSAGE(std::string(scheme.name), dispersive ? " dispersive" : " diffusive", " h = ", h,
+          MESSAGE(std::string(scheme.name), std::string(dispersive ? " dispersive" : " diffusive"), " h = ", h,
                   ": estimate / true local error = ", ratio);
           CHECK(ratio > 0.1);
           CHECK(ratio < 10.0);
