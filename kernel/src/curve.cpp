@@ -138,12 +138,14 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
   Eigen::MatrixXd pts(dim, m);
   for (int j = 0; j < m; ++j) pts.col(j) = curve(a[j]);
   Eigen::MatrixXd xa = curve_derivative(fine, pts, curve.shift, 1);
-  std::array<std::vector<Spectrum>, 3> derivative_hat;
+  // Spectra interpolated together: the arclength and the speed (Newton), then the speed and
+  // the derivatives of orders 1..3 (columns 1 + (order - 1) dim + c) at the point found.
+  Eigen::ArrayXXcd newton_hat(fine.modes(), 2), point_hat(fine.modes(), 1 + 3 * dim);
   for (int order = 1; order <= 3; ++order) {
     const Eigen::MatrixXd d = order == 1 ? xa : curve_derivative(fine, pts, curve.shift, order);
     for (int c = 0; c < dim; ++c) {
       const Eigen::ArrayXd row = d.row(c).transpose().array();
-      derivative_hat[static_cast<std::size_t>(order - 1)].push_back(fine.forward(row));
+      point_hat.col(1 + (order - 1) * dim + c) = fine.forward(row);
     }
   }
   if (curve.samples) {
@@ -151,17 +153,16 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
     // evaluating its interpolant, which the derivatives amplify by k^order (it made a circle's
     // curvature from 64 points wrong by 4e-11).
     const Eigen::Index band = curve.samples->size() / 2 + 1;
-    for (auto& orders : derivative_hat)
-      for (auto& h : orders)
-        if (h.size() > band) h.tail(h.size() - band).setZero();
-    for (int c = 0; c < dim; ++c)
-      xa.row(c) = fine.inverse(derivative_hat[0][static_cast<std::size_t>(c)]).matrix().transpose();
+    if (point_hat.rows() > band) point_hat.bottomRows(point_hat.rows() - band).setZero();
+    for (int c = 0; c < dim; ++c) xa.row(c) = fine.inverse(point_hat.col(1 + c)).matrix().transpose();
   }
   const Eigen::ArrayXd speed = xa.colwise().norm().transpose().array();
   const double mean_speed = speed.mean();
-  const Spectrum speed_hat = fine.forward(speed);
-  const Spectrum arc_hat = fine.forward(fine.antiderivative(speed));
-  const double arc0 = fine.interpolate(arc_hat, 0.0);
+  const Field anti = fine.antiderivative(speed);
+  newton_hat.col(0) = fine.forward(anti);
+  newton_hat.col(1) = fine.forward(speed);
+  point_hat.col(0) = newton_hat.col(1);
+  const double arc0 = fine.interpolate(newton_hat.col(0), 0.0);
 
   EqualArclengthCurve out;
   out.length = mean_speed * period;
@@ -172,10 +173,9 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
   // Arclength at the fine nodes brackets each target; Newton on the interpolant then
   // converges, with a bisection fallback should a step leave the bracket.
   Eigen::ArrayXd arc_nodes(m + 1);
-  const Field anti = fine.antiderivative(speed);
   for (int i = 0; i < m; ++i) arc_nodes[i] = mean_speed * a[i] + anti[i];
   arc_nodes[m] = mean_speed * period;
-  auto arclength = [&](double x) { return mean_speed * x + fine.interpolate(arc_hat, x) - arc0; };
+
   int i = 0;
   for (int j = 0; j < n; ++j) {
     const double target = out.length * j / n;
@@ -183,12 +183,17 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
     double lo = a[i], hi = (i + 1 < m) ? a[i + 1] : period;
     double aj = lo + (hi - lo) * (target - arc_nodes[i]) / (arc_nodes[i + 1] - arc_nodes[i]);
     for (int it = 0; it < 60; ++it) {
-      const double r = arclength(aj) - target;
+      const Eigen::ArrayXd v = fine.interpolate_columns(newton_hat, aj);  // arclength - linear part, speed
+      const double r = mean_speed * aj + v[0] - arc0 - target;
       if (r > 0)
         hi = aj;
       else
         lo = aj;
-      double next = aj - r / fine.interpolate(speed_hat, aj);
+      const double newton = -r / v[1];
+      // Converged: stop here (a Newton step this small can land on the bracket's end, which
+      // sent the search into ~40 bisections towards the point it had already found).
+      if (std::abs(newton) < 1e-15 * period) break;
+      double next = aj + newton;
       if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
       const double step = next - aj;
       aj = next;
@@ -196,10 +201,10 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
     }
     out.parameter[j] = aj;
     out.points.col(j) = curve(aj);
-    out.dparameter[j] = (out.length / period) / fine.interpolate(speed_hat, aj);
-    for (std::size_t order = 0; order < 3; ++order)
-      for (int c = 0; c < dim; ++c)
-        out.derivatives[order](c, j) = fine.interpolate(derivative_hat[order][static_cast<std::size_t>(c)], aj);
+    const Eigen::ArrayXd v = fine.interpolate_columns(point_hat, aj);
+    out.dparameter[j] = (out.length / period) / v[0];
+    for (int order = 0; order < 3; ++order)
+      for (int c = 0; c < dim; ++c) out.derivatives[static_cast<std::size_t>(order)](c, j) = v[1 + order * dim + c];
   }
   return out;
 }

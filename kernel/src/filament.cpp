@@ -106,12 +106,21 @@ Eigen::Matrix3Xd Filament::points(const SpectralGrid& grid, const State& u) cons
 
 void FilamentSet::declare(ConfigSpec& spec) { declare_curve_keys(spec, 3); }
 
-void FilamentSet::declare_key(ConfigSpec& spec, const std::string& name, ValueType type, Value fallback,
-                              const std::string& doc, const std::function<void(KeySpec&)>& limits) {
-  for (const char* table : {"curve.", "filament."}) {
-    KeySpec& k = spec.add(table + name, type, fallback, doc);
+void FilamentSet::declare_key(ConfigSpec& spec, const std::string& name, ValueType type,
+                              std::optional<Value> fallback, const std::string& doc,
+                              const std::function<void(KeySpec&)>& limits) {
+  for (const std::string table : {"curve", "filament"}) {
+    KeySpec& k = spec.add(table + "." + name, type, fallback, doc);
     if (limits) limits(k);
+    // Without a default, validate() demands filament.<name> in every [[filament]] table; the
+    // [curve] form's key may be absent from a [[filament]] run, so it is checked below.
+    if (!fallback && table == "curve") k.may_be_absent();
   }
+  if (fallback) return;
+  spec.add_check("required curve." + name, [name, doc](const Config& config) {
+    if (config.count("filament") == 0 && !config.has("curve." + name))
+      throw InputError(fmt::format("{}: missing required key 'curve.{}' ({})", config.where("curve.x"), name, doc));
+  });
 }
 
 FilamentSet::FilamentSet(const Config& config, const SpectralGrid& grid, FilamentFields fields,

@@ -130,6 +130,30 @@ double SpectralGrid::interpolate(const SpectrumRef& fhat, double alpha) const {
   return sum;
 }
 
+Eigen::ArrayXd SpectralGrid::interpolate_columns(const Eigen::Ref<const Eigen::ArrayXXcd>& fhat, double alpha) const {
+  const double xi = 2.0 * std::numbers::pi * alpha / period_;
+  const int half = n_ / 2;
+  // The phases e^{i k xi} once (the recurrence of interpolate), then one dot product per field.
+  // (Real arithmetic: std::complex's operator* checks for NaNs through a library call.)
+  Eigen::ArrayXd cs(half), sn(half);
+  const double c1 = std::cos(xi), s1 = std::sin(xi);
+  double c = c1, s = s1;
+  for (int k = 1; k < half; ++k) {
+    cs[k] = c, sn[k] = s;
+    const double next = c * c1 - s * s1;
+    s = s * c1 + c * s1;
+    c = next;
+  }
+  Eigen::ArrayXd sum(fhat.cols());
+  for (Eigen::Index c = 0; c < fhat.cols(); ++c) {
+    const std::complex<double>* f = fhat.data() + c * fhat.outerStride();
+    double acc = 0.0;
+    for (int k = 1; k < half; ++k) acc += f[k].real() * cs[k] - f[k].imag() * sn[k];
+    sum[c] = f[0].real() + f[half].real() * std::cos(0.5 * n_ * xi) + 2.0 * acc;
+  }
+  return sum;
+}
+
 double SpectralGrid::interpolate_derivative(const SpectrumRef& fhat, double alpha) const {
   const double xi = 2.0 * std::numbers::pi * alpha / period_;
   double sum = 0.0;

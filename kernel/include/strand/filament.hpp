@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -111,9 +112,11 @@ class STRAND_API FilamentSet {
   // Declares [curve] and [[filament]] (x, y, z, period, shift) for 3-D curves.
   static void declare(ConfigSpec& spec);
   // Declares a per-filament key a model reads from every filament (curve.<name> and
-  // filament.<name>; it needs a default), e.g. a vortex filament's circulation; `limits` sets
-  // its range or choices on both forms: [](KeySpec& k) { k.greater_than(0.0); }.
-  static void declare_key(ConfigSpec& spec, const std::string& name, ValueType type, Value fallback,
+  // filament.<name>), e.g. a vortex filament's circulation; `limits` sets its range or choices
+  // on both forms: [](KeySpec& k) { k.greater_than(0.0); }. Without a fallback (std::nullopt)
+  // the key is required in the [curve] and in every [[filament]] table (a located error names
+  // the table that lacks it).
+  static void declare_key(ConfigSpec& spec, const std::string& name, ValueType type, std::optional<Value> fallback,
                           const std::string& doc, const std::function<void(KeySpec&)>& limits = {});
 
   // Reads the filaments of a validated config; every filament's period must be the grid's.

@@ -52,6 +52,9 @@ class STRAND_API SpectralGrid {
   // Trigonometric interpolant of f at an arbitrary alpha.
   double interpolate(const SpectrumRef& fhat, double alpha) const;
   double interpolate_derivative(const SpectrumRef& fhat, double alpha) const;
+  // The interpolants of several fields at alpha, from their spectra as the columns of fhat
+  // (modes x fields): one pass over the modes for all of them.
+  Eigen::ArrayXd interpolate_columns(const Eigen::Ref<const Eigen::ArrayXXcd>& fhat, double alpha) const;
 
  private:
   struct Plans;

@@ -1,0 +1,355 @@
+// klein_majda: interacting nearly parallel vortex filaments (paper Sec. 5, 7.6); the equations,
+// their variants and the formulations are in model.hpp and interaction.hpp.
+//
+//   runner --model klein_majda                                     # the paper's pair (fig17.toml)
+//   runner --model klein_majda --config share/configs/bundle.toml   # three co-rotating filaments
+//   runner --model klein_majda --set model.partner=alpha --set model.distance=3d
+//   runner --model klein_majda --set model.formulation=cartesian-rk4 --set time.scheme=rk4
+//          --set grid.N=128 --set time.dt=2e-5 --set time.t_end=0.2    (one command line)
+//
+// Diagnostics: per filament L, kappa_max, closure; min_distance (the smallest partner distance D
+// over all pairs) with its height min_distance_z and filaments min_distance_i, _j; and the
+// invariants of the system (derived in README.md of this folder): impulse (the centre of
+// vorticity sum Gamma_i int (x_i, y_i) dz_i, or (1/2) sum Gamma_i oint X_i x dX_i for closed
+// filaments), angular_impulse sum Gamma_i int (x_i^2 + y_i^2) dz_i and the Hamiltonian. They are
+// exact invariants (role invariant) when the interaction pairs points at equal height (partner =
+// "z") or there is one filament; otherwise they are reported as info. Filaments that meet (D
+// below run.meet_fraction grid spacings) stop the run (exit 3) naming the filaments, t and z.
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+#include "model.hpp"
+#include "strand/curve.hpp"
+#include "strand/model.hpp"
+#include "strand/plugin.hpp"
+
+namespace strand::klein_majda {
+
+namespace {
+
+Field row(const Eigen::Matrix3Xd& m, int d) { return m.row(d).transpose().array(); }
+
+std::string vector_text(const Eigen::Vector3d& v) { return fmt::format("({:g}, {:g}, {:g})", v.x(), v.y(), v.z()); }
+
+}  // namespace
+
+class KleinMajda final : public Model {
+ public:
+  void declare(ConfigSpec& spec) const override {
+    space::FilamentSet::declare(spec);
+    space::FilamentSet::declare_key(spec, "circulation", ValueType::real, std::nullopt,
+                                    "circulation Gamma of the filament (required; sign = sense of rotation about "
+                                    "the filament's direction of increasing a)");
+    const KeySpec scheme = *spec.find("time.scheme");
+    spec.add("time.scheme", ValueType::string, std::string("cnlf"), scheme.doc + " (klein_majda: cnlf, eq. (109))")
+        .one_of(scheme.choices);
+    spec.add("model.formulation", ValueType::string, std::string("intrinsic"),
+             "intrinsic (kappa1-kappa2-omega-L per filament, the self-induction's Schroedinger-like block implicit) "
+             "or cartesian-rk4 (the points evolved directly by explicit RK4; needs time.scheme = \"rk4\")")
+        .one_of({"intrinsic", "cartesian-rk4"});
+    spec.add("model.self", ValueType::string, std::string("kappaB"),
+             "self-induction: kappaB (Gamma kappa B, local induction, eq. (81)) or asymptotic (Gamma t0 x X_zz, the "
+             "Klein-Majda-Damodaran form psi_t = i Gamma psi_zz; z-periodic filaments only)")
+        .one_of({"kappaB", "asymptotic"});
+    spec.add("model.partner", ValueType::string, std::string("alpha"),
+             "partner point of the interaction on the other filament: alpha (same label alpha) or z (same height z; "
+             "z-periodic filaments that are graphs over z)")
+        .one_of({"alpha", "z"});
+    spec.add("model.distance", ValueType::string, std::string("3d"),
+             "distance D in the interaction 2 Gamma_j t0 x (X_i - X_j*) / D^2: planar (in the plane normal to t0) "
+             "or 3d (|X_i - X_j*|; the same as planar for partner = \"z\")")
+        .one_of({"planar", "3d"});
+    spec.add("run.meet_fraction", ValueType::real, 1.0,
+             "the filaments meet (the run stops, exit 3) when the partner distance falls below this many grid "
+             "spacings L/N (the smallest filament's)")
+        .greater_than(0.0);
+  }
+
+  void configure(const Config& config, const SpectralGrid& grid) override {
+    grid_ = std::make_unique<SpectralGrid>(grid);
+    const std::string name = config.string("model.formulation");
+    const std::string scheme = config.string("time.scheme");
+    if (name == "cartesian-rk4" && scheme != "rk4")
+      config.fail("time.scheme", "model.formulation = \"cartesian-rk4\" is explicit: set time.scheme = \"rk4\"");
+    if (name != "cartesian-rk4" && scheme == "rk4")
+      config.fail("time.scheme",
+                  "the intrinsic formulation treats the self-induction implicitly: choose an IMEX scheme such as "
+                  "\"cnlf\" (explicit \"rk4\" is for model.formulation = \"cartesian-rk4\")");
+    if (name == "cartesian-rk4")
+      formulation_ = std::make_unique<CartesianFilaments>();
+    else
+      formulation_ = std::make_unique<IntrinsicFilaments>();
+    self_ = config.string("model.self") == "asymptotic" ? Self::asymptotic : Self::kappa_b;
+    law_.partner = config.string("model.partner") == "z" ? Partner::z : Partner::alpha;
+    law_.distance = config.string("model.distance") == "3d" ? Distance::three_d : Distance::planar;
+    meet_fraction_ = config.real("run.meet_fraction");
+    set_ = std::make_unique<space::FilamentSet>(config, grid, formulation_->fields());
+
+    // Every filament closed, or every one z-periodic with the same shift (0, 0, P).
+    const space::Filament& first = (*set_)[0];
+    bool any_circulation = false;
+    for (const space::Filament& f : *set_) {
+      const Eigen::Vector3d p = f.shift();
+      if (p.x() != 0.0 || p.y() != 0.0)
+        config.fail(f.key("shift"),
+                    "a vortex filament is closed or periodic along t0 = (0, 0, 1): the shift must be (0, 0, P)");
+      if (p != first.shift())
+        config.fail(f.key("shift"),
+                    fmt::format("every filament must have the same period (filament 1: shift {}); the interaction "
+                                "pairs the filaments point by point",
+                                first.closed() ? std::string("none, closed") : vector_text(first.shift())));
+      gamma_.push_back(config.real(f.key("circulation")));
+      any_circulation = any_circulation || gamma_.back() != 0.0;
+    }
+    if (!any_circulation)
+      config.fail(first.key("circulation"), "every filament has circulation 0: nothing would move");
+    if (first.closed()) {
+      if (self_ == Self::asymptotic)
+        config.fail("model.self", "the asymptotic self-induction needs filaments that are graphs over z (z-periodic, "
+                                  "shift (0, 0, P)); these are closed: use self = \"kappaB\"");
+      if (law_.partner == Partner::z && set_->size() > 1)
+        config.fail("model.partner", "partner = \"z\" needs filaments that are graphs over z (z-periodic, shift "
+                                     "(0, 0, P)); these are closed: use partner = \"alpha\"");
+    }
+    exact_ = set_->size() == 1 || law_.partner == Partner::z;
+    stiff_coefficient_.assign(set_->size(), 0.0);
+
+    // Where each filament is written, for initial_state's check that no two touch.
+    for (const space::Filament& f : *set_)
+      located_.push_back(fmt::format("{}: {} = \"{}\"", config.where(f.key("x")), Config::shown(f.key("x")),
+                                     config.string(f.key("x"))));
+  }
+
+  std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
+                                           const SpectralGrid& grid) const override {
+    if (scheme.explicit_rk() || scheme.imaginary_axis_stable) return std::nullopt;
+    double y = 0.0;  // dt c q^2 at the highest mode, over the filaments
+    for (const space::Filament& f : *set_) {
+      Eigen::MatrixXd x(3, grid.size());
+      for (int j = 0; j < grid.size(); ++j) x.col(j) = f.formula()(grid.nodes()[j]);
+      const double q = f.wavenumber(grid, grid.size() / 2 - 1, curve_length(grid, x, f.shift()));
+      y = std::max(y, dt * std::abs(gamma_[static_cast<std::size_t>(f.index())]) * q * q);
+    }
+    return fmt::format(
+        "{} amplifies on part of the imaginary axis (SBDF3: y < 1.94, SBDF4: y < 4.71) and the self-induction's "
+        "(kappa1, kappa2) block is dispersive, +- i Gamma q^2: at dt = {:g} its modes span y = dt Gamma q^2 up to "
+        "{:.3g}, through that band (README.md of plugins/klein_majda: measured on the paper's pair); use cnlf",
+        scheme.name, dt, y);
+  }
+
+  std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
+  State initial_state() override {
+    State u = set_->initial_state(*grid_);
+    if (set_->size() > 1) {
+      const Evaluation& e = evaluate(u);
+      const Separation& s = e.induced.closest;
+      if (!(s.distance >= meet_fraction_ * e.spacing))
+        throw InputError(fmt::format(
+            "{}: filaments {} and {} touch at t = 0: distance {:.3g} at z = {:.6g}, below run.meet_fraction = {:g} "
+            "grid spacings ({:.3g})",
+            located_[static_cast<std::size_t>(std::max(s.i, s.j))], s.i + 1, s.j + 1, s.distance, s.z, meet_fraction_,
+            meet_fraction_ * e.spacing));
+    }
+    return u;
+  }
+
+  void rhs(double, const State& u, State& dudt) override {
+    const Evaluation& e = evaluate(u);
+    for (const space::Filament& f : *set_) {
+      const auto i = static_cast<std::size_t>(f.index());
+      formulation_->rates(*grid_, f, u, e.shapes[i], e.induced.velocity[i], gamma_[i], self_, dudt);
+    }
+  }
+
+  std::vector<StiffBlock> stiff_blocks() const override {
+    std::vector<StiffBlock> blocks;
+    if (formulation_->intrinsic())
+      for (const space::Filament& f : *set_) blocks.push_back({{f.field_slot("kappa1"), f.field_slot("kappa2")}});
+    return blocks;
+  }
+  void prepare_stiff(const State& predicted) override {
+    for (const space::Filament& f : *set_) {
+      const auto i = static_cast<std::size_t>(f.index());
+      const double length = f.length(predicted);
+      // The frozen coefficient of the (kappa1, kappa2) block (model.hpp); the length enters q.
+      stiff_coefficient_[i] = self_ == Self::kappa_b ? gamma_[i] : gamma_[i] * length / std::abs(f.shift().z());
+      stiff_length_.resize(set_->size());
+      stiff_length_[i] = length;
+    }
+  }
+  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
+    if (k == grid_->size() / 2) return;  // the first derivatives applied twice drop the Nyquist mode
+    const double q = (*set_)[block].wavenumber(*grid_, k, stiff_length_[block]);
+    const double c = stiff_coefficient_[block] * q * q;
+    a(0, 1) = -c;  // kappa1_t ~ Gamma kappa2_ss
+    a(1, 0) = c;   // kappa2_t ~ -Gamma kappa1_ss
+  }
+
+  void project(State& u) override { set_->project(u); }
+
+  std::optional<std::string> breakdown(const State& u) const override {
+    if (set_->size() < 2) return std::nullopt;
+    const Evaluation& e = evaluate(u);
+    if (law_.partner == Partner::z)
+      for (const space::Filament& f : *set_) {
+        const Eigen::Matrix3Xd& xa = e.shapes[static_cast<std::size_t>(f.index())].xa;
+        Eigen::Index j = 0;
+        const double rise = (f.shift().z() > 0.0 ? row(xa, 2) : Field(-row(xa, 2))).minCoeff(&j);
+        if (!(rise > 0.0))
+          return fmt::format(
+              "filament {} is no longer a graph over z (z turns back at alpha = {:.4g}, z = {:.6g}): the partner "
+              "at equal height (model.partner = \"z\") is undefined",
+              f.index() + 1, grid_->nodes()[j], e.shapes[static_cast<std::size_t>(f.index())].points(2, j));
+      }
+    const Separation& s = e.induced.closest;
+    if (!(s.distance >= meet_fraction_ * e.spacing))
+      return fmt::format("filaments {} and {} met at z = {:.6g} (distance {:.3g}, below run.meet_fraction = {:g} grid "
+                         "spacings, {:.3g})",
+                         s.i + 1, s.j + 1, s.z, s.distance, meet_fraction_, meet_fraction_ * e.spacing);
+    return std::nullopt;
+  }
+
+  std::vector<Diagnostic> diagnostic_columns() const override {
+    std::vector<Diagnostic> c;
+    for (const space::Filament& f : *set_) {
+      c.push_back(f.column({"L", Role::accuracy}));
+      c.push_back(f.column({"kappa_max", Role::accuracy, "kappa"}));
+      if (formulation_->intrinsic()) c.push_back(f.column({"closure", Role::closure}));
+    }
+    if (set_->size() > 1)
+      c.insert(c.end(), {{"min_distance", Role::accuracy}, {"min_distance_z"}, {"min_distance_i"}, {"min_distance_j"}});
+    const Role role = exact_ ? Role::invariant : Role::info;
+    if ((*set_)[0].closed()) {
+      c.insert(c.end(), {{"impulse_x", role}, {"impulse_y", role}, {"impulse_z", role}});
+      if (set_->size() == 1) c.emplace_back("hamiltonian", role);
+    } else {
+      c.insert(c.end(), {{"impulse_x", role}, {"impulse_y", role}, {"angular_impulse", role}, {"hamiltonian", role}});
+    }
+    return c;
+  }
+
+  std::vector<double> diagnostics(double, const State& u) override {
+    const Evaluation& e = evaluate(u);
+    std::vector<double> d;
+    for (const space::Filament& f : *set_) {
+      const Shape& s = e.shapes[static_cast<std::size_t>(f.index())];
+      d.insert(d.end(), {s.length, s.kappa.maxCoeff()});
+      if (formulation_->intrinsic()) d.push_back(s.closure);
+    }
+    if (set_->size() > 1) {
+      const Separation& s = e.induced.closest;
+      d.insert(d.end(), {s.distance, s.z, s.i + 1.0, s.j + 1.0});
+    }
+    const double h = grid_->spacing();
+    Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
+    double angular = 0.0, hamiltonian = 0.0;
+    for (const space::Filament& f : *set_) {
+      const auto i = static_cast<std::size_t>(f.index());
+      const Shape& s = e.shapes[i];
+      const Field za = row(s.xa, 2);
+      if (f.closed()) {
+        // (1/2) oint X x dX: the impulse of a closed filament (conserved by local induction).
+        for (int j = 0; j < grid_->size(); ++j) impulse += 0.5 * gamma_[i] * h * s.points.col(j).cross(s.xa.col(j));
+        hamiltonian += gamma_[i] * gamma_[i] * s.length;
+      } else {
+        const Field x = row(s.points, 0), y = row(s.points, 1);
+        impulse.x() += gamma_[i] * h * (x * za).sum();
+        impulse.y() += gamma_[i] * h * (y * za).sum();
+        angular += gamma_[i] * h * ((x.square() + y.square()) * za).sum();
+        // Self part of the Hamiltonian: Gamma^2 L (kappaB), (Gamma^2 / 2) int |psi_z|^2 dz (asymptotic).
+        if (self_ == Self::kappa_b)
+          hamiltonian += gamma_[i] * gamma_[i] * s.length;
+        else
+          hamiltonian += 0.5 * gamma_[i] * gamma_[i] * h * ((row(s.xa, 0).square() + row(s.xa, 1).square()) / za).sum();
+        // - sum_{i<j} Gamma_i Gamma_j int ln D_ij^2 dz at equal height.
+        for (std::size_t j = i + 1; j < set_->size(); ++j) {
+          const Eigen::Matrix3Xd p = partner_at_height(s.points, e.shapes[j].points, (*set_)[j].shift());
+          const Field d2 = (row(s.points, 0) - row(p, 0)).square() + (row(s.points, 1) - row(p, 1)).square();
+          hamiltonian -= gamma_[i] * gamma_[j] * h * (d2.log() * za).sum();
+        }
+      }
+    }
+    if ((*set_)[0].closed()) {
+      d.insert(d.end(), {impulse.x(), impulse.y(), impulse.z()});
+      if (set_->size() == 1) d.push_back(hamiltonian);
+    } else {
+      d.insert(d.end(), {impulse.x(), impulse.y(), angular, hamiltonian});
+    }
+    return d;
+  }
+
+  std::vector<CurveGeometry> geometry(const State& u) override {
+    const Evaluation& e = evaluate(u);
+    std::vector<CurveGeometry> curves;
+    for (const space::Filament& f : *set_) {
+      const auto i = static_cast<std::size_t>(f.index());
+      const Shape& s = e.shapes[i];
+      CurveGeometry g;
+      g.name = f.name();
+      g.points = s.points;
+      g.closed = f.closed();
+      g.point_data = {{"alpha", grid_->nodes()}, {"kappa", s.kappa}};
+      if (formulation_->intrinsic()) {
+        g.point_data.insert(g.point_data.end(), {{"kappa1", s.kappa1}, {"kappa2", s.kappa2}, {"omega", s.omega}});
+        g.vector_data = {{"N1", s.frame.n1}, {"N2", s.frame.n2}};
+      }
+      g.vector_data.emplace_back("induced", e.induced.velocity[i]);
+      curves.push_back(std::move(g));
+    }
+    return curves;
+  }
+
+ private:
+  // The shapes and induced velocities of one state, kept for the next call with the same state
+  // (the stepper's right-hand side after breakdown and diagnostics have seen the new state).
+  struct Evaluation {
+    Eigen::ArrayXd state;
+    std::vector<Shape> shapes;
+    Induced induced;
+    double spacing = 0.0;  // the smallest L_i / N
+  };
+
+  std::vector<FilamentPoints> inputs(const std::vector<Eigen::Matrix3Xd>& points) const {
+    std::vector<FilamentPoints> in;
+    for (const space::Filament& f : *set_)
+      in.push_back({&points[static_cast<std::size_t>(f.index())], f.shift(), gamma_[static_cast<std::size_t>(f.index())]});
+    return in;
+  }
+
+  const Evaluation& evaluate(const State& u) const {
+    if (cache_.state.size() == u.data.size() && (cache_.state == u.data).all()) return cache_;
+    cache_.state = u.data;
+    cache_.shapes.clear();
+    cache_.spacing = std::numeric_limits<double>::infinity();
+    std::vector<Eigen::Matrix3Xd> points;
+    for (const space::Filament& f : *set_) {
+      cache_.shapes.push_back(formulation_->shape(*grid_, f, u));
+      points.push_back(cache_.shapes.back().points);
+      cache_.spacing = std::min(cache_.spacing, cache_.shapes.back().length / grid_->size());
+    }
+    cache_.induced = induced_velocity(inputs(points), law_);
+    return cache_;
+  }
+
+  std::unique_ptr<SpectralGrid> grid_;
+  std::unique_ptr<Formulation> formulation_;
+  std::unique_ptr<space::FilamentSet> set_;
+  std::vector<double> gamma_, stiff_coefficient_, stiff_length_;
+  Self self_ = Self::kappa_b;
+  Interaction law_;
+  double meet_fraction_ = 0.5;
+  bool exact_ = false;
+  std::vector<std::string> located_;  // "file:line: filament[i].x = ..." per filament  // whether impulse, angular impulse and Hamiltonian are exact invariants
+  mutable Evaluation cache_;
+};
+
+}  // namespace strand::klein_majda
+
+STRAND_REGISTER_MODEL(strand::klein_majda::KleinMajda,
+                      "interacting vortex filaments X_t = Gamma kappa B + sum 2 Gamma_j t0 x (X - X_j*) / D^2 "
+                      "(kappa1-kappa2-omega-L, paper Sec. 5, 7.6)",
+                      strand_klein_majda_default_toml)
