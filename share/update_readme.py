@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Fills the README's measured blocks from committed benchmarks, so no number is typed by hand.
 
-    /usr/bin/python3 share/update_readme.py [build-dir]
+    /usr/bin/python3 share/update_readme.py [build-dir] [--only NAME ...]
 
-Every block `<!-- bench:NAME -->` ... `<!-- /bench:NAME -->` in README.md is replaced by the
-output of `<build-dir>/bin/bench_NAME`, with the machine and date it was measured on.
+Every block `<!-- bench:NAME -->` ... `<!-- /bench:NAME -->` in README.md (or only the named
+ones) is replaced by the output of `<build-dir>/bin/bench_NAME`, with the machine and date it
+was measured on.
 """
 import datetime
 import os
@@ -14,13 +15,18 @@ import subprocess
 import sys
 
 root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(root, "build")
+args = sys.argv[1:]
+only = set(args[args.index("--only") + 1:]) if "--only" in args else None
+args = args[:args.index("--only")] if "--only" in args else args
+build = args[0] if args else os.path.join(root, "build")
 readme_path = os.path.join(root, "README.md")
 readme = open(readme_path).read()
 
 
 def fill(match):
     name = match.group(1)
+    if only is not None and name not in only:
+        return match.group(0)
     exe = os.path.join(build, "bin", "bench_" + name)
     out = subprocess.run([exe], check=True, capture_output=True, text=True).stdout.rstrip()
     cpu = platform.processor() or platform.machine()

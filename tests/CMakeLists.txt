@@ -14,7 +14,7 @@ strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
-add_dependencies(test_runner runner strand_curvature2d strand_curvature3d strand_vortex_sheet strand_kirchhoff)
+add_dependencies(test_runner runner strand_curvature2d strand_curvature3d strand_vortex_sheet strand_kirchhoff strand_klein_majda)
 
 # Libraries that are deliberately broken plugins, for the loader's failure modes.
 add_library(broken_no_entry MODULE fixtures/no_entry.cpp)

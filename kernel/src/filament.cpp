@@ -106,9 +106,8 @@ Eigen::Matrix3Xd Filament::points(const SpectralGrid& grid, const State& u) cons
 
 void FilamentSet::declare(ConfigSpec& spec) { declare_curve_keys(spec, 3); }
 
-void FilamentSet::declare_key(ConfigSpec& spec, const std::string& name, ValueType type,
-                              std::optional<Value> fallback, const std::string& doc,
-                              const std::function<void(KeySpec&)>& limits) {
+void FilamentSet::declare_key(ConfigSpec& spec, const std::string& name, ValueType type, std::optional<Value> fallback,
+                              const std::string& doc, const std::function<void(KeySpec&)>& limits) {
   for (const std::string table : {"curve", "filament"}) {
     KeySpec& k = spec.add(table + "." + name, type, fallback, doc);
     if (limits) limits(k);

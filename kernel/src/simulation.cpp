@@ -111,7 +111,13 @@ std::optional<std::string> Simulation::check(const State& u, const std::vector<d
     invariant_drift_.resize(invariants_.size(), 0.0);
     for (std::size_t c = 0; c < invariants_.size(); ++c) {
       const double x0 = invariant_baseline_[c], x = diagnostics[invariants_[c]];
-      const double drift = x0 != 0.0 ? std::abs(x - x0) / std::abs(x0) : std::abs(x);
+      // Relative to the largest initial magnitude in the column's scale group (an invariant
+      // that starts at zero, such as a centre of vorticity at the origin, shares its group's).
+      double reference = std::abs(x0);
+      const std::string& group = columns_[invariants_[c]].scale;
+      for (std::size_t o = 0; o < invariants_.size() && !group.empty(); ++o)
+        if (columns_[invariants_[o]].scale == group) reference = std::max(reference, std::abs(invariant_baseline_[o]));
+      const double drift = reference != 0.0 ? std::abs(x - x0) / reference : std::abs(x);
       invariant_drift_[c] = std::max(invariant_drift_[c], drift);
       if (settings_.invariant_limit && !(drift <= *settings_.invariant_limit))
         return fmt::format("invariant {} drifted by {:.3g} from {:.10g}, more than run.invariant_limit = {:g}",

@@ -15,6 +15,8 @@
 // exact invariants (role invariant) when the interaction pairs points at equal height (partner =
 // "z") or there is one filament; otherwise they are reported as info. Filaments that meet (D
 // below run.meet_fraction grid spacings) stop the run (exit 3) naming the filaments, t and z.
+#include "model.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -22,7 +24,6 @@
 #include <memory>
 #include <numbers>
 
-#include "model.hpp"
 #include "strand/curve.hpp"
 #include "strand/model.hpp"
 #include "strand/plugin.hpp"
@@ -105,15 +106,16 @@ class KleinMajda final : public Model {
       gamma_.push_back(config.real(f.key("circulation")));
       any_circulation = any_circulation || gamma_.back() != 0.0;
     }
-    if (!any_circulation)
-      config.fail(first.key("circulation"), "every filament has circulation 0: nothing would move");
+    if (!any_circulation) config.fail(first.key("circulation"), "every filament has circulation 0: nothing would move");
     if (first.closed()) {
       if (self_ == Self::asymptotic)
-        config.fail("model.self", "the asymptotic self-induction needs filaments that are graphs over z (z-periodic, "
-                                  "shift (0, 0, P)); these are closed: use self = \"kappaB\"");
+        config.fail("model.self",
+                    "the asymptotic self-induction needs filaments that are graphs over z (z-periodic, "
+                    "shift (0, 0, P)); these are closed: use self = \"kappaB\"");
       if (law_.partner == Partner::z && set_->size() > 1)
-        config.fail("model.partner", "partner = \"z\" needs filaments that are graphs over z (z-periodic, shift "
-                                     "(0, 0, P)); these are closed: use partner = \"alpha\"");
+        config.fail("model.partner",
+                    "partner = \"z\" needs filaments that are graphs over z (z-periodic, shift "
+                    "(0, 0, P)); these are closed: use partner = \"alpha\"");
     }
     exact_ = set_->size() == 1 || law_.partner == Partner::z;
     stiff_coefficient_.assign(set_->size(), 0.0);
@@ -126,7 +128,7 @@ class KleinMajda final : public Model {
 
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
                                            const SpectralGrid& grid) const override {
-    if (scheme.explicit_rk() || scheme.imaginary_axis_stable) return std::nullopt;
+    if (scheme.explicit_rk()) return std::nullopt;
     double y = 0.0;  // dt c q^2 at the highest mode, over the filaments
     for (const space::Filament& f : *set_) {
       Eigen::MatrixXd x(3, grid.size());
@@ -134,11 +136,32 @@ class KleinMajda final : public Model {
       const double q = f.wavenumber(grid, grid.size() / 2 - 1, curve_length(grid, x, f.shift()));
       y = std::max(y, dt * std::abs(gamma_[static_cast<std::size_t>(f.index())]) * q * q);
     }
-    return fmt::format(
-        "{} amplifies on part of the imaginary axis (SBDF3: y < 1.94, SBDF4: y < 4.71) and the self-induction's "
-        "(kappa1, kappa2) block is dispersive, +- i Gamma q^2: at dt = {:g} its modes span y = dt Gamma q^2 up to "
-        "{:.3g}, through that band (README.md of plugins/klein_majda: measured on the paper's pair); use cnlf",
-        scheme.name, dt, y);
+    // Measured on the paper's pair (fig17.toml, N = 1024; share/report/klein_majda/README.md):
+    // sbdf4 blows up after ~160 steps at dt = 0.00125, 0.000625 and 0.0003125 alike (the band
+    // of growing modes moves with dt), sbdf3 at t = 0.68; cnab2 at t = 0.71, 0.59, 0.47 for those
+    // dt (earlier the smaller dt, so per step); cnlf, sbdf2 (and sbdf1) reach the collapse.
+    if (!scheme.imaginary_axis_stable)
+      return fmt::format(
+          "{} amplifies on part of the imaginary axis (SBDF3: y < 1.94, SBDF4: y < 4.71) and the self-induction's "
+          "(kappa1, kappa2) block is dispersive, +- i Gamma q^2: at dt = {:g} its modes span y = dt Gamma q^2 up to "
+          "{:.3g}, through that band (measured on fig17.toml: sbdf4 blows up after ~160 steps at any dt); use cnlf",
+          scheme.name, dt, y);
+    // A Crank-Nicolson implicit part with an extrapolated explicit part (cnab2): the stiff modes
+    // stay undamped and the extrapolation of the remainder that couples to them grows.
+    int explicit_levels = 0;
+    bool crank_nicolson = false;
+    for (int j = 1; j <= scheme.steps; ++j) {
+      explicit_levels += scheme.b[static_cast<std::size_t>(j)] != 0.0;
+      crank_nicolson = crank_nicolson || scheme.c[static_cast<std::size_t>(j)] != 0.0;
+    }
+    if (crank_nicolson && explicit_levels > 1)
+      return fmt::format(
+          "{} leaves the stiff (kappa1, kappa2) modes undamped (Crank-Nicolson, y up to {:.3g} at dt = {:g}) and "
+          "extrapolates the explicit remainder that couples to them: measured on fig17.toml it blows up before the "
+          "collapse, the sooner the smaller dt (t = 0.71, 0.59, 0.47 at dt = 0.00125, 0.000625, 0.0003125); use cnlf "
+          "(leapfrog is neutral there) or sbdf2",
+          scheme.name, y, dt);
+    return std::nullopt;
   }
 
   std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
@@ -207,9 +230,10 @@ class KleinMajda final : public Model {
       }
     const Separation& s = e.induced.closest;
     if (!(s.distance >= meet_fraction_ * e.spacing))
-      return fmt::format("filaments {} and {} met at z = {:.6g} (distance {:.3g}, below run.meet_fraction = {:g} grid "
-                         "spacings, {:.3g})",
-                         s.i + 1, s.j + 1, s.z, s.distance, meet_fraction_, meet_fraction_ * e.spacing);
+      return fmt::format(
+          "filaments {} and {} met at z = {:.6g} (distance {:.3g}, below run.meet_fraction = {:g} grid "
+          "spacings, {:.3g})",
+          s.i + 1, s.j + 1, s.z, s.distance, meet_fraction_, meet_fraction_ * e.spacing);
     return std::nullopt;
   }
 
@@ -222,12 +246,17 @@ class KleinMajda final : public Model {
     }
     if (set_->size() > 1)
       c.insert(c.end(), {{"min_distance", Role::accuracy}, {"min_distance_z"}, {"min_distance_i"}, {"min_distance_j"}});
+    // The impulse's components drift relative to the largest of them (one may start at 0).
     const Role role = exact_ ? Role::invariant : Role::info;
     if ((*set_)[0].closed()) {
-      c.insert(c.end(), {{"impulse_x", role}, {"impulse_y", role}, {"impulse_z", role}});
+      c.insert(c.end(),
+               {{"impulse_x", role, "impulse"}, {"impulse_y", role, "impulse"}, {"impulse_z", role, "impulse"}});
       if (set_->size() == 1) c.emplace_back("hamiltonian", role);
     } else {
-      c.insert(c.end(), {{"impulse_x", role}, {"impulse_y", role}, {"angular_impulse", role}, {"hamiltonian", role}});
+      c.insert(c.end(), {{"impulse_x", role, "impulse"},
+                         {"impulse_y", role, "impulse"},
+                         {"angular_impulse", role, "impulse"},
+                         {"hamiltonian", role}});
     }
     return c;
   }
@@ -316,7 +345,8 @@ class KleinMajda final : public Model {
   std::vector<FilamentPoints> inputs(const std::vector<Eigen::Matrix3Xd>& points) const {
     std::vector<FilamentPoints> in;
     for (const space::Filament& f : *set_)
-      in.push_back({&points[static_cast<std::size_t>(f.index())], f.shift(), gamma_[static_cast<std::size_t>(f.index())]});
+      in.push_back(
+          {&points[static_cast<std::size_t>(f.index())], f.shift(), gamma_[static_cast<std::size_t>(f.index())]});
     return in;
   }
 
@@ -343,7 +373,8 @@ class KleinMajda final : public Model {
   Interaction law_;
   double meet_fraction_ = 0.5;
   bool exact_ = false;
-  std::vector<std::string> located_;  // "file:line: filament[i].x = ..." per filament  // whether impulse, angular impulse and Hamiltonian are exact invariants
+  std::vector<std::string> located_;  // "file:line: filament[i].x = ..." per filament  // whether impulse, angular
+                                      // impulse and Hamiltonian are exact invariants
   mutable Evaluation cache_;
 };
 

@@ -150,7 +150,8 @@ double separation_mode(const Run& r) {
   double sum = 0.0;
   for (int j = 0; j < n; ++j) {
     // dz = z_alpha dalpha: z_alpha from the neighbours (second order is plenty: z_alpha = 1 + O(eps^2)).
-    const double zp = a(2, (j + 1) % n) + (j + 1 == n ? 2 * pi : 0.0), zm = a(2, (j + n - 1) % n) - (j == 0 ? 2 * pi : 0.0);
+    const double zp = a(2, (j + 1) % n) + (j + 1 == n ? 2 * pi : 0.0),
+                 zm = a(2, (j + n - 1) % n) - (j == 0 ? 2 * pi : 0.0);
     sum += (p(0, j) - a(0, j)) * std::cos(a(2, j)) * (zp - zm) / 2.0;
   }
   return sum / pi;
@@ -248,7 +249,8 @@ TEST_SUITE("klein_majda") {
       REQUIRE(!a.record.result.blew_up);
       REQUIRE(!b.record.result.blew_up);
       double diff = 0.0;
-      for (std::size_t i = 0; i < 2; ++i) diff = std::max(diff, (a.curves[i].points - b.curves[i].points).cwiseAbs().maxCoeff());
+      for (std::size_t i = 0; i < 2; ++i)
+        diff = std::max(diff, (a.curves[i].points - b.curves[i].points).cwiseAbs().maxCoeff());
       CAPTURE(diff);
       CHECK(diff < 1e-7);
       CHECK(std::abs(a.record.at(0.1, "min_distance") - b.record.at(0.1, "min_distance")) < 1e-7);
@@ -291,7 +293,8 @@ TEST_SUITE("klein_majda") {
       CAPTURE(std::string(partner));
       const auto columns = model->diagnostic_columns();
       for (const char* name : {"impulse_x", "angular_impulse", "hamiltonian"}) {
-        const auto it = std::find_if(columns.begin(), columns.end(), [&](const Diagnostic& d) { return d.name == name; });
+        const auto it =
+            std::find_if(columns.begin(), columns.end(), [&](const Diagnostic& d) { return d.name == name; });
         REQUIRE(it != columns.end());
         CHECK(it->role == role);
       }

@@ -39,8 +39,9 @@ struct CurveGeometry {
 //   closure    a reconstruction residual; the run stops when it grows by run.closure_limit
 //   accuracy   compared with a reference run by scan-dt (relative to the largest reference
 //              magnitude among the columns that share its `scale` group, or its own)
-//   invariant  conserved by the exact dynamics; its drift is reported in run.json and the run
-//              stops when it exceeds run.invariant_limit (if set)
+//   invariant  conserved by the exact dynamics; its drift (relative to the largest initial
+//              magnitude among the invariants of its `scale` group, or its own) is reported in
+//              run.json and the run stops when it exceeds run.invariant_limit (if set)
 //   info       everything else
 enum class Role { info, closure, accuracy, invariant };
 struct Diagnostic {
@@ -48,7 +49,7 @@ struct Diagnostic {
       : name(std::move(name_)), role(role_), scale(std::move(scale_)) {}
   std::string name;
   Role role = Role::info;
-  std::string scale;  // accuracy: a group sharing one reference magnitude (kappa_max with kappa_min)
+  std::string scale;  // accuracy, invariant: a group sharing one reference magnitude (kappa_max with kappa_min)
 };
 STRAND_API std::vector<std::string> names_of(const std::vector<Diagnostic>& columns);
 
