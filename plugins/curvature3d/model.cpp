@@ -266,16 +266,7 @@ class Curvature3d final : public Model {
     grid_ = std::make_unique<SpectralGrid>(grid);
     const std::string name = config.string("model.formulation");
     const bool cartesian = name == "cartesian-rk4";
-    const std::string scheme = config.string("time.scheme");
-    if (cartesian && scheme != "rk4")
-      config.fail("time.scheme",
-                  fmt::format("model.formulation = \"cartesian-rk4\" is the explicit Runge-Kutta method on "
-                              "the points: set time.scheme = \"rk4\" (got \"{}\")",
-                              scheme));
-    if (!cartesian && scheme == "rk4")
-      config.fail("time.scheme", fmt::format("model.formulation = \"{}\" is an IMEX formulation: choose an IMEX scheme "
-                                             "such as \"sbdf4\" (\"rk4\" is for cartesian-rk4)",
-                                             name));
+    require_matching_scheme(config, cartesian, "sbdf4");
     if (cartesian)
       formulation_ = std::make_unique<Cartesian>(config.string("model.tangential") == "arclength");
     else if (name == "frenet")

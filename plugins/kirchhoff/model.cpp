@@ -95,13 +95,7 @@ class Kirchhoff final : public Model {
     const auto g = config.reals("model.body_force");
     p_.body_force = Eigen::Vector3d(g[0], g[1], g[2]);
     cartesian_ = config.string("model.formulation") == "cartesian-rk4";
-    const std::string scheme = config.string("time.scheme");
-    if (cartesian_ && scheme != "rk4")
-      config.fail("time.scheme", "model.formulation = \"cartesian-rk4\" is explicit: set time.scheme = \"rk4\"");
-    if (!cartesian_ && scheme == "rk4")
-      config.fail("time.scheme",
-                  "the intrinsic formulation treats the bending waves implicitly: choose an IMEX scheme such as "
-                  "\"cnab2\" (explicit \"rk4\" is for model.formulation = \"cartesian-rk4\")");
+    require_matching_scheme(config, cartesian_, "sbdf2");
     if (cartesian_)
       formulation_ = std::make_unique<CartesianRod>(grid, p_);
     else

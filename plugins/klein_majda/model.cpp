@@ -73,13 +73,7 @@ class KleinMajda final : public Model {
   void configure(const Config& config, const SpectralGrid& grid) override {
     grid_ = std::make_unique<SpectralGrid>(grid);
     const std::string name = config.string("model.formulation");
-    const std::string scheme = config.string("time.scheme");
-    if (name == "cartesian-rk4" && scheme != "rk4")
-      config.fail("time.scheme", "model.formulation = \"cartesian-rk4\" is explicit: set time.scheme = \"rk4\"");
-    if (name != "cartesian-rk4" && scheme == "rk4")
-      config.fail("time.scheme",
-                  "the intrinsic formulation treats the self-induction implicitly: choose an IMEX scheme such as "
-                  "\"cnlf\" (explicit \"rk4\" is for model.formulation = \"cartesian-rk4\")");
+    require_matching_scheme(config, name == "cartesian-rk4", "cnlf");
     if (name == "cartesian-rk4")
       formulation_ = std::make_unique<CartesianFilaments>();
     else

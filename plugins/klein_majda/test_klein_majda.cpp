@@ -66,10 +66,9 @@ shift = [0.0, 0.0, 6.283185307179586]
 circulation = 1.0
 )toml";
 
-// Two filaments along z at x = -0.5, 0.5 with circulations (1, -1), perturbed by
-// eps * (alpha cos z, beta cos z) and eps * (-alpha cos z, beta cos z) (the formulas below are
-// filled in per test).
-std::string pair(double eps_x1, double eps_y, double eps_x2, double t_end, double dt, int n = 64) {
+// Two z-periodic filaments with circulations (1, -1), x, y formulas in a (z = a).
+std::string two_filaments(const std::string& x1, const std::string& y1, const std::string& x2, const std::string& y2,
+                          int n, double dt, double t_end, double every) {
   return fmt::format(R"toml(
 [grid]
 N = {}
@@ -80,46 +79,31 @@ t_end = {}
 [output]
 every = {}
 [[filament]]
-x = "-0.5 + {:.17g}*cos(a)"
-y = "{:.17g}*cos(a)"
+x = "{}"
+y = "{}"
 z = "a"
 shift = [0.0, 0.0, 6.283185307179586]
 circulation = 1.0
 [[filament]]
-x = "0.5 + {:.17g}*cos(a)"
-y = "{:.17g}*cos(a)"
+x = "{}"
+y = "{}"
 z = "a"
 shift = [0.0, 0.0, 6.283185307179586]
 circulation = -1.0
 )toml",
-                     n, dt, t_end, t_end / 2, eps_x1, eps_y, eps_x2, eps_y);
+                     n, dt, t_end, every, x1, y1, x2, y2);
+}
+
+// The pair at x = -0.5, 0.5 perturbed by (eps_x1 cos z, eps_y cos z) and (eps_x2 cos z, eps_y cos z).
+std::string pair(double eps_x1, double eps_y, double eps_x2, double t_end, double dt) {
+  return two_filaments(fmt::format("-0.5 + {:.17g}*cos(a)", eps_x1), fmt::format("{:.17g}*cos(a)", eps_y),
+                       fmt::format("0.5 + {:.17g}*cos(a)", eps_x2), fmt::format("{:.17g}*cos(a)", eps_y), 64, dt, t_end,
+                       t_end / 2);
 }
 
 // The paper's pair (eqs. (107), (108)) at a coarse grid.
 std::string paper_pair(int n, double dt, double t_end) {
-  return fmt::format(R"toml(
-[grid]
-N = {}
-period = 6.283185307179586
-[time]
-dt = {}
-t_end = {}
-[output]
-every = {}
-[[filament]]
-x = "-0.5 + 0.3*cos(a)"
-y = "0.3*sin(a)"
-z = "a"
-shift = [0.0, 0.0, 6.283185307179586]
-circulation = 1.0
-[[filament]]
-x = "0.5 + 0.3*cos(a)"
-y = "0.3*sin(a)"
-z = "a"
-shift = [0.0, 0.0, 6.283185307179586]
-circulation = -1.0
-)toml",
-                     n, dt, t_end, t_end / 4);
+  return two_filaments("-0.5 + 0.3*cos(a)", "0.3*sin(a)", "0.5 + 0.3*cos(a)", "0.3*sin(a)", n, dt, t_end, t_end / 4);
 }
 
 const std::vector<std::vector<std::string>> variants = {
@@ -180,7 +164,7 @@ TEST_SUITE("klein_majda") {
     }
   }
 
-  TEST_CASE("a helix moves rigidly: radius kept, phase atan2(y, x) - z / b falls at Gamma / (b c), c^2 = r^2 + b^2") {
+  TEST_CASE("a helix moves rigidly: its radius kept and its phase atan2(y x) - z / b falling at Gamma / (b c)") {
     // Local induction on X = (r cos th, r sin th, b th): kappa B = (r / c^3)(b sin th, -b cos th, r),
     // a rotation about z at -Gamma b / c^3 plus a rise Gamma r^2 / c^3; the curve's phase at fixed
     // height therefore moves at -Gamma b / c^3 - Gamma r^2 / (b c^3) = -Gamma / (b c).
@@ -239,7 +223,7 @@ TEST_SUITE("klein_majda") {
     }
   }
 
-  TEST_CASE("the intrinsic formulation agrees with the Cartesian reference on the paper's pair, in every variant") {
+  TEST_CASE("the intrinsic formulation agrees with the Cartesian reference on the paper's pair in every variant") {
     // N = 64 to t = 0.1: both resolve the pair; the difference is the time error, CNLF's
     // O(dt^2) at dt = 1e-4 (RK4's is far smaller).
     for (const auto& v : variants) {
@@ -257,7 +241,7 @@ TEST_SUITE("klein_majda") {
     }
   }
 
-  TEST_CASE("impulse, angular impulse and the Hamiltonian are conserved to CNLF's O(dt^2) (partner z)") {
+  TEST_CASE("impulse and angular impulse and the Hamiltonian are conserved to CNLF's O(dt^2) (partner z)") {
     // The invariants of README.md hold exactly for partner = "z"; on the paper's pair (N = 128,
     // to t = 0.4) their drift must be CNLF's: ~4x smaller when dt halves. Absolute drifts: the
     // pair's y impulse and angular impulse are 0 by symmetry.
@@ -286,7 +270,7 @@ TEST_SUITE("klein_majda") {
     }
   }
 
-  TEST_CASE("the invariants' roles: exact for partner z and for one filament, info for partner alpha") {
+  TEST_CASE("the invariants' roles: invariant for partner z and info for partner alpha") {
     ModelPtr model = make_model(strand_plugin_entry());
     for (const auto& [partner, role] : {std::pair{"z", Role::invariant}, std::pair{"alpha", Role::info}}) {
       const Record r = record(*model, paper_pair(32, 0.01, 0.01), {std::string("model.partner=") + partner});
@@ -301,7 +285,7 @@ TEST_SUITE("klein_majda") {
     }
   }
 
-  TEST_CASE("filaments that meet stop the run, naming the filaments, t and z") {
+  TEST_CASE("filaments that meet stop the run naming the filaments and t and z") {
     // The paper's pair collapses: the default variant (kappaB, alpha, 3d) meets at t = 0.78875 at
     // N = 256, 512 and 1024 alike (share/report/klein_majda/README.md), near the paper's 0.79.
     const Run r = run(paper_pair(256, 0.00125, 1.0));

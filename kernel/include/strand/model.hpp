@@ -7,6 +7,7 @@
 #include <complex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -104,5 +105,11 @@ class STRAND_API Model {
   virtual std::vector<double> diagnostics(double t, const State& u) = 0;
   virtual std::vector<CurveGeometry> geometry(const State& u) = 0;
 };
+
+// For a model with an explicit reference formulation (cartesian-rk4) beside IMEX ones: the
+// explicit one runs with time.scheme = "rk4" only, an IMEX one with an IMEX scheme only (rk4
+// would treat its stiff part explicitly). Otherwise an InputError at time.scheme, suggesting
+// `imex` (the model's usual scheme) for an IMEX formulation. Reads model.formulation.
+STRAND_API void require_matching_scheme(const Config& config, bool explicit_formulation, std::string_view imex);
 
 }  // namespace strand
