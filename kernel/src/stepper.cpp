@@ -146,6 +146,15 @@ Stepper::Level Stepper::evaluate(const State& u, double t) {
   return lv;
 }
 
+namespace {
+// 1 / z in real arithmetic (std::complex's division handles infinities through a library call,
+// which the per-mode solves of a stiff block do not need: z is a0 - dt c0 A_k, away from 0).
+std::complex<double> reciprocal(std::complex<double> z) {
+  const double n = z.real() * z.real() + z.imag() * z.imag();
+  return {z.real() / n, -z.imag() / n};
+}
+}  // namespace
+
 Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const {
   const int m = grid_.modes();
   Eigen::ArrayXcd uhat = rhs_hat / a0;            // fields outside every block
@@ -159,16 +168,20 @@ Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, 
       model_.stiff_symbol(b, k, a);
       const StiffMatrix lhs = a0 * StiffMatrix::Identity() - c0dt * a;
       if (size == 1) {
-        uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] / lhs(0, 0);
+        uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] * reciprocal(lhs(0, 0));
         continue;
       }
       Eigen::Vector3cd r = Eigen::Vector3cd::Zero();
       for (Eigen::Index i = 0; i < size; ++i) r[i] = rhs_hat[fields[static_cast<std::size_t>(i)] * m + k];
       Eigen::Vector3cd x;
-      if (size == 2)
-        x.head<2>() = lhs.topLeftCorner<2, 2>().inverse() * r.head<2>();
-      else
+      if (size == 2) {
+        // Cramer's rule with one reciprocal of the determinant.
+        const std::complex<double> inv = reciprocal(lhs(0, 0) * lhs(1, 1) - lhs(0, 1) * lhs(1, 0));
+        x[0] = (lhs(1, 1) * r[0] - lhs(0, 1) * r[1]) * inv;
+        x[1] = (lhs(0, 0) * r[1] - lhs(1, 0) * r[0]) * inv;
+      } else {
         x = lhs.partialPivLu().solve(r);
+      }
       for (Eigen::Index i = 0; i < size; ++i) uhat[fields[static_cast<std::size_t>(i)] * m + k] = x[i];
     }
   }
