@@ -140,15 +140,10 @@ class KleinMajda final : public Model {
           "(kappa1, kappa2) block is dispersive, +- i Gamma q^2: at dt = {:g} its modes span y = dt Gamma q^2 up to "
           "{:.3g}, through that band (measured on fig17.toml: sbdf4 blows up after ~160 steps at any dt); use cnlf",
           scheme.name, dt, y);
-    // A Crank-Nicolson implicit part with an extrapolated explicit part (cnab2): the stiff modes
-    // stay undamped and the extrapolation of the remainder that couples to them grows.
-    int explicit_levels = 0;
-    bool crank_nicolson = false;
-    for (int j = 1; j <= scheme.steps; ++j) {
-      explicit_levels += scheme.b[static_cast<std::size_t>(j)] != 0.0;
-      crank_nicolson = crank_nicolson || scheme.c[static_cast<std::size_t>(j)] != 0.0;
-    }
-    if (crank_nicolson && explicit_levels > 1)
+    // A Crank-Nicolson implicit part (no stiff decay) with an explicit part that is weakly
+    // unstable on the whole imaginary axis (cnab2's AB2): the stiff modes stay undamped and the
+    // extrapolated remainder that couples to them grows. cnlf's leapfrog is neutral there.
+    if (!scheme.stiff_decay && scheme.explicit_imaginary_limit == 0.0)
       return fmt::format(
           "{} leaves the stiff (kappa1, kappa2) modes undamped (Crank-Nicolson, y up to {:.3g} at dt = {:g}) and "
           "extrapolates the explicit remainder that couples to them: measured on fig17.toml it blows up before the "

@@ -191,7 +191,8 @@ def main():
     # Schemes at the paper's dt (and smaller for the ones that fail).
     s_rows = []
     for scheme, dt in (("cnlf", DT), ("sbdf2", DT), ("sbdf1", DT), ("cnab2", DT), ("cnab2", DT / 2),
-                       ("cnab2", DT / 4), ("sbdf3", DT), ("sbdf4", DT), ("sbdf4", DT / 2), ("sbdf4", DT / 4)):
+                       ("cnab2", DT / 4), ("sbdf3", DT), ("sbdf4", DT), ("sbdf4", DT / 2), ("sbdf4", DT / 4),
+                       ("ark213", DT), ("ark324", DT), ("ark436", DT)):
         s_info, s_d, _ = run(runner, f"{scheme}_{dt:g}", [f"time.scheme={scheme}", f"time.dt={dt!r}",
                                                           "time.override_refusal=true", "time.t_end=1.2",
                                                           "output.every=1"])
@@ -262,10 +263,11 @@ runs the refused schemes.
 |---|---|---|---|---|
 """ + "\n".join(s_rows) + f"""
 
-cnlf and sbdf2 reach the collapse; sbdf3/4 amplify on the imaginary axis where the (kappa1,
-kappa2) block lives and blow up after a number of steps that does not grow as dt falls; cnab2
-blows up before the collapse, sooner the smaller dt. klein_majda refuses sbdf3, sbdf4 and cnab2
-with these reasons.
+sbdf3/4 amplify on the imaginary axis where the (kappa1, kappa2) block lives and blow up after a
+number of steps that does not grow as dt falls; cnab2 (Crank-Nicolson with AB2, weakly unstable
+on the whole imaginary axis) blows up before the collapse, sooner the smaller dt. klein_majda
+refuses sbdf3, sbdf4 and cnab2 with these reasons (by the schemes' declared properties:
+imaginary_axis_stable, stiff_decay, explicit_imaginary_limit) and runs the others.
 
 ## A bundle of three co-rotating filaments (`share/configs/bundle.toml`)
 
