@@ -7,6 +7,7 @@
 #include <complex>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -39,8 +40,9 @@ struct CurveGeometry {
 //   closure    a reconstruction residual; the run stops when it grows by run.closure_limit
 //   accuracy   compared with a reference run by scan-dt (relative to the largest reference
 //              magnitude among the columns that share its `scale` group, or its own)
-//   invariant  conserved by the exact dynamics; its drift is reported in run.json and the run
-//              stops when it exceeds run.invariant_limit (if set)
+//   invariant  conserved by the exact dynamics; its drift (relative to the largest initial
+//              magnitude among the invariants of its `scale` group, or its own) is reported in
+//              run.json and the run stops when it exceeds run.invariant_limit (if set)
 //   info       everything else
 enum class Role { info, closure, accuracy, invariant };
 struct Diagnostic {
@@ -48,7 +50,7 @@ struct Diagnostic {
       : name(std::move(name_)), role(role_), scale(std::move(scale_)) {}
   std::string name;
   Role role = Role::info;
-  std::string scale;  // accuracy: a group sharing one reference magnitude (kappa_max with kappa_min)
+  std::string scale;  // accuracy, invariant: a group sharing one reference magnitude (kappa_max with kappa_min)
 };
 STRAND_API std::vector<std::string> names_of(const std::vector<Diagnostic>& columns);
 // The error of a run against a reference run, as scan-dt and the work-precision benchmark
@@ -109,5 +111,11 @@ class STRAND_API Model {
   virtual std::vector<double> diagnostics(double t, const State& u) = 0;
   virtual std::vector<CurveGeometry> geometry(const State& u) = 0;
 };
+
+// For a model with an explicit reference formulation (cartesian-rk4) beside IMEX ones: the
+// explicit one runs with time.scheme = "rk4" only, an IMEX one with an IMEX scheme only (rk4
+// would treat its stiff part explicitly). Otherwise an InputError at time.scheme, suggesting
+// `imex` (the model's usual scheme) for an IMEX formulation. Reads model.formulation.
+STRAND_API void require_matching_scheme(const Config& config, bool explicit_formulation, std::string_view imex);
 
 }  // namespace strand
