@@ -6,6 +6,8 @@
 //   runner --model curvature2d --print-config          # the default config, every key documented
 //   runner scan-dt --model curvature2d --config share/configs/table_x2_k.toml [--json FILE]
 //                                                      # the largest stable fixed dt (scan_dt.cpp)
+//   runner sweep --model kirchhoff --config F --vary model.link=0:6:7 --output runs/s [-j N]
+//                                                      # one run per point of a grid (sweep.cpp)
 //
 // Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up (a numerical
 // failure), 4 a plugin could not be loaded, 5 the run failed for a reason that is not numerical
@@ -28,6 +30,7 @@
 #include "strand/output.hpp"
 #include "strand/plugin.hpp"
 #include "strand/simulation.hpp"
+#include "sweep.hpp"
 
 namespace {
 
@@ -237,6 +240,35 @@ int main(int argc, char** argv) {
                    "reach t0 at the config's time.dt, then scan the dt of the continuation to time.t_end")
       ->check(CLI::NonNegativeNumber);
   scan_cmd->add_flag("--quiet,-q", scan.quiet, "print only the result");
+  strand::runner::SweepOptions sweep;
+  CLI::App* sweep_cmd = app.add_subcommand(
+      "sweep",
+      "run the model at every point of a parameter grid: each point an output folder DIR/pNNNN, one row per point "
+      "in DIR/sweep.csv; a rerun skips finished points" +
+          std::string(strand::runner::sweep_has_mpi() ? "; under mpirun or srun the points are spread over the ranks"
+                                                      : ""));
+  sweep_cmd->add_option("--model,-m", sweep.model, "model plugin")->required();
+  sweep_cmd->add_option("--config,-c", sweep.config, "TOML configuration (default: the model's embedded experiment)");
+  sweep_cmd->add_option("--set,-s", sweep.sets,
+                        "override a config value at every point, section.key=value (repeatable)");
+  sweep_cmd
+      ->add_option("--vary", sweep.varies,
+                   "KEY=LIST, LIST v1,v2,... (TOML values), start:stop:count or log:start:stop:count; several --vary "
+                   "form the Cartesian product (the last varying fastest)")
+      ->required();
+  sweep_cmd->add_flag("--zip", sweep.zip, "pair the --vary lists (equally long) instead of their product");
+  sweep_cmd->add_option("--output,-o", sweep.output, "the sweep's folder");
+  sweep_cmd->add_option("-j,--jobs", sweep.jobs, "points run at once (default: the cores; 1 per rank under MPI)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--threads", sweep.threads, "OMP_NUM_THREADS of each point")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_option("--timeout", sweep.timeout, "stop a point after this many seconds (it can be continued)")
+      ->check(CLI::PositiveNumber);
+  sweep_cmd->add_flag("--list", sweep.list, "print the points (one line each) and run nothing");
+  sweep_cmd->add_option("--point", sweep.point,
+                        "run point K only (1-based; a job array's task) and write no sweep.csv");
+  sweep_cmd->add_flag("--quiet,-q", sweep.quiet, "no progress lines");
   app.set_version_flag("--version",
                        fmt::format("strand runner {} (plugin ABI {})", strand::version, STRAND_ABI_VERSION));
   try {
@@ -261,6 +293,7 @@ int main(int argc, char** argv) {
         return blew_up;
       }
     }
+    if (sweep_cmd->parsed()) return strand::runner::sweep(sweep);
     return run(opt);
   } catch (const strand::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -10,10 +10,13 @@ function(strand_add_test name)
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
-strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp)
+strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
+if(STRAND_WITH_MPI)  # the sweep test then runs on 3 MPI ranks too
+  target_compile_definitions(test_runner PRIVATE STRAND_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 add_dependencies(test_runner runner strand_curvature2d strand_curvature3d strand_vortex_sheet strand_kirchhoff)
 
 # Libraries that are deliberately broken plugins, for the loader's failure modes.

@@ -351,7 +351,7 @@ Config Config::from_table(const toml::table& table, std::string source_name) {
   return c;
 }
 
-void Config::set(std::string_view assignment) {
+void Config::set(std::string_view assignment, std::string_view origin) {
   const auto eq = assignment.find('=');
   if (eq == std::string_view::npos || eq == 0)
     throw InputError(fmt::format("--set '{}': expected section.key=value", assignment));
@@ -385,7 +385,7 @@ void Config::set(std::string_view assignment) {
     if (!sec) throw InputError(fmt::format("--set '{}': '{}' is not a section", assignment, ref.section));
   }
   sec->insert_or_assign(ref.name, *parsed.get("v"));
-  overrides_[ref.canonical()] = std::string(assignment);
+  overrides_[ref.canonical()] = origin.empty() ? fmt::format("--set {}", assignment) : std::string(origin);
 }
 
 void Config::validate(const ConfigSpec& spec) {
@@ -585,9 +585,10 @@ std::string Config::where_line(std::size_t line) const { return fmt::format("{}:
 std::string Config::where(std::string_view key) const {
   const KeyRef ref = parse_key(key);
   if (auto it = overrides_.find(ref.canonical()); it != overrides_.end()) {
-    // (an assignment of a curve's points is named by its key alone)
-    if (it->second.size() > 80) return fmt::format("--set {}=...", ref.canonical());
-    return fmt::format("--set {}", it->second);
+    // (a long assignment, such as a curve's points, is named by its option and key alone)
+    if (it->second.size() > 86)
+      return fmt::format("{} {}=...", it->second.substr(0, it->second.find(' ')), ref.canonical());
+    return it->second;
   }
   if (const toml::node* n = lookup(*table_, ref))
     if (std::string at = located(*n, source_); !at.empty()) return at;

@@ -122,7 +122,9 @@ class STRAND_API Config {
   // "section.key=value", value in TOML syntax (a bare word is taken as a string);
   // "section.N.key=value" sets a key of the N-th (1-based) [[section]] table, which must exist:
   // --set cannot add tables ("--set filament.3.x=...: there are only 2 [[filament]] tables").
-  void set(std::string_view assignment);
+  // `origin` is what where() names for the key afterwards (default "--set <assignment>"; a
+  // sweep names its --vary option).
+  void set(std::string_view assignment, std::string_view origin = {});
   // Checks against the spec, fills in defaults (per table of a table array) and runs the
   // spec's checks. Throws InputError.
   void validate(const ConfigSpec& spec);
@@ -141,7 +143,7 @@ class STRAND_API Config {
   bool boolean(std::string_view key) const;
   std::vector<double> reals(std::string_view key) const;
 
-  // "file:line" of a key, "--set <assignment>" when --set gave it, or, when the key came from a
+  // "file:line" of a key, set()'s origin ("--set <assignment>") when set() gave it, or, when the key came from a
   // default, the file name ("file:line" of its [[section]] header for a table's key).
   std::string where(std::string_view key) const;
   // A key as messages show it: "filament.2.x" -> "filament[2].x"; other keys unchanged.
@@ -160,7 +162,7 @@ class STRAND_API Config {
   std::string where_line(std::size_t line) const;
   std::unique_ptr<toml::table> table_;
   std::string source_;
-  std::map<std::string, std::string> overrides_;  // key -> the --set assignment that gave it
+  std::map<std::string, std::string> overrides_;  // key -> the option that gave it ("--set k=v")
 };
 
 // Levenshtein distance, for "did you mean" suggestions.

@@ -1,0 +1,100 @@
+#!/usr/bin/python3
+"""The Michell stability diagram of a twisted ring from a `runner sweep` over model.link (the
+twist Tw) and model.gamma (share/configs/sweeps/michell.toml says how to run it).
+
+    /usr/bin/python3 share/plot/plot_michell.py SWEEP_DIR [--out DIR]
+        # writes DIR/michell.png and DIR/michell.md (DIR: SWEEP_DIR unless given)
+
+Reads SWEEP_DIR/sweep.csv (one row per point: its folder, model.gamma, model.link, status) and
+each point's diagnostics.csv. The perturbation's amplitude is A(t) = kappa_max - kappa_min
+(first order in the mode-2 bump; 0 for the ring), and its growth rate sigma the least-squares
+slope of ln A over the rows from t = T0 up to the first with A > A_LINEAR (the linear
+regime: the bump starts at 1e-4). A point counts as unstable when the fit grows A by more
+than GROWN over its window. Michell's threshold for the ring is Tw = sqrt(3)/Gamma: the table says, for each Gamma,
+the largest twist found stable and the smallest found unstable, and whether the threshold
+lies between them.
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+T0 = 0.2  # s: after the start-up of the rod's motion from rest
+A_LINEAR = 1e-2
+GROWN = 10.0
+
+
+def read_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+def growth(diagnostics):
+    """(sigma, the growth factor exp(sigma * window length)) of one point's diagnostics.csv."""
+    rows = read_rows(diagnostics)
+    t = np.array([float(r["t"]) for r in rows])
+    a = np.array([float(r["kappa_max"]) - float(r["kappa_min"]) for r in rows])
+    start = np.searchsorted(t, T0)
+    past = np.nonzero(a[start:] > A_LINEAR)[0]
+    end = start + past[0] if len(past) else len(t)
+    if end - start < 5 or (a[start:end] <= 0).any():
+        return math.nan, math.nan
+    sigma = np.polyfit(t[start:end], np.log(a[start:end]), 1)[0]
+    return sigma, math.exp(sigma * (t[end - 1] - t[start]))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("sweep", help="the sweep's folder (holds sweep.csv)")
+    parser.add_argument("--out", help="folder for michell.png and michell.md (default: the sweep's)")
+    args = parser.parse_args(argv)
+    out = args.out or args.sweep
+    rows = read_rows(os.path.join(args.sweep, "sweep.csv"))
+    if not rows or "model.gamma" not in rows[0] or "model.link" not in rows[0]:
+        sys.exit(f"{args.sweep}/sweep.csv: not a sweep over model.gamma and model.link")
+    series = {}
+    for r in rows:
+        diag = os.path.join(args.sweep, r["point"], "diagnostics.csv")
+        sigma, grown = growth(diag) if os.path.exists(diag) else (math.nan, math.nan)
+        series.setdefault(float(r["model.gamma"]), []).append((float(r["model.link"]), sigma, grown, r["status"]))
+
+    os.makedirs(out, exist_ok=True)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    table = ["| Γ | threshold √3/Γ | largest stable Tw | smallest unstable Tw | threshold between |", "|---|---|---|---|---|"]
+    for (gamma, points), colour in zip(sorted(series.items()), colours):
+        points.sort()
+        tw = np.array([p[0] for p in points])
+        sigma = np.array([p[1] for p in points])
+        unstable = np.array([p[2] > GROWN for p in points])
+        threshold = math.sqrt(3.0) / gamma
+        ax.plot(tw, sigma, "-", color=colour, lw=0.8)
+        ax.plot(tw[unstable], sigma[unstable], "o", color=colour, label=f"Γ = {gamma:g}")
+        ax.plot(tw[~unstable], sigma[~unstable], "o", color=colour, mfc="none")
+        ax.axvline(threshold, color=colour, ls="--", lw=0.8)
+        stable_tw = tw[~unstable].max() if (~unstable).any() else math.nan
+        unstable_tw = tw[unstable].min() if unstable.any() else math.nan
+        between = stable_tw < threshold < unstable_tw and not (tw[unstable] < threshold).any()
+        table.append(f"| {gamma:g} | {threshold:.3f} | {stable_tw:g} | {unstable_tw:g} | {'yes' if between else 'no'} |")
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("twist Tw (model.link)")
+    ax.set_ylabel("growth rate σ of κ_max − κ_min")
+    ax.set_title("Michell instability of a twisted ring\n(filled: grew; dashed: √3/Γ)")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "michell.png"), dpi=120)
+    text = "\n".join(table) + "\n"
+    with open(os.path.join(out, "michell.md"), "w") as f:
+        f.write(text)
+    print(text, end="")
+
+
+if __name__ == "__main__":
+    main()
