@@ -9,8 +9,9 @@ Reads SWEEP_DIR/sweep.csv (one row per point: its folder, model.gamma, model.lin
 each point's diagnostics.csv. The perturbation's amplitude is A(t) = kappa_max - kappa_min
 (first order in the mode-2 bump; 0 for the ring), and its growth rate sigma the least-squares
 slope of ln A over the rows from t = T0 up to the first with A > A_LINEAR (the linear
-regime: the bump starts at 1e-4). A point counts as unstable when the fit grows A by more
-than GROWN over its window. Michell's threshold for the ring is Tw = sqrt(3)/Gamma: the table says, for each Gamma,
+regime: the bump starts at 1e-4). A point counts as unstable when sigma > SIGMA_MIN: a neutral
+mode, which oscillates, fits |sigma| of a few 0.01 over the config's t_end = 6; the slowest
+growth above a threshold in the study is ten times that. Michell's threshold for the ring is Tw = sqrt(3)/Gamma: the table says, for each Gamma,
 the largest twist found stable and the smallest found unstable, and whether the threshold
 lies between them.
 """
@@ -28,7 +29,7 @@ import numpy as np  # noqa: E402
 
 T0 = 0.2  # s: after the start-up of the rod's motion from rest
 A_LINEAR = 1e-2
-GROWN = 10.0
+SIGMA_MIN = 0.2
 
 
 def read_rows(path):
@@ -37,7 +38,7 @@ def read_rows(path):
 
 
 def growth(diagnostics):
-    """(sigma, the growth factor exp(sigma * window length)) of one point's diagnostics.csv."""
+    """The growth rate sigma of one point's diagnostics.csv (nan without a linear regime)."""
     rows = read_rows(diagnostics)
     t = np.array([float(r["t"]) for r in rows])
     a = np.array([float(r["kappa_max"]) - float(r["kappa_min"]) for r in rows])
@@ -45,9 +46,8 @@ def growth(diagnostics):
     past = np.nonzero(a[start:] > A_LINEAR)[0]
     end = start + past[0] if len(past) else len(t)
     if end - start < 5 or (a[start:end] <= 0).any():
-        return math.nan, math.nan
-    sigma = np.polyfit(t[start:end], np.log(a[start:end]), 1)[0]
-    return sigma, math.exp(sigma * (t[end - 1] - t[start]))
+        return math.nan
+    return np.polyfit(t[start:end], np.log(a[start:end]), 1)[0]
 
 
 def main(argv=None):
@@ -62,8 +62,8 @@ def main(argv=None):
     series = {}
     for r in rows:
         diag = os.path.join(args.sweep, r["point"], "diagnostics.csv")
-        sigma, grown = growth(diag) if os.path.exists(diag) else (math.nan, math.nan)
-        series.setdefault(float(r["model.gamma"]), []).append((float(r["model.link"]), sigma, grown, r["status"]))
+        sigma = growth(diag) if os.path.exists(diag) else math.nan
+        series.setdefault(float(r["model.gamma"]), []).append((float(r["model.link"]), sigma))
 
     os.makedirs(out, exist_ok=True)
     fig, ax = plt.subplots(figsize=(6.4, 4.4))
@@ -73,7 +73,7 @@ def main(argv=None):
         points.sort()
         tw = np.array([p[0] for p in points])
         sigma = np.array([p[1] for p in points])
-        unstable = np.array([p[2] > GROWN for p in points])
+        unstable = sigma > SIGMA_MIN
         threshold = math.sqrt(3.0) / gamma
         ax.plot(tw, sigma, "-", color=colour, lw=0.8)
         ax.plot(tw[unstable], sigma[unstable], "o", color=colour, label=f"Γ = {gamma:g}")
@@ -86,7 +86,7 @@ def main(argv=None):
     ax.axhline(0.0, color="0.6", lw=0.6)
     ax.set_xlabel("twist Tw (model.link)")
     ax.set_ylabel("growth rate σ of κ_max − κ_min")
-    ax.set_title("Michell instability of a twisted ring\n(filled: grew; dashed: √3/Γ)")
+    ax.set_title(f"Michell instability of a twisted ring\n(filled: σ > {SIGMA_MIN:g}; dashed: √3/Γ)")
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(out, "michell.png"), dpi=120)
