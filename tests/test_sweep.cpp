@@ -29,11 +29,10 @@ struct Outcome {
   std::string out, err;
 };
 
-// The runner with `args`; stdout and stderr captured.
-Outcome runner(const std::string& args, const std::string& env = "") {
+// A shell command's exit code, stdout and stderr.
+Outcome shell(const std::string& cmd) {
   const fs::path err = fs::temp_directory_path() / ("strand-sweep-stderr-" + std::to_string(getpid()) + ".txt");
-  const std::string cmd = env + STRAND_RUNNER + " " + args + " 2>" + err.string();
-  FILE* p = popen(cmd.c_str(), "r");
+  FILE* p = popen((cmd + " 2>" + err.string()).c_str(), "r");
   std::string out;
   std::array<char, 512> buf{};
   while (fgets(buf.data(), buf.size(), p)) out += buf.data();
@@ -43,6 +42,9 @@ Outcome runner(const std::string& args, const std::string& env = "") {
   ss << in.rdbuf();
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ss.str()};
 }
+
+// The runner with `args`; `env` prefixes the command (e.g. "STRAND_PLUGIN_PATH=dir ").
+Outcome runner(const std::string& args, const std::string& env = "") { return shell(env + STRAND_RUNNER + " " + args); }
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -135,7 +137,7 @@ bool completed(const fs::path& point) { return read(point / "run.json").find("\"
 }  // namespace
 
 TEST_SUITE("sweep") {
-  TEST_CASE("--list prints the Cartesian product (the last --vary fastest), --zip pairs, ranges as written") {
+  TEST_CASE("--list prints the Cartesian product with the last --vary fastest and --zip pairs the lists") {
     const std::string cfg = circle_config();
     const Outcome product =
         runner("sweep -m curvature2d -c " + cfg + " --vary time.dt=log:1e-3:1e-1:3 --vary grid.N=16,32 --list");
@@ -154,7 +156,7 @@ TEST_SUITE("sweep") {
           "p0004 time.t_end=0.025 grid.N=20\np0005 time.t_end=0.03 grid.N=24\n");
   }
 
-  TEST_CASE("a bad --vary is one line and exit 2, before any point runs") {
+  TEST_CASE("a bad --vary is one line and exit 2 before any point runs") {
     const std::string cfg = circle_config();
     const fs::path out = fs::temp_directory_path() / "strand-sweep-bad";
     const std::pair<const char*, const char*> cases[] = {
@@ -182,7 +184,7 @@ TEST_SUITE("sweep") {
     }
   }
 
-  TEST_CASE("a 6-point sweep gives the same sweep.csv with -j 1, -j 2 and on 3 MPI ranks") {
+  TEST_CASE("a 6-point sweep gives the same sweep.csv with -j 1 and -j 2 and on 3 MPI ranks") {
     const std::string cfg = circle_config();
     const std::string sweep = "sweep -q -m curvature2d -c " + cfg + six_points + " -o ";
     const fs::path one = fs::temp_directory_path() / "strand-sweep-j1",
@@ -221,8 +223,10 @@ TEST_SUITE("sweep") {
 #ifdef STRAND_MPIEXEC
     const fs::path ranks = fs::temp_directory_path() / "strand-sweep-mpi";
     fs::remove_all(ranks);
-    const Outcome mpi = runner(STRAND_MPIEXEC " --oversubscribe -n 3 " STRAND_RUNNER " " + sweep + ranks.string(),
-                               "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ");
+    // CI runs as root, which Open MPI refuses unless told.
+    const Outcome mpi = shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " STRAND_MPIEXEC
+                              " --oversubscribe -n 3 " STRAND_RUNNER " " +
+                              sweep + ranks.string());
     CAPTURE(mpi.err);
     REQUIRE(mpi.code == 0);
     CHECK(reference == without_wall_time(ranks / "sweep.csv"));
@@ -264,16 +268,20 @@ TEST_SUITE("sweep") {
       CHECK(read(out / "p0003" / "run.json").find("\"interrupted\"") != std::string::npos);
       CHECK(!fs::exists(out / "p0006"));
       const std::string first = read(out / "p0001" / "run.json"), second = read(out / "p0002" / "run.json");
+      const auto snap0 = fs::last_write_time(out / "p0003" / "snapshots" / "snap_000000.vtp");
       const Outcome rerun = runner(args + out.string() + " -j 2");
       CAPTURE(rerun.err);
       CHECK(rerun.code == 0);
       CHECK(read(out / "p0001" / "run.json") == first);  // not rerun: its wall time is the first run's
       CHECK(read(out / "p0002" / "run.json") == second);
+      // The interrupted point was continued from its checkpoint, not run again from t = 0.
+      CHECK(fs::last_write_time(out / "p0003" / "snapshots" / "snap_000000.vtp") == snap0);
+      CHECK(read(out / "p0003" / "run.json").find("\"completed\"") != std::string::npos);
       CHECK(without_wall_time(out / "sweep.csv") == without_wall_time(whole / "sweep.csv"));
     }
   }
 
-  TEST_CASE("failed points are rerun from scratch, finished ones kept; another sweep in the folder is refused") {
+  TEST_CASE("a rerun reruns failed points from scratch and keeps finished ones but refuses another sweep") {
     // fixtures/throws_midrun.cpp throws once t > 0.005: t_end = 0.004 completes, 0.01 fails.
     const std::string env = "STRAND_PLUGIN_PATH=" STRAND_FIXTURE_DIR " ";
     const fs::path out = fs::temp_directory_path() / "strand-sweep-failed";
@@ -296,7 +304,7 @@ TEST_SUITE("sweep") {
     CHECK(other.err.find("holds another sweep") != std::string::npos);
   }
 
-  TEST_CASE("--point K runs one point without sweep.csv; the plain sweep afterwards collects them") {
+  TEST_CASE("--point K runs one point without sweep.csv and the plain sweep afterwards collects them") {
     const std::string cfg = circle_config();
     const fs::path out = fs::temp_directory_path() / "strand-sweep-points";
     fs::remove_all(out);

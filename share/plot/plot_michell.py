@@ -90,7 +90,8 @@ def main(argv=None):
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(out, "michell.png"), dpi=120)
-    text = "\n".join(table) + "\n"
+    source = f"Written by share/plot/plot_michell.py from {os.path.basename(os.path.normpath(args.sweep))}/sweep.csv"
+    text = source + f" (σ > {SIGMA_MIN:g}: unstable).\n\n" + "\n".join(table) + "\n"
     with open(os.path.join(out, "michell.md"), "w") as f:
         f.write(text)
     print(text, end="")
