@@ -145,6 +145,13 @@ TEST_SUITE("sweep") {
     CHECK(product.out ==
           "p0001 time.dt=0.001 grid.N=16\np0002 time.dt=0.001 grid.N=32\np0003 time.dt=0.01 grid.N=16\n"
           "p0004 time.dt=0.01 grid.N=32\np0005 time.dt=0.1 grid.N=16\np0006 time.dt=0.1 grid.N=32\n");
+    // Range values with 15 significant digits: 0.1 + 0.2 is listed as 0.3.
+    const Outcome linear = runner("sweep -m curvature2d -c " + cfg + " --vary output.every=0.1:1.1:11 --list");
+    REQUIRE(linear.code == 0);
+    const auto listed = lines(linear.out);
+    REQUIRE(listed.size() == 11);
+    const char* values[] = {"0.1", "0.2", "0.3", "0.4", "0.5", "0.6", "0.7", "0.8", "0.9", "1", "1.1"};
+    for (std::size_t i = 0; i < 11; ++i) CHECK(split(listed[i], ' ').at(1) == std::string("output.every=") + values[i]);
     const Outcome zip = runner("sweep -m curvature2d -c " + cfg +
                                " --zip --vary time.t_end=0:0.01:5 --vary grid.N=8:24:5 --list --set time.t_end=1");
     CHECK(zip.code == 2);  // t_end = 0 is out of range: refused before listing
