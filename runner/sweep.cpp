@@ -39,6 +39,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -128,7 +129,13 @@ std::vector<std::string> split_colons(const std::string& s) {
 // 0.30000000000000004), and the same text on every machine.
 std::string range_value(double v) { return fmt::format("{:.15g}", v == 0.0 ? 0.0 : v); }
 
-}  // namespace
+// One --vary option: the key and its values as TOML text. Throws InputError for a malformed
+// LIST (empty, count 0, a log range through zero, ...).
+struct Vary {
+  std::string option;  // as given: "time.dt=log:1e-3:1e-1:3"
+  std::string key;
+  std::vector<std::string> values;
+};
 
 Vary parse_vary(const std::string& option) {
   const auto eq = option.find('=');
@@ -154,7 +161,7 @@ Vary parse_vary(const std::string& option) {
     const std::string count_text = trim(parts[first + 2]);
     const auto count = number(count_text);
     if (!start || !stop) throw InputError(fmt::format("--vary {}: start and stop of a range must be numbers", option));
-    if (!count || *count != std::floor(*count) || count_text.find_first_not_of("0123456789") != std::string::npos)
+    if (!count || count_text.find_first_not_of("0123456789") != std::string::npos)
       throw InputError(fmt::format("--vary {}: the count '{}' must be a whole number", option, count_text));
     if (*count < 1) throw InputError(fmt::format("--vary {}: count 0: a range needs at least 1 value", option));
     if (*count > 1e6) throw InputError(fmt::format("--vary {}: count {} is more than 10^6 values", option, *count));
@@ -168,7 +175,6 @@ Vary parse_vary(const std::string& option) {
                                            : *start + (*stop - *start) * f;
       v.values.push_back(range_value(x));
     }
-    v.range = true;
     return v;
   }
   v.values = split_items(list);
@@ -176,8 +182,6 @@ Vary parse_vary(const std::string& option) {
     if (v.values[i].empty()) throw InputError(fmt::format("--vary {}: value {} of the list is empty", option, i + 1));
   return v;
 }
-
-namespace {
 
 // ---------------------------------------------------------------------------------------------
 // The points
@@ -294,14 +298,16 @@ class JsonReader {
         ws();
       } while (i_ < s_.size() && s_[i_] == ',' && ++i_);
       expect('}');
-    } else if (s_[i_] == '[') {  // arrays are not summarised
-      int depth = 0;
+    } else if (s_[i_] == '[') {  // an array: read, not summarised
+      ++i_;
+      ws();
+      if (i_ < s_.size() && s_[i_] == ']') return void(++i_);
+      std::vector<JsonField> elements;
       do {
-        if (s_[i_] == '[') ++depth;
-        if (s_[i_] == ']') --depth;
-        if (s_[i_] == '"') string(), --i_;
-        ++i_;
-      } while (i_ < s_.size() && depth > 0);
+        value(key, elements);
+        ws();
+      } while (i_ < s_.size() && s_[i_] == ',' && ++i_);
+      expect(']');
     } else if (s_[i_] == '"') {
       out.push_back({key, string(), true});
     } else {
@@ -432,7 +438,7 @@ struct Done {
 // The points this process runs at once, as child processes.
 class Children {
  public:
-  Children(std::string self, int threads, double timeout) : self_(std::move(self)), timeout_(timeout) {
+  Children(int threads, double timeout) : self_(fs::read_symlink("/proc/self/exe").string()), timeout_(timeout) {
     // The environment of every point: this one with OMP_NUM_THREADS set.
     for (char** e = environ; *e; ++e)
       if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env_.emplace_back(*e);
@@ -441,8 +447,9 @@ class Children {
 
   std::size_t running() const { return kids_.size(); }
 
+  // Runs this executable with `args` (its stdout and stderr appended to `log`).
   void start(std::size_t point, const std::vector<std::string>& args, const fs::path& log) {
-    std::vector<char*> argv, envp;
+    std::vector<char*> argv{self_.data()}, envp;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
     for (const auto& e : env_) envp.push_back(const_cast<char*>(e.c_str()));
@@ -622,7 +629,6 @@ class Sweep {
     points_ = make_points(varies_, opt.zip);
     if (opt.point && (*opt.point < 1 || static_cast<std::size_t>(*opt.point) > points_.size()))
       throw InputError(fmt::format("--point {}: the sweep has points 1 to {}", *opt.point, points_.size()));
-    self_ = fs::read_symlink("/proc/self/exe").string();
   }
 
   // Every point's configuration validated and the model configured with it, so that a bad
@@ -652,21 +658,22 @@ class Sweep {
 
   // DIR/sweep.points: written on the first run, compared on a rerun.
   void claim_folder() const {
-    std::string text = fmt::format(
-        "# runner sweep --model {} --config {}: each point's folder, the hash of its "
-        "resolved configuration and its values\n",
-        opt_.model, opt_.config.empty() ? "(default)" : opt_.config);
-    for (const auto& p : points_) text += fmt::format("{} {} {}\n", p.name, p.hash, fmt::join(p.assignments, " "));
+    std::string points;
+    for (const auto& p : points_) points += fmt::format("{} {} {}\n", p.name, p.hash, fmt::join(p.assignments, " "));
     const fs::path manifest = dir_ / "sweep.points";
+    // The points are compared, not the heading: the same config may be named by another path.
     if (auto old = read_text(manifest)) {
-      if (*old == text) return;
+      if (old->substr(old->find('\n') + 1) == points) return;
       throw InputError(
           fmt::format("--output {}: the folder holds another sweep ({} defines other points or "
                       "configurations); give another --output",
                       dir_.string(), manifest.string()));
     }
     fs::create_directories(dir_ / "logs");
-    write_atomically(manifest, text);
+    write_atomically(manifest, fmt::format("# runner sweep --model {} --config {}: each point's folder, the hash of "
+                                           "its resolved configuration and its values\n",
+                                           opt_.model, opt_.config.empty() ? "(default)" : opt_.config) +
+                                   points);
   }
 
   // The points still to run, in order; the rows of the finished ones filled in.
@@ -696,7 +703,7 @@ class Sweep {
     const Point& p = points_[i];
     const fs::path dir = dir_ / p.name;
     const Folder f = read_folder(dir);
-    std::vector<std::string> args{self_, "-q"};
+    std::vector<std::string> args{"-q"};
     if (f.checkpoint && f.status.value_or("interrupted") == "interrupted") {
       args.insert(args.end(), {"--restart", dir.string()});
     } else {
@@ -795,7 +802,6 @@ class Sweep {
  private:
   const SweepOptions& opt_;
   fs::path dir_;
-  std::string self_;
   std::vector<Vary> varies_;
   std::vector<Point> points_;
   std::vector<Row> rows_;
@@ -912,7 +918,7 @@ int sweep(const SweepOptions& opt) {
     return code;
   }
   const int jobs = opt.jobs > 0 ? opt.jobs : default_jobs(ranks);
-  Children kids(fs::read_symlink("/proc/self/exe").string(), opt.threads, opt.timeout);
+  Children kids(opt.threads, opt.timeout);
   install_signal_handlers();
   try {
     if (opt.point) {  // one point (a job array's task): its own exit code, no sweep.csv
@@ -932,7 +938,8 @@ int sweep(const SweepOptions& opt) {
     if (!opt.quiet)
       std::cout << fmt::format("sweep: {} points, {} to run{}, {} at a time{}; output in {}\n", s->points().size(),
                                todo.size(), todo.size() < s->points().size() ? " (the others finished earlier)" : "",
-                               jobs, ranks.distributed() ? fmt::format(" on each of {} ranks", ranks.size()) : "",
+                               std::min<std::size_t>(jobs, std::max<std::size_t>(todo.size(), 1)),
+                               ranks.distributed() ? fmt::format(" on each of {} ranks", ranks.size()) : "",
                                opt.output);
     const bool interrupted = run_points(*s, todo, jobs, ranks, kids);
     s->write_csv();

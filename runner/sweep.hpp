@@ -21,17 +21,6 @@ struct SweepOptions {
   bool quiet = false;
 };
 
-// One --vary option parsed: the key and its values as TOML text (numbers of a range rounded to
-// 15 significant digits). Throws InputError for a malformed LIST (empty, count 0, a log range
-// through zero, ...).
-struct Vary {
-  std::string option;  // as given: "time.dt=log:1e-3:1e-1:3"
-  std::string key;
-  std::vector<std::string> values;
-  bool range = false;  // start:stop:count or log:start:stop:count (numbers only)
-};
-Vary parse_vary(const std::string& option);
-
 // The runner's exit code: 0 every point completed or blew up, 2 bad input (before any point
 // runs), 5 a point failed or crashed (running the same command again retries it), 130
 // interrupted.
