@@ -696,15 +696,15 @@ class Sweep {
     return out;
   }
 
-  // Starts point i: continued from its checkpoint when it was interrupted, else from scratch
-  // in an emptied folder (the folder of a failed point holds a run the new one must not mix
-  // with).
+  // Starts point i: continued from its checkpoint when it was interrupted (or killed before
+  // it wrote run.json) and the checkpoint is readable, else from scratch in an emptied folder
+  // (the folder of a failed point holds a run the new one must not mix with).
   void start(Children& kids, std::size_t i) const {
     const Point& p = points_[i];
     const fs::path dir = dir_ / p.name;
     const Folder f = read_folder(dir);
     std::vector<std::string> args{"-q"};
-    if (f.checkpoint && f.status.value_or("interrupted") == "interrupted") {
+    if (f.checkpoint && f.status.value_or("interrupted") == "interrupted" && readable_checkpoint(dir)) {
       args.insert(args.end(), {"--restart", dir.string()});
     } else {
       fs::remove_all(dir);
@@ -716,6 +716,16 @@ class Sweep {
     }
     fs::create_directories(dir_ / "logs");
     kids.start(i, args, dir_ / "logs" / (p.name + ".log"));
+  }
+
+  bool readable_checkpoint(const fs::path& dir) const {
+    try {
+      std::string model;
+      read_checkpoint(dir / "checkpoint.bin", model);
+      return model == opt_.model;
+    } catch (const InputError&) {
+      return false;
+    }
   }
 
   // A point ended: its row from its folder and how its process ended.

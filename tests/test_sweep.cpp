@@ -253,8 +253,11 @@ TEST_SUITE("sweep") {
     const fs::path whole = fs::temp_directory_path() / "strand-sweep-whole";
     fs::remove_all(whole);
     REQUIRE(runner(args + whole.string() + " -j 2").code == 0);
-    for (const int sig : {SIGINT, SIGKILL}) {
-      CAPTURE(sig);
+    // Third variant: SIGINT, then the checkpoint damaged: the point is run again from scratch.
+    for (const int variant : {0, 1, 2}) {
+      CAPTURE(variant);
+      const int sig = variant == 1 ? SIGKILL : SIGINT;
+      const bool damaged = variant == 2;
       const fs::path out = fs::temp_directory_path() / "strand-sweep-stopped";
       fs::remove_all(out);
       const std::string cmd = std::string(STRAND_RUNNER) + " " + args + out.string() + " -j 1";
@@ -276,13 +279,15 @@ TEST_SUITE("sweep") {
       CHECK(!fs::exists(out / "p0006"));
       const std::string first = read(out / "p0001" / "run.json"), second = read(out / "p0002" / "run.json");
       const auto snap0 = fs::last_write_time(out / "p0003" / "snapshots" / "snap_000000.vtp");
+      if (damaged) write(out / "p0003" / "checkpoint.bin", "not a checkpoint");
       const Outcome rerun = runner(args + out.string() + " -j 2");
       CAPTURE(rerun.err);
       CHECK(rerun.code == 0);
       CHECK(read(out / "p0001" / "run.json") == first);  // not rerun: its wall time is the first run's
       CHECK(read(out / "p0002" / "run.json") == second);
-      // The interrupted point was continued from its checkpoint, not run again from t = 0.
-      CHECK(fs::last_write_time(out / "p0003" / "snapshots" / "snap_000000.vtp") == snap0);
+      // The interrupted point was continued from its checkpoint, not run again from t = 0 (unless
+      // the checkpoint was damaged).
+      CHECK((fs::last_write_time(out / "p0003" / "snapshots" / "snap_000000.vtp") == snap0) == !damaged);
       CHECK(read(out / "p0003" / "run.json").find("\"completed\"") != std::string::npos);
       CHECK(without_wall_time(out / "sweep.csv") == without_wall_time(whole / "sweep.csv"));
     }
