@@ -237,6 +237,8 @@ TEST_SUITE("sweep") {
     CAPTURE(mpi.err);
     REQUIRE(mpi.code == 0);
     CHECK(reference == without_wall_time(ranks / "sweep.csv"));
+#else
+    MESSAGE("built without MPI (STRAND_MPI): the sweep on 3 ranks is not run");
 #endif
   }
 
