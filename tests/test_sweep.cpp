@@ -243,15 +243,16 @@ TEST_SUITE("sweep") {
   }
 
   TEST_CASE("a sweep stopped half-way is completed by a rerun that redoes no finished point") {
-    // Six points of about 0.3 s each at -j 1; stopped once two have completed: by SIGINT (the
-    // running point is interrupted and checkpoints) and by SIGKILL of the sweep (its running
-    // point is stopped by PR_SET_PDEATHSIG). The rerun continues the interrupted point from its
-    // checkpoint and must end with the sweep.csv of a sweep never stopped.
+    // Four points at -j 1, the third ten times as long as the others (5000 steps), stopped
+    // while it runs: by SIGINT (it is interrupted and checkpoints) and by SIGKILL of the sweep
+    // (it is stopped by PR_SET_PDEATHSIG). The rerun continues it from its checkpoint and must
+    // end with the sweep.csv of a sweep never stopped.
     const std::string cfg = circle_config();
     const std::string args =
         "sweep -q -m curvature2d -c " + cfg +
-        " --set time.scheme=sbdf2 --set grid.N=128 --set time.t_end=0.02 --set output.every=0.002"
-        " --vary time.dt=2e-6,3e-6 --vary 'curve.x=0.25*cos(2*pi*a),0.26*cos(2*pi*a),0.27*cos(2*pi*a)' -o ";
+        " --set time.scheme=sbdf2 --set grid.N=128 --set time.dt=2e-6 --set output.every=0.0005 --zip"
+        " --vary time.t_end=0.001,0.001,0.01,0.001"
+        " --vary 'curve.x=0.25*cos(2*pi*a),0.26*cos(2*pi*a),0.27*cos(2*pi*a),0.28*cos(2*pi*a)' -o ";
     const fs::path whole = fs::temp_directory_path() / "strand-sweep-whole";
     fs::remove_all(whole);
     REQUIRE(runner(args + whole.string() + " -j 2").code == 0);
@@ -278,7 +279,7 @@ TEST_SUITE("sweep") {
       // The orphaned point stops by itself (SIGKILL) and leaves its checkpoint.
       REQUIRE(wait_for([&] { return fs::exists(out / "p0003" / "run.json"); }));
       CHECK(read(out / "p0003" / "run.json").find("\"interrupted\"") != std::string::npos);
-      CHECK(!fs::exists(out / "p0006"));
+      CHECK(!fs::exists(out / "p0004"));
       const std::string first = read(out / "p0001" / "run.json"), second = read(out / "p0002" / "run.json");
       const auto snap0 = fs::last_write_time(out / "p0003" / "snapshots" / "snap_000000.vtp");
       if (damaged) write(out / "p0003" / "checkpoint.bin", "not a checkpoint");
