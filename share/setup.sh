@@ -23,3 +23,13 @@ build="${STRAND_BUILD_DIR:-build}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE="${STRAND_BUILD_TYPE:-Release}" -DSTRAND_SANITIZE="${STRAND_SANITIZE:-OFF}" \
   ${STRAND_CMAKE_ARGS:-}
 cmake --build "$build" -j"$(nproc)"
+# Lets python3 import the module from this build (as an editable install would): a .pth file in
+# the user's site-packages naming "$build/python". Not for sanitizer builds (no module there).
+if [ -d "$build/python" ] && [ "${STRAND_SANITIZE:-OFF}" = "OFF" ]; then
+  for py in /usr/bin/python3 python3; do
+    command -v "$py" > /dev/null || continue
+    site="$("$py" -m site --user-site)"
+    mkdir -p "$site" && echo "$PWD/$build/python" > "$site/strand-build.pth"
+  done
+  echo "python3: 'import strand' uses $PWD/$build/python (via strand-build.pth in the user's site-packages)"
+fi
