@@ -12,6 +12,7 @@
 // (an error in a model, a solver that did not converge), 130 interrupted.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -34,11 +35,12 @@ namespace {
 enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4, failed = 5, interrupted = 130 };
 
 // SIGINT/SIGTERM ask the run to stop after the current step; the output then holds the state
-// reached. A second signal kills the process as usual.
+// reached. A second signal ends the process at once (exit 130): every output file is written
+// to a temporary name and renamed, so the folder keeps the last complete checkpoint and outputs.
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int sig) {
+  if (stop_signal != 0) ::_exit(interrupted);
   stop_signal = sig;
-  std::signal(sig, SIG_DFL);
 }
 
 std::string json_string(const std::string& s) {
@@ -66,7 +68,7 @@ std::string timestamp() {
 struct Options {
   std::string model, config, output, restart;
   std::vector<std::string> sets;
-  bool list = false, print_config = false, quiet = false;
+  bool list = false, print_config = false, quiet = false, overwrite = false;
 };
 
 int list_models(const strand::PluginLoader& loader) {
@@ -96,6 +98,7 @@ int run(Options opt) {
     // A restart continues the folder's run with its own resolved config; only the end time
     // may change (anything else would not continue the same computation).
     if (!opt.config.empty()) throw strand::InputError("--restart uses the run's own config.toml; drop --config");
+    if (opt.overwrite) throw strand::InputError("--restart continues the run in its folder; drop --overwrite");
     std::string saved_model;
     checkpoint = strand::read_checkpoint(std::filesystem::path(opt.restart) / "checkpoint.bin", saved_model);
     if (!opt.model.empty() && opt.model != saved_model)
@@ -133,6 +136,7 @@ int run(Options opt) {
 
   const std::filesystem::path out_dir =
       opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;
+  if (!checkpoint) strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
   strand::OutputFolder folder(out_dir);
   folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
                       config.to_toml(&spec));
@@ -201,6 +205,8 @@ int main(int argc, char** argv) {
   app.add_option("--restart", opt.restart,
                  "continue the run in this output folder from its checkpoint (bit for bit; --set time.t_end=... "
                  "may extend it)");
+  app.add_flag("--overwrite", opt.overwrite,
+               "replace the run that the output folder holds (without it a folder holding another run is refused)");
   app.add_flag("--list-models", opt.list, "list the models that can be loaded");
   app.add_flag("--print-config", opt.print_config, "print the model's default configuration, documented");
   app.add_flag("--quiet,-q", opt.quiet, "no progress or log lines");

@@ -10,7 +10,7 @@ function(strand_add_test name)
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
-strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp)
+strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_reliability.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
@@ -31,6 +31,13 @@ target_compile_definitions(strand_throws_midrun PRIVATE STRAND_MODEL_NAME="throw
 set_target_properties(strand_throws_midrun PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
   "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_runner strand_throws_midrun)
+# A working model whose every right-hand side takes 0.3 s (a second stop signal mid-step).
+add_library(strand_slow_steps MODULE fixtures/slow_steps.cpp)
+target_link_libraries(strand_slow_steps PRIVATE strand::kernel)
+target_compile_definitions(strand_slow_steps PRIVATE STRAND_MODEL_NAME="slow_steps")
+set_target_properties(strand_slow_steps PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+  "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(test_runner strand_slow_steps)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -18,9 +19,13 @@ struct Outcome {
   std::string err;
 };
 
-Outcome run(const std::string& args) {
+// Each case writes (if it gets that far) into a folder of its own, unless it names one.
+Outcome run(const std::string& name, const std::string& args) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("strand-corpus-" + name);
+  std::filesystem::remove_all(dir);
+  const std::string output = args.find("--output") == std::string::npos ? " --output " + dir.string() : "";
   const std::string cmd = std::string("cd " STRAND_TEST_DIR "/bad_inputs && STRAND_PLUGIN_PATH= ") + STRAND_RUNNER +
-                          " " + args + " --output /tmp/strand-corpus-out 2>&1 >/dev/null";
+                          " " + args + output + " 2>&1 >/dev/null";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 512> buf{};
@@ -55,7 +60,7 @@ TEST_SUITE("corpus") {
       const std::string& args = f[3];
       CAPTURE(name);
       CAPTURE(args);
-      const Outcome o = run(args);
+      const Outcome o = run(name, args);
       CAPTURE(o.err);
       CHECK(o.code == expected_code);
       CHECK(o.err.rfind("error: ", 0) == 0);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -66,11 +67,22 @@ CurveFormula read_curve(const Config& config, int dimension, const std::string& 
   // numerical surprise later.
   const Eigen::VectorXd gap = c(c.period) - c(0.0) - c.shift;
   const double scale = std::max(1.0, c(0.0).norm());
-  if (!gap.allFinite() || gap.norm() > 1e-8 * scale)
-    config.fail(table + ".x",
+  Eigen::Index worst = 0;  // the coordinate that fails to close the most is the one named
+  gap.cwiseAbs().maxCoeff(&worst);
+  if (gap.norm() > 1e-8 * scale)
+    config.fail(fmt::format("{}.{}", table, axes[worst]),
                 fmt::format("X(period) - X(0) = ({:.6g}) differs from the shift by {:.3g}; the curve must "
                             "close, or repeat with {}",
                             fmt::join(c(c.period) - c(0.0), ", "), gap.norm(), Config::shown(table + ".shift")));
+  // A curve that is one point (x = "0*a", ...) has no arclength to parametrise by.
+  if (c.shift.norm() == 0.0) {
+    const Eigen::VectorXd x0 = c(0.0);
+    double spread = 0.0;
+    for (int j = 1; j < 1024; ++j) spread = std::max(spread, (c(c.period * j / 1024.0) - x0).norm());
+    if (spread == 0.0)
+      config.fail(table + ".x",
+                  fmt::format("the curve has length 0: X(a) = ({:.6g}) at every a sampled", fmt::join(x0, ", ")));
+  }
   return c;
 }
 

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -13,12 +14,39 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "strand/error.hpp"
+#include "strand/simulation.hpp"
+
 namespace strand {
 
 namespace fs = std::filesystem;
 
+namespace {
+// A file being written: hidden, beside its final name (a rename within one folder is atomic).
+fs::path temporary_name(const fs::path& path) {
+  return path.parent_path() / fmt::format(".{}.tmp{}", path.filename().string(), ::getpid());
+}
+bool is_temporary_name(const std::string& name) {
+  const std::size_t tmp = name.rfind(".tmp");
+  return name.size() > 1 && name[0] == '.' && tmp != std::string::npos && tmp > 1 && tmp + 4 < name.size() &&
+         std::all_of(name.begin() + static_cast<std::ptrdiff_t>(tmp + 4), name.end(),
+                     [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+// snap_<digits>.vtp or .csv
+bool is_snapshot_name(const std::string& name) {
+  return name.size() > 9 && name.starts_with("snap_") && (name.ends_with(".vtp") || name.ends_with(".csv")) &&
+         std::all_of(name.begin() + 5, name.end() - 4, [](unsigned char c) { return std::isdigit(c) != 0; });
+}
+// What a killed writer left: its temporary files (never read by anyone).
+void remove_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (is_temporary_name(e.path().filename().string())) fs::remove(e.path(), ec);
+}
+}  // namespace
+
 void write_atomically(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.string() + fmt::format(".tmp{}", ::getpid());
+  const fs::path tmp = temporary_name(path);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(fmt::format("cannot write {}", tmp.string()));
@@ -272,10 +300,67 @@ void validate_snapshot(const std::vector<CurveGeometry>& curves) {
   }
 }
 
+namespace {
+// The checkpoint first: a folder cleared only in part (a kill) is then never taken for a
+// restartable run.
+constexpr const char* run_files[] = {"checkpoint.bin", "config.toml", "run.json", "diagnostics.csv", "snapshots.pvd"};
+
+void require_folder(const fs::path& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
+    throw InputError(fmt::format("output folder {}: exists and is not a folder", dir.string()));
+}
+
+// The entries of dir that a run (or a plot script, figures/) wrote.
+std::vector<fs::path> run_entries(const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  for (const char* f : run_files)
+    if (fs::exists(dir / f, ec)) out.push_back(dir / f);
+  if (fs::exists(dir / "figures", ec)) out.push_back(dir / "figures");
+  for (const auto& e : fs::directory_iterator(dir / "snapshots", ec))
+    if (is_snapshot_name(e.path().filename().string())) out.push_back(e.path());
+  return out;
+}
+}  // namespace
+
+void prepare_run_folder(const fs::path& dir, const std::string& model, std::uint64_t config_hash, bool overwrite) {
+  require_folder(dir);
+  const std::vector<fs::path> entries = run_entries(dir);
+  if (entries.empty()) return;
+  if (!overwrite) {
+    std::string other, saved_model;
+    try {
+      const Checkpoint c = read_checkpoint(dir / "checkpoint.bin", saved_model);
+      if (saved_model != model)
+        other = fmt::format("a run of model '{}'", saved_model);
+      else if (c.config_hash != config_hash)
+        other = "a run of another configuration";
+    } catch (const InputError&) {
+      other = "a run whose checkpoint.bin is missing or unreadable";
+    }
+    if (!other.empty())
+      throw InputError(
+          fmt::format("output folder {} holds {}: --overwrite replaces it, --restart {} continues it, or choose "
+                      "another folder",
+                      dir.string(), other, dir.string()));
+  }
+  // The same computation again (or --overwrite): the earlier output goes, so no snapshot of it
+  // is left beside the new ones.
+  for (const auto& e : entries) {
+    std::error_code ec;
+    fs::remove_all(e, ec);
+    if (ec) throw std::runtime_error(fmt::format("cannot remove {}: {}", e.string(), ec.message()));
+  }
+}
+
 OutputFolder::OutputFolder(fs::path dir) : dir_(std::move(dir)) {
+  require_folder(dir_);
   std::error_code ec;
   fs::create_directories(dir_ / "snapshots", ec);
-  if (ec) throw std::runtime_error(fmt::format("cannot create output folder {}: {}", dir_.string(), ec.message()));
+  if (ec) throw InputError(fmt::format("cannot create output folder {}: {}", dir_.string(), ec.message()));
+  remove_temporaries(dir_);
+  remove_temporaries(dir_ / "snapshots");
 }
 
 OutputFolder::~OutputFolder() {
@@ -371,6 +456,13 @@ void OutputFolder::resume(double t) {
     }
   }
   start_pvd(datasets);
+  // Snapshots after t belong to the part of the run that is redone (written before a kill or
+  // by a longer run): none may stay beside the new ones.
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir_ / "snapshots", ec)) {
+    const std::string name = e.path().filename().string();
+    if (is_snapshot_name(name) && std::stoul(name.substr(5)) >= next_snapshot_) fs::remove(e.path(), ec);
+  }
   resumed_ = true;
 }
 

@@ -80,6 +80,20 @@ std::vector<std::string> PluginLoader::available() const {
   return {names.begin(), names.end()};
 }
 
+void check_descriptor(const strand_plugin_descriptor* d, const fs::path& file, const std::string& expected_name) {
+  if (!d || d->abi != STRAND_ABI_VERSION)
+    throw PluginError(
+        fmt::format("{} was built for plugin ABI {}, but this strand uses ABI {}: rebuild the plugin "
+                    "against this strand",
+                    file.string(), d ? d->abi : -1, STRAND_ABI_VERSION));
+  if (!d->name || expected_name != d->name)
+    throw PluginError(fmt::format("{} says it is the model '{}', not '{}'", file.string(), d->name ? d->name : "(null)",
+                                  expected_name));
+  if (!d->create || !d->destroy)
+    throw PluginError(
+        fmt::format("{}: the plugin's descriptor has no {} function", file.string(), d->create ? "destroy" : "create"));
+}
+
 std::shared_ptr<PluginLibrary> PluginLoader::open(const fs::path& file, const std::string& expected_name) {
   dlerror();
   void* handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -92,18 +106,11 @@ std::shared_ptr<PluginLibrary> PluginLoader::open(const fs::path& file, const st
         fmt::format("{} is not a strand plugin: it has no entry point strand_plugin_entry ({})", file.string(), why));
   }
   const strand_plugin_descriptor* d = entry();
-  if (!d || d->abi != STRAND_ABI_VERSION) {
-    const int abi = d ? d->abi : -1;
+  try {
+    check_descriptor(d, file, expected_name);
+  } catch (const PluginError&) {
     dlclose(handle);
-    throw PluginError(
-        fmt::format("{} was built for plugin ABI {}, but this strand uses ABI {}: rebuild the plugin "
-                    "against this strand",
-                    file.string(), abi, STRAND_ABI_VERSION));
-  }
-  if (!d->name || expected_name != d->name) {
-    const std::string got = d->name ? d->name : "(null)";
-    dlclose(handle);
-    throw PluginError(fmt::format("{} says it is the model '{}', not '{}'", file.string(), got, expected_name));
+    throw;
   }
   return std::make_shared<PluginLibrary>(handle, d, file);
 }

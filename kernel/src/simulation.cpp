@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 
 #include "strand/error.hpp"
 #include "strand/output.hpp"
@@ -57,6 +58,10 @@ std::uint64_t config_hash(const Config& config) {
 
 Simulation::Simulation(Model& model, const Config& config) : model_(model), settings_(RunSettings::from(config)) {
   if (settings_.n % 2 != 0) config.fail("grid.N", "must be even");
+  // The step count bounds every loop of the run; it must be a count a long holds exactly.
+  if (!(settings_.t_end / settings_.dt <= 1e15))
+    config.fail("time.dt",
+                fmt::format("time.t_end / time.dt = {:.3g} steps, more than 1e15", settings_.t_end / settings_.dt));
   const ImexScheme& scheme = scheme_by_name(settings_.scheme);
   settings_.period = model.period(config);
   grid_ = std::make_unique<SpectralGrid>(settings_.n, settings_.period);
@@ -187,16 +192,21 @@ RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& obser
 }
 
 namespace {
-// The times t0 + k every, accumulated as the uninterrupted run does (so a resumed run meets the
-// very same times).
+// The times t0 + k every, k = 1, 2, ..., as the uninterrupted run meets them (so a resumed run
+// meets the very same times). The next k is found by division, never by stepping through the
+// times in between: a step far longer than `every` costs nothing (no loop, so no hang).
 struct Cadence {
-  double every, next;
-  Cadence(double t0, double every_, double t_first, double dt) : every(every_), next(t0 + every_) {
-    while (next <= t_first + 1e-9 * dt) next += every;
+  double t0, every, tol, k = 1.0;
+  Cadence(double t0_, double every_, double t_first, double dt) : t0(t0_), every(every_), tol(1e-9 * dt) {
+    passed(t_first);
   }
-  bool due(double t, double dt) const { return t >= next - 1e-9 * dt; }
-  void passed(double t, double dt) {
-    while (next <= t + 1e-9 * dt) next += every;
+  double next() const { return t0 + k * every; }
+  bool due(double t) const { return t >= next() - tol; }
+  // k becomes the least k >= 1 with t0 + k every > t + tol (the division's rounding corrected).
+  void passed(double t) {
+    k = std::max(1.0, std::floor((t + tol - t0) / every) + 1.0);
+    if (k > 1.0 && t0 + (k - 1.0) * every > t + tol) k -= 1.0;
+    if (t0 + k * every <= t + tol) k += 1.0;
   }
 };
 }  // namespace
@@ -259,8 +269,8 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
     } catch (const std::exception& e) {
       failure = fmt::format("the model failed (an error in the model, not a numerical blow-up): {}", e.what());
     }
-    const bool row_now = rows.due(t, dt) || n == total;
-    const bool snapshot_now = snapshots.due(t, dt) || n == total;
+    const bool row_now = rows.due(t) || n == total;
+    const bool snapshot_now = snapshots.due(t) || n == total;
     if (!failure) {
       try {
         if (row_now) diag = model_.diagnostics(t, u);
@@ -290,13 +300,13 @@ RunResult Simulation::advance(State u, double t0, long first_step, Stepper& step
     if (row_now) {
       if (observer.diagnostics) observer.diagnostics(t, u, diag);
       t_row = t;
-      rows.passed(t, dt);
+      rows.passed(t);
     }
     if (snapshot_now) {
       if (observer.snapshot) observer.snapshot(t, u);
       save(n, t, u);
       t_snapshot = t;
-      snapshots.passed(t, dt);
+      snapshots.passed(t);
     }
     good = u;
     t_good = t;
@@ -333,7 +343,7 @@ void put_doubles(std::string& out, const double* values, std::size_t count) {
 }
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const std::string& model, const Checkpoint& c) {
+std::string encode_checkpoint(const std::string& model, const Checkpoint& c) {
   std::string out(checkpoint_magic, sizeof checkpoint_magic);
   put_bytes(out, model);
   put(out, static_cast<std::int64_t>(c.step));
@@ -348,16 +358,18 @@ void write_checkpoint(const std::filesystem::path& path, const std::string& mode
   put_doubles(out, c.state.data(), static_cast<std::size_t>(c.state.size()));
   put_bytes(out, c.history);
   put_bytes(out, c.model_state);
-  write_atomically(path, out);
+  return out;
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: no checkpoint to restart from", path.string()));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+void write_checkpoint(const std::filesystem::path& path, const std::string& model, const Checkpoint& c) {
+  write_atomically(path, encode_checkpoint(model, c));
+}
+
+Checkpoint decode_checkpoint(const std::string& bytes, const std::string& name, std::string& model) {
   std::size_t pos = 0;
-  auto need = [&](std::size_t n) {
-    if (pos + n > bytes.size()) throw InputError(fmt::format("{}: truncated checkpoint", path.string()));
+  auto corrupt = [&](const char* what) { throw InputError(fmt::format("{}: corrupt checkpoint ({})", name, what)); };
+  auto need = [&](std::uint64_t n) {  // (written so that no length can overflow the sum)
+    if (n > bytes.size() - pos) corrupt("truncated");
   };
   auto get = [&](auto& v) {
     need(sizeof v);
@@ -374,21 +386,23 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model
   };
   auto get_doubles = [&] {
     const std::string raw = get_bytes();
+    if (raw.size() % sizeof(double) != 0) corrupt("an array of doubles with a partial value");
     std::vector<double> v(raw.size() / sizeof(double));
     if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), raw.data(), v.size() * sizeof(double));
     return v;
   };
-  need(sizeof checkpoint_magic);
-  if (bytes.compare(0, sizeof checkpoint_magic, checkpoint_magic, sizeof checkpoint_magic) != 0)
-    throw InputError(fmt::format("{}: not a strand checkpoint (or one of another version)", path.string()));
+  if (bytes.size() < sizeof checkpoint_magic ||
+      bytes.compare(0, sizeof checkpoint_magic, checkpoint_magic, sizeof checkpoint_magic) != 0)
+    throw InputError(fmt::format("{}: not a strand checkpoint (or one of another version)", name));
   pos = sizeof checkpoint_magic;
   Checkpoint c;
   model = get_bytes();
   std::int64_t step = 0, n = 0;
   get(step);
-  c.step = step;
   get(c.t);
   get(n);
+  if (step < 0 || n < 0 || n > std::numeric_limits<int>::max()) corrupt("a negative step or grid size");
+  c.step = step;
   c.n = static_cast<int>(n);
   get(c.dt);
   c.scheme = get_bytes();
@@ -400,7 +414,15 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model
   c.state = Eigen::Map<const Eigen::ArrayXd>(state.data(), static_cast<Eigen::Index>(state.size()));
   c.history = get_bytes();
   c.model_state = get_bytes();
+  if (pos != bytes.size()) corrupt("bytes after its end");
   return c;
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(fmt::format("{}: no checkpoint to restart from", path.string()));
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return decode_checkpoint(bytes, path.string(), model);
 }
 
 }  // namespace strand

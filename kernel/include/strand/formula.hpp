@@ -20,6 +20,8 @@ class STRAND_API Formula {
   ~Formula();
   Formula(Formula&&) noexcept;
 
+  // The value at a; a value that is not finite (or a failed evaluation) is an InputError naming
+  // the key, the formula and a.
   double operator()(double a) const;
   Eigen::ArrayXd operator()(const Eigen::ArrayXd& a) const;
   const std::string& text() const { return text_; }

@@ -29,7 +29,17 @@
 
 namespace strand {
 
+// Writes a hidden temporary file beside path (".<name>.tmp<pid>") and renames it to path.
 STRAND_API void write_atomically(const std::filesystem::path& path, const std::string& content);
+
+// Makes dir ready for a new run of `model` whose resolved config has config_hash: an output
+// folder holds one run. When dir holds a run's files (config.toml, run.json, diagnostics.csv,
+// checkpoint.bin, snapshots.pvd, snapshots/snap_*, figures/) they are removed if its checkpoint
+// names the same model and config hash (the computation re-done, e.g. to another t_end) or if
+// overwrite is set; otherwise (another model, another config, no readable checkpoint) it is an
+// InputError. Other files are left alone. A path that exists and is not a folder is an InputError.
+STRAND_API void prepare_run_folder(const std::filesystem::path& dir, const std::string& model,
+                                   std::uint64_t config_hash, bool overwrite);
 
 // Checks a snapshot's curves: at least one point each, every curve with the same point-data
 // and vector-data names in the same order, as many values (columns) as the curve has points,
@@ -39,6 +49,8 @@ STRAND_API void validate_snapshot(const std::vector<CurveGeometry>& curves);
 
 class STRAND_API OutputFolder {
  public:
+  // Creates dir (and snapshots/) and removes the temporary files a killed writer left; a path
+  // that is not a folder, or one that cannot be created, is an InputError.
   explicit OutputFolder(std::filesystem::path dir);
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
@@ -59,8 +71,9 @@ class STRAND_API OutputFolder {
   // snapshots.pvd.
   void write_snapshot(double t, const std::vector<CurveGeometry>& curves);
   // Continues the folder of a run restarted at time t: keeps diagnostics rows and snapshots up
-  // to t (those after it belong to the part of the run that is being redone), rewriting
-  // diagnostics.csv and snapshots.pvd once; snapshot numbering continues after the last kept.
+  // to t (those after it belong to the part of the run that is being redone: their rows, a
+  // row cut by a kill, their .pvd entries and files go), rewriting diagnostics.csv and
+  // snapshots.pvd once; snapshot numbering continues after the last kept.
   void resume(double t);
 
  private:

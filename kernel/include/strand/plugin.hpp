@@ -46,6 +46,12 @@ namespace strand {
 
 class PluginLibrary;
 
+// What the loader checks of a plugin's descriptor before it uses it: present, this ABI, the
+// name expected from the file name, a create and a destroy function (summary and default_toml
+// may be null). Throws PluginError naming the file.
+STRAND_API void check_descriptor(const strand_plugin_descriptor* d, const std::filesystem::path& file,
+                                 const std::string& expected_name);
+
 // A model instance that keeps its library loaded until the model is destroyed.
 class STRAND_API LoadedModel {
  public:

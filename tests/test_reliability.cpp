@@ -1,0 +1,253 @@
+// The runner under abuse (issue 13): a time step far beyond t_end, two stop signals, an output
+// folder that holds another run, SIGKILL at random moments, and the thread count. Every run is
+// bounded by `timeout -s KILL`, so a hang fails its test (exit 137) instead of stalling ctest.
+#include <doctest/doctest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "strand/config.hpp"
+#include "strand/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Outcome {
+  int code;
+  std::string err;
+};
+
+Outcome runner(const std::string& args, const std::string& env = "", int seconds = 300) {
+  const std::string cmd =
+      env + "timeout -s KILL " + std::to_string(seconds) + " " + STRAND_RUNNER + " -q " + args + " 2>&1 >/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string err;
+  std::array<char, 512> buf{};
+  while (fgets(buf.data(), buf.size(), p)) err += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("strand-rel-" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+bool is_temporary(const std::string& name) { return name[0] == '.' && name.find(".tmp") != std::string::npos; }
+
+// The snapshot files of a folder, and the .vtp files its snapshots.pvd lists.
+std::set<std::string> snapshot_files(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+    if (!is_temporary(e.path().filename().string())) out.insert(e.path().filename().string());
+  return out;
+}
+std::set<std::string> pvd_files(const fs::path& dir) {
+  std::set<std::string> out;
+  const std::string key = "file=\"snapshots/";
+  for (const auto& l : lines(read(dir / "snapshots.pvd")))
+    if (const auto at = l.find(key); at != std::string::npos)
+      out.insert(l.substr(at + key.size(), l.find('"', at + key.size()) - at - key.size()));
+  return out;
+}
+// The .vtp and .csv of every snapshot the .pvd lists: what the folder must hold, nothing more.
+std::set<std::string> listed_files(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& vtp : pvd_files(dir)) out.insert(vtp), out.insert(vtp.substr(0, vtp.size() - 4) + ".csv");
+  return out;
+}
+
+// A CSV is complete when every line ends with its newline and has the header's columns.
+void check_csv(const fs::path& p) {
+  const std::string text = read(p);
+  CAPTURE(p);
+  REQUIRE(!text.empty());
+  CHECK(text.back() == '\n');
+  const auto rows = lines(text);
+  const auto columns = std::count(rows[0].begin(), rows[0].end(), ',');
+  for (const auto& r : rows) CHECK(std::count(r.begin(), r.end(), ',') == columns);
+}
+
+// Every file a killed run left is absent or complete and readable; temporary files (the one
+// being written when the kill came) are the only exception, and the next run removes them.
+void check_folder(const fs::path& dir) {
+  if (fs::exists(dir / "config.toml")) CHECK_NOTHROW(strand::Config::from_file((dir / "config.toml").string()));
+  if (fs::exists(dir / "checkpoint.bin")) {
+    std::string model;
+    CHECK_NOTHROW(strand::read_checkpoint(dir / "checkpoint.bin", model));
+  }
+  if (fs::exists(dir / "diagnostics.csv")) check_csv(dir / "diagnostics.csv");
+  if (fs::exists(dir / "run.json")) CHECK(read(dir / "run.json").ends_with("}\n"));
+  if (fs::exists(dir / "snapshots.pvd")) {
+    CHECK(read(dir / "snapshots.pvd").ends_with("</Collection>\n</VTKFile>\n"));
+    for (const auto& f : listed_files(dir)) CHECK(fs::exists(dir / "snapshots" / f));
+  }
+  if (!fs::exists(dir / "snapshots")) return;
+  for (const auto& f : snapshot_files(dir)) {
+    if (f.ends_with(".vtp")) CHECK(read(dir / "snapshots" / f).ends_with("</VTKFile>\n"));
+    if (f.ends_with(".csv")) check_csv(dir / "snapshots" / f);
+  }
+}
+
+std::size_t temporaries(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) n += is_temporary(e.path().filename().string());
+  return n;
+}
+
+}  // namespace
+
+TEST_SUITE("reliability") {
+  TEST_CASE("a time step far beyond t_end takes one step and ends: the output cadence has no loop to hang in") {
+    const fs::path out = fresh("huge-dt");
+    const Outcome o = runner("-m curvature2d --set time.dt=1e300 -o " + out.string(), "", 60);
+    CAPTURE(o.err);
+    CHECK(o.code != 137);  // the timeout's SIGKILL: the run hung
+    CHECK((o.code == 0 || o.code == 3));
+    CHECK(read(out / "run.json").find("\"status\"") != std::string::npos);
+  }
+
+  TEST_CASE("a second SIGTERM ends the run at once with exit 130, and its checkpoint still restarts it") {
+    const fs::path out = fresh("two-signals");
+    // fixtures/slow_steps.cpp: each step takes 0.3 s, so the second signal, 0.1 s after the
+    // first, comes while the first is still being honoured (the step, then the final output).
+    const std::string env = "STRAND_PLUGIN_PATH=" STRAND_FIXTURE_DIR " ";
+    const std::string cmd = env + STRAND_RUNNER + " -q -m slow_steps -o " + out.string() +
+                            " >/dev/null 2>&1 & pid=$!; for i in $(seq 1 600); do [ -f " +
+                            (out / "checkpoint.bin").string() +
+                            " ] && break; sleep 0.05; done; kill -TERM $pid; sleep 0.1; kill -TERM $pid; wait $pid";
+    const int status = std::system(("timeout -s KILL 120 bash -c '" + cmd + "'").c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 130);     // before: 143, killed by the second signal itself
+    CHECK(!fs::exists(out / "run.json"));  // at once: the first signal's orderly stop never ended
+    check_folder(out);
+    const Outcome o = runner("--restart " + out.string() + " --set time.t_end=0.002", env);
+    CAPTURE(o.err);
+    CHECK(o.code == 0);
+    CHECK(read(out / "run.json").find("\"status\": \"completed\"") != std::string::npos);
+    CHECK(temporaries(out) == 0);
+  }
+
+  TEST_CASE("re-running a config into its folder leaves none of the earlier, longer run's snapshots") {
+    const fs::path out = fresh("rerun");
+    const std::string run = "-m curvature2d --set grid.N=32 --set output.every=0.01 -o " + out.string();
+    REQUIRE(runner(run + " --set time.t_end=0.1").code == 0);
+    REQUIRE(snapshot_files(out).size() == 22);  // t = 0, 0.01, ..., 0.1: .vtp and .csv
+    REQUIRE(runner(run + " --set time.t_end=0.032").code == 0);
+    CHECK(snapshot_files(out) == listed_files(out));
+    CHECK(pvd_files(out).size() == 5);  // t = 0, 0.01, 0.02, 0.03 and the end, 0.032
+    CHECK(!fs::exists(out / "snapshots" / "snap_000005.vtp"));
+  }
+
+  TEST_CASE("a folder holding a run of another config or model is refused, untouched, unless --overwrite") {
+    const fs::path out = fresh("other-run");
+    const std::string dir = " -o " + out.string();
+    REQUIRE(runner("-m curvature2d --set grid.N=32 --set time.t_end=0.02" + dir).code == 0);
+    const std::string before = read(out / "diagnostics.csv");
+
+    Outcome o = runner("-m curvature2d --set grid.N=64 --set time.t_end=0.02" + dir);
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    CHECK(o.err.find("holds a run of another configuration: --overwrite replaces it") != std::string::npos);
+    CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+    o = runner("-m curvature3d --set time.t_end=0.02" + dir);
+    CHECK(o.code == 2);
+    CHECK(o.err.find("holds a run of model 'curvature2d'") != std::string::npos);
+    CHECK(read(out / "diagnostics.csv") == before);
+
+    std::ofstream(out / "notes.txt") << "not strand's\n";
+    o = runner("-m curvature2d --set grid.N=64 --set time.t_end=0.02 --overwrite" + dir);
+    CHECK(o.code == 0);
+    CHECK(read(out / "config.toml").find("N = 64") != std::string::npos);
+    CHECK(snapshot_files(out) == listed_files(out));
+    CHECK(read(out / "notes.txt") == "not strand's\n");  // only the run's own files are replaced
+    CHECK(runner("--restart " + out.string() + " --overwrite").code == 2);
+  }
+
+  TEST_CASE("SIGKILL at random moments leaves every file absent or complete, and --restart then ends bit-identical") {
+    const std::string config =
+        "-m curvature2d --set grid.N=128 --set time.t_end=0.4 --set output.every=0.004 "
+        "--set output.diagnostics_every=0.001";
+    const fs::path whole = fresh("kill-whole"), parts = fresh("kill-parts");
+    const auto start = std::chrono::steady_clock::now();
+    REQUIRE(runner(config + " -o " + whole.string()).code == 0);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> moment(0.0, 0.8 * wall);
+    int killed = 0;
+    // Fresh runs and restarts in turn (a restart needs a checkpoint), each killed at a random
+    // moment of the uninterrupted run's wall time.
+    for (int i = 0; i < 30; ++i) {
+      const std::string args = i % 2 == 1 && fs::exists(parts / "checkpoint.bin")
+                                   ? "--restart " + parts.string()
+                                   : config + " --overwrite -o " + parts.string();
+      const std::string cmd = std::string("exec ") + STRAND_RUNNER + " -q " + args + " >/dev/null 2>&1";
+      const pid_t pid = fork();
+      REQUIRE(pid >= 0);
+      if (pid == 0) {
+        execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+        _exit(127);
+      }
+      std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng)));
+      kill(pid, SIGKILL);
+      int status = 0;
+      waitpid(pid, &status, 0);
+      killed += WIFSIGNALED(status) ? 1 : 0;
+      CAPTURE(i);
+      check_folder(parts);
+    }
+    CHECK(killed >= 10);  // the fresh runs at least were cut, not finished before the kill
+    const Outcome o = runner(fs::exists(parts / "checkpoint.bin") ? "--restart " + parts.string()
+                                                                  : config + " --overwrite -o " + parts.string());
+    CAPTURE(o.err);
+    REQUIRE(o.code == 0);
+    CHECK(read(whole / "diagnostics.csv") == read(parts / "diagnostics.csv"));
+    CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
+    CHECK(snapshot_files(whole) == snapshot_files(parts));
+    CHECK(read(whole / "snapshots" / "snap_000100.csv") == read(parts / "snapshots" / "snap_000100.csv"));
+    CHECK(temporaries(parts) == 0);
+  }
+
+  TEST_CASE("vortex_sheet writes bit-identical output with 1 and 2 OpenMP threads (N = 2048: the sum is threaded)") {
+    std::vector<fs::path> outs;
+    for (int threads : {1, 2}) {
+      outs.push_back(fresh("threads-" + std::to_string(threads)));
+      const Outcome o = runner("-m vortex_sheet --set grid.N=2048 --set time.t_end=5e-4 --set output.every=2.5e-4 -o " +
+                                   outs.back().string(),
+                               "OMP_NUM_THREADS=" + std::to_string(threads) + " ");
+      CAPTURE(o.err);
+      REQUIRE(o.code == 0);
+    }
+    CHECK(read(outs[0] / "diagnostics.csv") == read(outs[1] / "diagnostics.csv"));
+    CHECK(read(outs[0] / "snapshots" / "snap_000002.csv") == read(outs[1] / "snapshots" / "snap_000002.csv"));
+  }
+}
