@@ -2,6 +2,9 @@
 """Reproduce the paper's Section 7 experiments and write share/report/REPORT.md.
 
     /usr/bin/python3 share/reproduce.py [--runner build-2d/bin/runner] [--quick] [--only sec71_72]
+                                        [--report DIR]   # (default share/report; the test suite's smoke run
+                                                         #  writes a scratch folder)
+Exits 1 when a selected section failed (its failure is still written into the report).
 
 Interface for section modules (so §7.3, §7.4, ... can be added by their authors):
   * each section is a module share/repro/sec*.py, found and run in sorted file-name order;
@@ -34,11 +37,11 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 class Context:
-    def __init__(self, runner, quick, work_dir):
+    def __init__(self, runner, quick, work_dir, report_dir):
         self.runner = runner
         self.quick = quick
         self.repo = REPO
-        self.report_dir = os.path.join(REPO, "share", "report")
+        self.report_dir = report_dir
         self.work_dir = work_dir
         os.makedirs(self.report_dir, exist_ok=True)
         os.makedirs(self.work_dir, exist_ok=True)
@@ -50,9 +53,9 @@ class Context:
         return os.path.join(REPO, "share", "configs", name)
 
     def run(self, model, config, out, sets=()):
-        """runner --model M --config C --output work_dir/out [--set ...]; returns (exit code, out dir)."""
+        """runner --model M --config C --output work_dir/out --overwrite [--set ...]; returns (exit code, out dir)."""
         out_dir = os.path.join(self.work_dir, out)
-        cmd = [self.runner, "-q", "--model", model, "--config", config, "--output", out_dir]
+        cmd = [self.runner, "-q", "--model", model, "--config", config, "--output", out_dir, "--overwrite"]
         for s in sets:
             cmd += ["--set", s]
         self.log("  $ " + " ".join(cmd[1:]))
@@ -95,7 +98,8 @@ def sections(only):
         spec = importlib.util.spec_from_file_location(n, os.path.join(d, n + ".py"))
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
-        yield n, mod
+        if hasattr(mod, "section") or hasattr(mod, "markdown"):  # sec75.py is a script of its own
+            yield n, mod
 
 
 def main():
@@ -105,9 +109,11 @@ def main():
     ap.add_argument("--only", nargs="*", help="section modules to run (default: all)")
     ap.add_argument("--assemble", action="store_true", help="run nothing: rebuild REPORT.md from the kept sections")
     ap.add_argument("--work", default=os.path.join(REPO, "runs", "reproduce"), help="scratch folder for the runs")
+    ap.add_argument("--report", default=os.path.join(REPO, "share", "report"),
+                    help="where REPORT.md, the sections and their figures go")
     a = ap.parse_args()
-    ctx = Context(os.path.abspath(a.runner), a.quick, a.work)
-    parts = []
+    ctx = Context(os.path.abspath(a.runner), a.quick, a.work, os.path.abspath(a.report))
+    parts, failed = [], []
     for name, mod in sections(None):
         selected = not a.assemble and (not a.only or name in a.only)
         if hasattr(mod, "section"):
@@ -131,6 +137,7 @@ def main():
             except Exception as e:  # one broken section must not lose the others
                 body = f"## {name}\n\n**This section failed:** `{type(e).__name__}: {e}`\n"
                 ctx.log(f"   section {name} failed: {e!r}")
+                failed.append(name)
         elif os.path.exists(cache):
             with open(cache) as f:
                 body = f.read()
@@ -148,6 +155,8 @@ def main():
     with open(path, "w") as f:
         f.write(head + "\n".join(parts))
     ctx.log("wrote " + path)
+    if failed:
+        sys.exit(f"error: section(s) failed: {', '.join(failed)}")
 
 
 if __name__ == "__main__":

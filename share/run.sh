@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash share/setup.sh
-./"${STRAND_BUILD_DIR:-build}"/bin/runner --model curvature2d --output runs/default "$@"
+./"${STRAND_BUILD_DIR:-build}"/bin/runner --model curvature2d --output runs/default --overwrite "$@"
 if [ -f share/plot/plot2d.py ]; then
   mkdir -p runs/default/figures
   /usr/bin/python3 share/plot/plot2d.py runs/default --out runs/default/figures --prefix fig01 && echo "figures: runs/default/figures/"

@@ -5,7 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libfftw3-dev libfmt-dev libspdlog-dev
-          libtomlplusplus-dev doctest-dev libcli11-dev libmuparser-dev python3-matplotlib python3-numpy)
+          libtomlplusplus-dev doctest-dev libcli11-dev libmuparser-dev python3-matplotlib python3-numpy
+          python3-pyflakes clang libclang-rt-14-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -46,3 +46,20 @@ strand_add_test(test_frame3d test_frame3d.cpp)
 add_test(NAME "an out-of-tree plugin builds against the installed strand and runs"
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}")
 set_tests_properties("an out-of-tree plugin builds against the installed strand and runs" PROPERTIES LABELS install)
+
+# The Python tools (share/, plugins/): product code, so under test like the rest.
+find_program(STRAND_PYTHON /usr/bin/python3 REQUIRED)
+add_test(NAME "pyflakes finds nothing in any .py file of the repository"
+         COMMAND bash -c "files=$(find . -name '*.py' -not -path './build*' -not -path './.git/*') && [ -n \"$files\" ] && \
+${STRAND_PYTHON} -m pyflakes $files"
+         WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+add_test(NAME "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
+         COMMAND ${STRAND_PYTHON} "${CMAKE_SOURCE_DIR}/share/plot/test_plots.py" "$<TARGET_FILE:runner>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/plots")
+add_test(NAME "reproduce.py --quick runs its fastest section (sec73) without a failure"
+         COMMAND ${STRAND_PYTHON} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
+                 "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"
+                 --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce/work")
+set_tests_properties("pyflakes finds nothing in any .py file of the repository"
+  "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
+  "reproduce.py --quick runs its fastest section (sec73) without a failure" PROPERTIES LABELS python)

@@ -70,14 +70,14 @@ def draw_sheet(ax, s, style, label=None):
         ax.plot(s["x"] + m, s["y"], style, lw=0.8, label=label if m == 0 else None)
 
 
-def main():
+def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("run")
     p.add_argument("--out")
     p.add_argument("--compare")
     p.add_argument("--label", default="run")
     p.add_argument("--compare-label", default="compare")
-    a = p.parse_args()
+    a = p.parse_args(argv)
     out = a.out or a.run
     os.makedirs(out, exist_ok=True)
     snaps = snapshots(a.run)

@@ -55,7 +55,7 @@ def _run(runner, name, sets):
     """Run fig09 with overrides into RUNS/name; returns run.json plus the diagnostics rows."""
     out = os.path.join(RUNS, name)
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [runner, "--model", "vortex_sheet", "--config", CONFIG, "--output", out, "--quiet"]
+    cmd = [runner, "--model", "vortex_sheet", "--config", CONFIG, "--output", out, "--overwrite", "--quiet"]
     for s in sets:
         cmd += ["--set", s]
     p = subprocess.run(cmd, env=runner_env(), capture_output=True, text=True)

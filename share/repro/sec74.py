@@ -55,7 +55,7 @@ def _run(runner, name, config, sets, timed=False):
     """Run curvature3d with a config and overrides into RUNS/name; run.json plus diagnostics."""
     out = os.path.join(RUNS, name)
     shutil.rmtree(out, ignore_errors=True)
-    cmd = [runner, "--model", "curvature3d", "--config", os.path.join(CONFIGS, config), "--output", out, "--quiet"]
+    cmd = [runner, "--model", "curvature3d", "--config", os.path.join(CONFIGS, config), "--output", out, "--overwrite", "--quiet"]
     for s in sets:
         cmd += ["--set", s]
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
