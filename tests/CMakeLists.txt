@@ -56,10 +56,10 @@ ${STRAND_PYTHON} -m pyflakes $files"
 add_test(NAME "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
          COMMAND ${STRAND_PYTHON} "${CMAKE_SOURCE_DIR}/share/plot/test_plots.py" "$<TARGET_FILE:runner>"
                  "${CMAKE_CURRENT_BINARY_DIR}/plots")
-add_test(NAME "reproduce.py --quick runs its fastest section (sec73) without a failure"
+add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
          COMMAND ${STRAND_PYTHON} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
                  "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"
                  --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce/work")
 set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
-  "reproduce.py --quick runs its fastest section (sec73) without a failure" PROPERTIES LABELS python)
+  "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure" PROPERTIES LABELS python)

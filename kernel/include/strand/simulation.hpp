@@ -25,7 +25,7 @@
 
 namespace strand {
 
-struct RunSettings {
+struct STRAND_API RunSettings {
   int n = 0;
   double period = 1.0;
   double dt = 0.0, t_end = 0.0;

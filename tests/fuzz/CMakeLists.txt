@@ -1,0 +1,7 @@
+# libFuzzer targets for what reads untrusted bytes (README "Fuzzing"): built with -DSTRAND_FUZZ=ON
+# and clang; tests/fuzz/run.sh runs them.
+foreach(target config formula set checkpoint plugin)
+  add_executable(fuzz_${target} fuzz_${target}.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE strand::kernel)
+  target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
