@@ -2,6 +2,7 @@
 //
 //   runner --model curvature2d                         # the model's embedded default experiment
 //   runner --model curvature2d --config fig06.toml --output runs/fig06 --set time.dt=0.0005
+//   runner --model curvature2d --config fig06.toml --output runs/fig06 --overwrite   # replace the run there
 //   runner --list-models
 //   runner --model curvature2d --print-config          # the default config, every key documented
 //   runner scan-dt --model curvature2d --config share/configs/table_x2_k.toml [--json FILE]
@@ -9,7 +10,8 @@
 //
 // Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up (a numerical
 // failure), 4 a plugin could not be loaded, 5 the run failed for a reason that is not numerical
-// (an error in a model, a solver that did not converge), 130 interrupted.
+// (an error in a model, a solver that did not converge), 130 interrupted, 1 any other failure (an
+// output file that could not be written).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>

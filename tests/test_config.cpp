@@ -2,6 +2,9 @@
 // of tables ([[filament]]).
 #include <doctest/doctest.h>
 
+#include <string>
+#include <vector>
+
 #include "strand/config.hpp"
 
 using namespace strand;
@@ -86,6 +89,16 @@ TEST_SUITE("config") {
     CHECK_THROWS_WITH_AS(c.validate(spec()), "t.toml:10: output.every = \"often\": must be a number", InputError);
     Config d = Config::from_string("[time]\ndt = -1.0\n[curve]\nx = \"a\"\ny = \"a\"\n", "d.toml");
     CHECK_THROWS_WITH_AS(d.validate(spec()), "d.toml:2: time.dt = -1.0: value must be > 0", InputError);
+  }
+
+  TEST_CASE("an integer beyond 2^53 where a number is read is the nearest double, not an exception") {
+    // (fuzz_config: toml++ gives no double for such an integer, and the reader threw
+    // std::bad_optional_access out of validate)
+    Config c = Config::from_string(std::string(good) + "[output]\nevery = 9007199254740993\n", "big.toml");
+    c.set("curve.shift=[62283185307179586, 0]");
+    CHECK_NOTHROW(c.validate(spec()));
+    CHECK(c.real("output.every") == 9007199254740992.0);
+    CHECK(c.reals("curve.shift") == std::vector<double>{62283185307179586.0, 0.0});
   }
 
   TEST_CASE("--set overrides with TOML values, and a bare word is a string") {

@@ -534,10 +534,18 @@ long long Config::integer(std::string_view key) const {
   return n->as_integer()->get();
 }
 
+namespace {
+// A TOML number as a double. (toml++'s value<double>() is empty for an integer beyond 2^53,
+// which a double holds only rounded: fuzz_config found `shift = [62283185307179586, 0, 0]`.)
+double as_double(const toml::node& n) {
+  return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+}
+}  // namespace
+
 double Config::real(std::string_view key) const {
   const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_number()) fail(key, "must be a number");
-  return n->value<double>().value();
+  return as_double(*n);
 }
 
 std::string Config::string(std::string_view key) const {
@@ -558,7 +566,7 @@ std::vector<double> Config::reals(std::string_view key) const {
   std::vector<double> out;
   for (const auto& e : *n->as_array()) {
     if (!e.is_number()) fail(key, "must be an array of numbers");
-    out.push_back(e.value<double>().value());
+    out.push_back(as_double(e));
   }
   return out;
 }

@@ -5,7 +5,7 @@
 # the repository. Stops at the first finding (exit 1; libFuzzer saves the input as crash-*,
 # leak-*, timeout-* in the scratch folder).
 #
-#   bash tests/fuzz/run.sh BUILD_DIR --seconds 20         # CI: each target for 20 s
+#   bash tests/fuzz/run.sh BUILD_DIR --seconds 15         # CI: each target for 15 s
 #   bash tests/fuzz/run.sh BUILD_DIR --runs 1000000 --record tests/fuzz/CAMPAIGN.md
 #                                                       # the recorded campaign
 set -euo pipefail
