@@ -101,6 +101,15 @@ TEST_SUITE("config") {
     CHECK(c.reals("curve.shift") == std::vector<double>{62283185307179586.0, 0.0});
   }
 
+  TEST_CASE("strings with a newline, a tab, a quote and a control character survive the resolved TOML") {
+    // (fuzz_config: a newline was written raw and the resolved TOML did not parse back)
+    Config c = Config::from_string(std::string(good) + "[filter]\nkind = \"a\\nb\\t\\\"c\\u0001\\u007F\"\n", "s.toml");
+    const std::string text = c.to_toml();
+    const Config again = Config::from_string(text, "resolved.toml");
+    CHECK(again.string("filter.kind") == "a\nb\t\"c\x01\x7f");
+    CHECK(again.to_toml() == text);
+  }
+
   TEST_CASE("--set overrides with TOML values, and a bare word is a string") {
     Config c = Config::from_string(good, "good.toml");
     c.set("time.dt=0.5");

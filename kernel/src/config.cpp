@@ -253,11 +253,22 @@ std::string format_real(double v) {
   return s;
 }
 
+// A TOML basic string: quotes, backslashes and control characters escaped (a string with a
+// newline was written raw, and the resolved TOML did not parse back: fuzz_config's finding).
 std::string quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += fmt::format("\\u{:04X}", u);
+    else
+      out += c;
   }
   return out + "\"";
 }
