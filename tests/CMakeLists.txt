@@ -3,10 +3,13 @@ add_library(strand::test_main ALIAS strand_test_main)
 target_link_libraries(strand_test_main PUBLIC doctest::doctest strand::kernel)
 
 # strand_add_test(<name> SOURCES...): a kernel or runner suite, labelled by its TEST_SUITE names.
+# Its scratch folders go to this build tree's tmp/ (TMPDIR), not /tmp, where the fixed folder
+# names of another build's suite running at the same time would collide with them.
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 function(strand_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE strand::test_main)
-  doctest_discover_tests(${name} ADD_LABELS 1)
+  doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
