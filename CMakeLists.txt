@@ -5,6 +5,7 @@ project(strand VERSION 0.1.0 LANGUAGES CXX)
 option(STRAND_BUILD_TESTS "Build the doctest suites and register them with CTest" ON)
 option(STRAND_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STRAND_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(STRAND_FUZZ "Build only the kernel and its libFuzzer targets (tests/fuzz; needs clang)" OFF)
 # The Python module, on when pybind11 is found. Not with the sanitizers: an ASan-instrumented
 # extension loads only into a python3 started with the ASan runtime preloaded, which then
 # reports CPython's own allocations; the C++ under the module is the kernel and the plugins,
@@ -47,6 +48,16 @@ if(STRAND_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(STRAND_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "STRAND_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer everywhere, ASan + UBSan with every UB report fatal (a finding).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
@@ -81,6 +92,10 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_SOURCE_DIR}/share/cmake")
 include(StrandModel)
 
 add_subdirectory(kernel)
+if(STRAND_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(runner)
 set(STRAND_PLUGINS "" CACHE STRING "Models to build, e.g. curvature2d;vortex_sheet (empty: every folder in plugins/)")
 file(GLOB STRAND_PLUGIN_DIRS LIST_DIRECTORIES true "${CMAKE_SOURCE_DIR}/plugins/*")

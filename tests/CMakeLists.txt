@@ -3,14 +3,17 @@ add_library(strand::test_main ALIAS strand_test_main)
 target_link_libraries(strand_test_main PUBLIC doctest::doctest strand::kernel)
 
 # strand_add_test(<name> SOURCES...): a kernel or runner suite, labelled by its TEST_SUITE names.
+# Its scratch folders go to this build tree's tmp/ (TMPDIR), not /tmp, where the fixed folder
+# names of another build's suite running at the same time would collide with them.
+file(MAKE_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/tmp")
 function(strand_add_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE strand::test_main)
-  doctest_discover_tests(${name} ADD_LABELS 1)
+  doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
-strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp)
+strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
@@ -34,6 +37,13 @@ target_compile_definitions(strand_throws_midrun PRIVATE STRAND_MODEL_NAME="throw
 set_target_properties(strand_throws_midrun PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
   "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_runner strand_throws_midrun)
+# A working model whose every right-hand side takes 0.3 s (a second stop signal mid-step).
+add_library(strand_slow_steps MODULE fixtures/slow_steps.cpp)
+target_link_libraries(strand_slow_steps PRIVATE strand::kernel)
+target_compile_definitions(strand_slow_steps PRIVATE STRAND_MODEL_NAME="slow_steps")
+set_target_properties(strand_slow_steps PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+  "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(test_runner strand_slow_steps)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
 
@@ -42,3 +52,20 @@ strand_add_test(test_frame3d test_frame3d.cpp)
 add_test(NAME "an out-of-tree plugin builds against the installed strand and runs"
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}")
 set_tests_properties("an out-of-tree plugin builds against the installed strand and runs" PROPERTIES LABELS install)
+
+# The Python tools (share/, plugins/): product code, so under test like the rest.
+find_program(STRAND_PYTHON3 /usr/bin/python3 REQUIRED)
+add_test(NAME "pyflakes finds nothing in any .py file of the repository"
+         COMMAND bash -c "files=$(find . -name '*.py' -not -path './build*' -not -path './.git/*') && [ -n \"$files\" ] && \
+${STRAND_PYTHON3} -m pyflakes $files"
+         WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
+add_test(NAME "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/plot/test_plots.py" "$<TARGET_FILE:runner>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/plots")
+add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
+                 "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"
+                 --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce/work")
+set_tests_properties("pyflakes finds nothing in any .py file of the repository"
+  "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
+  "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure" PROPERTIES LABELS python)

@@ -253,11 +253,22 @@ std::string format_real(double v) {
   return s;
 }
 
+// A TOML basic string: quotes, backslashes and control characters escaped (a string with a
+// newline was written raw, and the resolved TOML did not parse back: fuzz_config's finding).
 std::string quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\')
+      out += '\\', out += c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f)
+      out += fmt::format("\\u{:04X}", u);
+    else
+      out += c;
   }
   return out + "\"";
 }
@@ -551,10 +562,18 @@ long long Config::integer(std::string_view key) const {
   return n->as_integer()->get();
 }
 
+namespace {
+// A TOML number as a double. (toml++'s value<double>() is empty for an integer beyond 2^53,
+// which a double holds only rounded: fuzz_config found `shift = [62283185307179586, 0, 0]`.)
+double as_double(const toml::node& n) {
+  return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+}
+}  // namespace
+
 double Config::real(std::string_view key) const {
   const toml::node* n = lookup(*table_, parse_key(key));
   if (!n || !n->is_number()) fail(key, "must be a number");
-  return n->value<double>().value();
+  return as_double(*n);
 }
 
 std::string Config::string(std::string_view key) const {
@@ -575,7 +594,7 @@ std::vector<double> Config::reals(std::string_view key) const {
   std::vector<double> out;
   for (const auto& e : *n->as_array()) {
     if (!e.is_number()) fail(key, "must be an array of numbers");
-    out.push_back(e.value<double>().value());
+    out.push_back(as_double(e));
   }
   return out;
 }
