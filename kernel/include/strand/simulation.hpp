@@ -84,7 +84,7 @@ struct Checkpoint {
 STRAND_API void write_checkpoint(const std::filesystem::path& path, const std::string& model,
                                  const Checkpoint& checkpoint);
 STRAND_API Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model);
-// The file's bytes (STRANDC2: magic, then every field in order, arrays and strings with a
+// The file's bytes (STRANDC3: magic, then every field in order, arrays and strings with a
 // 64-bit length). Decoding any bytes that are not exactly such a file (truncated, trailing
 // bytes, a partial double, a negative step or N) is an InputError naming `name`.
 STRAND_API std::string encode_checkpoint(const std::string& model, const Checkpoint& checkpoint);
