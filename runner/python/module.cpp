@@ -9,14 +9,17 @@
 // the kernel steps; it is taken back for the callback and, every 20 ms, to let a SIGINT raise
 // KeyboardInterrupt, which stops the run after the current step as SIGINT stops the runner.
 #include <fmt/format.h>
+#include <pybind11/complex.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <toml++/toml.h>
 
+#include <Eigen/Eigenvalues>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <complex>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -26,6 +29,7 @@
 #include "strand/error.hpp"
 #include "strand/output.hpp"
 #include "strand/plugin.hpp"
+#include "strand/scheme.hpp"
 #include "strand/simulation.hpp"
 
 namespace py = pybind11;
@@ -361,6 +365,30 @@ class PySimulation {
     return fmt::format("# resolved configuration of a {} run (defaults filled in)\n", model_name_) +
            config_.to_toml(&spec_);
   }
+  // The eigenvalues of the model's stiff symbol (model.hpp) at the current state, per block and
+  // Fourier mode k = 0 .. N/2: what the IMEX scheme's implicit part sees, times dt.
+  py::list stiff_spectrum() const {
+    auto model = std::make_unique<strand::LoadedModel>(loader_.create(model_name_));
+    strand::Simulation sim(**model, config_);  // configures the model on its grid
+    const int modes = static_cast<int>(state_.size() / 2 + 1);
+    (*model)->prepare_stiff(state_);
+    py::list out;
+    const auto blocks = (*model)->stiff_blocks();
+    for (std::size_t b = 0; b < blocks.size(); ++b) {
+      const auto m = static_cast<Eigen::Index>(blocks[b].fields.size());
+      py::array_t<std::complex<double>> eig({static_cast<py::ssize_t>(modes), static_cast<py::ssize_t>(m)});
+      auto e = eig.mutable_unchecked<2>();
+      for (int k = 0; k < modes; ++k) {
+        strand::StiffMatrix a = strand::StiffMatrix::Zero();
+        (*model)->stiff_symbol(b, k, a);
+        const Eigen::VectorXcd values =
+            Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(a.topLeftCorner(m, m)).eigenvalues();
+        for (Eigen::Index i = 0; i < m; ++i) e(k, i) = values[i];
+      }
+      out.append(eig);
+    }
+    return out;
+  }
   const std::string& model() const { return model_name_; }
   double t() const { return t_; }
   long steps() const { return steps_; }
@@ -474,5 +502,46 @@ PYBIND11_MODULE(strand, m) {
       .def_property_readonly("diagnostics", &PySimulation::diagnostics,
                              "every diagnostics row so far: t, then the columns of diagnostic_names[1:]")
       .def_property_readonly("diagnostic_names", &PySimulation::diagnostic_names)
-      .def_property_readonly("config", &PySimulation::config_text, "the resolved configuration (TOML, documented)");
+      .def_property_readonly("config", &PySimulation::config_text, "the resolved configuration (TOML, documented)")
+      .def("stiff_spectrum", &PySimulation::stiff_spectrum,
+           "The eigenvalues of the model's stiff linear part at the current state: one complex array (N/2 + 1) x m "
+           "per stiff block (m fields), row k the Fourier mode k. Empty for a formulation without one.");
+
+  m.def(
+      "schemes",
+      [] {
+        py::list out;
+        for (const strand::ImexScheme& s : strand::schemes()) {
+          py::dict d;
+          d["name"] = std::string(s.name);
+          d["order"] = s.order;
+          d["source"] = std::string(s.source);
+          if (s.multistep()) {
+            const auto n = static_cast<std::size_t>(s.steps + 1);
+            d["kind"] = "multistep";
+            d["a"] = std::vector<double>(s.a.begin(), s.a.begin() + n);
+            d["b"] = std::vector<double>(s.b.begin(), s.b.begin() + n);
+            d["c"] = std::vector<double>(s.c.begin(), s.c.begin() + n);
+          } else if (s.additive_rk()) {
+            const auto n = static_cast<std::size_t>(s.ark->stages);
+            auto rows = [n](const auto& table) {
+              std::vector<std::vector<double>> r;
+              for (std::size_t i = 0; i < n; ++i) r.emplace_back(table[i].begin(), table[i].begin() + n);
+              return r;
+            };
+            d["kind"] = "additive_rk";
+            d["ae"] = rows(s.ark->ae);
+            d["ai"] = rows(s.ark->ai);
+            d["b"] = std::vector<double>(s.ark->b.begin(), s.ark->b.begin() + n);
+            d["c"] = std::vector<double>(s.ark->c.begin(), s.ark->c.begin() + n);
+          } else {
+            d["kind"] = "explicit_rk";
+          }
+          out.append(d);
+        }
+        return out;
+      },
+      "The kernel's time-stepping schemes (kernel/include/strand/scheme.hpp) as dicts: name, order, source, kind "
+      "('multistep': a, b, c of sum a_j u^{n+1-j} = dt sum b_j f^{n+1-j} + dt sum c_j A u^{n+1-j}; "
+      "'additive_rk': the explicit and implicit tables ae, ai, weights b, nodes c; 'explicit_rk': classical rk4).");
 }

@@ -2,8 +2,9 @@
 """The Michell stability diagram of a twisted ring from a `runner sweep` over model.link (the
 twist Tw) and model.gamma (share/configs/sweeps/michell.toml says how to run it).
 
-    /usr/bin/python3 share/plot/plot_michell.py SWEEP_DIR [--out DIR]
-        # writes DIR/michell.png and DIR/michell.md (DIR: SWEEP_DIR unless given)
+    /usr/bin/python3 share/plot/plot_michell.py SWEEP_DIR [--out DIR] [--title NAME]
+        # writes DIR/michell.png and DIR/michell.md (DIR: SWEEP_DIR unless given; NAME, in the
+        # title: the sweep folder's name)
 
 Reads SWEEP_DIR/sweep.csv (one row per point: its folder, model.gamma, model.link, status) and
 each point's diagnostics.csv. The perturbation's amplitude is A(t) = kappa_max - kappa_min
@@ -15,17 +16,16 @@ growth above a threshold in the study is ten times that. Michell's threshold for
 the largest twist found stable and the smallest found unstable, and whether the threshold
 lies between them.
 """
-import argparse
 import csv
 import math
 import os
 import sys
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figstyle as fs  # noqa: E402
+from figstyle import plt  # noqa: E402
 
 T0 = 0.2  # s: after the start-up of the rod's motion from rest
 A_LINEAR = 1e-2
@@ -51,25 +51,23 @@ def growth(diagnostics):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("sweep", help="the sweep's folder (holds sweep.csv)")
-    parser.add_argument("--out", help="folder for michell.png and michell.md (default: the sweep's)")
+    parser = fs.parser(__doc__, "folder for michell.png and michell.md (default: the sweep's)")
+    parser.add_argument("sweep", metavar="SWEEP_DIR", help="the sweep's folder (holds sweep.csv)")
     args = parser.parse_args(argv)
-    out = args.out or args.sweep
+    name = args.title or fs.run_name(args.sweep)
     rows = read_rows(os.path.join(args.sweep, "sweep.csv"))
     if not rows or "model.gamma" not in rows[0] or "model.link" not in rows[0]:
-        sys.exit(f"{args.sweep}/sweep.csv: not a sweep over model.gamma and model.link")
+        fs.fail("plot_michell", f"{name}/sweep.csv: not a sweep over model.gamma and model.link")
     series = {}
     for r in rows:
         diag = os.path.join(args.sweep, r["point"], "diagnostics.csv")
         sigma = growth(diag) if os.path.exists(diag) else math.nan
         series.setdefault(float(r["model.gamma"]), []).append((float(r["model.link"]), sigma))
 
-    os.makedirs(out, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    out = fs.out_dir(args, args.sweep)
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), constrained_layout=True)
     table = ["| Γ | threshold √3/Γ | largest stable Tw | smallest unstable Tw | threshold between |", "|---|---|---|---|---|"]
-    for (gamma, points), colour in zip(sorted(series.items()), colours):
+    for (gamma, points), colour in zip(sorted(series.items()), fs.COLOURS):
         points.sort()
         tw = np.array([p[0] for p in points])
         sigma = np.array([p[1] for p in points])
@@ -86,11 +84,10 @@ def main(argv=None):
     ax.axhline(0.0, color="0.6", lw=0.6)
     ax.set_xlabel("twist Tw (model.link)")
     ax.set_ylabel("growth rate σ of κ_max − κ_min")
-    ax.set_title(f"Michell instability of a twisted ring\n(filled: σ > {SIGMA_MIN:g}; dashed: √3/Γ)")
+    ax.set_title(f"{name}: Michell instability of a twisted ring\n(filled: σ > {SIGMA_MIN:g}; dashed: √3/Γ)")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "michell.png"), dpi=120)
-    source = f"Written by share/plot/plot_michell.py from {os.path.basename(os.path.normpath(args.sweep))}/sweep.csv"
+    fs.save(fig, os.path.join(out, "michell.png"))
+    source = f"Written by share/plot/plot_michell.py from {fs.run_name(args.sweep)}/sweep.csv"
     text = source + f" (σ > {SIGMA_MIN:g}: unstable).\n\n" + "\n".join(table) + "\n"
     with open(os.path.join(out, "michell.md"), "w") as f:
         f.write(text)

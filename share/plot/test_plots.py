@@ -1,11 +1,18 @@
 #!/usr/bin/python3
-"""The plot scripts on tiny output folders (registered with CTest by tests/CMakeLists.txt):
-plot2d.py on a curvature2d run, plot3d.py (default figures, --gallery, --history, --overlay) on
-a curvature3d run, plot_sheet.py on a vortex_sheet run. Each must write every figure it
-promises, and no title may carry the run folder's path, only the run's name.
+"""Every plot script of share/plot/ on tiny runs (registered with CTest by tests/CMakeLists.txt):
+plot2d.py on curvature2d and area_preserving2d runs, plot3d.py (default figures, --gallery,
+--history, --overlay) on curvature3d and kirchhoff runs, plot_sheet.py on a vortex_sheet run,
+plot_spectrum.py and plot_diagnostic.py on the 2-D runs, plot_convergence.py and plot_dt_max.py
+on two scan-dt JSON files, plot_michell.py on a two-point sweep, plot_work_precision.py on a
+two-row CSV, and (with --module: the strand Python module is on PYTHONPATH) plot_stability.py.
+Each must write every figure it promises; every axes that shows data has both axis labels; no
+title carries the scratch folder's path or a snapshot file name, only the run's name; and every
+script's --help prints its usage and exits 0.
 
-    /usr/bin/python3 share/plot/test_plots.py RUNNER SCRATCH_DIR
+    /usr/bin/python3 share/plot/test_plots.py RUNNER SCRATCH_DIR [--module]
 """
+import contextlib
+import io
 import os
 import shutil
 import subprocess
@@ -16,66 +23,121 @@ import matplotlib
 matplotlib.use("Agg")
 from matplotlib.figure import Figure  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
 import plot2d  # noqa: E402
 import plot3d  # noqa: E402
+import plot_convergence  # noqa: E402
+import plot_diagnostic  # noqa: E402
+import plot_dt_max  # noqa: E402
+import plot_michell  # noqa: E402
 import plot_sheet  # noqa: E402
+import plot_spectrum  # noqa: E402
+import plot_stability  # noqa: E402
+import plot_work_precision  # noqa: E402
 
-TITLES = []
+SCRIPTS = [plot2d, plot3d, plot_convergence, plot_diagnostic, plot_dt_max, plot_michell, plot_sheet, plot_spectrum,
+           plot_stability, plot_work_precision]
+TITLES, UNLABELLED = [], []
 _savefig = Figure.savefig
 
 
-def _savefig_recording_titles(fig, *args, **kwargs):
+def _savefig_checking(fig, path, *args, **kwargs):
     TITLES.extend(ax.get_title() for ax in fig.axes)
     if fig._suptitle is not None:
         TITLES.append(fig._suptitle.get_text())
-    return _savefig(fig, *args, **kwargs)
+    for ax in fig.axes:
+        if ax.get_label() != "<colorbar>" and ax.has_data() and not (ax.get_xlabel() and ax.get_ylabel()):
+            UNLABELLED.append(f"{os.path.basename(str(path))}: {ax.get_title()!r}")
+    return _savefig(fig, path, *args, **kwargs)
 
 
-Figure.savefig = _savefig_recording_titles
+Figure.savefig = _savefig_checking
 
 
-def run(runner, model, out, *sets):
-    cmd = [runner, "-q", "--model", model, "--output", out, "--overwrite"]
+def run(runner, model, out, *sets, command=()):
+    cmd = [runner, *command, "-q", "--model", model]
+    cmd += ["--output", out, "--overwrite"] if not command else []
     for s in sets:
         cmd += ["--set", s]
-    subprocess.run(cmd, check=True)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
 
 
-def require_figures(folder, names):
-    for name in names:
-        path = os.path.join(folder, name)
+def require(paths):
+    for path in paths:
         if not os.path.isfile(path) or os.path.getsize(path) == 0:
             sys.exit(f"error: {path} was not written")
 
 
 def main():
-    runner, scratch = sys.argv[1], os.path.abspath(sys.argv[2])
+    runner, scratch, with_module = sys.argv[1], os.path.abspath(sys.argv[2]), "--module" in sys.argv[3:]
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
+    for script in SCRIPTS:
+        text = io.StringIO()
+        with contextlib.redirect_stdout(text), contextlib.suppress(SystemExit):
+            script.main(["--help"])
+        if not text.getvalue().startswith("usage:") or "--out" not in text.getvalue():
+            sys.exit(f"error: {script.__name__}.py --help printed no usage with --out")
 
-    plane = os.path.join(scratch, "plane")
-    run(runner, "curvature2d", plane, "grid.N=32", "time.t_end=0.02", "output.every=0.005")
-    plot2d.main([plane])
-    require_figures(plane, ["plane_curves.png", "plane_kappa.png", "plane_history.png"])
+    def at(*parts):
+        return os.path.join(scratch, *parts)
 
-    space = os.path.join(scratch, "space")
-    run(runner, "curvature3d", space, "grid.N=128", "time.t_end=0.02", "time.dt=0.001", "output.every=0.01")
-    plot3d.main([space, "--gallery", "0,0.02", "--history", "L,closure"])
-    require_figures(space, ["curves3d.png", "kappa.png", "gallery.png", "history.png"])
-    plot3d.main(["--overlay", os.path.join(scratch, "overlay.png"), "kappa", space + "=label", space])
-    require_figures(scratch, ["overlay.png"])
+    run(runner, "curvature2d", at("plane"), "grid.N=32", "time.t_end=0.02", "output.every=0.005")
+    run(runner, "area_preserving2d", at("area"), "grid.N=32", "time.t_end=0.02", "output.every=0.005")
+    require(plot2d.main([at("plane")]) + plot2d.main([at("area"), "--out", at("figs"), "--title", "ellipse"]))
+    require(plot_spectrum.main([at("plane"), at("area") + "=ellipse", "--out", at("figs")]))
+    require(plot_diagnostic.main([at("plane"), at("area"), "--out", at("figs")]))
 
-    sheet = os.path.join(scratch, "sheet")
-    run(runner, "vortex_sheet", sheet, "grid.N=64", "time.t_end=0.002", "time.dt=0.001", "output.every=0.001")
-    plot_sheet.main([sheet])
-    require_figures(sheet, ["fig09_interface.png", "fig10_gamma.png", "fig11_kappa.png", "diagnostics.png",
-                            "min_neck.png"])
+    run(runner, "curvature3d", at("space"), "grid.N=128", "time.t_end=0.02", "time.dt=0.001", "output.every=0.01")
+    require(plot3d.main([at("space"), "--gallery", "0,0.02", "--history", "L,closure"]))
+    require(plot3d.main(["--overlay", at("overlay.png"), "kappa", at("space") + "=label", at("space")]))
+    run(runner, "kirchhoff", at("rod"), "time.t_end=0.02", "output.every=0.01")
+    require(plot3d.main([at("rod"), "--out", at("figs", "rod"), "--history", "twist,link"]))
+    require(plot_diagnostic.main([at("rod"), "--column", "link", "--out", at("figs")]))
 
-    with_path = [t for t in TITLES if scratch in t]
-    if with_path:
-        sys.exit(f"error: titles carry the run folder's path: {with_path}")
-    print(f"ok: every figure written, {len(TITLES)} titles without a path")
+    run(runner, "vortex_sheet", at("sheet"), "grid.N=64", "time.t_end=0.002", "time.dt=0.001", "output.every=0.001")
+    require(plot_sheet.main([at("sheet"), "--compare", at("sheet")]))
+
+    scans = []
+    for scheme in ("sbdf2", "sbdf4"):
+        scans.append(at(f"scan_{scheme}.json"))
+        run(runner, "curvature2d", None, "grid.N=32", "time.t_end=0.05", "time.dt=0.0005", f"time.scheme={scheme}",
+            command=("scan-dt", "--json", scans[-1], "--resolution", "0.2"))
+    require(plot_convergence.main(scans + ["--out", at("figs")]))
+    require(plot_dt_max.main(["kappa-L=" + ",".join(scans), "--paper", "kappa-L=32:0.001,64:0.0005",
+                              "--out", at("figs")]))
+
+    sweep = at("sweep")
+    os.makedirs(sweep)
+    with open(os.path.join(sweep, "sweep.csv"), "w") as f:
+        f.write("point,model.gamma,model.link,status\np0000,1,0,completed\np0001,1,2,completed\n")
+    for point, growth in (("p0000", 0.0), ("p0001", 1.0)):
+        os.makedirs(os.path.join(sweep, point))
+        with open(os.path.join(sweep, point, "diagnostics.csv"), "w") as f:
+            f.write("t,kappa_max,kappa_min\n" + "".join(
+                f"{0.1 * i:g},{1 + 1e-4 * 2.718281828 ** (growth * 0.1 * i):.12g},1\n" for i in range(40)))
+    plot_michell.main([sweep])
+    require([os.path.join(sweep, "michell.png")])
+
+    wp = at("wp", "work_precision.csv")
+    os.makedirs(os.path.dirname(wp))
+    with open(wp, "w") as f:
+        f.write("case,method,parameter,error,wall_seconds,rhs_evaluations,steps,rejected_steps\n"
+                "fig06,sbdf2,0.001,1e-4,0.5,100,100,0\nfig06,sbdf2,0.0005,2.5e-5,1.0,200,200,0\n")
+    plot_work_precision.main([wp])
+    require([at("wp", "work_precision.png")])
+
+    if with_module:
+        require(plot_stability.main(["curvature2d", "vortex_sheet:" + os.path.join(HERE, "..", "configs", "fig09.toml"),
+                                     "--out", at("figs")]))
+
+    bad = [t for t in TITLES if scratch in t or "snap_" in t]
+    if bad:
+        sys.exit(f"error: titles carry the run folder's path or a snapshot file: {bad}")
+    if UNLABELLED:
+        sys.exit(f"error: axes without both axis labels: {UNLABELLED}")
+    print(f"ok: every figure written, {len(TITLES)} titles without a path, every axes labelled")
 
 
 if __name__ == "__main__":

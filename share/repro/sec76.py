@@ -25,7 +25,7 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "plot"))
 from common import REPO, git_head, read_csv, runner_env  # noqa: E402
-from plot3d import load_vtp, snapshots  # noqa: E402
+from figstyle import read_curves, snapshot_files  # noqa: E402
 
 CONFIG = os.path.join(REPO, "share", "configs", "fig17.toml")
 RUNS = os.path.join(REPO, "runs", "sec76")
@@ -87,14 +87,14 @@ def drift(rows, t_max):
 
 def curves_at(folder, t):
     """The snapshot nearest t: (its time, [curve dicts])."""
-    snaps = snapshots(folder)
-    time, path = min(snaps, key=lambda s: abs(s[0] - t))
-    return time, load_vtp(path)[0]
+    snaps = snapshot_files(folder)
+    time, stem = min(snaps, key=lambda s: abs(s[0] - t))
+    return time, read_curves(stem)[0]
 
 
 def figures(folder, report):
     """Figs. 17-20 from the default run."""
-    snaps = snapshots(folder)
+    snaps = snapshot_files(folder)
     last = snaps[-1][0]
     times = [0.0, 0.73, last]
     fig = plt.figure(figsize=(13, 8.5))
