@@ -59,13 +59,16 @@ add_test(NAME "pyflakes finds nothing in any .py file of the repository"
          COMMAND bash -c "files=$(find . -name '*.py' -not -path './build*' -not -path './.git/*') && [ -n \"$files\" ] && \
 ${STRAND_PYTHON3} -m pyflakes $files"
          WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
-add_test(NAME "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
+# With the Python module built, plot_stability.py (which needs it) is run too.
+add_test(NAME "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/plot/test_plots.py" "$<TARGET_FILE:runner>"
-                 "${CMAKE_CURRENT_BINARY_DIR}/plots")
+                 "${CMAKE_CURRENT_BINARY_DIR}/plots" $<$<BOOL:${STRAND_PYTHON}>:--module>)
+set_tests_properties("every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
+  PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
                  "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"
                  --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce/work")
 set_tests_properties("pyflakes finds nothing in any .py file of the repository"
-  "the plot scripts write every figure of tiny 2-D, 3-D and vortex-sheet runs, titled by run name"
+  "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
   "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure" PROPERTIES LABELS python)

@@ -302,3 +302,36 @@ def test_the_gil_is_released_while_the_kernel_steps():
     assert length > 0.1
     gaps = np.diff(np.concatenate([[span["start"]], inside, [span["end"]]]))
     assert gaps.max() < 0.5 * length
+
+
+def test_stiff_spectrum_of_curve_shortening_is_minus_the_squared_wavenumber():
+    # curvature2d's stiff part is kappa_ss: per mode -(2 pi k / L)^2, L the state's length.
+    sim = strand.Simulation("curvature2d", set={"grid.N": 32})
+    (block,) = sim.stiff_spectrum()
+    k = np.arange(block.shape[0])
+    assert np.allclose(block[:, 0], -(2 * np.pi * k / sim.scalars["L"]) ** 2, rtol=1e-12)
+
+
+def test_vortex_sheet_stiff_spectrum_is_dispersive_with_the_three_halves_power():
+    sim = strand.Simulation("vortex_sheet", set={"grid.N": 64})
+    (block,) = sim.stiff_spectrum()
+    assert np.abs(block.real).max() == 0
+    y = np.abs(block[1:20].imag).max(axis=1)
+    assert np.allclose(y / y[0], np.arange(1, 20) ** 1.5, rtol=1e-12)
+
+
+def test_schemes_tables_are_consistent():
+    # First-order conditions, independent of how the tables were derived: sum a_j = 0 and
+    # -sum j a_j = sum b_j = sum c_j (multistep); sum b = 1 and the implicit rows sum to c (ARK).
+    kinds = {}
+    for s in strand.schemes():
+        kinds[s["kind"]] = kinds.get(s["kind"], 0) + 1
+        if s["kind"] == "multistep":
+            a, b, c = (np.array(s[x]) for x in "abc")
+            j = np.arange(len(a))
+            assert abs(a.sum()) < 1e-14 and np.allclose([-(j * a).sum(), b.sum()], c.sum())
+        elif s["kind"] == "additive_rk":
+            assert abs(sum(s["b"]) - 1) < 1e-12
+            assert np.allclose(np.array(s["ai"]).sum(axis=1), s["c"], atol=1e-12)
+            assert np.allclose(np.array(s["ae"]).sum(axis=1), s["c"], atol=1e-12)
+    assert kinds == {"multistep": 6, "additive_rk": 3, "explicit_rk": 1}

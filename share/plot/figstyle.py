@@ -218,12 +218,13 @@ def log_positive(ax, t, values, **style):
 
 
 def slope_guide(ax, x, y, order, label=None, **style):
-    """A dashed line of slope `order` on log-log axes through (x, y), a decade wide."""
-    xs = np.array([x / 10 ** 0.5, x * 10 ** 0.5])
+    """A dashed line of slope `order` on log-log axes from (x, y) a decade to the right, labelled at
+    its right end."""
+    xs = np.array([x, 10.0 * x])
     ax.loglog(xs, y * (xs / x) ** order, **({"color": "0.4", "ls": "--", "lw": 0.8} | style))
     if label:
-        ax.annotate(label, (xs[0], y * (xs[0] / x) ** order), fontsize=7, color="0.3",
-                    textcoords="offset points", xytext=(-4, 0), ha="right", va="center")
+        ax.annotate(label, (xs[1], y * 10.0 ** order), fontsize=7, color="0.3", textcoords="offset points",
+                    xytext=(3, 0), ha="left", va="center")
 
 
 def save(fig, path):

@@ -8,9 +8,10 @@ scan-dt measures) against dt on log-log axes, each with its fitted slope, and sl
                                                     [--title NAME]
 
 JSON[=LABEL]: the label defaults to the file's scheme (and formulation). Writes DIR/NAME.png
-(DIR: the first file's folder). The slope is the least-squares slope of log error against log dt
-over the stable trials with an error above 1e-10 (below it the reference's own time error and
-round-off dominate); the guides have slopes 1 to 4, the dotted line is the scan's tolerance.
+(DIR: the first file's folder). The observed order is the least-squares slope of log error
+against log dt over the three smallest dt with an error above 1e-10 (below it the reference's own
+time error and round-off dominate; larger dt are not yet asymptotic); the guides have slopes 1 to
+4, the dotted line is the scan's tolerance.
 """
 import os
 import sys
@@ -32,8 +33,8 @@ def series(scan):
 
 
 def slope(dt, err):
-    keep = err > FLOOR
-    return np.polyfit(np.log(dt[keep]), np.log(err[keep]), 1)[0] if keep.sum() >= 2 else float("nan")
+    keep = np.nonzero(err > FLOOR)[0][:3]
+    return np.polyfit(np.log(dt[keep]), np.log(err[keep]), 1)[0] if len(keep) >= 2 else float("nan")
 
 
 def main(argv=None):
@@ -42,7 +43,7 @@ def main(argv=None):
     ap.add_argument("--name", default="convergence", help="the figure's file name, without .png")
     a = ap.parse_args(argv)
     fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
-    lo, tol = [], None
+    lo, tol = [], None  # the smallest dt and error of each series
     for spec in a.scans:
         path, _, label = spec.partition("=")
         scan = fs.read_scan(path)
@@ -50,12 +51,12 @@ def main(argv=None):
         if not len(dt):
             fs.fail("plot_convergence", f"{os.path.basename(path)}: no stable trial with an error above 0")
         label = label or scan["scheme"] + (f" ({scan['formulation']})" if scan.get("formulation") else "")
-        ax.loglog(dt, err, "o-", ms=4, label=f"{label}: slope {slope(dt, err):.2f}")
-        lo.append((dt[0], err[0]))
+        ax.loglog(dt, err, "o-", ms=4, label=f"{label}: order {slope(dt, err):.2f}")
+        lo.append((dt[0], err.min()))
         tol = scan.get("tolerance", tol)
-    x0, y0 = min(lo)
+    x0, y0 = min(x for x, _ in lo), min(y for _, y in lo)
     for order in (1, 2, 3, 4):
-        fs.slope_guide(ax, x0 * 3, y0 * 3 ** order / 3, order, label=f"$\\Delta t^{order}$")
+        fs.slope_guide(ax, x0, y0 / 3, order, label=f"$\\Delta t^{order}$")
     if tol:
         ax.axhline(tol, color="0.6", lw=0.6, ls=":")
     ax.set_xlabel(r"time step $\Delta t$")

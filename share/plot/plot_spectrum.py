@@ -44,7 +44,7 @@ def main(argv=None):
             k = np.arange(len(amp))
             keep = amp > 0
             text = label if len(np.unique(curve)) == 1 else f"{label}, curve {int(c)}"
-            line, = ax.semilogy(k[keep], amp[keep], ".-", ms=3, lw=0.8, label=f"{text} (N = {len(f)})")
+            line, = ax.semilogy(k[keep], amp[keep], ".", ms=2.5, label=text if "N =" in text else f"{text} (N = {len(f)})")
         ax.axvline(3 * len(f) / 8, color=line.get_color(), ls=":", lw=0.8)
     ax.set_xlabel(r"wavenumber $k$")
     ax.set_ylabel(f"|{fs.symbol(a.field)}" + r"$_k$|")

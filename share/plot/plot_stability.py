@@ -42,22 +42,23 @@ LINTHRESH = 0.1  # the symmetric-log axes' linear range, |z| < 0.1
 def amplification(scheme, z):
     """|R| of the scheme's implicit part (rk4: the whole) for the array z = lambda dt."""
     z = np.asarray(z, dtype=complex)
+    flat = z.ravel()
     if scheme["kind"] == "explicit_rk":
-        return np.abs(1 + z + z ** 2 / 2 + z ** 3 / 6 + z ** 4 / 24)
-    if scheme["kind"] == "additive_rk":
+        r = 1 + flat + flat ** 2 / 2 + flat ** 3 / 6 + flat ** 4 / 24
+    elif scheme["kind"] == "additive_rk":
         ai, b = np.array(scheme["ai"]), np.array(scheme["b"])
-        one = np.ones(len(b))
-        out = np.empty(z.shape)
-        for idx, zz in np.ndenumerate(z):
-            out[idx] = abs(1 + zz * b @ np.linalg.solve(np.eye(len(b)) - zz * ai, one))
-        return out
-    a, c = np.array(scheme["a"]), np.array(scheme["c"])
-    out = np.empty(z.shape)
-    for idx, zz in np.ndenumerate(z):
-        coeffs = a - zz * c
-        nz = np.nonzero(np.abs(coeffs) > 1e-300)[0]
-        out[idx] = np.abs(np.roots(coeffs[: nz[-1] + 1])).max() if len(nz) > 1 else 0.0
-    return out
+        m = np.eye(len(b)) - flat[:, None, None] * ai
+        r = 1 + flat * (np.linalg.solve(m, np.ones((len(flat), len(b), 1)))[..., 0] @ b)
+    else:  # the roots of sum_j (a_j - z c_j) zeta^(s-j): eigenvalues of the companion matrix
+        a, c = np.array(scheme["a"]), np.array(scheme["c"])
+        coeffs = a[None, :] - flat[:, None] * c[None, :]
+        coeffs[:, 0] = np.where(coeffs[:, 0] == 0, 1e-300, coeffs[:, 0])  # z = a_0 / c_0: a pole, |R| = inf
+        steps = len(a) - 1
+        companion = np.zeros((len(flat), steps, steps), dtype=complex)
+        companion[:, 0, :] = -coeffs[:, 1:] / coeffs[:, :1]
+        companion[:, np.arange(1, steps), np.arange(steps - 1)] = 1.0
+        r = np.abs(np.linalg.eigvals(companion)).max(axis=1)
+    return np.abs(r).reshape(z.shape)
 
 
 def symlog_grid(limit, n):
@@ -112,8 +113,10 @@ def main(argv=None):
     ax.axvline(0, color="0.7", lw=0.5)
     ax.set_xlabel(r"Re $\lambda\Delta t$")
     ax.set_ylabel(r"Im $\lambda\Delta t$")
-    ax.set_title(r"$|R(\lambda\Delta t)| = 1$ of each scheme's implicit part; the models' $\lambda\Delta t$", fontsize=9)
-    ax.legend(fontsize=6, ncol=2, loc="lower left")
+    ax.set_title(r"$|R(\lambda\Delta t)| = 1$ of each scheme's implicit part (rk4: the whole), the models' "
+                 r"$\lambda\Delta t$ (black)" + "\nimplicit parts: unstable inside the curves on the right; rk4: stable inside",
+                 fontsize=9)
+    ax.legend(fontsize=6, ncol=2, loc="lower left", framealpha=0.9)
 
     y = np.logspace(-3, np.log10(limit), 400)
     for s in schemes:
@@ -132,7 +135,7 @@ def main(argv=None):
     ay.set_ylabel(r"$|R(iy)|$")
     ay.set_ylim(0.0, 1.6)
     ay.grid(True, which="both", alpha=0.25)
-    ay.legend(fontsize=6, ncol=2)
+    ay.legend(fontsize=6, ncol=2, loc="lower left", framealpha=0.9)
     ay.set_title("the imaginary axis: SBDF3/4 amplify (|R| > 1) on a band every dispersive spectrum meets",
                  fontsize=9)
     fig.suptitle(a.title or "IMEX stability regions and the models' stiff spectra at t = 0", fontsize=10)

@@ -8,8 +8,12 @@ stable dt against time of Figs. 2 and 5; see share/reproduce.py for the module i
 import csv
 import math
 import os
+import sys
 
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import figures as plots  # noqa: E402
 
 TITLE = "§7.1–7.2: motion by curvature and by κ − ⟨κ⟩ in 2-D"
 
@@ -286,6 +290,33 @@ def dt_vs_time(ctx):
     return "\n".join(out)
 
 
+def resolution_figures(ctx):
+    """|kappa_k| at t = 0 and the closure residual against t of the under-resolved runs beside resolved ones."""
+    runs = [(os.path.join(ctx.work_dir, name), label) for name, label in
+            (("fig01", "fig01, N = 128"), ("fig01_n512", "fig01, N = 512"), ("fig04_n128", "fig04, N = 128"),
+             ("fig04", "fig04, N = 512"))]
+    return "\n".join(["### Resolution of fig01 and fig04 at the paper's N = 128\n",
+                      plots.spectra(ctx.report_dir, "spectrum_fig01_fig04", runs, "fig01, fig04"),
+                      plots.closure(ctx.report_dir, "closure_fig01_fig04", runs, "fig01, fig04"),
+                      plots.scheme_convergence(ctx, "curvature2d", "fig06.toml", "convergence_fig06",
+                                                         ["time.t_end=0.05"], 1.5625e-5)])
+
+
+def dt_max_figures(ctx):
+    """The max-stable-dt tables' scans against N, one figure per curve, with the paper's values."""
+    out = []
+    for tab in ("x1", "x2", "x3"):
+        series, paper = [], []
+        for model in ("curvature2d", "area_preserving2d"):
+            for kind, method in (("kl", "κ–L frenet"), ("ev", "κ–L evolve"), ("cart", "Cartesian rk4")):
+                paths = [os.path.join(ctx.work_dir, f"scan_{tab}_{model}_{n}_{kind}.json") for n in NS]
+                series.append((f"{LAW[model]}, {method}", [p for p in paths if os.path.exists(p)]))
+            paper.append((f"{LAW[model]}, κ–L frenet", list(zip(NS, PAPER[(tab, model)]))))
+        out.append(plots.dt_max(ctx.report_dir, f"dt_max_{tab}", series, paper, tab.upper()))
+    return "**Largest stable Δt against N** (the tables above; open squares: the paper's κ–L values)\n\n" + "\n".join(out)
+
+
 def markdown(ctx):
     figs, res = figures(ctx)
-    return "\n".join([figs, initial_kappa(ctx, res), dt_vs_time(ctx), tables(ctx), evolve_unfiltered(ctx)])
+    return "\n".join([figs, initial_kappa(ctx, res), resolution_figures(ctx), dt_vs_time(ctx), tables(ctx),
+                      dt_max_figures(ctx), evolve_unfiltered(ctx)])

@@ -35,6 +35,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from common import git_head, read_csv, runner_env  # noqa: E402
+import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(REPO, "share", "configs", "fig09.toml")
@@ -306,6 +307,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     md.append("![Fig. 11: κ(α) at the same times](fig11_kappa.png)\n")
     md.append("![min_neck against t](min_neck.png)\n")
     md.append("![L, max|κ|, y_amplitude, min_neck against t](diagnostics.png)\n")
+    md.append(figures.stability(runner, out_dir))
 
     md.append("### Notes\n")
     md.append("- γ at t = 0 in Fig. 10 is not 1: γ = 1 is per unit of the original parameter; per unit of the "

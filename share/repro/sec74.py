@@ -39,6 +39,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from common import git_head, read_csv, runner_env  # noqa: E402
+import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIGS = os.path.join(REPO, "share", "configs")
@@ -345,6 +346,10 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   f"{PAPER_TABLE[a][1] / PAPER_TABLE[b][1]:.3g} | "
                   f"{table[a]['ko']['dt_max'] / table[b]['ko']['dt_max']:.3g} |")
     md.append("")
+    md.append(figures.dt_max(out_dir, "dt_max_3d", [(lab, [os.path.join(RUNS, f"scan_{k}_{n}.json") for n in ns])
+                                                   for k, lab in (("ko", "kappa-omega"), ("ca", "explicit RK4"))],
+                             [(lab, [(n, PAPER_TABLE[n][i]) for n in ns]) for i, lab in
+                              ((1, "kappa-omega"), (0, "explicit RK4"))], "fig12 curve, t = 0 to 1.0"))
     if not quick:
         md.append("The largest dt the blow-up detector alone accepts (tolerance relaxed to 1e6; the accuracy "
                   "requirement dropped, everything else as above):\n")
