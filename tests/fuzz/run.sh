@@ -23,6 +23,8 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ ${#limit[@]} -gt 0 ] || { echo "$0: give --seconds or --runs" >&2; exit 2; }
+# The commit the campaign starts from (HEAD may move while it runs).
+commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo '?')"
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 rows=""
@@ -51,7 +53,7 @@ if [ -n "$record" ]; then
     echo "# Fuzz campaign"
     echo
     echo "Written by \`bash tests/fuzz/run.sh BUILD_DIR ${limit[*]} --record $record\` (do not edit by hand)"
-    echo "at commit $(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo '?') on $(date -u +%Y-%m-%d),"
+    echo "at commit $commit on $(date -u +%Y-%m-%d),"
     echo "$(clang++ --version | head -n 1),"
     echo "-fsanitize=fuzzer,address,undefined with every UBSan report fatal, one job per target, in turn."
     echo
