@@ -1,6 +1,23 @@
 # Every src/*.cpp is part of the kernel.
 file(GLOB STRAND_KERNEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
-add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES})
+# strand::commit(): the source tree's git commit, stamped at every build (StrandCommit.cmake).
+set(STRAND_COMMIT_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/generated/commit.cpp")
+add_custom_target(strand_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${STRAND_COMMIT_SOURCE}
+          -P ${CMAKE_SOURCE_DIR}/share/cmake/StrandCommit.cmake
+  BYPRODUCTS ${STRAND_COMMIT_SOURCE}
+  COMMENT "stamping the git commit")
+# run.h5 through HDF5 when the build has it (STRAND_HDF5), else a stub that is never reached.
+if(STRAND_WITH_HDF5)
+  set(STRAND_RUN_FILE_SOURCE src/hdf5/run_file.cpp)
+else()
+  set(STRAND_RUN_FILE_SOURCE src/hdf5/no_run_file.cpp)
+endif()
+add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES} ${STRAND_COMMIT_SOURCE} ${STRAND_RUN_FILE_SOURCE})
+add_dependencies(strand_kernel strand_commit)
+if(STRAND_WITH_HDF5)
+  target_link_libraries(strand_kernel PRIVATE HDF5::HDF5)
+endif()
 add_library(strand::kernel ALIAS strand_kernel)
 target_include_directories(strand_kernel PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

@@ -142,7 +142,8 @@ int run(Options opt) {
   const std::filesystem::path out_dir =
       opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;
   if (!checkpoint) strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
-  strand::OutputFolder folder(out_dir);
+  strand::OutputFolder folder(out_dir, rs.output_format);
+  folder.set_run_info({opt.model, rs.n, rs.scheme, rs.dt, rs.adaptive});
   folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
                       config.to_toml(&spec));
   folder.set_diagnostic_names(sim.diagnostic_names());
@@ -168,18 +169,20 @@ int run(Options opt) {
   std::string drift;
   for (const auto& [name, value] : result.invariant_drift)
     drift += fmt::format("{}{}: {:.6g}", drift.empty() ? "" : ", ", json_string(name), value);
-  folder.write_run_json(fmt::format(
-      "{{\n  \"strand_version\": {},\n  \"model\": {},\n  \"config\": {},\n  \"status\": {},\n  \"message\": {},\n"
-      "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"rejected_steps\": {},\n  \"rhs_evaluations\": {},\n"
-      "  \"N\": {},\n  \"dt\": {:.17g},\n  \"adaptive\": {},\n  \"scheme\": {},\n"
-      "  \"invariant_drift\": {{{}}},\n  \"wall_seconds\": {:.6f}\n}}\n",
-      json_string(strand::version), json_string(opt.model), json_string(opt.config.empty() ? "(default)" : opt.config),
-      json_string(result.blew_up       ? "blew_up"
-                  : result.failed      ? "failed"
-                  : result.interrupted ? "interrupted"
-                                       : "completed"),
-      json_string(result.message), result.t, result.steps, result.rejected_steps, result.rhs_evaluations, rs.n, rs.dt,
-      rs.adaptive, json_string(rs.scheme), drift, result.wall_seconds));
+  folder.write_run_json(
+      fmt::format("{{\n  \"strand_version\": {},\n  \"commit\": {},\n  \"model\": {},\n  \"config\": {},\n  "
+                  "\"status\": {},\n  \"message\": {},\n"
+                  "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"rejected_steps\": {},\n  \"rhs_evaluations\": {},\n"
+                  "  \"N\": {},\n  \"dt\": {:.17g},\n  \"adaptive\": {},\n  \"scheme\": {},\n"
+                  "  \"invariant_drift\": {{{}}},\n  \"wall_seconds\": {:.6f}\n}}\n",
+                  json_string(strand::version), json_string(strand::commit()), json_string(opt.model),
+                  json_string(opt.config.empty() ? "(default)" : opt.config),
+                  json_string(result.blew_up       ? "blew_up"
+                              : result.failed      ? "failed"
+                              : result.interrupted ? "interrupted"
+                                                   : "completed"),
+                  json_string(result.message), result.t, result.steps, result.rejected_steps, result.rhs_evaluations,
+                  rs.n, rs.dt, rs.adaptive, json_string(rs.scheme), drift, result.wall_seconds));
   if (result.interrupted) {
     std::cerr << "error: " << result.message << "; the output holds the state reached\n";
     return interrupted;

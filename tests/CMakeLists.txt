@@ -69,6 +69,14 @@ add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke i
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
                  "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"
                  --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce/work")
+if(STRAND_WITH_HDF5)
+  foreach(check IN ITEMS hdf5_every_step same_numbers restart_appends)
+    add_test(NAME "strandrun.py and run.h5: ${check}"
+             COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/python/test_strandrun.py" "$<TARGET_FILE:runner>"
+                     "${CMAKE_CURRENT_BINARY_DIR}/strandrun" ${check})
+    set_tests_properties("strandrun.py and run.h5: ${check}" PROPERTIES LABELS python)
+  endforeach()
+endif()
 set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
   "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure" PROPERTIES LABELS python)

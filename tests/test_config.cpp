@@ -206,7 +206,7 @@ TEST_SUITE("config") {
         "points = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0]\n",
         "b.toml");
     CHECK(error_of(both, filament_spec()) ==
-          "b.toml:6: filament[2].z and filament[2].points both given; give the curve's formulas or its points");
+          "b.toml:6: filament[2].z and filament[2].points both given; give the curve's formulas, its points or its file");
   }
 
   TEST_CASE("the number of tables is checked against the declared bounds") {
@@ -320,9 +320,9 @@ TEST_SUITE("config") {
     require_curves(tables, 3);
     // Neither form.
     CHECK(error_of(Config::from_string("[grid]\nN = 64\n", "n.toml"), s) ==
-          "n.toml: give the initial curve as [curve] (x, y, z or points) or as one or more [[filament]] tables");
+          "n.toml: give the initial curve as [curve] (x, y, z, points or file) or as one or more [[filament]] tables");
     CHECK(error_of(Config::from_string("[grid]\nN = 64\n", "n.toml"), spec()) ==
-          "n.toml: give the initial curve as [curve] (x, y or points) or as one or more [[filament]] tables");
+          "n.toml: give the initial curve as [curve] (x, y, points or file) or as one or more [[filament]] tables");
     // Both forms.
     Config both = Config::from_string(std::string("[curve]\nx = \"cos(a)\"\n") + two_filaments, "b.toml");
     CHECK(error_of(both, s) == "b.toml:2: [curve] and [[filament]] both given; use one form");

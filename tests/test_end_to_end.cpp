@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -52,6 +53,13 @@ Outcome run_err(const std::string& args, const std::string& env = "") {
   while (fgets(buf.data(), buf.size(), p)) err += buf.data();
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, err};
+}
+
+// 17 significant digits: the double read back is the double written.
+std::string fmt_double(double x) {
+  std::array<char, 32> buf{};
+  std::snprintf(buf.data(), buf.size(), "%.17g", x);
+  return buf.data();
 }
 
 std::size_t count(const std::string& text, const std::string& what) {
@@ -104,15 +112,59 @@ TEST_SUITE("runner") {
       CHECK(pvd.find("snapshots/" + name + ".vtp") != std::string::npos);
       CHECK(fs::exists(out / "snapshots" / (name + ".vtp")));
       const auto csv = lines(out / "snapshots" / (name + ".csv"));
-      REQUIRE(csv.size() == 65);
-      CHECK(csv[0].rfind("curve,x,y,z,alpha,kappa", 0) == 0);
+      REQUIRE(csv.size() == 2 + 1 + 64);  // metadata and curve lines, the header, the points
+      CHECK(csv[0].rfind("# strand ", 0) == 0);
+      CHECK(csv[0].find(" model=curvature2d N=64 scheme=sbdf4 dt=0.001 adaptive=false t=") != std::string::npos);
+      CHECK(std::stod(csv[0].substr(csv[0].rfind("t=") + 2)) == doctest::Approx(expected_t[i]).epsilon(1e-12));
+      CHECK(csv[1] == "# curve 0 closed name=curve");
+      CHECK(csv[2].rfind("curve,x,y,z,alpha,kappa", 0) == 0);
     }
+    CHECK(json.find("\"commit\": ") != std::string::npos);
     const std::string vtp = read(out / "snapshots" / "snap_000000.vtp");
     CHECK(vtp.find("NumberOfPoints=\"64\"") != std::string::npos);
     CHECK(vtp.find("Name=\"kappa\"") != std::string::npos);
     // No temporary file is left behind.
     for (const auto& e : fs::recursive_directory_iterator(out))
       CHECK(e.path().string().find(".tmp") == std::string::npos);
+  }
+
+  TEST_CASE("a circle given as a file of 64 points shrinks as the formula circle: L = 2 pi sqrt(1 - 2t) to 1e-9") {
+    // Curve shortening of the unit circle: r' = -1/r, so r = sqrt(1 - 2t) and L = 2 pi r. sbdf4 at
+    // dt = 5e-4 is 6e-11 from it at t = 0.2 (at dt = 1e-3 9e-10: a factor 16, fourth order, so
+    // the time step, not the 64 points, sets the gap; the file and formula runs agree to 1e-11).
+    const fs::path dir = fs::temp_directory_path() / "strand-e2e-curve-file";
+    fs::remove_all(dir);
+    fs::create_directories(dir / "data");
+    {
+      std::ofstream points(dir / "data" / "circle64.csv");
+      points << "# the unit circle, 64 points, not starting at a = 0\n";
+      for (int j = 0; j < 64; ++j) {
+        const double a = 2 * M_PI * (j + 0.25) / 64;
+        points << fmt_double(std::cos(a)) << ", " << fmt_double(std::sin(a)) << "\n";
+      }
+      std::ofstream config(dir / "file.toml");
+      config << "[grid]\nN = 64\n[time]\ndt = 0.0005\nt_end = 0.2\n[output]\nevery = 0.05\n"
+                "[curve]\nfile = \"data/circle64.csv\"\nperiod = 6.283185307179586\n";
+    }
+    const std::string common = " --set grid.N=64 --set time.dt=0.0005 --set time.t_end=0.2 --set output.every=0.05";
+    // From another working folder: the file is found relative to the config file.
+    REQUIRE(run("-m curvature2d -c " + (dir / "file.toml").string() + " -o " + (dir / "from-file").string()) == 0);
+    REQUIRE(run("-m curvature2d -c " STRAND_TEST_DIR "/bad_inputs/good.toml" + common + " -o " +
+                (dir / "formula").string()) == 0);
+    const auto from_file = lines(dir / "from-file" / "diagnostics.csv"),
+               formula = lines(dir / "formula" / "diagnostics.csv");
+    REQUIRE(from_file.size() == 6);  // header, t = 0, 0.05, ..., 0.2
+    REQUIRE(formula.size() == from_file.size());
+    for (std::size_t i = 1; i < from_file.size(); ++i) {
+      const double t = std::stod(from_file[i]);
+      const double l_file = std::stod(from_file[i].substr(from_file[i].find(',') + 1));
+      const double l_formula = std::stod(formula[i].substr(formula[i].find(',') + 1));
+      CHECK(std::abs(l_file - 2 * M_PI * std::sqrt(1 - 2 * t)) < 1e-9);
+      CHECK(std::abs(l_file - l_formula) < 1e-9);
+    }
+    // The resolved config names the file absolutely: a restart from the run folder finds it.
+    REQUIRE(run("--restart " + (dir / "from-file").string() + " --set time.t_end=0.25") == 0);
+    CHECK(lines(dir / "from-file" / "diagnostics.csv").size() == 7);
   }
 
   TEST_CASE("a run that blows up exits 3 and keeps its last good state in the output") {

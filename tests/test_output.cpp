@@ -105,10 +105,14 @@ std::vector<std::string> pvd_entries(const std::string& pvd) {
 
 }  // namespace
 
+// The metadata every snapshot carries.
+const RunInfo test_run{"test_model", 64, "sbdf2", 0.001, false};
+
 TEST_SUITE("output_folder") {
   TEST_CASE("a two-curve snapshot: two polylines with their own point counts, names, 3-component vectors") {
     const fs::path dir = fresh("two-curves");
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     folder.write_snapshot(0.25, {curve("filament_1", 5, true), curve("filament_2", 3, false)});
     const std::string vtp = read(dir / "snapshots" / "snap_000000.vtp");
     CHECK(vtp.find("NumberOfPoints=\"8\"") != std::string::npos);
@@ -133,6 +137,19 @@ TEST_SUITE("output_folder") {
     CHECK(vtp.find("curve 0 filament_1: 5 points, closed") != std::string::npos);
     CHECK(vtp.find("curve 1 filament_2: 3 points, open") != std::string::npos);
     CHECK(split(array_text(vtp, "TimeValue")) == std::vector<std::string>{"0.25"});
+    // The run's metadata in FieldData, strings as character codes.
+    auto codes_of = [](const std::string& text) {
+      std::string out;
+      for (unsigned char c : text) out += fmt::format("{} ", static_cast<int>(c));
+      return out + "0 ";
+    };
+    CHECK(array_text(vtp, "model") == codes_of("test_model"));
+    CHECK(array_text(vtp, "scheme") == codes_of("sbdf2"));
+    CHECK(array_text(vtp, "strand_version") == codes_of(version));
+    CHECK(array_text(vtp, "commit") == codes_of(commit()));
+    CHECK(split(array_text(vtp, "N")) == std::vector<std::string>{"64"});
+    CHECK(split(array_text(vtp, "dt")) == std::vector<std::string>{"0.001"});
+    CHECK(vtp.find("Name=\"dt\"") < vtp.find("</FieldData>"));
     CHECK(vtp.find("<FieldData>") < vtp.find("<Piece"));
     // Vector point data: 3 components, one triple per point.
     for (const char* v : {"N1", "N2"}) {
@@ -150,9 +167,17 @@ TEST_SUITE("output_folder") {
   TEST_CASE("the snapshot csv: curve id, x, y, z, scalars, vector components, t") {
     const fs::path dir = fresh("csv");
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     folder.write_snapshot(0.5, {curve("a", 4, true), curve("b", 2, false)});
-    const auto csv = lines(read(dir / "snapshots" / "snap_000000.csv"));
-    REQUIRE(csv.size() == 1 + 4 + 2);  // a closed curve's first point is not repeated here
+    auto csv = lines(read(dir / "snapshots" / "snap_000000.csv"));
+    REQUIRE(csv.size() == 3 + 1 + 4 + 2);  // a closed curve's first point is not repeated here
+    // '#' lines first: the run's metadata with the time, then one line per curve.
+    CHECK(csv[0] ==
+          fmt::format("# strand {} commit {} model=test_model N=64 scheme=sbdf2 dt=0.001 adaptive=false t=0.5", version,
+                      commit()));
+    CHECK(csv[1] == "# curve 0 closed name=a");
+    CHECK(csv[2] == "# curve 1 open name=b");
+    csv.erase(csv.begin(), csv.begin() + 3);
     CHECK(csv[0] == "curve,x,y,z,alpha,kappa,N1_x,N1_y,N1_z,N2_x,N2_y,N2_z,t");
     CHECK(csv[1] == "0,0,0,1,0,2.5,1,0,0,0,0,-1,0.5");
     CHECK(csv[4] == "0,3,6,1,1,2.5,1,0,0,0,0,-1,0.5");
@@ -164,6 +189,7 @@ TEST_SUITE("output_folder") {
   TEST_CASE("1000 diagnostics rows are appended, each written once: linear size, exact content") {
     const fs::path dir = fresh("diagnostics");
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     folder.set_diagnostic_names({"L", "kappa_max"});
     const fs::path csv = dir / "diagnostics.csv";
     std::string expected = "t,L,kappa_max\n";
@@ -183,6 +209,7 @@ TEST_SUITE("output_folder") {
   TEST_CASE("snapshots.pvd is a complete document after every append; numbering counts up") {
     const fs::path dir = fresh("pvd");
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     std::uintmax_t size = 0;
     for (int i = 0; i < 50; ++i) {
       folder.write_snapshot(0.1 * i, {curve("curve", 3, true)});
@@ -203,6 +230,7 @@ TEST_SUITE("output_folder") {
     const fs::path dir = fresh("resume");
     {
       OutputFolder folder(dir);
+      folder.set_run_info(test_run);
       folder.set_diagnostic_names({"L"});
       for (int i = 0; i <= 10; ++i) {
         folder.add_diagnostics(0.1 * i, {1.0 * i});
@@ -211,6 +239,7 @@ TEST_SUITE("output_folder") {
     }
     // The runner's order on a restart: the names first, then resume.
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     folder.set_diagnostic_names({"L"});
     CHECK(lines(read(dir / "diagnostics.csv")).size() == 12);  // kept until resume() or the first row
     folder.resume(0.4);
@@ -241,6 +270,7 @@ TEST_SUITE("output_folder") {
     const fs::path dir = fresh("reuse");
     {
       OutputFolder folder(dir);
+      folder.set_run_info(test_run);
       folder.set_diagnostic_names({"a", "b"});
       folder.add_diagnostics(0.0, {1.0, 2.0});
       folder.add_diagnostics(1.0, {1.0, 2.0});
@@ -248,6 +278,7 @@ TEST_SUITE("output_folder") {
       folder.write_snapshot(1.0, {curve("c", 3, true)});
     }
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     folder.set_diagnostic_names({"L"});
     folder.add_diagnostics(0.0, {3.0});
     CHECK(read(dir / "diagnostics.csv") == "t,L\n0,3\n");
@@ -258,6 +289,7 @@ TEST_SUITE("output_folder") {
   TEST_CASE("mismatched point data throws std::logic_error naming the curve and the array") {
     const fs::path dir = fresh("mismatch");
     OutputFolder folder(dir);
+    folder.set_run_info(test_run);
     auto message = [&](const std::vector<CurveGeometry>& curves) {
       try {
         folder.write_snapshot(0.0, curves);

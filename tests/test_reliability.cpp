@@ -86,13 +86,16 @@ std::set<std::string> listed_files(const fs::path& dir) {
   return out;
 }
 
-// A CSV is complete when every line ends with its newline and has the header's columns.
+// A CSV is complete when every line ends with its newline and has the header's columns (after
+// the '#' lines of a snapshot's metadata).
 void check_csv(const fs::path& p) {
   const std::string text = read(p);
   CAPTURE(p);
   REQUIRE(!text.empty());
   CHECK(text.back() == '\n');
-  const auto rows = lines(text);
+  auto rows = lines(text);
+  std::erase_if(rows, [](const std::string& r) { return r.starts_with('#'); });
+  REQUIRE(!rows.empty());
   const auto columns = std::count(rows[0].begin(), rows[0].end(), ',');
   for (const auto& r : rows) CHECK(std::count(r.begin(), r.end(), ',') == columns);
 }

@@ -520,6 +520,15 @@ void Config::validate(const ConfigSpec& spec) {
         check(static_cast<double>(reals(key).size()), "array length");
         break;
       case ValueType::string:
+        if (k.file) {
+          const std::filesystem::path given = string(key);
+          const bool from_file = !overrides_.contains(key) && std::filesystem::is_regular_file(source_);
+          const std::filesystem::path base =
+              from_file ? std::filesystem::absolute(source_).parent_path() : std::filesystem::current_path();
+          const std::string at = where(key);
+          section_table(*table_, ref)->insert_or_assign(ref.name, (base / given).lexically_normal().string());
+          overrides_[key] = at;  // messages keep naming where the key was written
+        }
         if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), string(key)) == k.choices.end())
           fail(key, fmt::format("must be one of {}{}", fmt::join(k.choices, ", "),
                                 did_you_mean(string(key), k.choices, "\"", "\"")));
@@ -722,6 +731,10 @@ void declare_kernel_keys(ConfigSpec& spec) {
            "up); the refusal is logged as a warning");
   spec.add("output.every", ValueType::real, 0.1, "simulated time between snapshots and diagnostics rows")
       .greater_than(0.0);
+  spec.add("output.format", ValueType::string, std::string("vtp"),
+           "vtp: a .vtp and a .csv file per snapshot (ParaView: snapshots.pvd); hdf5: one file run.h5 holding "
+           "every snapshot and diagnostics row (needs a build with HDF5); both")
+      .one_of({"vtp", "hdf5", "both"});
   spec.add("output.diagnostics_every", ValueType::real, std::nullopt,
            "simulated time between diagnostics rows (default: output.every)")
       .greater_than(0.0)
@@ -767,6 +780,12 @@ void declare_curve_keys(ConfigSpec& spec, int dimension) {
     spec.add(fmt::format("{}.points", table), ValueType::real_array, std::nullopt, points_doc)
         .at_least(4 * dimension)
         .may_be_absent();
+    spec.add(fmt::format("{}.file", table), ValueType::string, std::nullopt,
+             fmt::format("the curve's points from a text file instead (path relative to this config file): one "
+                         "point {} a line, separated by commas or blanks, '#' comments; read as points",
+                         dimension == 3 ? "x, y, z" : "x, y"))
+        .file_path()
+        .may_be_absent();
     spec.add(fmt::format("{}.period", table), ValueType::real, std::nullopt, period_doc)
         .greater_than(0.0)
         .may_be_absent();
@@ -785,17 +804,18 @@ void require_curves(const Config& config, int dimension) {
     std::vector<std::string> keys;
     for (int d = 0; d < dims; ++d)
       if (config.has(fmt::format("{}.{}", table, axes[d]))) keys.push_back(fmt::format("{}.{}", table, axes[d]));
-    if (config.has(table + ".points")) keys.push_back(table + ".points");
+    for (const char* form : {".points", ".file"})
+      if (config.has(table + form)) keys.push_back(table + form);
     return keys;
   };
   // One curve's table: every formula, or the points (a missing formula of a [[filament]] table
   // is located at the table's header, one of [curve] at the file).
   auto complete = [&](const std::string& table, bool element) {
     const std::vector<std::string> keys = given(table);
-    if (config.has(table + ".points")) {
+    if (config.has(table + ".points") || config.has(table + ".file")) {
       if (keys.size() > 1)
-        throw InputError(fmt::format("{}: {} and {} both given; give the curve's formulas or its points",
-                                     config.where(keys[0]), Config::shown(keys[0]), Config::shown(table + ".points")));
+        throw InputError(fmt::format("{}: {} and {} both given; give the curve's formulas, its points or its file",
+                                     config.where(keys[0]), Config::shown(keys[0]), Config::shown(keys.back())));
       return;
     }
     for (int d = 0; d < dims; ++d)
@@ -813,7 +833,7 @@ void require_curves(const Config& config, int dimension) {
   }
   if (given("curve").empty() && !config.written("curve"))
     throw InputError(
-        fmt::format("{}: give the initial curve as [curve] ({} or points) or as one or more [[filament]] tables",
+        fmt::format("{}: give the initial curve as [curve] ({}, points or file) or as one or more [[filament]] tables",
                     config.source(), dims == 3 ? "x, y, z" : "x, y"));
   complete("curve", false);
 }

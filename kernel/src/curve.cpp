@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
+#include <fstream>
 #include <optional>
 
 #include "strand/config.hpp"
@@ -70,10 +73,49 @@ CurveFormula read_one_curve(const Config& config, int dimension) {
 }
 
 namespace {
-// The points of key (x0, y0, (z0,) x1, ...) as a d x M matrix; a later [curve] file reads into the same.
+// The numbers of the points file `key` names: one point a line (d numbers separated by commas
+// and/or blanks), blank lines and '#' comments skipped. A line that is not d numbers is an
+// InputError at the file's line.
+std::vector<double> read_points_file(const Config& config, const std::string& key, int dimension) {
+  const std::string path = config.string(key);
+  std::ifstream in(path);
+  if (!in) config.fail(key, fmt::format("cannot read {}", path));
+  std::vector<double> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    std::string text = line.substr(0, line.find('#'));
+    std::replace(text.begin(), text.end(), ',', ' ');
+    std::vector<double> values;
+    const char* p = text.data();
+    const char* end = p + text.size();
+    bool bad = false;
+    for (;;) {
+      while (p < end && std::isspace(static_cast<unsigned char>(*p))) ++p;
+      if (p == end) break;
+      double x = 0.0;
+      const auto [next, ec] = std::from_chars(p, end, x);
+      if (ec != std::errc() || (next < end && !std::isspace(static_cast<unsigned char>(*next))) || !std::isfinite(x)) {
+        bad = true;
+        break;
+      }
+      values.push_back(x);
+      p = next;
+    }
+    if (values.empty() && !bad) continue;
+    if (bad || values.size() != static_cast<std::size_t>(dimension))
+      throw InputError(fmt::format("{}:{}: '{}': expected {} finite numbers ({}) for {} ({})", path, number, line,
+                                   dimension, dimension == 3 ? "x, y, z" : "x, y", Config::shown(key),
+                                   config.where(key)));
+    out.insert(out.end(), values.begin(), values.end());
+  }
+  return out;
+}
+
+// The points of key (x0, y0, (z0,) x1, ...), or of the text file key names, as a d x M matrix.
 Eigen::MatrixXd points_of(const Config& config, const std::string& key, int dimension) {
-  const std::vector<double> v = config.reals(key);
+  const std::vector<double> v = key.ends_with(".file") ? read_points_file(config, key, dimension) : config.reals(key);
   const auto d = static_cast<std::size_t>(dimension);
+  if (v.size() < 4 * d) config.fail(key, fmt::format("{} points: a curve needs at least 4", v.size() / d));
   if (v.size() % d != 0)
     config.fail(key, fmt::format("{} values are not a whole number of {}-D points", v.size(), dimension));
   const auto m = static_cast<Eigen::Index>(v.size() / d);
@@ -91,10 +133,10 @@ CurveFormula read_curve(const Config& config, int dimension, const std::string& 
     const auto s = config.reals(table + ".shift");
     for (int d = 0; d < dimension; ++d) c.shift[d] = s[static_cast<std::size_t>(d)];
   }
-  if (config.has(table + ".points")) {
+  for (const char* form : {".points", ".file"}) {
+    if (!config.has(table + form)) continue;
     // The interpolant repeats with the shift by construction: nothing to check.
-    c.samples =
-        std::make_shared<const SampledCurve>(points_of(config, table + ".points", dimension), c.period, c.shift);
+    c.samples = std::make_shared<const SampledCurve>(points_of(config, table + form, dimension), c.period, c.shift);
     return c;
   }
   for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("{}.{}", table, axes[d]));

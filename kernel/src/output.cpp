@@ -14,6 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "run_file.hpp"
 #include "strand/error.hpp"
 #include "strand/simulation.hpp"
 
@@ -109,8 +110,6 @@ std::string diagnostics_header(const std::vector<std::string>& names) {
   return h + '\n';
 }
 
-bool keep_time(double time, double t) { return time <= t * (1 + 1e-12) + 1e-300; }
-
 // A point-data name becomes a CSV column and an XML attribute: no separators, quotes, markup,
 // comment marks or white space.
 void check_array_name(std::size_t c, const CurveGeometry& g, const char* kind, const std::string& name) {
@@ -163,7 +162,19 @@ void append_vectors(Out out, const Eigen::Matrix3Xd& v) {
     fmt::format_to(out, "{:.17g} {:.17g} {:.17g} ", v(0, j), v(1, j), v(2, j));
 }
 
-std::string snapshot_vtp(double t, const std::vector<CurveGeometry>& curves) {
+// VTK's ASCII encoding of a string array: the character codes, each string ended by 0.
+template <class Out>
+void append_strings(Out out, const char* name, const std::vector<std::string>& values) {
+  fmt::format_to(out, "<DataArray type=\"String\" Name=\"{}\" NumberOfTuples=\"{}\" format=\"ascii\">", name,
+                 values.size());
+  for (const auto& v : values) {
+    for (unsigned char ch : v) fmt::format_to(out, "{} ", static_cast<int>(ch));
+    fmt::format_to(out, "0 ");
+  }
+  fmt::format_to(out, "</DataArray>\n");
+}
+
+std::string snapshot_vtp(double t, const RunInfo& info, const std::vector<CurveGeometry>& curves) {
   Eigen::Index points = 0;
   for (const auto& c : curves) points += c.points.cols();
   std::string vtp;
@@ -177,14 +188,19 @@ std::string snapshot_vtp(double t, const std::vector<CurveGeometry>& curves) {
   fmt::format_to(
       out, "<DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\">{:.17g}</DataArray>\n",
       t);
-  // VTK's ASCII encoding of a string array: the character codes, each string ended by 0.
-  fmt::format_to(out, "<DataArray type=\"String\" Name=\"curve_name\" NumberOfTuples=\"{}\" format=\"ascii\">",
-                 curves.size());
-  for (const auto& c : curves) {
-    for (unsigned char ch : c.name) fmt::format_to(out, "{} ", static_cast<int>(ch));
-    vtp += "0 ";
-  }
-  vtp += "</DataArray>\n</FieldData>\n";
+  std::vector<std::string> names;
+  for (const auto& c : curves) names.push_back(c.name);
+  append_strings(out, "curve_name", names);
+  append_strings(out, "model", {info.model});
+  append_strings(out, "scheme", {info.scheme});
+  append_strings(out, "strand_version", {version});
+  append_strings(out, "commit", {commit()});
+  fmt::format_to(out, "<DataArray type=\"Int32\" Name=\"N\" NumberOfTuples=\"1\" format=\"ascii\">{}</DataArray>\n",
+                 info.n);
+  fmt::format_to(out,
+                 "<DataArray type=\"Float64\" Name=\"dt\" NumberOfTuples=\"1\" format=\"ascii\">{:.17g}</DataArray>\n",
+                 info.dt);
+  vtp += "</FieldData>\n";
   fmt::format_to(out,
                  "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
                  "NumberOfPolys=\"0\">\n<PointData>\n",
@@ -227,8 +243,12 @@ std::string snapshot_vtp(double t, const std::vector<CurveGeometry>& curves) {
   return vtp;
 }
 
-std::string snapshot_csv(double t, const std::vector<CurveGeometry>& curves) {
-  std::string csv = "curve,x,y,z";
+std::string snapshot_csv(double t, const RunInfo& info, const std::vector<CurveGeometry>& curves) {
+  std::string csv = fmt::format("# strand {} commit {} model={} N={} scheme={} dt={} adaptive={} t={}\n",
+                                version, commit(), info.model, info.n, info.scheme, info.dt, info.adaptive, t);
+  for (std::size_t c = 0; c < curves.size(); ++c)
+    csv += fmt::format("# curve {} {} name={}\n", c, curves[c].closed ? "closed" : "open", curves[c].name);
+  csv += "curve,x,y,z";
   if (!curves.empty()) {
     for (const auto& [name, values] : curves[0].point_data) csv += "," + name;
     for (const auto& [name, values] : curves[0].vector_data) csv += fmt::format(",{0}_x,{0}_y,{0}_z", name);
@@ -303,7 +323,8 @@ void validate_snapshot(const std::vector<CurveGeometry>& curves) {
 namespace {
 // The checkpoint first: a folder cleared only in part (a kill) is then never taken for a
 // restartable run.
-constexpr const char* run_files[] = {"checkpoint.bin", "config.toml", "run.json", "diagnostics.csv", "snapshots.pvd"};
+constexpr const char* run_files[] = {"checkpoint.bin",  "config.toml",   "run.json",
+                                     "diagnostics.csv", "snapshots.pvd", "run.h5"};
 
 void require_folder(const fs::path& dir) {
   std::error_code ec;
@@ -354,10 +375,10 @@ void prepare_run_folder(const fs::path& dir, const std::string& model, std::uint
   }
 }
 
-OutputFolder::OutputFolder(fs::path dir) : dir_(std::move(dir)) {
+OutputFolder::OutputFolder(fs::path dir, OutputFormat format) : dir_(std::move(dir)), format_(format) {
   require_folder(dir_);
   std::error_code ec;
-  fs::create_directories(dir_ / "snapshots", ec);
+  fs::create_directories(writes_vtp() ? dir_ / "snapshots" : dir_, ec);
   if (ec) throw InputError(fmt::format("cannot create output folder {}: {}", dir_.string(), ec.message()));
   remove_temporaries(dir_);
   remove_temporaries(dir_ / "snapshots");
@@ -366,6 +387,22 @@ OutputFolder::OutputFolder(fs::path dir) : dir_(std::move(dir)) {
 OutputFolder::~OutputFolder() {
   close_fd(diag_fd_);
   close_fd(pvd_fd_);
+}
+
+void OutputFolder::set_run_info(RunInfo info) {
+  info_ = std::move(info);
+  info_set_ = true;
+}
+
+RunFile& OutputFolder::run_file() {
+  if (!h5_) {
+    if (!info_set_ || !names_set_)
+      throw std::logic_error("OutputFolder: run.h5 needs set_run_info and set_diagnostic_names first");
+    std::vector<std::string> columns{"t"};
+    columns.insert(columns.end(), names_.begin(), names_.end());
+    h5_ = RunFile::create(dir_ / "run.h5", info_, columns);
+  }
+  return *h5_;
 }
 
 void OutputFolder::write_config(const std::string& toml) { write_atomically(dir_ / "config.toml", toml); }
@@ -408,13 +445,20 @@ void OutputFolder::add_diagnostics(double t, const std::vector<double>& values) 
   for (double v : values) fmt::format_to(std::back_inserter(line), ",{:.17g}", v);
   line += '\n';
   write_fd(diag_fd_, line, -1, dir_ / "diagnostics.csv");  // one write of the whole line
+  if (writes_hdf5()) run_file().add_diagnostics(t, values);
 }
 
 void OutputFolder::write_snapshot(double t, const std::vector<CurveGeometry>& curves) {
   validate_snapshot(curves);
+  if (!info_set_) throw std::logic_error("OutputFolder::write_snapshot before set_run_info");
+  if (writes_hdf5()) run_file().add_snapshot(next_snapshot_, t, curves);
+  if (!writes_vtp()) {
+    ++next_snapshot_;
+    return;
+  }
   const std::string stem = fmt::format("snap_{:06d}", next_snapshot_);
-  write_atomically(dir_ / "snapshots" / (stem + ".vtp"), snapshot_vtp(t, curves));
-  write_atomically(dir_ / "snapshots" / (stem + ".csv"), snapshot_csv(t, curves));
+  write_atomically(dir_ / "snapshots" / (stem + ".vtp"), snapshot_vtp(t, info_, curves));
+  write_atomically(dir_ / "snapshots" / (stem + ".csv"), snapshot_csv(t, info_, curves));
 
   const std::string dataset =
       fmt::format("<DataSet timestep=\"{:.17g}\" part=\"0\" file=\"snapshots/{}.vtp\"/>\n", t, stem);
@@ -442,8 +486,25 @@ void OutputFolder::resume(double t) {
     if (!rows[i].empty() && keep_time(std::stod(rows[i]), t)) kept += rows[i] + '\n';
   start_diagnostics(kept);
 
-  std::string datasets;
   next_snapshot_ = 0;
+  if (writes_vtp()) resume_snapshots(t);
+  if (writes_hdf5()) {
+    h5_ = RunFile::open(dir_ / "run.h5");
+    if (names_set_ && h5_->diagnostic_names() != names_)
+      throw std::runtime_error(fmt::format("{}: run.h5 has the diagnostics {}, the run writes {}", dir_.string(),
+                                           fmt::join(h5_->diagnostic_names(), ","), fmt::join(names_, ",")));
+    const std::size_t next = h5_->cut(t);
+    if (writes_vtp() && next != next_snapshot_)
+      throw std::runtime_error(fmt::format("{}: run.h5 holds snapshots up to number {}, snapshots.pvd up to {}",
+                                           dir_.string(), static_cast<long long>(next) - 1,
+                                           static_cast<long long>(next_snapshot_) - 1));
+    next_snapshot_ = next;
+  }
+  resumed_ = true;
+}
+
+void OutputFolder::resume_snapshots(double t) {
+  std::string datasets;
   const fs::path pvd = dir_ / "snapshots.pvd";
   if (fs::exists(pvd)) {
     const std::string ts = "timestep=\"", file = "file=\"snapshots/snap_";
@@ -463,7 +524,6 @@ void OutputFolder::resume(double t) {
     const std::string name = e.path().filename().string();
     if (is_snapshot_name(name) && std::stoul(name.substr(5)) >= next_snapshot_) fs::remove(e.path(), ec);
   }
-  resumed_ = true;
 }
 
 }  // namespace strand

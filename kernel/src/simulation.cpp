@@ -27,6 +27,10 @@ RunSettings RunSettings::from(const Config& config) {
   s.diagnostics_every =
       config.has("output.diagnostics_every") ? config.real("output.diagnostics_every") : s.output_every;
   s.scheme = config.string("time.scheme");
+  const std::string format = config.string("output.format");
+  s.output_format = format == "hdf5" ? OutputFormat::hdf5 : format == "both" ? OutputFormat::both : OutputFormat::vtp;
+  if (s.output_format != OutputFormat::vtp && !has_hdf5())
+    config.fail("output.format", "this build has no HDF5 output (install Debian's libhdf5-dev and rebuild)");
   s.adaptive = config.boolean("time.adaptive");
   s.limits.rtol = config.real("time.rtol");
   s.limits.atol = config.real("time.atol");

@@ -314,8 +314,9 @@ class PySimulation {
     }
   }
 
-  // Writes dir/checkpoint.bin, dir/config.toml and dir/diagnostics.csv (the rows of this
-  // object): a folder that restart() and `runner --restart` continue.
+  // Writes dir/checkpoint.bin, dir/config.toml and dir/diagnostics.csv (and run.h5 with the
+  // config's output.format hdf5 or both; the rows of this object): a folder that restart() and
+  // `runner --restart` continue.
   void checkpoint(const py::object& path) const {
     if (!checkpoint_)
       throw strand::InputError(
@@ -326,7 +327,10 @@ class PySimulation {
       throw py::error_already_set();
     }
     const std::filesystem::path dir = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
-    strand::OutputFolder folder(dir);
+    // In the config's output format, so that `runner --restart` continues run.h5 too.
+    const strand::RunSettings rs = strand::RunSettings::from(config_);
+    strand::OutputFolder folder(dir, rs.output_format);
+    folder.set_run_info({model_name_, rs.n, rs.scheme, rs.dt, rs.adaptive});
     folder.write_config(config_text());
     folder.set_diagnostic_names(names_);
     for (std::size_t i = 0; i < rows_.size(); ++i) folder.add_diagnostics(rows_t_[i], rows_[i]);

@@ -282,14 +282,16 @@ def _load_hdf5(folder):
         if "diagnostics" not in f or "snapshots" not in f:
             raise ValueError(f"{path}: no /diagnostics or /snapshots group: not a strand run file")
         g = f["diagnostics"]
-        diagnostics = {_text(c): g[_text(c)][()] for c in g.attrs["columns"]}
+        # A row or snapshot counts once its t is written (the writer writes t last).
+        rows = len(g["t"])
+        diagnostics = {_text(c): g[_text(c)][:rows] for c in g.attrs["columns"]}
         s = f["snapshots"]
         times = s["t"][()]
-        indices = s["index"][()]
+        indices = s["index"][:len(times)]
         columns = [_text(c) for c in s.attrs["columns"]]
         names = [_text(n) for n in s.attrs["curve_names"]] if len(times) else []
         closed = list(s.attrs["curve_closed"]) if len(times) else []
-    file_meta = {k: v for k, v in meta.items() if k in ("strand_version", "commit", "model", "N", "scheme", "dt")}
+    file_meta = {k: v for k, v in meta.items() if k in ("strand_version", "commit", "model", "N", "scheme", "dt", "adaptive")}
 
     def read(i):
         with h5py.File(path, "r") as f:

@@ -22,8 +22,8 @@ def runner_env():
 
 
 def read_csv(path):
-    """A numeric CSV with a header row (diagnostics.csv, snapshot CSVs) as a list of dicts."""
+    """A numeric CSV with a header row (diagnostics.csv, snapshot CSVs; '#' lines skipped) as a list of dicts."""
     with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip()]
+        lines = [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
     keys = lines[0].split(",")
     return [dict(zip(keys, (float(v) for v in ln.split(",")))) for ln in lines[1:]]

@@ -48,12 +48,17 @@ struct STRAND_API KeySpec {
   bool min_exclusive = false;
   std::vector<std::string> choices;  // allowed strings
   bool optional = false;             // may be absent with no default (e.g. curve.shift)
+  // A string that names a file: validate() makes it absolute, relative to the folder of the
+  // config file that has it (the working folder for --set or a config built by a program), so
+  // the resolved config (an output folder's config.toml) names the same file.
+  bool file = false;
 
   KeySpec& greater_than(double v) { return min = v, min_exclusive = true, *this; }
   KeySpec& at_least(double v) { return min = v, min_exclusive = false, *this; }
   KeySpec& at_most(double v) { return max = v, *this; }
   KeySpec& one_of(std::vector<std::string> c) { return choices = std::move(c), *this; }
   KeySpec& may_be_absent() { return optional = true, *this; }
+  KeySpec& file_path() { return file = true, *this; }
 };
 
 // A section declared as an array of tables, with the number of tables it may have.

@@ -23,6 +23,7 @@
 #include "strand/config.hpp"
 #include "strand/controller.hpp"
 #include "strand/model.hpp"
+#include "strand/output.hpp"
 #include "strand/spectral.hpp"
 #include "strand/state.hpp"
 #include "strand/stepper.hpp"
@@ -36,6 +37,7 @@ struct STRAND_API RunSettings {
   double output_every = 0.0;       // snapshots (and checkpoints)
   double diagnostics_every = 0.0;  // diagnostics rows (output.diagnostics_every, default output.every)
   std::string scheme;
+  OutputFormat output_format = OutputFormat::vtp;
   bool adaptive = false;
   StepLimits limits;  // adaptive: tolerances and step bounds
   double tail_limit = 0.0, closure_limit = 0.0;
