@@ -288,9 +288,11 @@ def _load_hdf5(folder):
         s = f["snapshots"]
         times = s["t"][()]
         indices = s["index"][:len(times)]
-        columns = [_text(c) for c in s.attrs["columns"]]
-        names = [_text(n) for n in s.attrs["curve_names"]] if len(times) else []
-        closed = list(s.attrs["curve_closed"]) if len(times) else []
+        # The layout comes with the first snapshot: a run stopped before it has none.
+        layout = "columns" in s.attrs
+        columns = [_text(c) for c in s.attrs["columns"]] if layout else []
+        names = [_text(n) for n in s.attrs["curve_names"]] if layout else []
+        closed = list(s.attrs["curve_closed"]) if layout else []
     file_meta = {k: v for k, v in meta.items() if k in ("strand_version", "commit", "model", "N", "scheme", "dt", "adaptive")}
 
     def read(i):
