@@ -24,7 +24,7 @@ def snapshot(run, t):
         raise ValueError(f"no snapshots in {run}")
     ts, path = min(snaps, key=lambda s: abs(s[0] - t))
     with open(os.path.join(run, path.replace(".vtp", ".csv"))) as f:
-        rows = list(csv.DictReader(f))
+        rows = list(csv.DictReader(ln for ln in f if not ln.startswith("#")))  # '#': the run's metadata
     return ts, {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
