@@ -192,7 +192,7 @@ void check_orders(bool dispersive) {
   }
 }
 
-// Order conditions of an additive Runge-Kutta pair with shared b and c (Kennedy & Carpenter
+// Order conditions of an additive Runge-Kutta pair with shared c (Kennedy & Carpenter
 // 2003, Sec. 3): for every rooted tree of order <= p with its inner vertices coloured explicit
 // or implicit, b . Phi = 1 / gamma(tree). The leaves reduce to c because both tables have row
 // sums c (checked first).
@@ -262,7 +262,7 @@ double explicit_amplification(const ImexScheme& s, double y) {
   if (s.additive_rk()) {
     const Tables t = tables(*s.ark);
     Eigen::VectorXd b(t.c.size());
-    for (int k = 0; k < b.size(); ++k) b[k] = s.ark->b[static_cast<std::size_t>(k)];
+    for (int k = 0; k < b.size(); ++k) b[k] = s.ark->explicit_b()[static_cast<std::size_t>(k)];
     return rk_amplification(t.e, b, z);
   }
   // rk4: 1 + z + z^2/2 + z^3/6 + z^4/24
@@ -298,9 +298,11 @@ TEST_SUITE("schemes") {
       const ArkTableau& tab = *scheme.ark;
       const Tables t = tables(tab);
       const int s = tab.stages;
-      Eigen::VectorXd b(s), bhat(s);
-      for (int k = 0; k < s; ++k)
-        b[k] = tab.b[static_cast<std::size_t>(k)], bhat[k] = tab.bhat[static_cast<std::size_t>(k)];
+      Eigen::VectorXd b(s), bhat(s), be(s), behat(s);
+      for (int k = 0; k < s; ++k) {
+        const auto u = static_cast<std::size_t>(k);
+        b[k] = tab.b[u], bhat[k] = tab.bhat[u], be[k] = tab.explicit_b()[u], behat[k] = tab.explicit_bhat()[u];
+      }
       // Shape: explicit strictly lower, ESDIRK with an explicit first stage and one diagonal
       // value, stiffly accurate (last implicit row = b), both row sums = c, entries past s zero.
       for (int r = 0; r < s; ++r) {
@@ -312,16 +314,21 @@ TEST_SUITE("schemes") {
       }
       CHECK((t.i.row(s - 1).transpose() - b).cwiseAbs().maxCoeff() == 0.0);
       for (int k = s; k < ArkTableau::max_stages; ++k) CHECK(tab.b[static_cast<std::size_t>(k)] == 0.0);
+      // A tree's weights are those of its root's colour (be for an explicit root, b for an
+      // implicit one); its inner vertices take either table (order_defect loops over both).
       for (int q = 1; q <= scheme.order; ++q) {
         CAPTURE(q);
         CHECK(order_defect(t, b, q) < 1e-14);
+        CHECK(order_defect(t, be, q) < 1e-14);
       }
       for (int q = 1; q <= tab.embedded_order; ++q) {
         CAPTURE(q);
         CHECK(order_defect(t, bhat, q) < 1e-14);
+        CHECK(order_defect(t, behat, q) < 1e-14);
       }
       // The embedding is of exactly its order, so b - bhat estimates the error.
       CHECK(order_defect(t, bhat, tab.embedded_order + 1) > 1e-4);
+      CHECK(order_defect(t, behat, tab.embedded_order + 1) > 1e-4);
     }
   }
 
@@ -388,6 +395,28 @@ TEST_SUITE("schemes") {
           CHECK(ratio < 10.0);
         }
       }
+    }
+  }
+
+  TEST_CASE(
+      "a first-same-as-last pair takes s - 1 right-hand sides a step, and a stepper restored from its history "
+      "continues it to the bit") {
+    for (const auto& scheme : schemes()) {
+      if (!scheme.additive_rk() || !scheme.ark->last_stage_is_step()) continue;
+      CAPTURE(scheme.name);
+      LinearTest m(true);
+      const SpectralGrid grid(16, 2.0 * std::numbers::pi);
+      const double dt = 0.05;
+      Stepper a(m, grid, scheme, dt);
+      State u = m.initial_state();
+      for (int n = 0; n < 10; ++n) a.step(u, n * dt);
+      CHECK(a.rhs_evaluations() == 1 + 10 * (scheme.ark->stages - 1));
+      Stepper b(m, grid, scheme, dt);
+      b.load_history(a.save_history());
+      State w = u;
+      for (int n = 10; n < 15; ++n) a.step(u, n * dt), b.step(w, n * dt);
+      CHECK((u.data == w.data).all());
+      CHECK(b.rhs_evaluations() == 5 * (scheme.ark->stages - 1));
     }
   }
 

@@ -125,6 +125,18 @@ Eigen::Matrix3Xd reference_normal(const Eigen::Matrix3Xd& t) {
   return m;
 }
 
+// out[k] = z^k, by recurrence in real arithmetic (std::complex's product checks for NaNs
+// through a library call).
+void powers(std::complex<double> z, Spectrum& out) {
+  double re = 1.0, im = 0.0;
+  for (Eigen::Index k = 0; k < out.size(); ++k) {
+    out[k] = {re, im};
+    const double next = re * z.real() - im * z.imag();
+    im = re * z.imag() + im * z.real();
+    re = next;
+  }
+}
+
 // Values at alpha_j + delta of the trigonometric interpolant of fhat, given the phase factors
 // e^{i k delta} (the Nyquist mode keeps its real part times cos(k delta)).
 void shifted(const SpectralGrid& grid, const Spectrum& fhat, const Spectrum& phase, Spectrum& work,
@@ -224,13 +236,12 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
   const Spectrum hat[3] = {s_alpha * grid.forward(omega), s_alpha * grid.forward(kappa2),
                            s_alpha * grid.forward(kappa1)};
   // The shift (i + c) delta's phase factors by recurrence in i: e^{i k delta} per sub-cell
-  // (round-off grows like refine * eps), not sincos per sub-cell and mode.
+  // (round-off grows like refine * eps), not sincos per sub-cell and mode; and in k, from one
+  // sincos per shift (round-off ~ k eps): 4 (N/2 + 1) sincos were a twentieth of a rod run.
   Spectrum step(grid.modes()), work(grid.modes());
   Spectrum phase[3] = {Spectrum(grid.modes()), Spectrum(grid.modes()), Spectrum(grid.modes())};
-  for (int k = 0; k < grid.modes(); ++k) {
-    step[k] = std::polar(1.0, grid.wavenumber(k) * delta);
-    for (int gp = 0; gp < 3; ++gp) phase[gp][k] = std::polar(1.0, grid.wavenumber(k) * c[gp] * delta);
-  }
+  powers(std::polar(1.0, grid.wavenumber(1) * delta), step);
+  for (int gp = 0; gp < 3; ++gp) powers(std::polar(1.0, grid.wavenumber(1) * c[gp] * delta), phase[gp]);
   const int stages = 3 * refine;
   Eigen::Matrix3Xd body(3, static_cast<Eigen::Index>(n) * stages);
   Field tmp(n);

@@ -22,7 +22,24 @@ constexpr ArkTableau ark213{3,
                             {{{}, {g2, g2}, {d2, d2, g2}}},
                             {d2, d2, g2},
                             {(4.0 - sqrt2) / 8.0, (4.0 - sqrt2) / 8.0, 1.0 / (2.0 * sqrt2)},
-                            {0.0, 2.0 * g2, 1.0}};
+                            {0.0, 2.0 * g2, 1.0},
+                            std::nullopt,
+                            std::nullopt};
+
+// ARS(2,2,2) of Ascher, Ruuth & Spiteri, Appl. Numer. Math. 25 (1997) 151-167, Sec. 2.6:
+// gamma = 1 - 1/sqrt(2), delta = 1 - 1/(2 gamma); L-stable SDIRK implicit part, both parts
+// stiffly accurate, so the last stage is the solution (2 right-hand sides a step). Embedding
+// (ours): u^n + dt (f(U_1) + A U_2), IMEX Euler with the implicit stage U_2, first order.
+constexpr double g22 = 1.0 - 1.0 / sqrt2, d22 = 1.0 - 1.0 / (2.0 * g22);
+constexpr ArkTableau ars222{3,
+                            1,
+                            {{{}, {g22}, {d22, 1.0 - d22}}},
+                            {{{}, {0.0, g22}, {0.0, 1.0 - g22, g22}}},
+                            {0.0, 1.0 - g22, g22},
+                            {0.0, 1.0, 0.0},
+                            {0.0, g22, 1.0},
+                            ArkTableau::Row{d22, 1.0 - d22, 0.0},
+                            ArkTableau::Row{1.0, 0.0, 0.0}};
 
 // ARK3(2)4L[2]SA, Kennedy & Carpenter, Appl. Numer. Math. 44 (2003) 139-181.
 constexpr double g3 = 1767732205903.0 / 4055673282236.0;
@@ -41,7 +58,9 @@ constexpr ArkTableau ark324{
     {1471266399579.0 / 7840856788654.0, -4482444167858.0 / 7529755066697.0, 11266239266428.0 / 11593286722821.0, g3},
     {2756255671327.0 / 12835298489170.0, -10771552573575.0 / 22201958757719.0, 9247589265047.0 / 10645013368117.0,
      2193209047091.0 / 5459859503100.0},
-    {0.0, 2.0 * g3, 3.0 / 5.0, 1.0}};
+    {0.0, 2.0 * g3, 3.0 / 5.0, 1.0},
+    std::nullopt,
+    std::nullopt};
 
 // ARK4(3)6L[2]SA, Kennedy & Carpenter (2003); gamma = 1/4.
 constexpr ArkTableau ark436{
@@ -65,12 +84,14 @@ constexpr ArkTableau ark436{
     {82889.0 / 524892.0, 0.0, 15625.0 / 83664.0, 69875.0 / 102672.0, -2260.0 / 8211.0, 0.25},
     {4586570599.0 / 29645900160.0, 0.0, 178811875.0 / 945068544.0, 814220225.0 / 1159782912.0, -3700637.0 / 11593932.0,
      61727.0 / 225920.0},
-    {0.0, 0.5, 83.0 / 250.0, 31.0 / 50.0, 17.0 / 20.0, 1.0}};
+    {0.0, 0.5, 83.0 / 250.0, 31.0 / 50.0, 17.0 / 20.0, 1.0},
+    std::nullopt,
+    std::nullopt};
 
 // Multistep: a_0..a_s multiply u^{n+1}..u^{n+1-s}; b_j the explicit part f(u^{n+1-j}); c_j the
 // stiff part. explicit_imaginary_limit: tests/test_schemes.cpp computes each from the tables.
 constexpr auto multistep = SchemeKind::multistep;
-constexpr std::array<ImexScheme, 10> table{{
+constexpr std::array<ImexScheme, 11> table{{
     {"sbdf1",
      multistep,
      1,
@@ -156,6 +177,19 @@ constexpr std::array<ImexScheme, 10> table{{
      1.73,
      "ARK2: Giraldo, Kelly & Constantinescu, SIAM J. Sci. Comput. 35 (2013); 3 stages, L-stable ESDIRK, "
      "first-order embedding"},
+    {"ars222",
+     SchemeKind::additive_rk,
+     0,
+     2,
+     {},
+     {},
+     {},
+     &ars222,
+     true,
+     true,
+     0.0,
+     "ARS(2,2,2), Ascher, Ruuth & Spiteri, Appl. Numer. Math. 25 (1997); 3 stages, L-stable, first same as last "
+     "(2 right-hand sides a step), first-order embedding"},
     {"ark324",
      SchemeKind::additive_rk,
      0,

@@ -114,7 +114,12 @@ Field SpectralGrid::antiderivative(const FieldRef& f) const {
   Spectrum fhat = forward(f);
   fhat[0] = 0.0;
   fhat[n_ / 2] = 0.0;  // its antiderivative vanishes on the grid
-  for (int k = 1; k < n_ / 2; ++k) fhat[k] /= std::complex<double>(0.0, wavenumber(k));
+  // (a + ib) / (i w) = b / w - i a / w, in real arithmetic (std::complex's division is a library
+  // call handling infinities).
+  for (int k = 1; k < n_ / 2; ++k) {
+    const double w = wavenumber(k);
+    fhat[k] = std::complex<double>(fhat[k].imag() / w, -fhat[k].real() / w);
+  }
   Field out = inverse(fhat);
   return out - out[0];
 }

@@ -3,8 +3,11 @@
 #include <fmt/format.h>
 
 #include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 namespace strand {
@@ -68,14 +71,23 @@ void get(const std::string& in, std::size_t& pos, Array& a) {
 
 std::string Stepper::save_history() const {
   std::string out;
-  const auto levels = static_cast<std::uint64_t>(history_.size());
-  out.append(reinterpret_cast<const char*>(&levels), sizeof levels);
-  for (const Level& lv : history_) {
+  const auto put_level = [&](const Level& lv) {
     put(out, lv.u_hat);
     put(out, lv.f_hat);
     put(out, lv.g_hat);
     put(out, lv.scalars);
     put(out, lv.scalar_rates);
+  };
+  const auto levels = static_cast<std::uint64_t>(history_.size());
+  out.append(reinterpret_cast<const char*>(&levels), sizeof levels);
+  for (const Level& lv : history_) put_level(lv);
+  // A first-same-as-last pair's next first stage (so a restart evaluates no extra right-hand side).
+  if (scheme_.additive_rk() && scheme_.ark->last_stage_is_step() && first_valid_) {
+    Eigen::ArrayXd time(1);
+    time[0] = first_time_;
+    put(out, time);
+    put(out, first_input_.data);
+    put_level(stages_.front());
   }
   return out;
 }
@@ -85,16 +97,28 @@ void Stepper::load_history(const std::string& bytes) {
   if (bytes.size() < sizeof levels) throw std::runtime_error("checkpoint: truncated stepper history");
   std::memcpy(&levels, bytes.data(), sizeof levels);
   std::size_t pos = sizeof levels;
-  history_.clear();
-  for (std::uint64_t i = 0; i < levels; ++i) {
-    Level lv;
+  const auto get_level = [&](Level& lv) {
     get(bytes, pos, lv.u_hat);
     get(bytes, pos, lv.f_hat);
     get(bytes, pos, lv.g_hat);
     get(bytes, pos, lv.scalars);
     get(bytes, pos, lv.scalar_rates);
+  };
+  history_.clear();
+  for (std::uint64_t i = 0; i < levels; ++i) {
+    Level lv;
+    get_level(lv);
     history_.push_back(std::move(lv));
   }
+  first_valid_ = pos < bytes.size();
+  if (!first_valid_) return;
+  Eigen::ArrayXd time;
+  get(bytes, pos, time);
+  first_time_ = time[0];
+  first_input_ = scratch_;
+  get(bytes, pos, first_input_.data);
+  stages_.resize(static_cast<std::size_t>(scheme_.ark->stages));
+  get_level(stages_.front());
 }
 
 void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
@@ -133,11 +157,14 @@ State Stepper::stiff_part(const State& u) const {
   return out;
 }
 
-Stepper::Level Stepper::evaluate(const State& u, double t) {
+Stepper::Level Stepper::evaluate(const State& u, double t, Eigen::ArrayXcd* u_hat) {
   model_.rhs(t, u, scratch_);
   ++rhs_evaluations_;
   Level lv;
-  spectra(u, lv.u_hat);
+  if (u_hat)
+    lv.u_hat = std::move(*u_hat);
+  else
+    spectra(u, lv.u_hat);
   spectra(scratch_, lv.f_hat);
   apply_stiff(u, lv.u_hat, lv.g_hat);
   lv.f_hat -= lv.g_hat;  // the explicit remainder f = full - A u
@@ -262,12 +289,17 @@ void Stepper::runge_kutta(State& u, double t) {
   }
 }
 
-void Stepper::additive_rk(State& u, double t, double h) {
+void Stepper::additive_rk(State& u, double t, double h, bool estimate) {
   const ArkTableau& tab = *scheme_.ark;
   const auto s = static_cast<std::size_t>(tab.stages);
+  const bool fsal = tab.last_stage_is_step();
   stages_.resize(s);
-  // A retried step (same state and time) has the same first stage.
-  if (!(first_valid_ && first_time_ == t && first_input_.data.size() == u.data.size() &&
+  // A retried step (same state and time) has the same first stage, and so has the step after a
+  // first-same-as-last one.
+  // (Times within a few ulps match: the caller's t_n = t_0 + n dt need not be t_{n-1} + dt.)
+  const bool same_time = std::abs(first_time_ - t) <=
+                         8.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(t), std::abs(first_time_));
+  if (!(first_valid_ && same_time && first_input_.data.size() == u.data.size() &&
         (first_input_.data == u.data).all())) {
     stages_[0] = evaluate(u, t);
     first_input_ = u;
@@ -275,6 +307,7 @@ void Stepper::additive_rk(State& u, double t, double h) {
     first_valid_ = true;
   }
   const Level& first = stages_[0];
+  const ArkTableau::Row& be = tab.explicit_b();
   State v = u;  // the stage state: its scalars are the stage's, its fields the previous stage's
   for (std::size_t i = 1; i < s; ++i) {
     Eigen::ArrayXcd rhs = first.u_hat;
@@ -285,23 +318,51 @@ void Stepper::additive_rk(State& u, double t, double h) {
       if (ai != 0.0) rhs += ai * stages_[j].g_hat;
     }
     v.scalars() = scalars;  // explicit: scalars carry no stiff part
-    const Eigen::ArrayXcd uhat = tab.ai[i][i] != 0.0 ? solve_modes(rhs, 1.0, h * tab.ai[i][i], v) : rhs;
+    Eigen::ArrayXcd uhat = tab.ai[i][i] != 0.0 ? solve_modes(rhs, 1.0, h * tab.ai[i][i], v) : rhs;
+    if (fsal && i + 1 == s) {
+      // The last stage is u^{n+1}: filtered and projected as a step's result, and evaluated
+      // there, so that evaluation is exactly the next step's first stage.
+      to_fields(uhat, v);
+      model_.project(v);
+      stages_[i] = evaluate(v, t + tab.c[i] * h);
+      continue;
+    }
     const int m = grid_.modes();
-    for (int f = 0; f < v.field_count(); ++f)
-      grid_.inverse(uhat.segment(static_cast<Eigen::Index>(f) * m, m), v.field(f));
-    stages_[i] = evaluate(v, t + tab.c[i] * h);
+    for (int f = 0; f < v.field_count(); ++f) {
+      auto spectrum = uhat.segment(static_cast<Eigen::Index>(f) * m, m);
+      grid_.inverse(spectrum, v.field(f));
+      // The fields' spectrum is uhat but for what the inverse transform drops: no transform back.
+      spectrum[0].imag(0.0);
+      spectrum[m - 1].imag(0.0);
+    }
+    stages_[i] = evaluate(v, t + tab.c[i] * h, &uhat);
   }
-  // u^{n+1} = u^n + h sum b_i F(U_i); the error estimate h sum (b_i - bhat_i) F(U_i).
-  Eigen::ArrayXcd next = first.u_hat, err = Eigen::ArrayXcd::Zero(first.u_hat.size());
-  Eigen::ArrayXd scalars = first.scalars, scalar_err = Eigen::ArrayXd::Zero(first.scalars.size());
+  // u^{n+1} = u^n + h sum (be_i f + b_i A U)(U_i); the error estimate the same sum with the
+  // differences of the weights and their embeddings.
+  if (fsal) {
+    u = v;
+  } else {
+    Eigen::ArrayXcd next = first.u_hat;
+    Eigen::ArrayXd scalars = first.scalars;
+    for (std::size_t i = 0; i < s; ++i) {
+      const Level& lv = stages_[i];
+      const double e = h * be[i], b = h * tab.b[i];
+      if (e != 0.0) next += e * lv.f_hat, scalars += e * lv.scalar_rates;
+      if (b != 0.0) next += b * lv.g_hat;
+    }
+    u.scalars() = scalars;
+    to_fields(std::move(next), u);
+  }
+  if (!estimate) return;
+  const ArkTableau::Row& behat = tab.explicit_bhat();
+  Eigen::ArrayXcd err = Eigen::ArrayXcd::Zero(first.u_hat.size());
+  Eigen::ArrayXd scalar_err = Eigen::ArrayXd::Zero(first.scalars.size());
   for (std::size_t i = 0; i < s; ++i) {
     const Level& lv = stages_[i];
-    const double b = h * tab.b[i], d = h * (tab.b[i] - tab.bhat[i]);
-    if (b != 0.0) next += b * (lv.f_hat + lv.g_hat), scalars += b * lv.scalar_rates;
-    if (d != 0.0) err += d * (lv.f_hat + lv.g_hat), scalar_err += d * lv.scalar_rates;
+    const double e = h * (be[i] - behat[i]), d = h * (tab.b[i] - tab.bhat[i]);
+    if (e != 0.0) err += e * lv.f_hat, scalar_err += e * lv.scalar_rates;
+    if (d != 0.0) err += d * lv.g_hat;
   }
-  u.scalars() = scalars;
-  to_fields(std::move(next), u);
   // The filter is linear and applied to both solutions, so the kept step's error estimate is
   // the filtered difference: the controller does not chase modes the filter removes.
   error_ = State(u.layout_ptr(), u.size());
@@ -311,14 +372,26 @@ void Stepper::additive_rk(State& u, double t, double h) {
 
 void Stepper::step(State& u, double t, double h) {
   if (!scheme_.embedded()) throw std::logic_error(fmt::format("Stepper: {} has no variable-step form", scheme_.name));
-  additive_rk(u, t, h);
-  model_.project(u);
+  runge_kutta_pair(u, t, h, true);
+}
+
+void Stepper::runge_kutta_pair(State& u, double t, double h, bool estimate) {
+  additive_rk(u, t, h, estimate);
+  if (!scheme_.ark->last_stage_is_step()) {
+    model_.project(u);
+  } else {
+    // additive_rk projected u (its last stage); the next step starts from its evaluation.
+    stages_.front() = std::move(stages_.back());
+    first_input_ = u;
+    first_time_ = t + h;
+    first_valid_ = true;
+  }
   last_tail_ = largest_tail_fraction(grid_, u);
 }
 
 void Stepper::step(State& u, double t) {
   if (scheme_.additive_rk()) {
-    step(u, t, dt_);
+    runge_kutta_pair(u, t, dt_, false);  // fixed step: no error estimate
     return;
   }
   if (scheme_.explicit_rk()) {

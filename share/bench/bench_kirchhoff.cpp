@@ -1,13 +1,16 @@
 // Cost of the kirchhoff rod: the whole Fig. 15 run (the plugin's default experiment: N = 256,
-// dt = 0.00125, 9600 steps, contact on, diagnostics every 0.1) with ark324 (the default) and
-// sbdf2, and the same without contact; the intrinsic step beside the Cartesian RK4 step at N = 64 .. 512, and the
-// stable step of each (the explicit one from the measured dt ~ 12 / N^2 of plugins/kirchhoff's test, the intrinsic one
-// is the paper's dt, stable here).
+// dt = 0.00125, 9600 steps, contact on, diagnostics every 0.1, no output files) with ark324 (the
+// default), ars222 and sbdf2, and the same without contact, wall and CPU time (the machine is
+// shared: CPU time is the steadier figure); the intrinsic step (the default scheme) beside the
+// Cartesian RK4 step at N = 64 .. 512, and the stable step of each (the explicit one from the
+// measured dt ~ 12 / N^2 of plugins/kirchhoff's test, the intrinsic one is the paper's dt,
+// stable here).
 //   build/bin/bench_kirchhoff
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <string>
 
 #include "strand/plugin.hpp"
@@ -43,18 +46,21 @@ double step_seconds(int n, const std::vector<std::string>& sets, double dt) {
 
 int main() {
   using namespace strand;
-  // The default (ark324, 4 right-hand sides a step) and sbdf2 (1), both at the paper's dt.
-  for (const char* scheme : {"ark324", "sbdf2"})
+  // The default (ark324, 4 right-hand sides a step), ars222 (2) and sbdf2 (1), at the paper's dt.
+  for (const char* scheme : {"ark324", "ars222", "sbdf2"})
     for (const char* contact : {"paper", "none"}) {
       ModelPtr model = make_model(strand_plugin_entry());
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       const Record r = record(*model, strand_plugin_entry()->default_toml,
                               {std::string("contact.kind=") + contact, std::string("time.scheme=") + scheme});
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       double link = 0.0;
       for (double v : r.column("link")) link = std::max(link, std::abs(v - 5.0));
       std::printf(
-          "Fig. 15 (default experiment), %s, contact %s: t = %g in %ld steps, wall %.3f s, max |link - 5| %.2g%s\n",
-          scheme, contact, r.result.t, r.result.steps, seconds_since(t0), link,
+          "Fig. 15 (default experiment), %s, contact %s: t = %g in %ld steps, wall %.3f s, cpu %.3f s, max |link - 5| "
+          "%.2g%s\n",
+          scheme, contact, r.result.t, r.result.steps, seconds_since(t0), cpu, link,
           r.result.blew_up ? " (stopped early)" : "");
     }
   std::printf(

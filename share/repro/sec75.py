@@ -29,7 +29,7 @@ RUNS = {
 DAMPING = ((0.5, 0.5), (0.5, 2.0), (2.0, 2.0), (0.5, 0.05))
 # Every IMEX scheme on Fig. 15 at the paper's dt to t = 4 (through the writhing), refusals
 # overridden: which are stable, and how well each keeps Tw + Wr.
-SCHEMES = ("sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnab2", "cnlf", "ark213", "ark324", "ark436")
+SCHEMES = ("sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnab2", "cnlf", "ark213", "ars222", "ark324", "ark436")
 
 
 def end_state(run):

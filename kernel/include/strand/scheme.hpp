@@ -6,13 +6,15 @@
 // where A is the model's stiff linear part (block-diagonal in Fourier space) and f = full - A u
 // the explicit remainder. An additive Runge-Kutta pair (Kennedy & Carpenter 2003) computes
 // stages U_i = u^n + dt sum_{j<i} (ae_ij f(U_j) + ai_ij A U_j) + dt ai_ii A U_i and
-// u^{n+1} = u^n + dt sum_i b_i (f + A U)(U_i); the embedded weights bhat give a solution of one
-// order less, and the difference of the two is the local error estimate. "rk4" is the classical
+// u^{n+1} = u^n + dt sum_i (be_i f + b_i A U)(U_i), be = b but for the ARS pairs (Ascher, Ruuth
+// & Spiteri 1997), whose explicit weights differ; the embedded weights (behat, bhat) give a
+// solution of one order less, and the difference of the two is the local error estimate. "rk4" is the classical
 // explicit Runge-Kutta method on the full right-hand side, for the Cartesian reference
 // formulations.
 #pragma once
 
 #include <array>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -22,7 +24,8 @@
 namespace strand {
 
 // An additive Runge-Kutta pair: explicit table ae (strictly lower), ESDIRK table ai (ai_00 = 0),
-// shared weights b and nodes c, embedded weights bhat. Entries past `stages` are zero.
+// weights b and nodes c, embedded weights bhat; the explicit part's own weights be, behat where
+// they differ (ARS pairs; unset: shared). Entries past `stages` are zero.
 struct ArkTableau {
   static constexpr int max_stages = 6;
   using Row = std::array<double, max_stages>;
@@ -30,6 +33,16 @@ struct ArkTableau {
   int embedded_order;
   std::array<Row, max_stages> ae, ai;
   Row b, bhat, c;
+  std::optional<Row> be, behat;
+  constexpr const Row& explicit_b() const { return be ? *be : b; }
+  constexpr const Row& explicit_bhat() const { return behat ? *behat : bhat; }
+  // Both parts stiffly accurate (last rows = weights) with c = 1 there: the last stage is the
+  // step's solution, so its evaluation is the next step's first stage (FSAL: s - 1 right-hand
+  // sides a step).
+  constexpr bool last_stage_is_step() const {
+    const auto last = static_cast<std::size_t>(stages - 1);
+    return c[last] == 1.0 && ai[last] == b && ae[last] == explicit_b();
+  }
 };
 
 enum class SchemeKind { multistep, additive_rk, explicit_rk };

@@ -66,14 +66,19 @@ class STRAND_API Stepper {
 
  private:
   struct Level;  // one history level: spectra of u, f, A u; scalars and their rates
-  Level evaluate(const State& u, double t);
+  // F, A u and f at u; u_hat (moved from), if given, is the spectrum u's fields are the inverse
+  // transform of, so they need no forward transform.
+  Level evaluate(const State& u, double t, Eigen::ArrayXcd* u_hat = nullptr);
   // (a0 I - c0dt A_k) uhat_k = rhs_k per mode and block, A prepared at u; fields outside every
   // block get rhs / a0.
   Eigen::ArrayXcd solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const;
   // The filtered fields of a spectrum into u.
   void to_fields(Eigen::ArrayXcd uhat, State& u) const;
   void solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const;
-  void additive_rk(State& u, double t, double h);
+  // One step of the pair; `estimate`: also the error estimate (error_).
+  void additive_rk(State& u, double t, double h, bool estimate);
+  // additive_rk, then the projection (or, first same as last, the next step's first stage).
+  void runge_kutta_pair(State& u, double t, double h, bool estimate);
   void multistep(const ImexScheme& s, const std::deque<Level>& history, double h, State& u) const;
   void extrapolated_start(State& u, double t);
   void runge_kutta(State& u, double t);
