@@ -713,8 +713,9 @@ void declare_kernel_keys(ConfigSpec& spec) {
       .greater_than(0.0)
       .may_be_absent();
   spec.add("time.dt", ValueType::real, 1e-3, "fixed time step (with time.adaptive: the first step)").greater_than(0.0);
-  spec.add("time.adaptive", ValueType::boolean, false,
-           "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ark324, ark436)");
+  spec.add(
+      "time.adaptive", ValueType::boolean, false,
+      "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ars222, ark324, ark436)");
   spec.add("time.rtol", ValueType::real, 1e-6, "adaptive: relative tolerance per step").greater_than(0.0);
   spec.add("time.atol", ValueType::real, 1e-9, "adaptive: absolute tolerance per step").greater_than(0.0);
   spec.add("time.dt_min", ValueType::real, 1e-12, "adaptive: a step below this stops the run (exit 3)")

@@ -73,9 +73,10 @@ Simulation::Simulation(Model& model, const Config& config) : model_(model), sett
                 fmt::format("time.t_end / time.dt = {:.3g} steps, more than 1e15", settings_.t_end / settings_.dt));
   const ImexScheme& scheme = scheme_by_name(settings_.scheme);
   if (settings_.adaptive && !scheme.embedded())
-    config.fail("time.scheme", fmt::format("time.adaptive needs a scheme with an error estimate (ark213, ark324, "
-                                           "ark436); {} has no variable-step form",
-                                           settings_.scheme));
+    config.fail("time.scheme",
+                fmt::format("time.adaptive needs a scheme with an error estimate (ark213, ars222, ark324, "
+                            "ark436); {} has no variable-step form",
+                            settings_.scheme));
   if (settings_.adaptive && settings_.limits.dt_min > settings_.limits.dt_max)
     config.fail("time.dt_min", fmt::format("exceeds time.dt_max = {:g}", settings_.limits.dt_max));
   settings_.period = model.period(config);
