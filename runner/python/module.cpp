@@ -537,6 +537,8 @@ PYBIND11_MODULE(strand, m) {
             d["ae"] = rows(s.ark->ae);
             d["ai"] = rows(s.ark->ai);
             d["b"] = std::vector<double>(s.ark->b.begin(), s.ark->b.begin() + n);
+            // The explicit part's weights (b but for the ARS pairs).
+            d["be"] = std::vector<double>(s.ark->explicit_b().begin(), s.ark->explicit_b().begin() + n);
             d["c"] = std::vector<double>(s.ark->c.begin(), s.ark->c.begin() + n);
           } else {
             d["kind"] = "explicit_rk";
@@ -547,5 +549,6 @@ PYBIND11_MODULE(strand, m) {
       },
       "The kernel's time-stepping schemes (kernel/include/strand/scheme.hpp) as dicts: name, order, source, kind "
       "('multistep': a, b, c of sum a_j u^{n+1-j} = dt sum b_j f^{n+1-j} + dt sum c_j A u^{n+1-j}; "
-      "'additive_rk': the explicit and implicit tables ae, ai, weights b, nodes c; 'explicit_rk': classical rk4).");
+      "'additive_rk': the explicit and implicit tables ae, ai, weights b (implicit) and be (explicit), nodes c; "
+      "'explicit_rk': classical rk4).");
 }

@@ -322,7 +322,7 @@ def test_vortex_sheet_stiff_spectrum_is_dispersive_with_the_three_halves_power()
 
 def test_schemes_tables_are_consistent():
     # First-order conditions, independent of how the tables were derived: sum a_j = 0 and
-    # -sum j a_j = sum b_j = sum c_j (multistep); sum b = 1 and the implicit rows sum to c (ARK).
+    # -sum j a_j = sum b_j = sum c_j (multistep); sum b = sum be = 1 and the rows sum to c (ARK).
     kinds = {}
     for s in strand.schemes():
         kinds[s["kind"]] = kinds.get(s["kind"], 0) + 1
@@ -331,7 +331,7 @@ def test_schemes_tables_are_consistent():
             j = np.arange(len(a))
             assert abs(a.sum()) < 1e-14 and np.allclose([-(j * a).sum(), b.sum()], c.sum())
         elif s["kind"] == "additive_rk":
-            assert abs(sum(s["b"]) - 1) < 1e-12
+            assert abs(sum(s["b"]) - 1) < 1e-12 and abs(sum(s["be"]) - 1) < 1e-12
             assert np.allclose(np.array(s["ai"]).sum(axis=1), s["c"], atol=1e-12)
             assert np.allclose(np.array(s["ae"]).sum(axis=1), s["c"], atol=1e-12)
-    assert kinds == {"multistep": 6, "additive_rk": 3, "explicit_rk": 1}
+    assert kinds == {"multistep": 6, "additive_rk": 4, "explicit_rk": 1}
