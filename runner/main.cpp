@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
   scan_cmd->add_option("--json", scan.json, "write the result (dt_max, the reference, every trial) as JSON");
   scan_cmd
       ->add_option("--tolerance", scan.tolerance,
-                   "relative agreement of L and kappa_max with the reference run at t_end")
+                   "relative agreement of the accuracy diagnostics and the shape with the reference run")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   scan_cmd->add_option("--resolution", scan.resolution, "stop when unstable/stable dt < 1 + this")
@@ -250,6 +250,9 @@ int main(int argc, char** argv) {
       ->add_option("--t0", scan.t0,
                    "reach t0 at the config's time.dt, then scan the dt of the continuation to time.t_end")
       ->check(CLI::NonNegativeNumber);
+  scan_cmd->add_flag("--end-only", scan.end_only,
+                     "compare the accuracy diagnostics at t_end only (default: them and the curves' shape at every "
+                     "diagnostics row)");
   scan_cmd->add_flag("--quiet,-q", scan.quiet, "print only the result");
   strand::runner::SweepOptions sweep;
   CLI::App* sweep_cmd = app.add_subcommand(

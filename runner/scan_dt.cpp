@@ -7,11 +7,17 @@
 //   1. reaches time.t_end with no blow-up detected by the driver (every value finite, no
 //      field's spectral tail above max(run.tail_limit, 2 x its value at the start), the closure
 //      residual grown by no more than run.closure_limit), and
-//   2. agrees at t_end with a well-resolved reference run (the same configuration at a much
-//      smaller dt) in every diagnostic the model declares an accuracy quantity (Role::accuracy):
-//      |q - q_ref| <= tol S, S the largest |reference value| among the columns of q's scale
-//      group (its own when it has none). For the curvature flows: L relative to L_ref, and
-//      kappa_max relative to max(|kappa_max_ref|, |kappa_min_ref|).
+//   2. agrees with a well-resolved reference run (the same configuration at a much smaller dt)
+//      at every one of its diagnostics rows (output.diagnostics_every, and t_end), not only at
+//      t_end: a run can end near the right state (a fixed point such as the circle of
+//      kappa - <kappa> flow) after a wrong transient. At each row, in every diagnostic the model
+//      declares an accuracy quantity (Role::accuracy): |q - q_ref| <= tol S, S the largest
+//      |reference value| among the columns of q's scale group (its own when it has none); and
+//      in the curve's shape: max_i |X_i - X_ref,i| <= tol R for every curve, at equal alpha
+//      (the same node i), R the largest distance of a reference node from the reference
+//      curve's centroid. The reference is recorded at each of its steps and interpolated to the
+//      trial's row times (cubic Lagrange through the four nearest records; its error is of
+//      order dt_ref^4). --end-only restores the earlier test: the accuracy columns at t_end.
 // Search over dt = (t_end - t0) / n for whole step counts n (every trial ends exactly at
 // t_end): start at the config's time.dt; double while stable (or halve while not) to bracket
 // the limit, then bisect n geometrically until unstable/stable dt < 1 + resolution. The reference
@@ -24,6 +30,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -39,13 +46,23 @@ namespace strand::runner {
 
 namespace {
 
+// One diagnostics row of a run and the curves' nodes at that time.
+struct Record {
+  double t = 0.0;
+  std::vector<double> row;
+  std::vector<Eigen::Matrix3Xd> curves;
+};
+
 struct Outcome {
   double dt = 0.0;
   bool bounded = false, accurate = false;
   double t_reached = 0.0;
   long steps = 0;
-  std::vector<double> row;  // the diagnostics row at t_end (empty if none)
-  double error = NAN;
+  std::vector<double> row;      // the diagnostics row at t_end (empty if none)
+  std::vector<Record> records;  // every row after the start (the reference: every step)
+  double error = NAN;           // the largest relative difference from the reference over the rows
+  double error_t = NAN;         // where it occurs
+  std::string error_in;         // and in what (a diagnostic's name, or "shape of <curve>")
   double value(const std::vector<Diagnostic>& columns, std::string_view name) const {
     for (std::size_t i = 0; i < columns.size() && i < row.size(); ++i)
       if (columns[i].name == name) return row[i];
@@ -54,6 +71,28 @@ struct Outcome {
   std::string message;
   bool stable() const { return bounded && accurate; }
 };
+
+// Weights of the Lagrange polynomial through the times ts[first .. first + count) at t.
+std::vector<double> lagrange(const std::vector<double>& ts, std::size_t first, std::size_t count, double t) {
+  std::vector<double> w(count, 1.0);
+  for (std::size_t j = 0; j < count; ++j)
+    for (std::size_t k = 0; k < count; ++k)
+      if (k != j) w[j] *= (t - ts[first + k]) / (ts[first + j] - ts[first + k]);
+  return w;
+}
+
+// The first of the (up to) four records around t, for cubic interpolation.
+std::size_t stencil(const std::vector<double>& ts, double t, std::size_t count) {
+  const auto above = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin());
+  const std::size_t first = above >= 2 ? above - 2 : 0;
+  return std::min(first, ts.size() - count);
+}
+
+// The largest distance of a node from the centroid: the size the shape error is relative to.
+double radius(const Eigen::Matrix3Xd& x) {
+  const Eigen::Vector3d c = x.rowwise().mean();
+  return (x.colwise() - c).colwise().norm().maxCoeff();
+}
 
 std::string json_escape(const std::string& s) {
   std::string out;
@@ -102,26 +141,96 @@ class Scanner {
     say(fmt::format("start state at t = {:.6g} (reached at dt = {:g} in {} steps)", t_start_, dt0_, r.steps));
   }
 
-  Outcome trial(double dt, const std::vector<std::string>& extra = {}) {
+  // A run at dt; with `reference`, a row (and, within a memory budget, the curves) at every step.
+  Outcome trial(double dt, const std::vector<std::string>& extra = {}, bool reference = false) {
     Config c = base_;
     for (const auto& e : extra) c.set(e);
     c.set(fmt::format("time.dt={:.17g}", dt));
+    if (reference) c.set(fmt::format("output.diagnostics_every={:.17g}", dt));
     validated_spec(*model_, c);
     Simulation sim(*model_, c);
     columns_ = sim.diagnostic_columns();
-    std::vector<double> last;
-    double t_last = 0.0;
-    Observer obs;
-    obs.diagnostics = [&](double t, const State&, const std::vector<double>& d) { last = d, t_last = t; };
-    const RunResult r = t0_ > 0.0 ? sim.run(start_, t_start_, obs) : sim.run(obs);
     Outcome o;
+    // The reference keeps the curves of every stride-th row; the stride doubles whenever they
+    // would pass the budget, so a long fine reference needs no more than ~32 MB of nodes.
+    constexpr std::size_t budget = std::size_t{1} << 22;  // doubles
+    std::size_t stride = 1, kept = 0, count = 0;
+    Observer obs;
+    obs.diagnostics = [&](double t, const State& u, const std::vector<double>& d) {
+      Record r{t, d, {}};
+      if (!reference || count % stride == 0) {
+        for (const auto& g : model_->geometry(u)) r.curves.push_back(g.points), kept += 3 * g.points.cols();
+      }
+      ++count;
+      o.records.push_back(std::move(r));
+      while (reference && kept > budget) {
+        stride *= 2, kept = 0;
+        for (std::size_t i = 0; i < o.records.size(); ++i) {
+          if (i % stride != 0) o.records[i].curves.clear();
+          for (const auto& x : o.records[i].curves) kept += 3 * x.cols();
+        }
+      }
+    };
+    const RunResult r = t0_ > 0.0 ? sim.run(start_, t_start_, obs) : sim.run(obs);
     o.dt = dt;
     o.t_reached = r.t;
     o.steps = r.steps;
     o.bounded = !r.blew_up;
     o.message = r.message;
-    if (!last.empty() && std::abs(t_last - r.t) <= 1e-9 * std::max(1.0, r.t)) o.row = last;
+    if (!o.records.empty() && std::abs(o.records.back().t - r.t) <= 1e-9 * std::max(1.0, r.t)) {
+      o.row = o.records.back().row;
+      // The last row is compared at t_end: keep its curves whatever the stride.
+      if (o.records.back().curves.empty())
+        for (const auto& g : model_->geometry(r.last_good)) o.records.back().curves.push_back(g.points);
+    }
     return o;
+  }
+
+  // The reference's diagnostics row and curves at time t, interpolated between its records.
+  Record reference_at(double t) const {
+    const auto& recs = reference_->records;
+    Record out{t, std::vector<double>(recs.front().row.size(), 0.0), {}};
+    const std::size_t m = std::min<std::size_t>(4, ref_row_t_.size());
+    const std::size_t first = stencil(ref_row_t_, t, m);
+    const auto w = lagrange(ref_row_t_, first, m, t);
+    for (std::size_t j = 0; j < m; ++j)
+      for (std::size_t i = 0; i < out.row.size(); ++i) out.row[i] += w[j] * recs[first + j].row[i];
+    const std::size_t ms = std::min<std::size_t>(4, ref_shape_t_.size());
+    const std::size_t fs = stencil(ref_shape_t_, t, ms);
+    const auto ws = lagrange(ref_shape_t_, fs, ms, t);
+    for (std::size_t j = 0; j < ms; ++j) {
+      const auto& curves = recs[ref_shape_i_[fs + j]].curves;
+      if (out.curves.empty())
+        for (const auto& x : curves) out.curves.push_back(Eigen::Matrix3Xd::Zero(3, x.cols()));
+      for (std::size_t k = 0; k < curves.size(); ++k) out.curves[k] += ws[j] * curves[k];
+    }
+    return out;
+  }
+
+  // The largest relative difference of a trial row from the reference at the same time: each
+  // accuracy column against its scale, each curve's nodes against the reference's radius.
+  void compare(const Record& r, Outcome& o, bool with_shape) const {
+    const Record ref = reference_at(r.t);
+    auto worse = [&](double e, const std::string& what) {
+      if (!(e <= o.error)) o.error = e, o.error_t = r.t, o.error_in = what;  // NaN counts as worse
+    };
+    for (std::size_t i = 0; i < columns_.size(); ++i) {
+      if (columns_[i].role != Role::accuracy) continue;
+      std::vector<Diagnostic> one = columns_;
+      for (std::size_t j = 0; j < one.size(); ++j)
+        if (j != i) one[j].role = Role::info;
+      worse(accuracy_error(one, r.row, ref.row), columns_[i].name);
+    }
+    if (!with_shape) return;
+    if (r.curves.size() != ref.curves.size())
+      throw std::runtime_error(
+          fmt::format("scan-dt: a trial has {} curves, the reference {}", r.curves.size(), ref.curves.size()));
+    for (std::size_t k = 0; k < r.curves.size(); ++k) {
+      if (r.curves[k].cols() != ref.curves[k].cols())
+        throw std::runtime_error("scan-dt: a trial's curve has another number of nodes than the reference's");
+      const double e = (r.curves[k] - ref.curves[k]).colwise().norm().maxCoeff() / radius(ref.curves[k]);
+      worse(e, r.curves.size() == 1 ? "shape" : fmt::format("shape of curve {}", k + 1));
+    }
   }
 
   void judge(Outcome& o) {
@@ -130,7 +239,7 @@ class Scanner {
       const double dt_ref = opt_.reference_dt.value_or(o.dt / opt_.reference_factor);
       say(fmt::format("reference run at dt = {:.6g}{} ...", dt_ref,
                       opt_.reference_sets.empty() ? "" : fmt::format(" with {}", fmt::join(opt_.reference_sets, " "))));
-      Outcome ref = trial(dt_ref, opt_.reference_sets);
+      Outcome ref = trial(dt_ref, opt_.reference_sets, true);
       if (!ref.bounded)
         throw std::runtime_error(fmt::format("the reference run at dt = {:g} blew up: {}", dt_ref, ref.message));
       ref.accurate = true, ref.error = 0.0;
@@ -142,21 +251,38 @@ class Scanner {
       if (values.empty())
         throw InputError(fmt::format("scan-dt: model {} declares no accuracy diagnostic to compare", opt_.model));
       say(fmt::format("  reference: {} at t = {:.6g} ({} steps)", values, ref.t_reached, ref.steps));
-      reference_ = ref;
+      reference_ = std::move(ref);
+      for (std::size_t i = 0; i < reference_->records.size(); ++i) {
+        ref_row_t_.push_back(reference_->records[i].t);
+        if (!reference_->records[i].curves.empty())
+          ref_shape_t_.push_back(reference_->records[i].t), ref_shape_i_.push_back(i);
+      }
     }
-    const Outcome& ref = *reference_;
-    o.error = accuracy_error(columns_, o.row, ref.row);
+    o.error = -1.0;
+    if (o.row.empty()) {
+      o.error = NAN;  // no row at t_end: nothing to compare, not accurate
+    } else if (opt_.end_only) {
+      compare(o.records.back(), o, false);
+    } else {
+      for (const auto& r : o.records)
+        if (r.t > t_start_ + 1e-9 * std::max(1.0, t_start_)) compare(r, o, true);
+    }
     o.accurate = o.error <= opt_.tolerance;
     if (!o.accurate)
-      o.message = fmt::format("bounded, but differs from the reference by {:.3g} (relative; tolerance {:g})", o.error,
-                              opt_.tolerance);
+      o.message = fmt::format(
+          "bounded, but differs from the reference by {:.3g} in {} at t = {:.6g} (relative; "
+          "tolerance {:g})",
+          o.error, o.error_in, o.error_t, opt_.tolerance);
   }
 
   bool stable(double dt) {
     Outcome o = trial(dt);
     judge(o);
     if (o.stable())
-      say(fmt::format("dt = {:<12.6g} stable    (relative difference from reference {:.2e})", dt, o.error));
+      say(
+          fmt::format("dt = {:<12.6g} stable    (largest relative difference from the reference {:.2e}, in {} at "
+                      "t = {:.6g})",
+                      dt, o.error, o.error_in, o.error_t));
     else
       say(fmt::format("dt = {:<12.6g} not stable: {}", dt, o.message));
     trials_.push_back(o);
@@ -164,8 +290,10 @@ class Scanner {
   }
 
   int run() {
-    say(fmt::format("scan-dt: model {}, config {}, t from {:g} to {:g}; tolerance {:g}, resolution {:g}", opt_.model,
-                    opt_.config.empty() ? "(default)" : opt_.config, t0_, t_end_, opt_.tolerance, opt_.resolution));
+    say(fmt::format("scan-dt: model {}, config {}, t from {:g} to {:g}; tolerance {:g} ({}), resolution {:g}",
+                    opt_.model, opt_.config.empty() ? "(default)" : opt_.config, t0_, t_end_, opt_.tolerance,
+                    opt_.end_only ? "accuracy columns at t_end" : "accuracy columns and shape at every row",
+                    opt_.resolution));
     prepare_start();
     // Candidates dt = span / n for whole step counts n, so that every trial ends exactly at
     // t_end, where it is compared with the reference.
@@ -227,9 +355,11 @@ class Scanner {
     for (const auto& o : trials_)
       trials += fmt::format(
           "{}    {{\"dt\": {}, \"stable\": {}, \"bounded\": {}, \"t_reached\": {}, \"steps\": {}, \"L\": {}, "
-          "\"kappa_max\": {}, \"difference\": {}, \"message\": \"{}\"}}",
+          "\"kappa_max\": {}, \"difference\": {}, \"difference_at\": {}, \"difference_in\": \"{}\", "
+          "\"message\": \"{}\"}}",
           trials.empty() ? "" : ",\n", num(o.dt), o.stable(), o.bounded, num(o.t_reached), o.steps,
-          num(o.value(columns_, "L")), num(o.value(columns_, "kappa_max")), num(o.error), json_escape(o.message));
+          num(o.value(columns_, "L")), num(o.value(columns_, "kappa_max")), num(o.error), num(o.error_t),
+          json_escape(o.error_in), json_escape(o.message));
     const std::string ref =
         reference_
             ? fmt::format("{{\"dt\": {}, \"sets\": [{}], \"L\": {}, \"kappa_max\": {}, \"kappa_min\": {}}}",
@@ -240,12 +370,13 @@ class Scanner {
     if (!f) throw InputError(fmt::format("cannot write --json {}", opt_.json));
     f << fmt::format(
         "{{\n  \"model\": \"{}\",\n  \"config\": \"{}\",\n  \"sets\": [{}],\n  \"N\": {},\n  \"scheme\": \"{}\",\n"
-        "  \"formulation\": \"{}\",\n  \"t0\": {},\n  \"t_end\": {},\n  \"tolerance\": {},\n  \"resolution\": {},\n"
+        "  \"formulation\": \"{}\",\n  \"t0\": {},\n  \"t_end\": {},\n  \"compare\": \"{}\",\n  \"tolerance\": {},\n"
+        "  \"resolution\": {},\n"
         "  \"dt_max\": {},\n  \"dt_unstable\": {},\n  \"reference\": {},\n  \"trials\": [\n{}\n  ]\n}}\n",
         json_escape(opt_.model), json_escape(opt_.config), quoted(opt_.sets), base_.integer("grid.N"),
         json_escape(base_.string("time.scheme")),
         base_.has("model.formulation") ? json_escape(base_.string("model.formulation")) : "", num(t_start_),
-        num(t_end_), num(opt_.tolerance), num(opt_.resolution), num(dt_max),
+        num(t_end_), opt_.end_only ? "end" : "every row", num(opt_.tolerance), num(opt_.resolution), num(dt_max),
         dt_unstable > 0 ? num(dt_unstable) : "null", ref, trials);
   }
   static std::string quoted(const std::vector<std::string>& sets) {
@@ -262,6 +393,8 @@ class Scanner {
   State start_;
   std::vector<Diagnostic> columns_;
   std::optional<Outcome> reference_;
+  std::vector<double> ref_row_t_, ref_shape_t_;  // the reference's record times, and those that keep curves
+  std::vector<std::size_t> ref_shape_i_;         // the records that keep curves
   std::vector<Outcome> trials_;
 };
 

@@ -17,6 +17,7 @@ struct ScanOptions {
   double reference_factor = 8.0;            // reference dt = (first stable dt found) / factor
   std::optional<double> reference_dt;       // or given
   std::optional<double> t0;                 // continue from the state at t0 (reached at the config's dt)
+  bool end_only = false;                    // compare the accuracy columns at t_end only (the earlier definition)
   bool quiet = false;
 };
 

@@ -1,28 +1,34 @@
 #!/usr/bin/python3
 """Reproduce the paper's Section 7 experiments and write share/report/REPORT.md.
 
-    /usr/bin/python3 share/reproduce.py [--runner build-2d/bin/runner] [--quick] [--only sec71_72]
-                                        [--report DIR]   # (default share/report; the test suite's smoke run
-                                                         #  writes a scratch folder)
-Exits 1 when a selected section failed (its failure is still written into the report).
+    /usr/bin/python3 share/reproduce.py [--runner build/bin/runner] [--quick] [--only sec71_72 sec75]
+                                        [--assemble] [--report DIR] [--work DIR]
 
-Interface for section modules (so §7.3, §7.4, ... can be added by their authors):
+One run regenerates every section with one runner build and stamps REPORT.md once with the
+commit it ran at (and whether the working tree outside share/report/ had changes). Exits 1 when
+a selected section failed (its failure is still written into the report).
+  --only S...   runs the named sections and keeps the others as last generated;
+  --assemble    runs nothing and rebuilds REPORT.md from the kept sections.
+Each kept section carries the commit it was generated at (a first-line comment); REPORT.md is
+stamped with that commit when every section agrees and says which differ otherwise, so redo a
+part with --only at the same commit as the rest (share/repro/test_report.py checks the
+committed report for that).
+
+Interface for section modules:
   * each section is a module share/repro/sec*.py, found and run in sorted file-name order;
   * it defines either
       - TITLE (a string) and markdown(ctx) -> str, the section's Markdown body, with figures
-        written to ctx.report_dir and linked by bare file name; or
+        written to ctx.report_dir and linked by bare file name (kept in share/report/<module>.md); or
       - section(runner, out_dir, quick) -> str, a self-contained section (its own "## " title)
-        that writes its figures and section.md into out_dir = share/report/<module>/;
-  * a section's Markdown is kept in share/report/<module>.md (markdown style) or
-    share/report/<module>/section.md (section style), so `--only` re-runs some sections and
-    REPORT.md still contains the others, as last generated;
+        that writes its figures into out_dir = share/report/<DIR>/ (DIR a module attribute,
+        default the module's name) and is kept there as <CACHE> (default section.md);
   * ctx is a Context (below): ctx.runner (path of the runner), ctx.repo, ctx.report_dir
     (share/report: write figures there, refer to them by file name), ctx.work_dir (scratch run
     folders, not committed), ctx.quick (bool: smaller/fewer runs), ctx.run(...), ctx.scan(...),
-    ctx.plot(...) helpers (see their docstrings), and ctx.log(msg).
-  * a section must compute every number it prints from runs it makes (no hand-typed results)
-    and print the paper's value beside each of ours.
-The driver concatenates the sections under a common header and records the wall time.
+    ctx.plot(...) helpers (see their docstrings), and ctx.log(msg);
+  * a section computes every number it prints from runs it makes (no hand-typed results), puts
+    the paper's value (or "not printed") beside each of ours and a verdict in every table, and
+    states no commit of its own (the driver stamps the report).
 """
 import argparse
 import importlib.util
@@ -32,6 +38,9 @@ import re
 import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "repro"))
+from common import stamp  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -89,23 +98,22 @@ class Context:
         return [prefix + "_curves.png", prefix + "_kappa.png", prefix + "_history.png"]
 
 
-def sections(only):
+def sections():
     d = os.path.join(REPO, "share", "repro")
-    names = sorted(f[:-3] for f in os.listdir(d) if f.startswith("sec") and f.endswith(".py"))
-    for n in names:
-        if only and n not in only:
-            continue
+    for n in sorted(f[:-3] for f in os.listdir(d) if f.startswith("sec") and f.endswith(".py")):
         spec = importlib.util.spec_from_file_location(n, os.path.join(d, n + ".py"))
         mod = importlib.util.module_from_spec(spec)
         spec.loader.exec_module(mod)
-        if hasattr(mod, "section") or hasattr(mod, "markdown"):  # sec75.py is a script of its own
-            yield n, mod
+        yield n, mod
+
+
+STAMP = re.compile(r"\A<!-- section (\S+): commit (\S+) \((clean|dirty)\), (full|quick), (\d+) s -->\n")
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--runner", default=os.environ.get("STRAND_RUNNER", os.path.join(REPO, "build-2d", "bin", "runner")))
-    ap.add_argument("--quick", action="store_true", help="fewer and smaller runs (skips the N = 512 Cartesian scans)")
+    ap.add_argument("--runner", default=os.environ.get("STRAND_RUNNER", os.path.join(REPO, "build", "bin", "runner")))
+    ap.add_argument("--quick", action="store_true", help="fewer and smaller runs (for the test suite's smoke run)")
     ap.add_argument("--only", nargs="*", help="section modules to run (default: all)")
     ap.add_argument("--assemble", action="store_true", help="run nothing: rebuild REPORT.md from the kept sections")
     ap.add_argument("--work", default=os.path.join(REPO, "runs", "reproduce"), help="scratch folder for the runs")
@@ -113,48 +121,74 @@ def main():
                     help="where REPORT.md, the sections and their figures go")
     a = ap.parse_args()
     ctx = Context(os.path.abspath(a.runner), a.quick, a.work, os.path.abspath(a.report))
-    parts, failed = [], []
-    for name, mod in sections(None):
+    known = [name for name, _ in sections()]
+    unknown = sorted(set(a.only or []) - set(known))
+    if unknown:
+        sys.exit(f"error: --only {' '.join(unknown)}: no such section (sections: {', '.join(known)})")
+    commit, dirty = stamp()
+    started = time.time()
+    parts, failed, stamps = [], [], {}
+    for name, mod in sections():
         selected = not a.assemble and (not a.only or name in a.only)
         if hasattr(mod, "section"):
-            out_dir = os.path.join(ctx.report_dir, name)
-            cache = os.path.join(out_dir, "section.md")
+            sub = getattr(mod, "DIR", name)
+            out_dir = os.path.join(ctx.report_dir, sub)
+            cache = os.path.join(out_dir, getattr(mod, "CACHE", "section.md"))
         else:
+            sub = None
             cache = os.path.join(ctx.report_dir, name + ".md")
         if selected:
             ctx.log(f"== {name}")
             t = time.time()
             try:
-                if hasattr(mod, "section"):
+                if sub:
                     os.makedirs(out_dir, exist_ok=True)
                     body = mod.section(ctx.runner, out_dir, ctx.quick)
                 else:
-                    markdown = mod.markdown(ctx)
-                    body = (f"## {getattr(mod, 'TITLE', name)}\n\n*(module `share/repro/{name}.py`, "
-                            f"{time.time() - t:.0f} s{', --quick' if ctx.quick else ''})*\n\n{markdown}\n")
+                    body = f"## {getattr(mod, 'TITLE', name)}\n\n{mod.markdown(ctx)}\n"
+                head, _, rest = body.partition("\n")
+                body = (f"{head}\n\n*(module `share/repro/{name}.py`, {time.time() - t:.0f} s"
+                        f"{', --quick' if ctx.quick else ''})*\n{rest}")
+                line = (f"<!-- section {name}: commit {commit} ({'dirty' if dirty else 'clean'}), "
+                        f"{'quick' if ctx.quick else 'full'}, {time.time() - t:.0f} s -->\n")
                 with open(cache, "w") as f:
-                    f.write(body)
+                    f.write(line + body)
             except Exception as e:  # one broken section must not lose the others
                 body = f"## {name}\n\n**This section failed:** `{type(e).__name__}: {e}`\n"
                 ctx.log(f"   section {name} failed: {e!r}")
                 failed.append(name)
+                line = ""
+            m = STAMP.match(line)
         elif os.path.exists(cache):
             with open(cache) as f:
                 body = f.read()
+            m = STAMP.match(body)
+            body = body[m.end():] if m else body
         else:
             body = f"## {name}\n\n*(not generated yet: run `share/reproduce.py --only {name}`)*\n"
-        if hasattr(mod, "section"):  # its figures live in share/report/<name>/
-            body = re.sub(r"\]\((?!https?:|/|\.\./)([^)]+\.(?:png|svg|md))\)", rf"]({name}/\1)", body)
+            m = None
+        stamps[name] = (m.group(2), m.group(3), m.group(4)) if m else ("none", "", "")
+        if sub:  # its figures live in share/report/<DIR>/
+            body = re.sub(r"\]\((?!https?:|/|\.\./|#)([^)]+\.(?:png|svg|md))\)", rf"]({sub}/\1)", body)
         parts.append(body.rstrip() + "\n")
-    head = ("# strand: the paper's experiments reproduced\n\n"
-            "Generated by `/usr/bin/python3 share/reproduce.py` (do not edit by hand): each section "
-            "below was produced by its module in `share/repro/` and says how and when. The paper is "
-            "Hou, Klapper & Si, J. Comput. Phys. 1998; \"stable\" is defined in "
-            "[share/docs/stability.md](../docs/stability.md).\n\n")
+    kinds = set(stamps.values())
+    if len(kinds) == 1 and next(iter(kinds))[0] != "none":
+        c, state, mode = next(iter(kinds))
+        stamp_line = (f"Generated at commit **{c}** (working tree outside share/report/ {state}; {mode} runs) by "
+                      f"`/usr/bin/python3 share/reproduce.py`, every section with the runner of one build.")
+    else:
+        listed = ", ".join(f"{n}: {c} {s} {m}".strip() for n, (c, s, m) in stamps.items())
+        stamp_line = (f"**The sections come from different runs** ({listed}): rerun `share/reproduce.py` (or "
+                      f"`--only` the odd ones out at the others' commit).")
+    head = ("# strand: the paper's experiments reproduced\n\n" + stamp_line + " Do not edit by hand: each "
+            "section below is written by its module in `share/repro/`. The paper is Hou, Klapper & Si, J. Comput. "
+            "Phys. 143 (1998); every table gives the paper's value (or says it prints none) and a verdict; "
+            "\"stable\" is defined in [share/docs/stability.md](../docs/stability.md).\n\n"
+            "Sections: " + ", ".join(f"[{n}](#{n})" for n in stamps) + ".\n\n")
     path = os.path.join(ctx.report_dir, "REPORT.md")
     with open(path, "w") as f:
-        f.write(head + "\n".join(parts))
-    ctx.log("wrote " + path)
+        f.write(head + "\n".join(f'<a id="{n}"></a>\n\n{p}' for n, p in zip(stamps, parts)))
+    ctx.log(f"wrote {path} ({time.time() - started:.0f} s)")
     if failed:
         sys.exit(f"error: section(s) failed: {', '.join(failed)}")
 

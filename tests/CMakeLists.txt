@@ -13,7 +13,8 @@ function(strand_add_test name)
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
-strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp)
+strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp
+  test_scan_dt.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")
@@ -74,9 +75,13 @@ if(STRAND_WITH_HDF5)
     add_test(NAME "strandrun.py and run.h5: ${check}"
              COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/python/test_strandrun.py" "$<TARGET_FILE:runner>"
                      "${CMAKE_CURRENT_BINARY_DIR}/strandrun" ${check})
-    set_tests_properties("strandrun.py and run.h5: ${check}" PROPERTIES LABELS python)
-  endforeach()
-endif()
+    add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_report.py")
+add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/demo")
 set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
-  "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure" PROPERTIES LABELS python)
+  "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
+  "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+  "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6" PROPERTIES LABELS python)

@@ -2,10 +2,12 @@
 
 Runs fig01, fig04, fig06, fig07, fig08, the three ellipse max-stable-dt tables for the kappa-L
 method (sbdf4) with both reconstructions of X (frenet; the paper's evolve + eq. (88)) and the
-Cartesian explicit reference (cartesian-rk4), the evolve reconstruction unfiltered, and the max
-stable dt against time of Figs. 2 and 5; see share/reproduce.py for the module interface.
+Cartesian explicit reference (cartesian-rk4), the evolve reconstruction unfiltered, the max
+stable dt against time of Figs. 2 and 5, and the SBDF schemes' observed order on the shrinking
+circle; see share/reproduce.py for the module interface.
 """
 import csv
+import json
 import math
 import os
 import sys
@@ -14,6 +16,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures as plots  # noqa: E402
+from common import ratio_verdict  # noqa: E402
 
 TITLE = "§7.1–7.2: motion by curvature and by κ − ⟨κ⟩ in 2-D"
 
@@ -59,6 +62,11 @@ def analytic_kappa_max(x, y):
 
 def figures(ctx):
     out = ["### Figures (paper Figs. 1, 3, 4, 6, 7, 8)\n"]
+    # What the paper shows in each figure, and the verdict's test of ours against it.
+    paper = {"fig01": "relaxes to a straight line by t = 0.08", "fig01_n512": "(Fig. 1 at N = 128)",
+             "fig04": "relaxes to a straight line by t = 0.08", "fig04_n128": "N = 128 runs to t = 0.08",
+             "fig06": "relaxes to a circle", "fig07": "relaxes to a circle (area kept)",
+             "fig08": "shrinks to a point"}
     runs = [
         ("fig01", "curvature2d", [], "Fig. 1: N = 128, dt = 0.00025, exponential filter (as configured)"),
         ("fig01_n512", "curvature2d", ["grid.N=512", "time.dt=5e-5", "filter.kind=none", "run.closure_limit=1e-2"],
@@ -69,7 +77,8 @@ def figures(ctx):
         ("fig07", "area_preserving2d", [], "Fig. 7: ellipse under κ − ⟨κ⟩, N = 256, dt = 0.005"),
         ("fig08", "curvature2d", [], "Fig. 8: ellipse under κ, N = 256, dt = 0.0025"),
     ]
-    out.append("| run | status | t reached | L(0) → L(end) | max κ(0) → max κ(end) | notes |\n|---|---|---|---|---|---|")
+    out.append("| run | paper | status | t reached | L(0) → L(end) | max κ(0) → max κ(end) | notes | verdict |\n"
+               "|---|---|---|---|---|---|---|---|")
     res = {}
     for name, model, sets, title in runs:
         cfg = ctx.config(name.split("_")[0] + ".toml")
@@ -77,7 +86,8 @@ def figures(ctx):
         d = diagnostics(folder)
         res[name] = d
         if len(d["t"]) < 2:
-            out.append(f"| {name} | exit {code} | {d['t'][-1]:.4g} | — | — | blew up in the first output interval |")
+            out.append(f"| {name} | {paper[name]} | exit {code} | {d['t'][-1]:.4g} | — | — | blew up in the first output "
+                       "interval | **differs** |")
             res[name + "_png"] = None
             continue
         pngs = ctx.plot(folder, name, title)
@@ -86,13 +96,26 @@ def figures(ctx):
             if model == "area_preserving2d":
                 drift = np.max(np.abs(d["area"] - d["area"][0])) / d["area"][0]
                 note = f"max relative area drift {drift:.2e}; 4πA/L² {d['isoperimetric'][0]:.4f} → {d['isoperimetric'][-1]:.6f}"
+                ok = drift < 1e-4 and d["isoperimetric"][-1] > 0.99
             else:
                 exact = d["area"][0] - 2 * math.pi * d["t"]
-                note = f"max deviation of the area from A0 − 2πt: {np.max(np.abs(d['area'] - exact)):.2e}"
+                dev = np.max(np.abs(d["area"] - exact))
+                note = f"max deviation of the area from A0 − 2πt: {dev:.2e}"
+                ok = dev < 1e-3 * d["area"][0] if name == "fig08" else d["isoperimetric"][-1] > 0.99
+                if name == "fig06":
+                    note += f"; 4πA/L² at the end {d['isoperimetric'][-1]:.4f}"
         else:
-            note = f"y range at the end [{d['y_min'][-1]:.4g}, {d['y_max'][-1]:.4g}]; closure residual max {d['closure'].max():.3g}"
-        out.append(f"| {name} | {'ok' if code == 0 else f'exit {code}'} | {d['t'][-1]:.4g} | {d['L'][0]:.5g} → {d['L'][-1]:.5g} "
-                   f"| {d['kappa_max'][0]:.4g} → {d['kappa_max'][-1]:.4g} | {note} |")
+            span = d["y_max"] - d["y_min"]
+            closure = d["closure"].max()
+            note = (f"y range at the end [{d['y_min'][-1]:.4g}, {d['y_max'][-1]:.4g}]; closure residual max "
+                    f"{closure:.3g}")
+            ok = span[-1] < 0.2 * span[0] and closure < 1e-2
+        verdict = "agrees" if ok and code == 0 else "**differs**"
+        if not ok and "closure" in d and d["closure"].max() >= 1e-2:
+            verdict = "**under-resolved** (closure residual above 10⁻²)"
+        out.append(f"| {name} | {paper[name]} | {'ok' if code == 0 else f'exit {code}'} | {d['t'][-1]:.4g} | "
+                   f"{d['L'][0]:.5g} → {d['L'][-1]:.5g} | {d['kappa_max'][0]:.4g} → {d['kappa_max'][-1]:.4g} | {note} | "
+                   f"{verdict} |")
         res[name + "_png"] = pngs
     out.append("")
     for name, _, _, title in runs:
@@ -103,10 +126,13 @@ def figures(ctx):
     a, b = res["fig01"], res["fig01_n512"]
     common = [t for t in (0.02, 0.04, 0.08) if t <= a["t"][-1] + 1e-9 and t <= b["t"][-1] + 1e-9]
     out.append("**fig01 at the paper's N = 128 (filtered) against the resolved N = 512 run**\n")
-    out.append("| t | y_max N=128 | y_max N=512 | L N=128 | L N=512 |\n|---|---|---|---|---|")
+    out.append("| t | paper | y_max N=128 | y_max N=512 | L N=128 | L N=512 | verdict (N = 128 within 1 % of N = 512) |\n"
+               "|---|---|---|---|---|---|---|")
     for t in common:
         i, j = np.argmin(abs(a["t"] - t)), np.argmin(abs(b["t"] - t))
-        out.append(f"| {t:g} | {a['y_max'][i]:.5f} | {b['y_max'][j]:.5f} | {a['L'][i]:.5f} | {b['L'][j]:.5f} |")
+        same = abs(a["L"][i] - b["L"][j]) <= 0.01 * b["L"][j] and abs(a["y_max"][i] - b["y_max"][j]) <= 0.01 * b["y_max"][j]
+        out.append(f"| {t:g} | not printed (Fig. 1 is N = 128) | {a['y_max'][i]:.5f} | {b['y_max'][j]:.5f} | "
+                   f"{a['L'][i]:.5f} | {b['L'][j]:.5f} | {'agrees' if same else '**N = 128 under-resolved**'} |")
     out.append(f"\nThe N = 128 run needs the exponential filter and a closure limit of 0.2: its closure "
                f"residual reaches {a['closure'].max():.3f} (N = 512 unfiltered: {b['closure'].max():.2e}). Without the "
                "filter the N = 128 κ–L run blows up near t ≈ 4e-4 for every dt (the semi-discrete system, not dt, is the "
@@ -116,16 +142,17 @@ def figures(ctx):
 
 def initial_kappa(ctx, res):
     out = ["### Initial maximum curvature (paper: fig01 ≈ 130, fig04 ≈ 143)\n",
-           "| curve | paper | analytic max κ (2·10⁶-point sampling of the formula, numpy) | max κ on the N = 128 nodes | on the N = 512 nodes |",
-           "|---|---|---|---|---|"]
+           "| curve | paper | analytic max κ (2·10⁶-point sampling of the formula, numpy) | max κ on the N = 128 nodes | "
+           "on the N = 512 nodes | verdict (analytic within 5 %) |",
+           "|---|---|---|---|---|---|"]
     f1 = analytic_kappa_max(lambda a: a + 0.2 * np.cos(4 * np.pi * a), lambda a: 0.5 * np.sin(2 * np.pi * a))
     f4 = analytic_kappa_max(lambda a: a + 0.1 * np.sin(2 * np.pi * a), lambda a: 0.5 * np.cos(2 * np.pi * a))
     k4_512 = max(abs(res["fig04"]["kappa_max"][0]), abs(res["fig04"]["kappa_min"][0]))
     k1 = max(abs(res["fig01"]["kappa_max"][0]), abs(res["fig01"]["kappa_min"][0]))
     k1_512 = max(abs(res["fig01_n512"]["kappa_max"][0]), abs(res["fig01_n512"]["kappa_min"][0]))
     k4 = max(abs(res["fig04_n128"]["kappa_max"][0]), abs(res["fig04_n128"]["kappa_min"][0]))
-    out.append(f"| fig01 | ≈ 130 | {f1:.1f} | {k1:.1f} | {k1_512:.1f} |")
-    out.append(f"| fig04 | ≈ 143 | {f4:.1f} | {k4:.1f} | {k4_512:.1f} |")
+    out.append(f"| fig01 | ≈ 130 | {f1:.1f} | {k1:.1f} | {k1_512:.1f} | {ratio_verdict(f1, 130, 1.05)} |")
+    out.append(f"| fig04 | ≈ 143 | {f4:.1f} | {k4:.1f} | {k4_512:.1f} | {ratio_verdict(f4, 143, 1.05)} |")
     out.append("\nThe nodes are at equal arclength, so at N = 128 they straddle the sharp peak; the analytic peak matches the paper.\n")
     return "\n".join(out)
 
@@ -135,8 +162,10 @@ def tables(ctx):
            "End time 0.9 × the extinction time under U = κ (X1: 3.6, X2: 0.9, X3: 0.225), for both laws "
            "(see share/configs/table_x*.toml). κ–L: sbdf4, reference the same at dt/8. Cartesian: cartesian-rk4 with "
            "the equal-arclength tangential velocity and the exponential filter (without it the Cartesian points develop "
-           "a grid-scale instability near t ≈ 0.5 at N = 128 for every dt), reference the κ–L run at a small dt.\n"]
-    kl, ca, ev, kl_loose, ev_loose = {}, {}, {}, {}, {}
+           "a grid-scale instability near t ≈ 0.5 at N = 128 for every dt), reference the κ–L run at a small dt. "
+           "Every scan compares L, κ_max and the points at every output time (t_end/10, 2 t_end/10, ...; "
+           "share/docs/stability.md).\n"]
+    kl, ca, ev, kl_loose, ev_loose, kl_end = {}, {}, {}, {}, {}, {}
     for tab in ("x1", "x2", "x3"):
         cfg = ctx.config(f"table_{tab}.toml")
         for model in ("curvature2d", "area_preserving2d"):
@@ -145,6 +174,8 @@ def tables(ctx):
                 base = [f"grid.N={n}", f"time.dt={paper[i] / 4}"]
                 j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl", base)
                 kl[(tab, model, n)] = j and j["dt_max"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl_end", base, ["--end-only"])
+                kl_end[(tab, model, n)] = j and j["dt_max"]
                 j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_ev", base + EVOLVE)
                 ev[(tab, model, n)] = j and j["dt_max"]
                 j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl_loose", base, LOOSE)
@@ -165,13 +196,15 @@ def tables(ctx):
     out.append("Columns: **frenet** = strand's κ–L method with X rebuilt from (κ, L, θ0, anchor) by the Frenet "
                "equations (no filter, as configured); **evolve** = the paper's reconstruction, X evolved explicitly by "
                "X_t = κn + Ts and redistributed by eq. (88) (`model.reconstruction=evolve`, exponential filter); "
-               "both sbdf4 with the same κ, L equations, tolerance 10⁻³. \"×paper\" is the ratio to the paper's value.\n")
+               "both sbdf4 with the same κ, L equations, tolerance 10⁻³; **frenet, t_end only** = frenet under the "
+               "earlier definition (`--end-only`: L and κ_max at t_end alone). Verdicts: within a factor 2 of the "
+               "paper's value. The paper prints no Cartesian step for 2-D.\n")
     ratios = {"frenet": [], "evolve": [], "evolve_loose": [], "frenet_loose": []}
     within2 = {"frenet": [0, 0], "evolve": [0, 0]}
     for tab in ("x1", "x2", "x3"):
         out.append(f"**{tab.upper()}**\n")
-        out.append("| law | N | paper | frenet | ×paper | evolve | ×paper | Cartesian rk4 |")
-        out.append("|---|---|---|---|---|---|---|---|")
+        out.append("| law | N | paper | frenet | verdict | evolve | verdict | frenet, t_end only | Cartesian rk4 |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
         for model in ("curvature2d", "area_preserving2d"):
             for i, n in enumerate(NS):
                 p, v, e, c = PAPER[(tab, model)][i], kl[(tab, model, n)], ev[(tab, model, n)], ca[(tab, model, n)]
@@ -179,24 +212,29 @@ def tables(ctx):
                     if val:
                         within2[key][1] += 1
                         within2[key][0] += 0.5 <= val / p <= 2.0
-                out.append(f"| {LAW[model]} | {n} | {p:g} | {fmt(v)} | {fmt(v / p) if v else '—'} | {fmt(e)} "
-                           f"| {fmt(e / p) if e else '—'} | {fmt(c)} |")
+                out.append(f"| {LAW[model]} | {n} | {p:g} | {fmt(v)} | {ratio_verdict(v, p)} | {fmt(e)} "
+                           f"| {ratio_verdict(e, p)} | {fmt(kl_end[(tab, model, n)])} | {fmt(c)} |")
         out.append("\nRatios Δt(N)/Δt(2N) (Δt ∝ h gives 2; the band 1.6–2.5 counts as h-scaling). "
-                   "\"loose\": the same scan with tolerance 0.1 instead of 10⁻³, i.e. (nearly) the boundedness limit alone:\n")
-        out.append("| law | N | paper | frenet | evolve | frenet loose | evolve loose | Cartesian |\n|---|---|---|---|---|---|---|---|")
+                   "\"loose\": the same scan with tolerance 0.1 instead of 10⁻³, i.e. (nearly) the boundedness limit "
+                   "alone. Verdict: which of ours scale like the paper's (in the band when the paper's is):\n")
+        out.append("| law | N | paper | frenet | evolve | frenet loose | evolve loose | Cartesian | verdict |\n"
+                   "|---|---|---|---|---|---|---|---|---|")
         for model in ("curvature2d", "area_preserving2d"):
             for i in range(2):
                 n, m = NS[i], NS[i + 1]
                 p = PAPER[(tab, model)][i] / PAPER[(tab, model)][i + 1]
-                cells = []
+                cells, agree = [], []
                 for key, d in (("frenet", kl), ("evolve", ev), ("frenet_loose", kl_loose), ("evolve_loose", ev_loose),
                                (None, ca)):
                     a, b = d[(tab, model, n)], d[(tab, model, m)]
                     r = a / b if a and b else None
                     if key:
                         ratios[key].append(r)
+                        if r is not None and in_band(r) == in_band(p):
+                            agree.append(key.replace("_", " "))
                     cells.append(fmt(r))
-                out.append(f"| {LAW[model]} | {n}/{m} | {p:.3g} | " + " | ".join(cells) + " |")
+                verdict = "agrees: " + ", ".join(agree) if agree else "**differs**: none of ours"
+                out.append(f"| {LAW[model]} | {n}/{m} | {p:.3g} | " + " | ".join(cells) + f" | {verdict} |")
         out.append("")
     out.append("**Summary (computed from the tables above)**\n")
     for key, label in (("frenet", "frenet"), ("evolve", "evolve"), ("frenet_loose", "frenet, tolerance 0.1"),
@@ -208,13 +246,62 @@ def tables(ctx):
         a, b = within2[key]
         out.append(f"- {key}: {a} of {b} cells within a factor 2 of the paper's")
     out.append("")
+    # kappa - <kappa>: the end state is the circle of the initial area, whatever the transient.
+    ap = [(tab, n) for tab in ("x1", "x2", "x3") for n in NS
+          if kl[(tab, "area_preserving2d", n)] and kl_end[(tab, "area_preserving2d", n)]]
+    if ap:
+        steps_end = [round(0.9 * SCALE[tab] ** 2 / kl_end[(tab, "area_preserving2d", n)]) for tab, n in ap]
+        shrink = [kl_end[(tab, "area_preserving2d", n)] / kl[(tab, "area_preserving2d", n)] for tab, n in ap]
+        out.append("**U = κ − ⟨κ⟩ over the whole run.** Under κ − ⟨κ⟩ every ellipse ends at the circle of its "
+                   "area, so a test at t_end alone passes any bounded run: with the earlier end-only definition the "
+                   f"frenet cells pass with {min(steps_end)}–{max(steps_end)} steps over the whole interval. Compared at "
+                   f"every output time, the largest stable Δt is {min(shrink):.3g}–{max(shrink):.3g} times smaller "
+                   "(column frenet against frenet, t_end only).\n")
+    # X1, X2, X3 are dilations of one another.
+    sc = [kl[("x1", m, n)] / kl[("x2", m, n)] for m in LAW for n in NS if kl[("x1", m, n)] and kl[("x2", m, n)]]
+    sc += [kl[("x2", m, n)] / kl[("x3", m, n)] for m in LAW for n in NS if kl[("x2", m, n)] and kl[("x3", m, n)]]
+    pp = [PAPER[(a, m)][i] / PAPER[(b, m)][i] for a, b in (("x1", "x2"), ("x2", "x3")) for m in LAW for i in range(3)]
+    out.append("**Δt ∝ 1/κ² from scaling alone.** X1 = 2 X2 = 4 X3: if X(α, t) solves X_t = U n, so does "
+               "c X(α, t/c²) (κ scales by 1/c, time by c²), and the end times 3.6, 0.9, 0.225 scale with it. The κ–L "
+               "method, the Cartesian one and the relative tolerances are invariant under that dilation at the same N, "
+               "so every trial of X1 at Δt is the dilated copy of the X2 trial at Δt/4: the ratio 4 between the tables "
+               "follows from the scaling, not from a stability constraint ∝ 1/κ² (measured, frenet: "
+               f"{min(sc):.4g}–{max(sc):.4g} over {len(sc)} pairs). The paper's own ratios X1/X2 and X2/X3 are "
+               f"{', '.join(f'{r:.3g}' for r in pp)}: not all 4, so its tables do not come from an exactly scaled test.\n")
     out.append("**κ–L / Cartesian step ratio at N = 512**\n")
-    out.append("| curve | law | κ–L dt_max | Cartesian dt_max | ratio |\n|---|---|---|---|---|")
+    out.append("| curve | law | paper | κ–L dt_max | Cartesian dt_max | ratio | verdict |\n|---|---|---|---|---|---|---|")
     for tab in ("x1", "x2", "x3"):
         for model in ("curvature2d", "area_preserving2d"):
             a, c = kl[(tab, model, 512)], ca[(tab, model, 512)]
             if a and c:
-                out.append(f"| {tab.upper()} | {LAW[model]} | {fmt(a)} | {fmt(c)} | {a / c:.0f} |")
+                out.append(f"| {tab.upper()} | {LAW[model]} | not printed (2-D) | {fmt(a)} | {fmt(c)} | {a / c:.0f} | "
+                           f"{'stiffness removed (κ–L step > 100× explicit)' if a / c > 100 else '**not**'} |")
+    out.append("")
+    return "\n".join(out)
+
+
+def convergence(ctx):
+    """SBDF2-4 on the shrinking circle: |L(0.25) - 2 pi sqrt(0.5)| against dt and the observed order."""
+    exact = 2 * math.pi * math.sqrt(0.5)
+    dts = [0.02, 0.01, 0.005, 0.0025]
+    out = ["### Order of the schemes: the shrinking circle\n",
+           "`share/configs/circle.toml`: the unit circle under U = κ, N = 64, to t = 0.25, where L = 2π√0.5 "
+           "exactly (r(t) = √(1 − 2t)). Error |L(0.25) − 2π√0.5| at each Δt, and the observed order "
+           "log₂(e(2Δt)/e(Δt)). The paper's scheme (83) is SBDF4; it prints no convergence study.\n",
+           "| scheme | paper | " + " | ".join(f"error, Δt = {dt:g}" for dt in dts) + " | observed orders | verdict |",
+           "|---|---|" + "---|" * len(dts) + "---|---|"]
+    for scheme, order in (("sbdf2", 2), ("sbdf3", 3), ("sbdf4", 4)):
+        errs = []
+        for dt in dts:
+            code, folder = ctx.run("curvature2d", ctx.config("circle.toml"), f"circle_{scheme}_{dt}",
+                                   [f"time.scheme={scheme}", f"time.dt={dt}"])
+            d = diagnostics(folder)
+            errs.append(abs(d["L"][-1] - exact) if code == 0 and abs(d["t"][-1] - 0.25) < 1e-12 else float("nan"))
+        orders = [math.log2(a / b) for a, b in zip(errs, errs[1:])]
+        ok = all(abs(o - order) <= 0.5 for o in orders)
+        out.append(f"| {scheme} | {'fourth order (scheme (83))' if scheme == 'sbdf4' else 'not printed'} | "
+                   + " | ".join(f"{e:.3e}" for e in errs) + f" | {', '.join(f'{o:.2f}' for o in orders)} | "
+                   f"{'order ' + str(order) + ' observed' if ok else '**order ' + str(order) + ' not observed**'} |")
     out.append("")
     return "\n".join(out)
 
@@ -223,7 +310,7 @@ def evolve_unfiltered(ctx):
     out = ["### The evolve reconstruction without a filter\n",
            "X2 under U = κ, `model.reconstruction=evolve`, `filter.kind=none`, to t = 0.9 at two step sizes; "
            "the time at which the driver stops the run (closure residual or spectral tail limit):\n",
-           "| N | dt | t reached | exit | driver's message |", "|---|---|---|---|---|"]
+           "| N | dt | paper | t reached | exit | driver's message | verdict |", "|---|---|---|---|---|---|---|"]
     reached = {}
     for n in NS:
         for dt in (0.00125, 0.0003125):
@@ -235,10 +322,10 @@ def evolve_unfiltered(ctx):
             msg = ""
             rj = os.path.join(folder, "run.json")
             if os.path.exists(rj):
-                import json
                 with open(rj) as f:
                     msg = str(json.load(f).get("message", ""))[:110]
-            out.append(f"| {n} | {dt:g} | {d['t'][-1]:.4g} | {code} | {msg} |")
+            out.append(f"| {n} | {dt:g} | not printed (the paper mentions no filter) | {d['t'][-1]:.4g} | {code} | {msg} | "
+                       f"{'blows up' if code == 3 else 'completes' if code == 0 else f'exit {code}'} |")
     same = all(abs(reached[(n, 0.00125)] - reached[(n, 0.0003125)]) <= 0.02 for n in NS)
     out.append(f"\nThe blow-up time {'does not depend' if same else 'depends'} on dt (to 0.02) and "
                f"{'falls' if reached[(512, 0.0003125)] < reached[(128, 0.0003125)] else 'does not fall'} with N: a "
@@ -263,7 +350,8 @@ def dt_vs_time(ctx):
     fig, ax = plt.subplots(figsize=(6, 4))
     for name in ("fig01", "fig04"):
         pts = []
-        out.append(f"**{name}**\n\n| t0 | window w | max stable Δt | steps in the window |\n|---|---|---|---|")
+        out.append(f"**{name}**\n\n| t0 | paper | window w | max stable Δt | steps in the window | verdict |\n"
+                   "|---|---|---|---|---|---|")
         for t0 in t0s:
             extra = ["--t0", str(t0)] if t0 > 0 else []
             w, j = 0.02, None
@@ -275,7 +363,11 @@ def dt_vs_time(ctx):
                 w *= 2
             v = j and j["dt_max"]
             note = "≥ (single step)" if j and j["dt_unstable"] is None else ""
-            out.append(f"| {t0:g} | {w:g} | {fmt(v)} {note} | {round(w / v) if v else '—'} |")
+            first = pts[0][1] if pts else None
+            verdict = ("—: the reference point" if not pts else "not measured" if not (v and first) else
+                       "agrees (larger than at t = 0)" if v > first else "**differs** (not larger than at t = 0)")
+            out.append(f"| {t0:g} | Fig. {'2' if name == 'fig01' else '5'}: values not printed in the text; Δt "
+                       f"grows with t | {w:g} | {fmt(v)} {note} | {round(w / v) if v else '—'} | {verdict} |")
             pts.append((t0, v))
         out.append("")
         ok = [(t, v) for t, v in pts if v]
@@ -318,5 +410,5 @@ def dt_max_figures(ctx):
 
 def markdown(ctx):
     figs, res = figures(ctx)
-    return "\n".join([figs, initial_kappa(ctx, res), resolution_figures(ctx), dt_vs_time(ctx), tables(ctx),
-                      dt_max_figures(ctx), evolve_unfiltered(ctx)])
+    return "\n".join([figs, initial_kappa(ctx, res), resolution_figures(ctx), convergence(ctx), dt_vs_time(ctx),
+                      tables(ctx), dt_max_figures(ctx), evolve_unfiltered(ctx)])

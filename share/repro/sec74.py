@@ -1,9 +1,9 @@
 """Section 7.4 of the reproduction report: motion by curvature in 3-D (HKS 1998 Figs. 12-14 and
 the step table).
 
-    /usr/bin/python3 share/repro/sec74.py build-3d/bin/runner share/report/sec74 [--quick]
+    /usr/bin/python3 share/reproduce.py --only sec74 [--quick]
 
-or, from the report driver, `section(runner, out_dir, quick) -> str` (Markdown). Every number
+runs `section(runner, out_dir, quick) -> str` (Markdown) into share/report/sec74/. Every number
 in the returned Markdown is measured here, by running the given runner executable:
 
   * fig12 (share/configs/fig12.toml: kappa-omega, N = 256, dt = 5e-4, SBDF4, exponential
@@ -38,7 +38,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import git_head, read_csv, runner_env  # noqa: E402
+from common import ratio_verdict, read_csv, runner_env  # noqa: E402
 import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -186,18 +186,41 @@ def _first_failure(scan):
     if not bad:
         return "none unstable"
     msg = min(bad, key=lambda t: t["dt"])["message"].split("; keeping")[0]
-    if msg.startswith("bounded, but differs"):
-        return "accuracy (" + msg.split("by ")[1].split(" ")[0] + " > tolerance)"
+    m = re.match(r"bounded, but differs from the reference by (\S+) in (.+) at t = (\S+) \(", msg)
+    if m:
+        return f"accuracy ({m.group(2)} off by {m.group(1)} at t = {m.group(3)})"
     if "blew up" in msg:
         return "blow-up at t = " + msg.split("at t = ")[1].split(" ")[0] + ": " + _cause(msg.split("): ", 1)[-1])
     return msg[:100]
+
+
+READINGS = (("ko", "strand's"), ("ko_end", "t_end only"), ("ko_bounded", "bounded"), ("ko_closure1", "closure <= 1"),
+            ("ko_finite", "finite only"))
+
+
+def _bracket(row, paper):
+    """Between which two readings of "stable" (READINGS, strict to loose) the paper's dt lies."""
+    below = [(k, lab) for k, lab in READINGS if row[k]["dt_max"] < paper / 1.25]
+    above = [(k, lab) for k, lab in READINGS if row[k]["dt_max"] >= paper / 1.25]
+    if not below:
+        return f"agrees with strand's ({ratio_verdict(row['ko']['dt_max'], paper, 1.25)})"
+    if not above:
+        return f"**looser than every reading** (finite only: {_g(row['ko_finite']['dt_max'])})"
+    k, lab = above[0]
+    return (f"**differs** from strand's; the first reading to reach it (within 25 %) is \"{lab}\" "
+            f"({_g(row[k]['dt_max'])}), the last short of it \"{below[-1][1]}\" ({_g(row[below[-1][0]]['dt_max'])})")
+
+
+def _frenet_verdict(r):
+    """The paper's Frenet run breaks down at t = 1.015: ours within 0.02 of it agrees."""
+    off = r["t_reached"] - PAPER_FRENET
+    return "agrees" if abs(off) <= 0.02 else f"**differs** ({off:+.3g})"
 
 
 def section(runner: str, out_dir: str, quick: bool) -> str:
     runner = os.path.abspath(runner)
     os.makedirs(out_dir, exist_ok=True)
     os.makedirs(RUNS, exist_ok=True)
-    started = time.perf_counter()
     md = []
 
     # ---- fig12 ---------------------------------------------------------------------------
@@ -224,27 +247,36 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     md.append("### Fig. 12: the curve X(a) = (sin 2a, cos a, sin a + 2 cos 2a)\n")
     md.append("`runner --model curvature3d --config share/configs/fig12.toml` (kappa1-kappa2-omega-L, N = 256, "
               "dt = 0.0005, SBDF4 with the exponential filter exp(-10 (2|k|/N)^25), to t = 1.4).\n")
-    md.append("| quantity | paper | ours |\n|---|---|---|")
+    done12 = fig12["status"] == "completed"
+    roundness = (end["kappa_max"] - end["kappa_min"]) / end["kappa_max"]
+    md.append("| quantity | paper | ours | verdict |\n|---|---|---|---|")
     md.append(f"| reaches t = 1.4 | yes (relaxes to a circle, shrinks towards a point) | "
-              f"{'yes' if fig12['status'] == 'completed' else 'NO: ' + fig12['message']} (t = {end['t']:.4g}, "
-              f"L = {end['L']:.4g}, kappa in [{end['kappa_min']:.4g}, {end['kappa_max']:.4g}]) |")
-    md.append(f"| max closure residual, t in [0, 1.4] | (target 1e-8) | {_e(closure_max)} "
-              f"(at t <= 1.3: {_e(max(r['closure'] for r in d12 if r['t'] <= 1.3 + 1e-9))}) |")
-    md.append(f"| writhe, t = 0 -> 1.4 | — | {d12[0]['writhe']:.6f} -> {end['writhe']:.2e} |")
+              f"{'yes' if done12 else 'NO: ' + fig12['message']} (t = {end['t']:.4g}, "
+              f"L = {end['L']:.4g}, kappa in [{end['kappa_min']:.4g}, {end['kappa_max']:.4g}]) | "
+              f"{'agrees' if done12 and roundness < 0.05 else '**differs**'} (kappa varies by {roundness:.1%}: "
+              f"{'a circle' if roundness < 0.05 else 'not yet a circle'}) |")
+    md.append(f"| max closure residual, t in [0, 1.4] | not printed (the issue's target 1e-8) | {_e(closure_max)} "
+              f"(at t <= 1.3: {_e(max(r['closure'] for r in d12 if r['t'] <= 1.3 + 1e-9))}) | "
+              f"{'target met' if closure_max <= 1e-8 else '**target missed**'} |")
+    md.append(f"| writhe, t = 0 -> 1.4 | not printed | {d12[0]['writhe']:.6f} -> {end['writhe']:.2e} | "
+              f"{'planar at the end (0 for a circle)' if abs(end['writhe']) < 1e-3 else 'not planar'} |")
     md.append(f"| wall time (run.json wall_seconds / whole process / process CPU), best of {len(timings)} | "
-              f"(target < 0.5 s) | {best_wall:.3f} s / {best_proc:.3f} s / {best_cpu:.3f} s |")
+              f"not printed (the issue's target < 0.5 s) | {best_wall:.3f} s / {best_proc:.3f} s / {best_cpu:.3f} s | "
+              f"{'target met' if best_proc < 0.5 else '**target missed**'} |")
     md.append("")
     md.append("L(t) against explicit RK4 on the points with the equal-arclength tangential velocity "
               "(`model.formulation=cartesian-rk4 model.tangential=arclength`), refined:\n")
-    md.append("| t | L kappa-omega | " + " | ".join(f"L cartesian {lab}" for lab, _ in refs) +
-              " | relative difference (vs finest) | cartesian refinement change |")
-    md.append("|---|---|" + "---|" * len(refs) + "---|---|")
+    md.append("| t | paper | L kappa-omega | " + " | ".join(f"L cartesian {lab}" for lab, _ in refs) +
+              " | relative difference (vs finest) | cartesian refinement change | verdict |")
+    md.append("|---|---|---|" + "---|" * len(refs) + "---|---|---|")
     for t in (0.5, 1.0):
         lk = _at(d12, t)["L"]
         lc = [_at(r["diag"], t)["L"] for _, r in refs]
         change = abs(lc[-1] - lc[0]) / lc[-1] if len(lc) > 1 else float("nan")
-        md.append(f"| {t} | {lk:.12f} | " + " | ".join(f"{x:.12f}" for x in lc) +
-                  f" | {_e(abs(lk - lc[-1]) / lc[-1])} (target 1e-6) | {_e(change)} (target < 1e-8) |")
+        diff = abs(lk - lc[-1]) / lc[-1]
+        md.append(f"| {t} | not printed | {lk:.12f} | " + " | ".join(f"{x:.12f}" for x in lc) +
+                  f" | {_e(diff)} (target 1e-6) | {_e(change)} (target < 1e-8) | "
+                  f"{'the two methods agree' if diff <= 1e-6 else '**they differ**'} |")
     md.append("\n![fig12 snapshots](fig12_curves.png)\n\n![kappa at t = 1.4](fig12_kappa_t1.4.png)\n")
 
     # ---- fig13 / fig14 ---------------------------------------------------------------------
@@ -261,14 +293,21 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     shutil.copy(os.path.join(f14["dir"], "kappa.png"), os.path.join(out_dir, "fig14_kappa12.png"))
     s14 = _snapshot(f14["dir"])
     md.append("### Figs. 13, 14: past the near-zero of the curvature\n")
-    md.append("| quantity | paper | ours |\n|---|---|---|")
+    dk = max(abs(a - b) for a, b in zip(ka, kb))
+    tails14 = (_tail(s14["kappa1"]), _tail(s14["kappa2"]))
+    md.append("| quantity | paper | ours | verdict |\n|---|---|---|---|")
     md.append(f"| min over s of kappa, smallest in time (kappa-omega, dt = {fine['dt']:g}) | 'nearly zero' near "
-              f"t = 1.015 | {kmin['kappa_min']:.4f} at t = {kmin['t']:.4f} |")
+              f"t = 1.015 | {kmin['kappa_min']:.4f} at t = {kmin['t']:.4f} | "
+              f"{'agrees' if kmin['kappa_min'] < 0.1 and abs(kmin['t'] - 1.015) < 0.01 else '**differs**'} "
+              "(below 0.1 within 0.01 of t = 1.015) |")
     md.append(f"| Fig. 13: kappa at t = 1.015, dt = 0.00125 vs 0.01 | the two agree | max difference "
-              f"{_e(max(abs(a - b) for a, b in zip(ka, kb)))} (max kappa {max(ka):.4f}); closure at dt = 0.01: "
-              f"{_e(f13b['diag'][-1]['closure'])} |")
+              f"{_e(dk)} (max kappa {max(ka):.4f}); closure at dt = 0.01: "
+              f"{_e(f13b['diag'][-1]['closure'])} | {'agrees' if dk < 0.05 * max(ka) else '**differs**'} "
+              "(within 5 % of max kappa: the same curve at plot scale) |")
     md.append(f"| Fig. 14: kappa1, kappa2 at t = 1.02 (dt = 0.01) | smooth | reached t = {f14['t_reached']:.4g}; "
-              f"spectral tails {_e(_tail(s14['kappa1']))}, {_e(_tail(s14['kappa2']))} (modes > 3N/8) |")
+              f"spectral tails {_e(tails14[0])}, {_e(tails14[1])} (modes > 3N/8) | "
+              f"{'agrees' if f14['t_reached'] >= 1.02 - 1e-9 and max(tails14) < 1e-6 else '**differs**'} "
+              "(tails below 1e-6) |")
     md.append("\n![Fig. 13: kappa at t = 1.015](fig13_kappa.png)\n\n![Fig. 14: kappa1, kappa2 at t = 1.02]"
               "(fig14_kappa12.png)\n")
 
@@ -281,9 +320,10 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     md.append("Stops by its own breakdown detection (exit code 3): when kappa reaches zero, or when the "
               "torsion's spectral tail (modes > 3N/8) passes `model.frenet_tail_limit` = 1 % (or the kernel's "
               "generic 5 % limit, or the closure limit 1e-3).\n")
-    md.append("| dt | paper: breaks down at | ours: last good t | exit | cause |\n|---|---|---|---|---|")
+    md.append("| dt | paper: breaks down at | ours: last good t | exit | cause | verdict |\n|---|---|---|---|---|---|")
     for dt, r in zip(dts, frenet):
-        md.append(f"| {dt:g} | {PAPER_FRENET} | {r['t_reached']:.5g} | {r['rc']} | {_cause(r['message'])} |")
+        md.append(f"| {dt:g} | {PAPER_FRENET} | {r['t_reached']:.5g} | {r['rc']} | {_cause(r['message'])} | "
+                  f"{_frenet_verdict(r)} |")
     if not quick:
         cross = _torsion_tail_crossing(fine["dir"], 0.995, 1.005)
         md.append(f"\nThe exact torsion of the kappa-omega solution at N = 256, tau = omega + (kappa2 kappa1_s - "
@@ -297,9 +337,10 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                    for n in (256, 512, 1024)]
         md.append("\nWith every resolution check relaxed (`model.frenet_tail_limit=1 run.tail_limit=1 "
                   "run.closure_limit=1`, dt = 0.0005), the Frenet run continues until its kappa crosses zero:\n")
-        md.append("| N | paper | ours: last good t | cause |\n|---|---|---|---|")
+        md.append("| N | paper | ours: last good t | cause | verdict |\n|---|---|---|---|---|")
         for n, r in relaxed:
-            md.append(f"| {n} | {PAPER_FRENET} (N = 256) | {r['t_reached']:.5g} | {_cause(r['message'])} |")
+            md.append(f"| {n} | {PAPER_FRENET} (N = 256) | {r['t_reached']:.5g} | {_cause(r['message'])} | "
+                      f"{_frenet_verdict(r)} |")
     md.append("")
 
     # ---- step table ----------------------------------------------------------------------
@@ -308,6 +349,10 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     ko_sets = ["run.closure_limit=0.05"]  # the closure residual is an accuracy measure; judged via L, kappa_max
     start_ko = {128: 0.008, 256: 0.008, 512: 0.008}
     start_ca = {128: 6e-4, 256: 1.5e-4, 512: 4e-5}
+    # The paper does not define "stable". Looser readings than strand's, from strict to loose:
+    # the earlier end-only test, the driver's blow-up detector alone, and a finite run alone.
+    looser = {"end": ["--end-only"], "bounded": ["--tolerance", "1e6"]}
+    free = ["run.closure_limit=1e9", "run.tail_limit=1"]  # no closure or spectral-tail check
     table = {}
     for n in ns:
         ko = _scan(runner, f"scan_ko_{n}", "table74.toml", ko_sets + [f"grid.N={n}", f"time.dt={start_ko[n]}"], res)
@@ -315,53 +360,83 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                    CARTESIAN + ["model.tangential=arclength", f"grid.N={n}", f"time.dt={start_ca[n]}"], res)
         row = {"ko": ko, "ca": ca}
         if not quick:
-            loose = res + ["--tolerance", "1e6"]
-            row["ko_b"] = _scan(runner, f"scan_ko_{n}_bounded", "table74.toml",
-                                ko_sets + [f"grid.N={n}", f"time.dt={2 * ko['dt_max']}"], loose)
-            row["ca_b"] = _scan(runner, f"scan_ca_{n}_bounded", "table74.toml",
-                                CARTESIAN + ["model.tangential=arclength", f"grid.N={n}",
-                                             f"time.dt={ca['dt_max']}"], loose)
+            for key, extra in looser.items():
+                row["ko_" + key] = _scan(runner, f"scan_ko_{n}_{key}", "table74.toml",
+                                         ko_sets + [f"grid.N={n}", f"time.dt={2 * ko['dt_max']}"], res + extra)
+            row["ko_closure1"] = _scan(runner, f"scan_ko_{n}_closure1", "table74.toml",
+                                       ["run.closure_limit=1", f"grid.N={n}", f"time.dt={2 * ko['dt_max']}"],
+                                       res + looser["bounded"])
+            row["ko_finite"] = _scan(runner, f"scan_ko_{n}_finite", "table74.toml",
+                                     free + [f"grid.N={n}", f"time.dt={2 * ko['dt_max']}"], res + looser["bounded"])
+            row["ca_bounded"] = _scan(runner, f"scan_ca_{n}_bounded", "table74.toml",
+                                      CARTESIAN + ["model.tangential=arclength", f"grid.N={n}",
+                                                   f"time.dt={ca['dt_max']}"], res + looser["bounded"])
         table[n] = row
     md.append("### Step table: largest stable fixed dt, fig12 curve, t = 0 -> 1.0\n")
     md.append("Definition (`runner scan-dt`, share/docs/stability.md), the same for both methods: the run at "
               "fixed dt reaches t = 1.0 with no blow-up detected (finite, no field's spectral tail above 5 % or "
-              "twice its start, closure growth <= 0.05) and its L and kappa_max at t = 1.0 agree with a reference "
-              "run of the same method at dt/8 to relative 1e-3; bisection to 2 %. kappa-omega: SBDF4 + "
+              "twice its start, closure growth <= 0.05) and at every diagnostics row (t = 0.1, 0.2, ..., 1.0) its L, "
+              "kappa_max and its points at equal alpha agree with a reference run of the same method at dt/8 to "
+              "relative 1e-3; bisection to 2 %. kappa-omega: SBDF4 + "
               "exponential filter (table74.toml). Explicit: classical RK4 on (x, y, z) with spectral derivatives, "
               "the same filter, and the equal-arclength tangential velocity (`model.tangential=arclength`; why, "
               "below).\n")
-    md.append("| N | paper explicit RK4 | ours explicit RK4 | paper kappa1-kappa2-omega-L | ours kappa-omega | "
-              "paper ratio | ours ratio | what limits ours (kappa-omega / explicit) |")
-    md.append("|---|---|---|---|---|---|---|---|")
+    md.append("| N | paper explicit RK4 | ours explicit RK4 | verdict | paper kappa1-kappa2-omega-L | ours kappa-omega | "
+              "verdict | paper ratio | ours ratio | what limits ours (kappa-omega / explicit) |")
+    md.append("|---|---|---|---|---|---|---|---|---|---|")
     for n in ns:
         ko, ca = table[n]["ko"], table[n]["ca"]
         pe, pk = PAPER_TABLE[n]
-        md.append(f"| {n} | {pe:g} | {_g(ca['dt_max'])} | {pk:g} | {_g(ko['dt_max'])} | {pk / pe:.0f} | "
+        md.append(f"| {n} | {pe:g} | {_g(ca['dt_max'])} | {ratio_verdict(ca['dt_max'], pe)} | {pk:g} | "
+                  f"{_g(ko['dt_max'])} | {ratio_verdict(ko['dt_max'], pk)} | {pk / pe:.0f} | "
                   f"{ko['dt_max'] / ca['dt_max']:.0f} | {_first_failure(ko)} / {_first_failure(ca)} |")
     md.append("")
-    md.append("| ratio | paper explicit | ours explicit | paper kappa-omega | ours kappa-omega |\n|---|---|---|---|---|")
+    md.append("| ratio | paper explicit | ours explicit | paper kappa-omega | ours kappa-omega | verdict (kappa-omega "
+              "halves with h: ratio in 1.6-2.5) |\n|---|---|---|---|---|---|")
     for a, b in zip(ns, ns[1:]):
+        r_ko = table[a]['ko']['dt_max'] / table[b]['ko']['dt_max']
         md.append(f"| dt(N={a}) / dt(N={b}) | {PAPER_TABLE[a][0] / PAPER_TABLE[b][0]:.3g} | "
                   f"{table[a]['ca']['dt_max'] / table[b]['ca']['dt_max']:.3g} | "
-                  f"{PAPER_TABLE[a][1] / PAPER_TABLE[b][1]:.3g} | "
-                  f"{table[a]['ko']['dt_max'] / table[b]['ko']['dt_max']:.3g} |")
+                  f"{PAPER_TABLE[a][1] / PAPER_TABLE[b][1]:.3g} | {r_ko:.3g} | "
+                  f"{'agrees' if 1.6 <= r_ko <= 2.5 else '**differs**: not proportional to h'} |")
     md.append("")
     md.append(figures.dt_max(out_dir, "dt_max_3d", [(lab, [os.path.join(RUNS, f"scan_{k}_{n}.json") for n in ns])
                                                    for k, lab in (("ko", "kappa-omega"), ("ca", "explicit RK4"))],
                              [(lab, [(n, PAPER_TABLE[n][i]) for n in ns]) for i, lab in
                               ((1, "kappa-omega"), (0, "explicit RK4"))], "fig12 curve, t = 0 to 1.0"))
     if not quick:
-        md.append("The largest dt the blow-up detector alone accepts (tolerance relaxed to 1e6; the accuracy "
-                  "requirement dropped, everything else as above):\n")
-        md.append("| N | paper explicit | ours explicit, bounded | paper kappa-omega | ours kappa-omega, bounded | "
-                  "ours ratio | ours kappa-omega: L error at that dt |")
-        md.append("|---|---|---|---|---|---|---|")
+        r0 = table[ns[0]]
+        md.append(f"#### Why {_g(r0['ko']['dt_max'])} and not the paper's {PAPER_TABLE[ns[0]][1]:g} at N = {ns[0]}: "
+                  "the same scans under looser readings of \"stable\"\n")
+        md.append("The paper does not say what it calls stable. kappa-omega under five definitions, each looser "
+                  "than the one before: strand's (every row, L, kappa_max and the points); the accuracy test at "
+                  "t = 1.0 alone (`--end-only`, strand's earlier definition); the blow-up detector alone "
+                  "(tolerance 10⁶: no accuracy requirement; closure growth <= 0.05 as configured); the same with a "
+                  "closure growth up to 1 (`run.closure_limit=1`: the rebuilt curve may miss closing by its own "
+                  "size); and a finite run alone (`run.closure_limit=1e9 run.tail_limit=1`: no closure or "
+                  "spectral-tail check). \"next dt\": what rejects the smallest unstable trial; \"≥\": a single "
+                  "step to t = 1.0 passes.\n")
+        md.append("| N | paper | strand: every row | next dt | t_end only | bounded (detector) | next dt | closure <= 1 | "
+                  "next dt | finite only | L error at the bounded dt_max | verdict |")
+        md.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for n in ns:
-            kb, cb = table[n]["ko_b"], table[n]["ca_b"]
-            best = [t for t in kb["trials"] if t["stable"] and abs(t["dt"] - kb["dt_max"]) < 1e-12]
+            r = table[n]
+            best = [t for t in r["ko_bounded"]["trials"] if t["stable"] and abs(t["dt"] - r["ko_bounded"]["dt_max"]) < 1e-12]
             err = best[0]["difference"] if best else float("nan")
-            md.append(f"| {n} | {PAPER_TABLE[n][0]:g} | {_g(cb['dt_max'])} | {PAPER_TABLE[n][1]:g} | "
-                      f"{_g(kb['dt_max'])} | {kb['dt_max'] / cb['dt_max']:.0f} | {_e(err)} |")
+            fin = r["ko_finite"]
+            md.append(f"| {n} | {PAPER_TABLE[n][1]:g} | {_g(r['ko']['dt_max'])} | {_first_failure(r['ko'])} | "
+                      f"{_g(r['ko_end']['dt_max'])} | {_g(r['ko_bounded']['dt_max'])} | "
+                      f"{_first_failure(r['ko_bounded'])} | {_g(r['ko_closure1']['dt_max'])} | "
+                      f"{_first_failure(r['ko_closure1'])} | {'≥ ' if fin['dt_unstable'] is None else ''}"
+                      f"{_g(fin['dt_max'])} | {_e(err)} | {_bracket(r, PAPER_TABLE[n][1])} |")
+        md.append("")
+        md.append("The explicit method, bounded only (tolerance 10⁶):\n")
+        md.append("| N | paper explicit | ours explicit, bounded | verdict | ours ratio kappa-omega / explicit, bounded |")
+        md.append("|---|---|---|---|---|")
+        for n in ns:
+            kb, cb = table[n]["ko_bounded"], table[n]["ca_bounded"]
+            md.append(f"| {n} | {PAPER_TABLE[n][0]:g} | {_g(cb['dt_max'])} | {ratio_verdict(cb['dt_max'], PAPER_TABLE[n][0])} "
+                      f"| {kb['dt_max'] / cb['dt_max']:.0f} |")
         md.append("")
 
     # ---- the paper's literal explicit method ------------------------------------------------
@@ -376,26 +451,36 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
             literal.append((n, filt, r))
     md.append("The paper's literal explicit method, X_t = kappa N with no tangential velocity "
               "(`model.tangential=none`), at the paper's explicit dt:\n")
-    md.append("| N | dt | filter | paper | ours: reached t | L(t = 1.0) ours vs kappa-omega reference | cause |")
-    md.append("|---|---|---|---|---|---|---|")
+    md.append("| N | dt | filter | paper | ours: reached t | L(t = 1.0) ours vs kappa-omega reference | cause | verdict |")
+    md.append("|---|---|---|---|---|---|---|---|")
     for n, filt, r in literal:
         last = r["diag"][-1]
         lerr = abs(last["L"] - ref_l[n]) / ref_l[n] if abs(last["t"] - 1.0) < 1e-9 else float("nan")
+        ok = r["rc"] == 0 and lerr <= 1e-3
         md.append(f"| {n} | {PAPER_TABLE[n][0]:g} | {filt} | stable to t = 1.0 | {r['t_reached']:.4g} | "
                   f"{_g(last['L'], 6) if abs(last['t'] - 1.0) < 1e-9 else '—'} vs {ref_l[n]:.6f} "
-                  f"({_e(lerr)}) | {_cause(r['message']) if r['rc'] else 'completed'} |")
+                  f"({_e(lerr)}) | {_cause(r['message']) if r['rc'] else 'completed'} | "
+                  f"{'agrees' if ok else '**differs**'} |")
     md.append("")
     if not quick:
         n = ns[-1]
-        md.append("**Reading the table.** Under one definition, the kappa-omega step is the same at every N "
-                  f"({_g(table[ns[0]]['ko']['dt_max'])} to {_g(table[n]['ko']['dt_max'])}): it is limited by "
-                  "accuracy (SBDF4's time error at t = 1.0, just before the curve's near-zero of curvature), not by "
-                  "a stability constraint; the detector alone accepts "
-                  f"{_g(table[n]['ko_b']['dt_max'])}, where L is already wrong by "
-                  "tens of percent. The stiff diffusion is implicit, so the remaining explicit terms (first "
-                  "derivatives with omega-dependent coefficients) only limit low wavenumbers, independent of N; "
-                  "we do not see the paper's dt proportional to h at N = 128-512. The explicit step scales as h^2 "
-                  f"(ratios {table[ns[0]]['ca']['dt_max'] / table[ns[1]]['ca']['dt_max']:.3g}, "
+        r0 = table[ns[0]]
+        b0 = [t for t in r0["ko_bounded"]["trials"] if t["stable"] and abs(t["dt"] - r0["ko_bounded"]["dt_max"]) < 1e-12]
+        reading = _bracket(r0, PAPER_TABLE[ns[0]][1])
+        md.append("**Reading the tables.** Under strand's definition the kappa-omega step is about the same at every "
+                  f"N ({_g(r0['ko']['dt_max'])} at N = {ns[0]}, {_g(table[n]['ko']['dt_max'])} at N = {n}): it is "
+                  "set by accuracy (SBDF4's time error on the way to t = 1.0, just before the curve's near-zero of "
+                  "curvature), not by a stability constraint. The stiff diffusion is implicit, so the remaining "
+                  "explicit terms (first derivatives with omega-dependent coefficients) only limit low wavenumbers, "
+                  "independent of N; we do not see the paper's dt proportional to h at N = 128-512. Dropping the "
+                  f"accuracy requirement, the driver's blow-up detector accepts {_g(r0['ko_bounded']['dt_max'])} at "
+                  f"N = {ns[0]} (what stops larger steps: {_first_failure(r0['ko_bounded'])}), where its largest "
+                  f"difference from the reference is {_e(b0[0]['difference'] if b0 else float('nan'))}; allowing a closure growth up to 1, {_g(r0['ko_closure1']['dt_max'])}; with no closure or "
+                  f"spectral-tail check the run stays finite up to {_g(r0['ko_finite']['dt_max'])} (the intrinsic "
+                  "variables' stiff part is implicit: nothing overflows; only the rebuilt curve stops closing). The "
+                  f"paper's {PAPER_TABLE[ns[0]][1]:g}: {reading}. strand's number answers a stricter question: an "
+                  "accurate run, not a finite one. The explicit step "
+                  f"scales as h^2 (ratios {r0['ca']['dt_max'] / table[ns[1]]['ca']['dt_max']:.3g}, "
                   f"{table[ns[1]]['ca']['dt_max'] / table[n]['ca']['dt_max']:.3g}), as the paper's does, but is "
                   f"{table[n]['ca']['dt_max'] / PAPER_TABLE[n][0]:.1f}x the paper's at N = {n}, so the ratio at "
                   f"N = {n} is {table[n]['ko']['dt_max'] / table[n]['ca']['dt_max']:.0f}, not 3200. The explicit "
@@ -404,15 +489,6 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   "(filtered) or ends with a wrong curve (unfiltered; table above), for any dt, so it has no "
                   "stable step under this definition (the failure is spatial, not temporal). The paper's smaller "
                   "explicit steps are consistent with the smaller grid spacing of clustered points.\n")
-    md.append(f"_Generated by share/repro/sec74.py ({'quick' if quick else 'full'}) at commit {git_head()} in "
-              f"{time.perf_counter() - started:.0f} s._\n")
     text = "\n".join(md)
-    with open(os.path.join(out_dir, "section.md"), "w") as f:
-        f.write(text)
     return text
 
-
-if __name__ == "__main__":
-    if len(sys.argv) < 3:
-        sys.exit(__doc__)
-    print(section(sys.argv[1], sys.argv[2], "--quick" in sys.argv[3:]))

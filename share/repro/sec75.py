@@ -2,10 +2,9 @@
 """Sec. 7.5 (the Kirchhoff rod): runs share/configs/rod.toml (Fig. 15) and fig16.toml (Fig. 16)
 to t = 12, draws them at the paper's snapshot times (plot3d.py --gallery) with Tw, Wr, Lk, E and
 the closest contact against t, scans the largest stable dt of both formulations
-(share/configs/rod_stability.toml, runner scan-dt), and writes share/report/kirchhoff/README.md
-with what the runs measure beside what the paper reports.
-
-    /usr/bin/python3 share/repro/sec75.py [build-dir]
+(share/configs/rod_stability.toml, runner scan-dt): the report section kept as
+share/report/kirchhoff/README.md (run by share/reproduce.py; `--only sec75` for this one), with
+what the runs measure beside what the paper reports. quick skips the damping study and N = 512.
 """
 import glob
 import json
@@ -14,10 +13,12 @@ import shutil
 import subprocess
 import sys
 
-import numpy as np
+import numpy as np  # noqa: E402
 
-from common import REPO, git_head, read_csv, runner_env
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import REPO, ratio_verdict, read_csv, runner_env  # noqa: E402
 
+DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
 RUNS = {
     "rod": ("share/configs/rod.toml", "Fig. 15", "0,1.6,2.1,2.6,4,12", 1.6, "clover"),
     "fig16": ("share/configs/fig16.toml", "Fig. 16", "0,1.2,2.4,2.8,4,6,12", 1.2, "plectoneme"),
@@ -75,7 +76,9 @@ def scheme_study(runner):
         link = max(abs(r["link"] - d[0]["link"]) for r in d)
         closure = max(r["closure"] for r in d)
         verdict = "stable" if info["status"] == "completed" else f"blew up at t = {info['t_reached']:.3g}"
-        rows.append(f"| {scheme} | {verdict} | {link:.2g} | {closure:.2g} | {info['wall_seconds']:.1f} |")
+        keeps = "met" if info["status"] == "completed" and link <= 1e-3 else "**missed**"
+        rows.append(f"| {scheme} | not printed | {verdict} | {link:.2g} | {closure:.2g} | {info['wall_seconds']:.1f} | "
+                    f"{keeps} |")
     return rows
 
 
@@ -91,17 +94,15 @@ def scan(runner, n, sets):
         return json.load(f)["dt_max"]
 
 
-def main():
-    build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPO, "build")
-    runner = os.path.join(build, "bin", "runner")
-    report = os.path.join(REPO, "share", "report", "kirchhoff")
+def section(runner, report, quick):
+    runner = os.path.abspath(runner)
     os.makedirs(report, exist_ok=True)
     rows, study = [], []
     for name, (config, figure, times, paper_start, paper_end) in RUNS.items():
         out = os.path.join(REPO, "runs", "sec75", name)
         d, _ = run_rod(runner, config, out)
         subprocess.run(["/usr/bin/python3", os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--gallery", times,
-                        "--history", "twist,writhe,link,energy,contact_distance"], check=True)
+                        "--history", "twist,writhe,link,energy,contact_distance"], check=True, capture_output=True)
         for kind in ("gallery", "history"):
             shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
         start = next(r["t"] for r in d if r["kappa_max"] > 1.5)
@@ -110,41 +111,58 @@ def main():
         closure = max(r["closure"] for r in d)
         end = d[-1]
         state = end_state(out)
+        same = paper_end in state["name"]
         rows.append(f"| {figure} (`{config}`) | {paper_start} / {start:.2g} | {paper_end} / {state['name']} | {link:.2g} "
-                    f"| {closest:.3g} | {closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} |")
-        for eta1, eta2 in DAMPING:
+                    f"| {closest:.3g} | {closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} "
+                    f"| end state {'agrees' if same else '**differs**'}; start {ratio_verdict(start, paper_start, 1.25)} |")
+        for eta1, eta2 in DAMPING if not quick else ():
             sets = [f"model.eta1={eta1!r}", f"model.eta2={eta2!r}"]
             dd = run_rod(runner, config, os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"), sets)[0]
             tail = dd[-1]
             begins = next(r["t"] for r in dd if r["kappa_max"] > 1.5)
             e = end_state(os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"))
-            study.append(f"| {figure} | {eta1:g} | {eta2:g} | {begins:.2g} | {e['name']} | {e['order']:.2f} | "
-                         f"{e['contact']:.2f} | {e['mode']} | {tail['writhe']:.3f} | {tail['energy']:.4g} | "
-                         f"{tail['kinetic']:.2g} |")
+            study.append(f"| {figure} | {paper_end} (damping not printed) | {eta1:g} | {eta2:g} | {begins:.2g} | "
+                         f"{e['name']} | {e['order']:.2f} | {e['contact']:.2f} | {e['mode']} | {tail['writhe']:.3f} | "
+                         f"{tail['energy']:.4g} | {tail['kinetic']:.2g} | "
+                         f"{'agrees' if paper_end in e['name'] else '**differs**'} |")
     schemes = scheme_study(runner)
     explicit = ["model.formulation=cartesian-rk4", "time.scheme=rk4", "ref:model.formulation=intrinsic",
                 "ref:time.scheme=sbdf2"]
-    table = []
-    for n in (64, 128, 256, 512):
+    table, first = [], None
+    for n in (64, 128, 256) if quick else (64, 128, 256, 512):
         intrinsic = scan(runner, n, [])
         ark = scan(runner, n, ["time.scheme=ark324"])
+        first = first or intrinsic
+        flat = "agrees: no N-dependence" if abs(intrinsic / first - 1) <= 0.1 else "**depends on N**"
         if n <= 256:
             cartesian = scan(runner, n, explicit + [f"time.dt={12.0 / (n * n) / 2!r}"])
-            table.append(f"| {n} | {intrinsic:.3g} | {ark:.3g} | {cartesian:.3g} | {intrinsic / cartesian:.3g} |")
+            table.append(f"| {n} | no time-step constraint | {intrinsic:.3g} | {ark:.3g} | {cartesian:.3g} | "
+                         f"{intrinsic / cartesian:.3g} | {flat} |")
         else:
-            table.append(f"| {n} | {intrinsic:.3g} | {ark:.3g} | (not run: about {12.0 / (n * n):.2g}) | about "
-                         f"{intrinsic * n * n / 12.0:.3g} |")
-    text = f"""# Sec. 7.5: the Kirchhoff rod (generated by share/repro/sec75.py at {git_head()})
+            table.append(f"| {n} | no time-step constraint | {intrinsic:.3g} | {ark:.3g} | (not run: about "
+                         f"{12.0 / (n * n):.2g}) | about {intrinsic * n * n / 12.0:.3g} | {flat} |")
+    damping = ("" if quick else """
+### The end state against the damping
+
+Each run to t = 12 with only (eta1, eta2) changed. Interwound order: |<exp(2 pi i (i + j)/N)>|
+over node pairs (i, j) closer than 12 grid spacings (1: two antiparallel arms); contact share:
+nodes with such a partner; kappa mode: the strongest Fourier mode of kappa(s).
+
+| run | paper's end state | eta1 | eta2 | writhing starts | end state | interwound order | contact share | kappa mode | Wr(12) | E(12) | kinetic(12) | verdict |
+|---|---|---|---|---|---|---|---|---|---|---|---|---|
+""" + "\n".join(study) + "\n")
+    text = """## §7.5 The Kirchhoff rod (`kirchhoff`, Figs. 15, 16)
 
 N = 256, dt = 0.00125, ark324, Gamma = 1, contact stiffness M(d) (d0/d)^10 with d0 = 6 grid
 spacings; damping eta1 = eta2 = 0.5 for Fig. 15, eta1 = 0.5, eta2 = 2 for Fig. 16 (the paper gives
 none; the study below shows why Fig. 16's matters). The configs explain each choice.
 "Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1). The end state is named
-from the last snapshot by `end_state()` in this script: interwound order > 0.9 is a plectoneme;
-otherwise kappa(s)'s strongest mode 3 is a three-lobed clover.
+from the last snapshot by `end_state()` in share/repro/sec75.py: interwound order > 0.9 is a
+plectoneme; otherwise kappa(s)'s strongest mode 3 is a three-lobed clover. Verdict: the end state
+the paper's; the start within 25 % of the paper's.
 
-| run | writhing starts, paper / here | end state, paper / here | max \\|Lk - Lk(0)\\| | closest strands [L/N] | max closure | Tw(12) | Wr(12) | E(12) |
-|---|---|---|---|---|---|---|---|---|
+| run | writhing starts, paper / here | end state, paper / here | max \\|Lk - Lk(0)\\| | closest strands [L/N] | max closure | Tw(12) | Wr(12) | E(12) | verdict |
+|---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(rows) + """
 
 The link number is conserved to the scheme's time error (the next table measures it for every
@@ -156,42 +174,35 @@ different time unit (mass or damping scaling) in the paper's runs is one candida
 `fig16_gallery.png`) draw the rod as a tube of radius 3 grid spacings with a dark stripe along the
 material normal N1.
 
-## The schemes at the paper's dt
+![Fig. 15 gallery](rod_gallery.png)
+
+![Fig. 15 history](rod_history.png)
+
+![Fig. 16 gallery](fig16_gallery.png)
+
+![Fig. 16 history](fig16_history.png)
+
+### The schemes at the paper's dt
 
 Fig. 15 (`share/configs/rod.toml`) to t = 4, through the writhing, with `time.scheme` changed and
 the model's refusals overridden (`time.override_refusal`); wall time on this machine, one run
 each. The model refuses sbdf3/4 (their implicit part amplifies on part of the imaginary axis,
 where the bending waves are) and cnab2/cnlf (their Crank-Nicolson part leaves the stiff waves
 undamped); `plugins/kirchhoff/model.cpp` says why in each refusal. The maxima are over the
-diagnostics rows a run reached (a run that stopped early never saw the writhing).
+diagnostics rows a run reached (a run that stopped early never saw the writhing). Verdict: the
+issue's target, stable with max |Lk - Lk(0)| <= 1e-3.
 
-| scheme | at dt = 0.00125 | max \\|Lk - Lk(0)\\| | max closure | wall [s] |
-|---|---|---|---|---|
-""" + "\n".join(schemes) + """
+| scheme | paper | at dt = 0.00125 | max \\|Lk - Lk(0)\\| | max closure | wall [s] | verdict |
+|---|---|---|---|---|---|---|
+""" + "\n".join(schemes) + "\n" + damping + """
+### Largest stable dt (runner scan-dt, share/docs/stability.md; share/configs/rod_stability.toml)
 
-## The end state against the damping
+A perturbed ring below the Michell threshold, t in [0, 0.5], tolerance 1e-3 on L, kappa_max and
+the points against a reference run. The paper claims no time-step constraint for the intrinsic
+method (it prints no table); the verdict asks whether its dt_max is the same (to 10 %) at every
+N. The explicit one is RK4's stability, dt ~ 12 / N^2 (plugins/kirchhoff/test_cartesian.cpp).
 
-Each run to t = 12 with only (eta1, eta2) changed. Interwound order: |<exp(2 pi i (i + j)/N)>|
-over node pairs (i, j) closer than 12 grid spacings (1: two antiparallel arms); contact share:
-nodes with such a partner; kappa mode: the strongest Fourier mode of kappa(s).
-
-| run | eta1 | eta2 | writhing starts | end state | interwound order | contact share | kappa mode | Wr(12) | E(12) | kinetic(12) |
-|---|---|---|---|---|---|---|---|---|---|---|
-""" + "\n".join(study) + """
-
-## Largest stable dt (runner scan-dt, share/docs/stability.md; share/configs/rod_stability.toml)
-
-A perturbed ring below the Michell threshold, t in [0, 0.5], tolerance 1e-3 on L and kappa_max
-against a reference run. The intrinsic method's limit is the accuracy of sbdf2, the same at every
-N; the explicit one is RK4's stability, dt ~ 12 / N^2 (plugins/kirchhoff/test_cartesian.cpp).
-
-| N | intrinsic (sbdf2) | intrinsic (ark324) | cartesian-rk4 | ratio sbdf2 / rk4 |
-|---|---|---|---|---|
+| N | paper | intrinsic (sbdf2) | intrinsic (ark324) | cartesian-rk4 | ratio sbdf2 / rk4 | verdict |
+|---|---|---|---|---|---|---|
 """ + "\n".join(table) + "\n"
-    with open(os.path.join(report, "README.md"), "w") as f:
-        f.write(text)
-    print(text)
-
-
-if __name__ == "__main__":
-    main()
+    return text

@@ -4,10 +4,9 @@ paper's pair, N = 1024, dt = 0.00125, CNLF) in every variant of the interaction 
 partner, distance), at several N, and with every IMEX scheme; draws Fig. 17 (kappa and omega of
 filament 2 at the collapse), Figs. 18-20 (the pair at t = 0, 0.73 and the last state before the
 collapse, in 3-D and from above), the separation against time, and the bundle of
-share/configs/bundle.toml; writes share/report/klein_majda/README.md with every number measured
-here beside the paper's.
-
-    /usr/bin/python3 share/repro/sec76.py [build-dir]      # ~2 min on the 2-core machine
+share/configs/bundle.toml: the report section kept as share/report/klein_majda/README.md (run by
+share/reproduce.py; `--only sec76` for this one), every number measured here beside the paper's.
+~2 min on the 2-core machine; quick drops N = 2048 and the schemes below the paper's dt.
 """
 import json
 import os
@@ -24,9 +23,10 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "plot"))
-from common import REPO, git_head, read_csv, runner_env  # noqa: E402
+from common import REPO, read_csv, runner_env  # noqa: E402
 from figstyle import read_curves, snapshot_files  # noqa: E402
 
+DIR, CACHE = "klein_majda", "README.md"  # where share/reproduce.py keeps this section
 CONFIG = os.path.join(REPO, "share", "configs", "fig17.toml")
 RUNS = os.path.join(REPO, "runs", "sec76")
 PAPER_COLLAPSE = 0.79
@@ -135,10 +135,13 @@ def figures(folder, report):
     return times
 
 
-def main():
-    build = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPO, "build")
-    runner = os.path.join(build, "bin", "runner")
-    report = os.path.join(REPO, "share", "report", "klein_majda")
+def near_paper(t):
+    """The verdict on a collapse time: within 0.02 of the paper's 0.79."""
+    return "not measured" if t is None else "agrees" if abs(t - PAPER_COLLAPSE) <= 0.02 else f"**differs** ({t - PAPER_COLLAPSE:+.3g})"
+
+
+def section(runner, report, quick):
+    runner = os.path.abspath(runner)
     os.makedirs(report, exist_ok=True)
     # The paper's run, as configured (the default variant).
     info, rows, folder = run(runner, "fig17", [])
@@ -156,10 +159,10 @@ def main():
         d = drift(v_rows, 0.6)
         default = (self_, partner, distance) == VARIANTS[0]
         exact = "yes" if partner == "z" else "no"
-        variant_rows.append(f"| {self_} | {partner} | {distance} | {fmt_t(t_c)} | {reason(v_info)} | "
+        variant_rows.append(f"| {self_} | {partner} | {distance} | {PAPER_COLLAPSE} | {fmt_t(t_c)} | {reason(v_info)} | "
                             f"{v_rows[-1]['min_distance']:.3g} | {fmt_t(first_loss)} | {exact} | " +
                             " | ".join(f"{x:.1e}" for x in d) +
-                            (" | **default** |" if default else " | |"))
+                            (" | **default** | " if default else " | | ") + near_paper(t_c) + " |")
         separations.append((name, [r["t"] for r in v_rows], [r["min_distance"] for r in v_rows]))
     near = min(range(len(VARIANTS)), key=lambda k: abs((collapse_times[k] or 9.0) - PAPER_COLLAPSE))
     nearest = ", ".join(VARIANTS[near])
@@ -182,21 +185,31 @@ def main():
 
     # Resolution: the default variant's collapse at N = 256 .. 2048.
     n_rows = []
-    for n in (256, 512, 1024, 2048):
+    for n in (256, 512, 1024) if quick else (256, 512, 1024, 2048):
         n_info, n_rows_d, _ = run(runner, f"n{n}", [f"grid.N={n}"] + FOLLOW)
         first_loss = next((r["t"] for r in n_rows_d if max(r["closure_1"], r["closure_2"]) > 1e-3), None)
-        n_rows.append(f"| {n} | {fmt_t(collapse(n_info))} | {reason(n_info)} | {n_rows_d[-1]['min_distance']:.3g} | "
-                      f"{fmt_t(first_loss)} |")
+        n_rows.append(f"| {n} | {PAPER_COLLAPSE} (N = 1024) | {fmt_t(collapse(n_info))} | {reason(n_info)} | "
+                      f"{n_rows_d[-1]['min_distance']:.3g} | {fmt_t(first_loss)} | {near_paper(collapse(n_info))} |")
 
     # Schemes at the paper's dt (and smaller for the ones that fail).
     s_rows = []
+    # The paper: CNLF at dt = 0.00125; SBDF4 "requires a small time step for stability".
+    paper_says = {"cnlf": "used: reaches the collapse", "sbdf4": "needs a small dt"}
     for scheme, dt in (("cnlf", DT), ("sbdf2", DT), ("sbdf1", DT), ("cnab2", DT), ("cnab2", DT / 2),
                        ("cnab2", DT / 4), ("sbdf3", DT), ("sbdf4", DT), ("sbdf4", DT / 2), ("sbdf4", DT / 4),
                        ("ark213", DT), ("ark324", DT), ("ark436", DT)):
+        if quick and dt != DT:
+            continue
         s_info, s_d, _ = run(runner, f"{scheme}_{dt:g}", [f"time.scheme={scheme}", f"time.dt={dt!r}",
                                                           "time.override_refusal=true", "time.t_end=1.2",
                                                           "output.every=1"])
-        s_rows.append(f"| {scheme} | {dt:g} | {s_info['t_reached']:.5g} | {s_info['steps']} | {reason(s_info)} |")
+        met = reason(s_info) == "filaments met"
+        paper = paper_says.get(scheme, "not printed")
+        verdict = ("agrees" if met else "**differs**") if scheme == "cnlf" else (
+            ("agrees" if not met else "**differs**: reaches the collapse") if scheme == "sbdf4" and dt == DT else
+            "reaches the collapse" if met else "stops before the collapse")
+        s_rows.append(f"| {scheme} | {dt:g} | {paper} | {s_info['t_reached']:.5g} | {s_info['steps']} | {reason(s_info)} "
+                      f"| {verdict} |")
 
     # The bundle.
     b_info, b_rows, b_folder = run(runner, "bundle", [], os.path.join(REPO, "share", "configs", "bundle.toml"))
@@ -207,7 +220,7 @@ def main():
         shutil.copy(os.path.join(b_folder, f"{kind}.png"), os.path.join(report, f"bundle_{kind}.png"))
     b_drift = ", ".join(f"{k} {v:.2g}" for k, v in b_info["invariant_drift"].items())
 
-    text = f"""# Sec. 7.6: the antiparallel vortex pair (generated by share/repro/sec76.py at {git_head()})
+    text = f"""## §7.6 The antiparallel vortex pair (`klein_majda`, Figs. 17-20)
 
 The paper's pair (eqs. (107), (108); Gamma = 1, -1; N = 1024, dt = {DT}, CNLF;
 `share/configs/fig17.toml`) moves by eq. (81) in the kappa1-kappa2-omega-L formulation. The
@@ -219,7 +232,7 @@ separation, which falls from 0.15 to ~0 within a few steps; "min_distance" is it
 last good state. These runs check the closure every step against a relaxed run.closure_limit =
 0.1; "closure > 1e-3" is when it passes the default limit, at the start of the plunge.
 
-## Collapse time of every variant (paper: about {PAPER_COLLAPSE})
+### Collapse time of every variant (paper: about {PAPER_COLLAPSE})
 
 `self`: kappaB (Gamma kappa B, eq. (81)) or asymptotic (Gamma t0 x X_zz, Klein-Majda-Damodaran);
 `partner`: the point of the other filament at the same alpha or the same height z; `distance`:
@@ -227,8 +240,8 @@ last good state. These runs check the closure every step against a relaxed run.c
 impulse, angular impulse and Hamiltonian are invariants of that variant (derived in
 plugins/klein_majda/README.md); their drift is measured over t <= 0.6 (before any variant collapses).
 
-| self | partner | distance | collapse t | why | min_distance | closure > 1e-3 | exact | impulse_x | impulse_y | angular_impulse | hamiltonian | |
-|---|---|---|---|---|---|---|---|---|---|---|---|---|
+| self | partner | distance | paper | collapse t | why | min_distance | closure > 1e-3 | exact | impulse_x | impulse_y | angular_impulse | hamiltonian | | verdict (within 0.02) |
+|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(variant_rows) + f"""
 
 The collapse time ranges over {min(t for t in collapse_times if t):.4g} .. {max(t for t in collapse_times if t):.4g}
@@ -238,13 +251,13 @@ alpha, the 3-D distance |X_i - X_j|).
 
 ![separation](separation.png)
 
-## Resolution (default variant)
+### Resolution (default variant)
 
-| N | collapse t | why | min_distance | closure > 1e-3 |
-|---|---|---|---|---|
+| N | paper | collapse t | why | min_distance | closure > 1e-3 | verdict |
+|---|---|---|---|---|---|---|
 """ + "\n".join(n_rows) + f"""
 
-## Figures (default run, {info['status']}: {reason(info)} at t = {info['t_reached']:.5g})
+### Figures (default run, {info['status']}: {reason(info)} at t = {info['t_reached']:.5g})
 
 Fig. 17 (kappa and omega of filament 2) and Figs. 18-20 at t = {', '.join(f'{t:.4g}' for t in times)}:
 the paper's last panel is at t = 0.79; here the last state before the filaments meet
@@ -254,13 +267,13 @@ the paper's last panel is at t = 0.79; here the last state before the filaments 
 
 ![Figs. 18-20](fig18_20_pair.png)
 
-## Schemes (N = 1024, default variant, as configured)
+### Schemes (N = 1024, default variant, as configured)
 
 The paper: SBDF4 "requires a small time step" here; it used CNLF. time.override_refusal = true
 runs the refused schemes.
 
-| scheme | dt | reached t | steps | why it stopped |
-|---|---|---|---|---|
+| scheme | dt | paper | reached t | steps | why it stopped | verdict |
+|---|---|---|---|---|---|---|
 """ + "\n".join(s_rows) + f"""
 
 sbdf3/4 amplify on the imaginary axis where the (kappa1, kappa2) block lives and blow up after a
@@ -269,7 +282,7 @@ on the whole imaginary axis) blows up before the collapse, sooner the smaller dt
 refuses sbdf3, sbdf4 and cnab2 with these reasons (by the schemes' declared properties:
 imaginary_axis_stable, stiff_decay, explicit_imaginary_limit) and runs the others.
 
-## A bundle of three co-rotating filaments (`share/configs/bundle.toml`)
+### A bundle of three co-rotating filaments (`share/configs/bundle.toml`)
 
 partner z, N = 256, dt = 0.0025, to t = 3: {b_info['status']}; invariant drift (run.json):
 {b_drift}.
@@ -278,10 +291,4 @@ partner z, N = 256, dt = 0.0025, to t = 3: {b_info['status']}; invariant drift (
 
 ![bundle history](bundle_history.png)
 """
-    with open(os.path.join(report, "README.md"), "w") as f:
-        f.write(text)
-    print(text)
-
-
-if __name__ == "__main__":
-    main()
+    return text

@@ -1,0 +1,79 @@
+#!/usr/bin/python3
+"""Checks the committed reproduction report (share/report/REPORT.md, or the folder given):
+
+  * one commit stamp, of a full run from a clean tree, and every kept section file (the
+    first-line comment share/reproduce.py writes) generated at that same commit;
+  * no statement the code contradicts: the claim that runs are not bit-reproducible because
+    of FFTW's measured plans (the kernel plans with FFTW_ESTIMATE; runs repeat to the bit);
+  * every section module of share/repro/ present and none failed;
+  * every table with a column for the paper's value and a verdict column.
+
+    /usr/bin/python3 share/repro/test_report.py [REPORT_DIR]
+"""
+import os
+import re
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import REPO  # noqa: E402
+
+STALE = [r"not bit-reproducible", r"measured plans", r"FFTW_MEASURE"]
+COMMIT = re.compile(r"\b(?:HEAD|commit) \**([0-9a-f]{7,40})\b")
+SECTION = re.compile(r"\A<!-- section (\S+): commit (\S+) \((clean|dirty)\), (full|quick), (\d+) s -->")
+
+
+def problems(report_dir):
+    out = []
+    with open(os.path.join(report_dir, "REPORT.md")) as f:
+        text = f.read()
+    for pat in STALE:
+        for m in re.finditer(pat, text):
+            out.append(f"REPORT.md:{text.count(chr(10), 0, m.start()) + 1}: stale claim '{m.group(0)}'")
+    stamp = re.search(r"^Generated at commit \*\*([0-9a-f]{7,40})\*\* \(working tree outside share/report/ "
+                      r"(clean|dirty); (full|quick) runs\)", text, re.M)
+    if not stamp:
+        out.append("REPORT.md: no single commit stamp (the sections come from different runs, or none)")
+    else:
+        if stamp.group(2) != "clean" or stamp.group(3) != "full":
+            out.append(f"REPORT.md: stamped from a {stamp.group(2)} tree with {stamp.group(3)} runs")
+        others = [m.group(1) for m in COMMIT.finditer(text)]
+        if others != [stamp.group(1)]:
+            out.append(f"REPORT.md: commit stamps {others}, want only {stamp.group(1)}")
+    modules = sorted(f[:-3] for f in os.listdir(os.path.join(REPO, "share", "repro"))
+                     if f.startswith("sec") and f.endswith(".py"))
+    for name in modules:
+        if f'<a id="{name}"></a>' not in text:
+            out.append(f"REPORT.md: section {name} missing")
+    for bad in ("This section failed", "not generated yet"):
+        if bad in text:
+            out.append(f"REPORT.md: '{bad}'")
+    for root, _, files in os.walk(report_dir):
+        for fn in files:
+            if not fn.endswith(".md") or fn == "REPORT.md":
+                continue
+            with open(os.path.join(root, fn)) as f:
+                m = SECTION.match(f.read())
+            if m and stamp and m.group(2) != stamp.group(1):
+                out.append(f"{os.path.relpath(os.path.join(root, fn), report_dir)}: generated at {m.group(2)}, "
+                           f"the report at {stamp.group(1)}")
+    lines = text.split("\n")
+    for i, line in enumerate(lines[:-1]):
+        if line.startswith("|") and re.match(r"^\|(\s*:?-+:?\s*\|)+\s*$", lines[i + 1]):
+            head = line.lower()
+            if "paper" not in head or "verdict" not in head:
+                out.append(f"REPORT.md:{i + 1}: table without a paper and a verdict column: {line[:100]}")
+    return out
+
+
+def main():
+    report_dir = sys.argv[1] if len(sys.argv) > 1 else os.path.join(REPO, "share", "report")
+    found = problems(report_dir)
+    for p in found:
+        print(p)
+    if found:
+        sys.exit(1)
+    print("REPORT.md: one commit stamp, no stale claim, every section, every table with the paper and a verdict")
+
+
+if __name__ == "__main__":
+    main()
