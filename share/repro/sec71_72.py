@@ -283,7 +283,7 @@ def tables(ctx):
 def convergence(ctx):
     """SBDF2-4 on the shrinking circle: |L(0.25) - 2 pi sqrt(0.5)| against dt and the observed order."""
     exact = 2 * math.pi * math.sqrt(0.5)
-    dts = [0.02, 0.01, 0.005, 0.0025]
+    dts = [0.0125, 0.00625, 0.003125, 0.0015625]  # each divides 0.25: every run ends at t = 0.25
     out = ["### Order of the schemes: the shrinking circle\n",
            "`share/configs/circle.toml`: the unit circle under U = κ, N = 64, to t = 0.25, where L = 2π√0.5 "
            "exactly (r(t) = √(1 − 2t)). Error |L(0.25) − 2π√0.5| at each Δt, and the observed order "
