@@ -101,12 +101,18 @@ TEST_SUITE("runner") {
       return diagnostics(out);
     };
     const auto coarse = at(dt_end, dt_end, "coarse"), fine = at(dt_end / 16, dt_end, "fine");
+    // The definition's relative differences of L and kappa_max (against max |kappa| of the reference).
+    const auto difference = [](const std::map<std::string, double>& c, const std::map<std::string, double>& f) {
+      const double kappa = std::max(std::abs(f.at("kappa_max")), std::abs(f.at("kappa_min")));
+      return std::max(std::abs(c.at("L") - f.at("L")) / f.at("L"),
+                      std::abs(c.at("kappa_max") - f.at("kappa_max")) / kappa);
+    };
     double worst_mid = 0.0, at_end = 0.0;
     std::size_t compared = 0;
     for (const auto& c : coarse)
       for (const auto& f : fine)
         if (std::abs(c.at("t") - f.at("t")) < 1e-9) {
-          const double e = std::abs(c.at("L") - f.at("L")) / f.at("L");
+          const double e = difference(c, f);
           if (std::abs(c.at("t") - 0.9) < 1e-9)
             at_end = e;
           else if (c.at("t") > 0.0)
@@ -124,7 +130,7 @@ TEST_SUITE("runner") {
       REQUIRE(c != ok.end());
       const auto& f = ok_fine[static_cast<std::size_t>(c - ok.begin())];
       REQUIRE(std::abs(f.at("t") - c->at("t")) < 1e-9);
-      CHECK(std::abs(c->at("L") - f.at("L")) <= 1e-3 * f.at("L"));
+      CHECK(difference(*c, f) <= 1e-3);
     }
   }
 }
