@@ -417,7 +417,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   "spectral-tail check). \"next dt\": what rejects the smallest unstable trial; \"≥\": a single "
                   "step to t = 1.0 passes.\n")
         md.append("| N | paper | strand: every row | next dt | t_end only | bounded (detector) | next dt | closure <= 1 | "
-                  "next dt | finite only | L error at the bounded dt_max | verdict |")
+                  "next dt | finite only | largest difference from the reference at the bounded dt_max | verdict |")
         md.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
         for n in ns:
             r = table[n]
