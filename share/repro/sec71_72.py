@@ -326,9 +326,12 @@ def evolve_unfiltered(ctx):
                     msg = str(json.load(f).get("message", ""))[:110]
             out.append(f"| {n} | {dt:g} | not printed (the paper mentions no filter) | {d['t'][-1]:.4g} | {code} | {msg} | "
                        f"{'blows up' if code == 3 else 'completes' if code == 0 else f'exit {code}'} |")
-    same = all(abs(reached[(n, 0.00125)] - reached[(n, 0.0003125)]) <= 0.02 for n in NS)
-    out.append(f"\nThe blow-up time {'does not depend' if same else 'depends'} on dt (to 0.02) and "
-               f"{'falls' if reached[(512, 0.0003125)] < reached[(128, 0.0003125)] else 'does not fall'} with N: a "
+    change = max(abs(reached[(n, 0.00125)] - reached[(n, 0.0003125)]) / reached[(n, 0.00125)] for n in NS)
+    falls = reached[(512, 0.0003125)] < reached[(128, 0.0003125)]
+    out.append(f"\nDividing dt by 4 moves the blow-up time by at most {change:.0%}, while doubling N "
+               f"{'moves it earlier' if falls else 'does not move it earlier'} ({reached[(128, 0.0003125)]:.2g} at N = 128, "
+               f"{reached[(512, 0.0003125)]:.2g} at N = 512)"
+               f"{': a ' if change <= 0.1 and falls else ' (so the reading that follows is in doubt): a '}"
                "semi-discrete instability of the explicitly advected X (a grid-scale mode near k ≈ 0.94 N/2 grows), "
                "not a time-step limit. X_t = κn + Ts advects X with the tangential velocity T and has no diffusion; the "
                "unsmoothed Fourier method for such variable-coefficient advection is not stable in general "
