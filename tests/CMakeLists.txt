@@ -75,7 +75,10 @@ if(STRAND_WITH_HDF5)
     add_test(NAME "strandrun.py and run.h5: ${check}"
              COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/python/test_strandrun.py" "$<TARGET_FILE:runner>"
                      "${CMAKE_CURRENT_BINARY_DIR}/strandrun" ${check})
-    add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+    set_tests_properties("strandrun.py and run.h5: ${check}" PROPERTIES LABELS python)
+  endforeach()
+endif()
+add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_report.py")
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
