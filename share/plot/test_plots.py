@@ -102,8 +102,10 @@ def main():
     scans = []
     for scheme in ("sbdf2", "sbdf4"):
         scans.append(at(f"scan_{scheme}.json"))
-        run(runner, "curvature2d", None, "grid.N=32", "time.t_end=0.05", "time.dt=0.0005", f"time.scheme={scheme}",
-            command=("scan-dt", "--json", scans[-1], "--resolution", "0.2"))
+        # A smooth ellipse (area_preserving2d's default): its stable trials have errors to plot; the
+        # fig01 curve at N = 32 is stable only at the reference's own dt under the whole-run test.
+        run(runner, "area_preserving2d", None, "grid.N=32", "time.t_end=0.05", "time.dt=0.0005",
+            f"time.scheme={scheme}", command=("scan-dt", "--json", scans[-1], "--resolution", "0.2"))
     require(plot_convergence.main(scans + ["--out", at("figs")]))
     require(plot_dt_max.main(["kappa-L=" + ",".join(scans), "--paper", "kappa-L=32:0.001,64:0.0005",
                               "--out", at("figs")]))
