@@ -12,7 +12,7 @@ function(strand_add_test name)
   doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
+strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_controller.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
 strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp
   test_scan_dt.cpp)
 target_compile_definitions(test_runner PRIVATE

@@ -288,9 +288,72 @@ std::vector<double> forced_errors(bool dispersive, const ImexScheme& scheme) {
   return errors;
 }
 
+// u_t = 0 for one field with no stiff part: with a filter, only the filter acts.
+class Still final : public Model {
+ public:
+  Still() : grid_(32, 2.0 * std::numbers::pi) {}
+  void declare(ConfigSpec&) const override {}
+  void configure(const Config&, const SpectralGrid&) override {}
+  std::shared_ptr<const StateLayout> layout() const override { return layout_; }
+  State initial_state() override {
+    State s(layout_, grid_.size());
+    const Field a = grid_.nodes();
+    s.field(0) = 1.0 + a.cos() + (6.0 * a).sin() + (12.0 * a).cos();
+    return s;
+  }
+  void rhs(double, const State&, State& dudt) override { dudt.data.setZero(); }
+  std::vector<StiffBlock> stiff_blocks() const override { return {}; }
+  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
+  std::vector<double> diagnostics(double, const State&) override { return {}; }
+  std::vector<CurveGeometry> geometry(const State&) override { return {}; }
+  // The state after time t of damping mode k at the filter's rate(k) (exactly rho^(t / step)).
+  State filtered(const Filter& filter, double t) const {
+    State s(layout_, grid_.size());
+    const Field a = grid_.nodes();
+    auto decay = [&](int k) { return std::exp(-filter.rate(k, grid_.size()) * t); };
+    s.field(0) = 1.0 + decay(1) * a.cos() + decay(6) * (6.0 * a).sin() + decay(12) * (12.0 * a).cos();
+    return s;
+  }
+
+ private:
+  SpectralGrid grid_;
+  std::shared_ptr<StateLayout> layout_ = std::make_shared<StateLayout>(StateLayout{{"u"}, {}});
+};
+
+// The error after time 0.1 in n steps of a scheme with an exponential filter for step 0.01.
+double filter_error(const ImexScheme& scheme, int n) {
+  Still m;
+  const SpectralGrid grid(32, 2.0 * std::numbers::pi);
+  Filter filter;
+  filter.kind = FilterKind::exponential;
+  filter.order = 4;
+  filter.strength = 2.0;
+  filter.step = 0.01;
+  const double h = 0.1 / n;
+  Stepper stepper(m, grid, scheme, h, filter);
+  State u = m.initial_state();
+  for (int i = 0; i < n; ++i) stepper.step(u, i * h);
+  return (u.data - m.filtered(filter, 0.1).data).abs().maxCoeff();
+}
+
 }  // namespace
 
 TEST_SUITE("schemes") {
+  TEST_CASE("the exponential filter damps by the same amount per unit time whatever the step count") {
+    // Multistep schemes apply rho^(h / step) after each step: on u_t = 0, IMEX Euler (which
+    // keeps u) is then exact for every h. The additive Runge-Kutta pairs integrate
+    // u_t = -rate(k) u with their stiff part: to their order.
+    for (int n : {10, 7, 40}) CHECK(filter_error(scheme_by_name("sbdf1"), n) < 1e-14);
+    for (const auto& scheme : schemes()) {
+      if (!scheme.additive_rk()) continue;
+      CAPTURE(scheme.name);
+      const double e1 = filter_error(scheme, 20), e2 = filter_error(scheme, 40);
+      MESSAGE(std::string(scheme.name), " filter as damping: errors ", e1, ", ", e2, " -> order ", std::log2(e1 / e2));
+      CHECK(e1 < 1e-2);
+      CHECK(std::abs(std::log2(e1 / e2) - scheme.order) < 0.3);
+    }
+  }
+
   TEST_CASE("every additive Runge-Kutta pair satisfies the order conditions of its order and embedding") {
     for (const auto& scheme : schemes()) {
       if (!scheme.additive_rk()) continue;

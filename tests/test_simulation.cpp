@@ -1,7 +1,8 @@
 // The simulation driver's contracts, on scripted models whose diagnostics are known functions
 // of t: every closure column is checked, invariants' drift is reported and limited, a model's
 // exception is a failure (not a blow-up), overlapping stiff blocks are refused at set-up,
-// and diagnostics rows and snapshots follow their own cadences.
+// diagnostics rows and snapshots follow their own cadences, and adaptive steps follow a rate
+// that jumps without a rejection at every step.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -48,6 +49,35 @@ class Scripted final : public Model {
   Mode mode_;
   int n_ = 0;
   std::shared_ptr<const StateLayout> layout_ = std::make_shared<StateLayout>(StateLayout{{"u", "v"}, {}});
+};
+
+// u_t = -g(t) u, u(0) = 1, with a rate that jumps from 1 to 50 near t = 0.3:
+// g = 1 + 24.5 (1 + tanh((t - 0.3)/w)), so int_0^t g = t + 24.5 (t + w ln cosh((t - 0.3)/w) - w ln cosh(0.3/w)).
+class JumpingRate final : public Model {
+ public:
+  void declare(ConfigSpec&) const override {}
+  void configure(const Config&, const SpectralGrid& grid) override { n_ = grid.size(); }
+  std::shared_ptr<const StateLayout> layout() const override { return layout_; }
+  State initial_state() override {
+    State u(layout_, n_);
+    u.data.setConstant(1.0);
+    return u;
+  }
+  static double g(double t) { return 1.0 + 24.5 * (1.0 + std::tanh((t - 0.3) / w)); }
+  static double exact(double t) {
+    auto log_cosh = [](double x) { return std::abs(x) + std::log1p(std::exp(-2.0 * std::abs(x))) - std::log(2.0); };
+    return std::exp(-(t + 24.5 * (t + w * log_cosh((t - 0.3) / w) - w * log_cosh(0.3 / w))));
+  }
+  void rhs(double t, const State& u, State& dudt) override { dudt.data = -g(t) * u.data; }
+  std::vector<StiffBlock> stiff_blocks() const override { return {}; }
+  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
+  std::vector<double> diagnostics(double, const State&) override { return {}; }
+  std::vector<CurveGeometry> geometry(const State&) override { return {}; }
+  static constexpr double w = 0.01;
+
+ private:
+  int n_ = 0;
+  std::shared_ptr<const StateLayout> layout_ = std::make_shared<StateLayout>(StateLayout{{"u"}, {}});
 };
 
 Config config(const std::string& extra = "") {
@@ -133,5 +163,22 @@ TEST_SUITE("simulation") {
     CHECK(accuracy_error(columns, row, reference) == doctest::Approx(0.02));
     CHECK(std::isnan(accuracy_error(columns, {2.0}, reference)));  // a short row
     CHECK(std::isnan(accuracy_error({{"dt"}}, {1.0}, {2.0})));     // nothing to compare
+  }
+
+  TEST_CASE("adaptive steps follow a rate that jumps 50-fold, with a few rejections, not one per step") {
+    // Output every 0.1 shortens steps to land on it; a step so shortened must not bring back a
+    // rejected size (which made every step after the jump a rejection and a retry).
+    JumpingRate model;
+    Config c = Config::from_string(
+        "[grid]\nN = 16\n[time]\ndt = 0.01\nt_end = 1.0\nscheme = \"ark324\"\nadaptive = true\nrtol = 1e-6\n"
+        "atol = 1e-300\n[output]\nevery = 0.1\n",
+        "jump.toml");
+    const RunResult r = run(model, c);
+    REQUIRE_FALSE(r.blew_up);
+    MESSAGE("accepted ", r.steps, ", rejected ", r.rejected_steps);
+    CHECK(r.rejected_steps <= 5);
+    // Each step's relative local error is below rtol and u decays, so the relative error at the
+    // end is below steps x rtol.
+    CHECK(std::abs(r.last_good.data[0] / JumpingRate::exact(1.0) - 1.0) < r.steps * 1e-6);
   }
 }

@@ -712,10 +712,12 @@ void declare_kernel_keys(ConfigSpec& spec) {
            "period P of the parameter alpha shared by every curve (default: the curve's or every filament's period)")
       .greater_than(0.0)
       .may_be_absent();
-  spec.add("time.dt", ValueType::real, 1e-3, "fixed time step (with time.adaptive: the first step)").greater_than(0.0);
-  spec.add(
-      "time.adaptive", ValueType::boolean, false,
-      "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ars222, ark324, ark436)");
+  spec.add("time.dt", ValueType::real, 1e-3,
+           "fixed time step (with time.adaptive: the step filter.dt defaults to; the first step is estimated from the "
+           "initial state)")
+      .greater_than(0.0);
+  spec.add("time.adaptive", ValueType::boolean, false,
+           "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ars222, ark324, ark436)");
   spec.add("time.rtol", ValueType::real, 1e-6, "adaptive: relative tolerance per step").greater_than(0.0);
   spec.add("time.atol", ValueType::real, 1e-9, "adaptive: absolute tolerance per step").greater_than(0.0);
   spec.add("time.dt_min", ValueType::real, 1e-12, "adaptive: a step below this stops the run (exit 3)")
@@ -760,6 +762,11 @@ void declare_kernel_keys(ConfigSpec& spec) {
   spec.add("filter.strength", ValueType::real, 10.0, "exponential: rho(k) = exp(-strength (2|k|/N)^order)")
       .greater_than(0.0);
   spec.add("filter.order", ValueType::integer, 25LL, "exponential: the filter's order").at_least(2).at_most(200);
+  spec.add("filter.dt", ValueType::real, std::nullopt,
+           "exponential: the step filter.strength is for; a step h applies rho^(h / filter.dt), the same damping "
+           "per unit time at every step size (default: time.dt)")
+      .greater_than(0.0)
+      .may_be_absent();
 }
 
 void declare_curve_keys(ConfigSpec& spec, int dimension) {

@@ -24,20 +24,41 @@ double StepController::norm(const State& error, const State& before, const State
   return std::isfinite(worst) ? worst : INFINITY;
 }
 
+double StepController::start(const std::function<State(double, const State&)>& rate, double t, const State& u,
+                             int order) {
+  const State f0 = rate(t, u);
+  const double d0 = norm(u, u, u), d1 = norm(f0, u, u);
+  const double h0 = d0 < 1e-5 || d1 < 1e-5 ? 1e-6 : 0.01 * d0 / d1;
+  State euler = u;
+  euler.data += h0 * f0.data;
+  State change = rate(t + h0, euler);
+  change.data -= f0.data;
+  const double d2 = norm(change, u, u) / h0, d = std::max(d1, d2);
+  const double h1 = d <= 1e-15 ? std::max(1e-6, 1e-3 * h0) : std::pow(0.01 / d, 1.0 / (order + 1.0));
+  proposed_ = std::clamp(std::min(100.0 * h0, h1), limits_.dt_min, limits_.dt_max);
+  return proposed_;
+}
+
 bool StepController::judge(double h, double eps) {
   const double floor = 1e-10;  // an error estimate of zero would ask for an infinite step
   if (!(eps <= 1.0)) {
-    const double factor = std::isfinite(eps) ? std::clamp(safety * std::pow(eps, -1.0 / k_), 0.1, 0.9) : 0.1;
+    double factor = std::isfinite(eps) ? std::clamp(safety * std::pow(eps, -1.0 / k_), 0.1, 0.9) : 0.1;
+    // A second failure in a row: the estimate does not shrink like h^k here (order reduction
+    // of a stiff or stability-limited step), so cut harder (ARKODE's etamxf after small_nef).
+    if (failures_ >= 1) factor = std::min(factor, 0.3);
     proposed_ = h * factor;
-    after_rejection_ = true;
+    ++failures_;
     return false;
   }
   const double e = std::max(eps, floor);
   double factor = safety * std::pow(e, -alpha / k_) * std::pow(previous_eps_, beta / k_);
-  factor = std::clamp(factor, 0.2, after_rejection_ ? 1.0 : 5.0);
+  // The first step: time.dt is only a guess, let the estimate set the scale (ARKODE's etamx1).
+  const double growth = failures_ > 0 ? 1.0 : first_ ? 1e4 : 5.0;
+  factor = std::clamp(factor, 0.2, growth);
   proposed_ = std::min(h * factor, limits_.dt_max);
   previous_eps_ = e;
-  after_rejection_ = false;
+  failures_ = 0;
+  first_ = false;
   return true;
 }
 
@@ -45,7 +66,7 @@ std::string StepController::save() const {
   std::string out(sizeof(double) * 2 + 1, '\0');
   std::memcpy(out.data(), &proposed_, sizeof(double));
   std::memcpy(out.data() + sizeof(double), &previous_eps_, sizeof(double));
-  out[2 * sizeof(double)] = after_rejection_ ? 1 : 0;
+  out[2 * sizeof(double)] = static_cast<char>(first_ ? 1 : 0);  // failures_ is 0 between steps
   return out;
 }
 
@@ -53,7 +74,8 @@ void StepController::load(const std::string& bytes) {
   if (bytes.size() != sizeof(double) * 2 + 1) throw std::runtime_error("checkpoint: malformed step controller state");
   std::memcpy(&proposed_, bytes.data(), sizeof(double));
   std::memcpy(&previous_eps_, bytes.data() + sizeof(double), sizeof(double));
-  after_rejection_ = bytes[2 * sizeof(double)] != 0;
+  first_ = bytes[2 * sizeof(double)] != 0;
+  failures_ = 0;
 }
 
 }  // namespace strand

@@ -46,6 +46,7 @@ RunSettings RunSettings::from(const Config& config) {
   s.filter.threshold = config.real("filter.threshold");
   s.filter.strength = config.real("filter.strength");
   s.filter.order = static_cast<int>(config.integer("filter.order"));
+  s.filter.step = config.has("filter.dt") ? config.real("filter.dt") : s.dt;
   return s;
 }
 
@@ -255,7 +256,10 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
   std::optional<StepController> control;
   if (adaptive) {
     control.emplace(settings_.limits, stepper.scheme().ark->embedded_order, dt);
-    if (resumed) control->load(resumed->controller);
+    if (resumed)
+      control->load(resumed->controller);
+    else
+      control->start([&](double t, const State& s) { return stepper.rate(t, s); }, t0, u, stepper.scheme().order);
   }
   long rejected = resumed ? resumed->rejected_steps : 0;
   const long rhs_before = resumed ? resumed->rhs_evaluations : 0;
@@ -312,9 +316,9 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
         stepper.step(u, t_prev);
       } else {
         const double target = std::min({rows.next(), snapshots.next(), settings_.t_end});
-        const double wanted = control->proposed();
         for (;;) {
-          h = control->proposed();
+          const double wanted = control->proposed();
+          h = wanted;
           const bool lands = t_prev + h >= target;
           if (lands)
             h = target - t_prev;
@@ -325,7 +329,8 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
           if (control->judge(h, control->norm(stepper.last_error(), u, trial))) {
             u = std::move(trial);
             t = lands ? target : t_prev + h;
-            // A step shortened to land on an output time says nothing against the longer one.
+            // A step shortened to land on an output time says nothing against the longer one
+            // (the proposal of this attempt, not of a rejected one before it).
             if (h < wanted) control->at_least(wanted);
             break;
           }

@@ -169,7 +169,7 @@ double SpectralGrid::interpolate_derivative(const SpectrumRef& fhat, double alph
   return sum;
 }
 
-void Filter::apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n) const {
+void Filter::apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n, double h) const {
   switch (kind) {
     case FilterKind::none:
       return;
@@ -177,12 +177,16 @@ void Filter::apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n) const {
       for (Eigen::Index k = 1; k < fhat.size(); ++k)
         if (std::abs(fhat[k]) < threshold) fhat[k] = 0.0;
       return;
-    case FilterKind::exponential:
+    case FilterKind::exponential: {
+      const double s = step > 0.0 && h > 0.0 ? strength * (h / step) : strength;
       for (Eigen::Index k = 1; k < fhat.size(); ++k)
-        fhat[k] *= std::exp(-strength * std::pow(2.0 * static_cast<double>(k) / n, order));
+        fhat[k] *= std::exp(-s * std::pow(2.0 * static_cast<double>(k) / n, order));
       return;
+    }
   }
 }
+
+double Filter::rate(int k, int n) const { return strength * std::pow(2.0 * static_cast<double>(k) / n, order) / step; }
 
 std::string Filter::describe() const {
   switch (kind) {
@@ -191,7 +195,9 @@ std::string Filter::describe() const {
     case FilterKind::krasny:
       return fmt::format("krasny (|fhat_k| < {:g} zeroed)", threshold);
     case FilterKind::exponential:
-      return fmt::format("exponential rho(k) = exp(-{:g} (2|k|/N)^{})", strength, order);
+      return step > 0.0
+                 ? fmt::format("exponential rho(k) = exp(-{:g} (2|k|/N)^{}) per time {:g}", strength, order, step)
+                 : fmt::format("exponential rho(k) = exp(-{:g} (2|k|/N)^{})", strength, order);
   }
   return "none";
 }

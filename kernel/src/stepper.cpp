@@ -36,7 +36,13 @@ void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout
 }
 
 Stepper::Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& scheme, double dt, Filter filter)
-    : model_(model), grid_(grid), scheme_(scheme), dt_(dt), filter_(filter), blocks_(model.stiff_blocks()) {
+    : model_(model),
+      grid_(grid),
+      scheme_(scheme),
+      dt_(dt),
+      filter_(filter),
+      filter_in_stiff_part_(scheme.additive_rk() && filter.kind == FilterKind::exponential && filter.step > 0.0),
+      blocks_(model.stiff_blocks()) {
   check_stiff_blocks(blocks_, *model.layout());
   scratch_ = State(model.layout(), grid.size());
 }
@@ -130,6 +136,9 @@ void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
 void Stepper::apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const {
   const int m = grid_.modes();
   out = Eigen::ArrayXcd::Zero(uhat.size());
+  if (filter_in_stiff_part_)
+    for (int f = 0; f < u.field_count(); ++f)
+      for (int k = 0; k < m; ++k) out[f * m + k] = -damping(k) * uhat[f * m + k];
   if (blocks_.empty()) return;
   model_.prepare_stiff(u);
   StiffMatrix a;
@@ -157,6 +166,13 @@ State Stepper::stiff_part(const State& u) const {
   return out;
 }
 
+State Stepper::rate(double t, const State& u) {
+  State out(u.layout_ptr(), u.size());
+  model_.rhs(t, u, out);
+  ++rhs_evaluations_;
+  return out;
+}
+
 Stepper::Level Stepper::evaluate(const State& u, double t, Eigen::ArrayXcd* u_hat) {
   model_.rhs(t, u, scratch_);
   ++rhs_evaluations_;
@@ -167,6 +183,11 @@ Stepper::Level Stepper::evaluate(const State& u, double t, Eigen::ArrayXcd* u_ha
     spectra(u, lv.u_hat);
   spectra(scratch_, lv.f_hat);
   apply_stiff(u, lv.u_hat, lv.g_hat);
+  if (filter_in_stiff_part_) {  // the full rate F includes the filter's damping, which g_hat holds
+    const int m = grid_.modes();
+    for (int f = 0; f < u.field_count(); ++f)
+      for (int k = 0; k < m; ++k) lv.f_hat[f * m + k] -= damping(k) * lv.u_hat[f * m + k];
+  }
   lv.f_hat -= lv.g_hat;  // the explicit remainder f = full - A u
   lv.scalars = u.scalars();
   lv.scalar_rates = scratch_.scalars();
@@ -184,7 +205,10 @@ std::complex<double> reciprocal(std::complex<double> z) {
 
 Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const {
   const int m = grid_.modes();
-  Eigen::ArrayXcd uhat = rhs_hat / a0;            // fields outside every block
+  Eigen::ArrayXcd uhat = rhs_hat / a0;  // fields outside every block
+  if (filter_in_stiff_part_)
+    for (Eigen::Index f = 0; f < u.field_count(); ++f)
+      for (int k = 0; k < m; ++k) uhat[f * m + k] = rhs_hat[f * m + k] / (a0 + c0dt * damping(k));
   if (!blocks_.empty()) model_.prepare_stiff(u);  // u: the new scalars, the last level's fields
   StiffMatrix a;
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
@@ -193,7 +217,7 @@ Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, 
     for (int k = 0; k < m; ++k) {
       a.setZero();
       model_.stiff_symbol(b, k, a);
-      const StiffMatrix lhs = a0 * StiffMatrix::Identity() - c0dt * a;
+      const StiffMatrix lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity() - c0dt * a;
       if (size == 1) {
         uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] * reciprocal(lhs(0, 0));
         continue;
@@ -215,17 +239,17 @@ Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, 
   return uhat;
 }
 
-void Stepper::to_fields(Eigen::ArrayXcd uhat, State& u) const {
+void Stepper::to_fields(Eigen::ArrayXcd uhat, State& u, double h) const {
   const int m = grid_.modes();
   for (int f = 0; f < u.field_count(); ++f) {
     auto spectrum = uhat.segment(static_cast<Eigen::Index>(f) * m, m);
-    filter_.apply(spectrum, grid_.size());
+    if (!filter_in_stiff_part_) filter_.apply(spectrum, grid_.size(), h);
     grid_.inverse(spectrum, u.field(f));
   }
 }
 
-void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const {
-  to_fields(solve_modes(rhs_hat, a0, c0dt, u), u);
+void Stepper::solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u, double h) const {
+  to_fields(solve_modes(rhs_hat, a0, c0dt, u), u, h);
 }
 
 void Stepper::multistep(const ImexScheme& s, const std::deque<Level>& history, double h, State& u) const {
@@ -242,7 +266,7 @@ void Stepper::multistep(const ImexScheme& s, const std::deque<Level>& history, d
     if (c != 0.0) rhs += (h * c) * lv.g_hat;
   }
   u.scalars() = scalars / s.a[0];  // explicit: scalars carry no stiff part
-  solve(rhs, s.a[0], h * s.c[0], u);
+  solve(rhs, s.a[0], h * s.c[0], u, h);
 }
 
 void Stepper::extrapolated_start(State& u, double t) {
@@ -285,7 +309,7 @@ void Stepper::runge_kutta(State& u, double t) {
   if (filter_.kind != FilterKind::none) {
     Eigen::ArrayXcd uhat;
     spectra(u, uhat);
-    to_fields(std::move(uhat), u);
+    to_fields(std::move(uhat), u, dt_);
   }
 }
 
@@ -322,7 +346,7 @@ void Stepper::additive_rk(State& u, double t, double h, bool estimate) {
     if (fsal && i + 1 == s) {
       // The last stage is u^{n+1}: filtered and projected as a step's result, and evaluated
       // there, so that evaluation is exactly the next step's first stage.
-      to_fields(uhat, v);
+      to_fields(uhat, v, h);
       model_.project(v);
       stages_[i] = evaluate(v, t + tab.c[i] * h);
       continue;
@@ -351,7 +375,7 @@ void Stepper::additive_rk(State& u, double t, double h, bool estimate) {
       if (b != 0.0) next += b * lv.g_hat;
     }
     u.scalars() = scalars;
-    to_fields(std::move(next), u);
+    to_fields(std::move(next), u, h);
   }
   if (!estimate) return;
   const ArkTableau::Row& behat = tab.explicit_bhat();
@@ -366,7 +390,7 @@ void Stepper::additive_rk(State& u, double t, double h, bool estimate) {
   // The filter is linear and applied to both solutions, so the kept step's error estimate is
   // the filtered difference: the controller does not chase modes the filter removes.
   error_ = State(u.layout_ptr(), u.size());
-  to_fields(std::move(err), error_);
+  to_fields(std::move(err), error_, h);
   error_.scalars() = scalar_err;
 }
 

@@ -2,16 +2,20 @@
 // for fixed-step SBDF4 and SBDF2, adaptive ark324 / ark436 and the Cartesian explicit rk4
 // reference, on fig06 (star, N = 1024, t = 0.2), fig12 (N = 512, t = 1.0) and fig09 (t = 1.4).
 // The error is the one scan-dt uses (strand::accuracy_error: the model's accuracy columns
-// against a reference run, here adaptive ark436 at rtol = atol = 1e-11 (fig09: 1e-9); the
+// against a reference run, here adaptive ark436 at rtol = atol = 1e-11 (fig09: 1e-10); the
 // Cartesian runs, with the equal-arclength tangential velocity and the configured filter (without
 // it its points grow a grid-scale instability), against a Cartesian run at half
-// their step).
+// their step). The filtered cases (fig12, fig09) fix filter.dt, so that every run, whatever its
+// steps, applies the same filter per unit time: they all approximate one problem.
+// Each run is repeated (default 3 times) and the shortest wall time is reported: the machine is
+// shared and a single short run's time is mostly noise.
 //   cmake --build build --target bench_work_precision
-//   build/bin/bench_work_precision [fig06] [fig12] [fig09] > share/report/work_precision.csv
-// Prints one CSV row per run: case, method, parameter (dt or rtol), error, wall seconds,
-// rhs evaluations, accepted and rejected steps.
+//   build/bin/bench_work_precision [--repeat N] [fig06] [fig12] [fig09] > share/report/work_precision.csv
+// Prints one CSV row per run: case, method, parameter (dt or rtol), error, wall seconds (the
+// least of the repetitions), rhs evaluations, accepted and rejected steps.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -53,7 +57,7 @@ struct Case {
   double reference_rtol;
 };
 
-void bench(const strand::PluginLoader& loader, const Case& c) {
+void bench(const strand::PluginLoader& loader, const Case& c, int repeat) {
   auto with = [&](std::vector<std::string> extra) {
     std::vector<std::string> all = c.sets;
     all.insert(all.end(), extra.begin(), extra.end());
@@ -63,7 +67,7 @@ void bench(const strand::PluginLoader& loader, const Case& c) {
     return std::vector<std::string>{fmt::format("time.rtol={:g}", r), fmt::format("time.atol={:g}", r)};
   };
   auto adaptive = [&](const char* scheme, double rtol) {
-    std::vector<std::string> s = {fmt::format("time.scheme=\"{}\"", scheme), "time.adaptive=true", "time.dt=1e-6"};
+    std::vector<std::string> s = {fmt::format("time.scheme=\"{}\"", scheme), "time.adaptive=true"};
     for (auto& t : tol(rtol)) s.push_back(t);
     return with(s);
   };
@@ -74,7 +78,9 @@ void bench(const strand::PluginLoader& loader, const Case& c) {
   }
   auto report = [&](const std::string& method, double parameter, const std::vector<std::string>& sets,
                     const Outcome& ref) {
-    const Outcome o = run(loader, c.model, c.config, sets);
+    Outcome o = run(loader, c.model, c.config, sets);
+    for (int i = 1; i < repeat; ++i)
+      o.result.wall_seconds = std::min(o.result.wall_seconds, run(loader, c.model, c.config, sets).result.wall_seconds);
     const bool done = !o.result.blew_up && !o.result.failed;
     // The row in the reference's column order (the Cartesian formulation has other columns).
     std::vector<double> row(ref.columns.size(), NAN);
@@ -95,6 +101,7 @@ void bench(const strand::PluginLoader& loader, const Case& c) {
   // the intrinsic one's: see the report).
   auto cartesian = [&](double dt) {
     std::vector<std::string> s = c.cartesian;
+    s.push_back(fmt::format("filter.dt={:g}", c.rk4.front()));  // the benchmarked step's filter per unit time
     s.push_back("time.scheme=\"rk4\"");
     s.push_back(fmt::format("time.dt={:g}", dt));
     return with(s);
@@ -122,7 +129,7 @@ int main(int argc, char** argv) {
       {"fig12",
        "curvature3d",
        STRAND_SOURCE_DIR "/share/configs/fig12.toml",
-       {"grid.N=512", "time.t_end=1.0"},
+       {"grid.N=512", "time.t_end=1.0", "filter.dt=5e-4"},
        {"model.formulation=\"cartesian-rk4\"", "model.tangential=\"arclength\""},
        {2e-3, 1e-3, 5e-4, 2.5e-4},
        {5e-4, 2.5e-4, 1.25e-4},
@@ -133,20 +140,25 @@ int main(int argc, char** argv) {
       {"fig09",
        "vortex_sheet",
        STRAND_SOURCE_DIR "/share/configs/fig09.toml",
-       {},
+       {"filter.dt=1.25e-4"},
        {},
        {},
        {2.5e-4, 1.25e-4},
        {},
        0.0,
-       {1e-5, 1e-6, 3e-7, 1e-7},
-       1e-9},
+       {1e-5, 1e-6, 1e-7, 1e-8},
+       1e-10},
   };
-  fmt::print("case,method,parameter,error,wall_seconds,rhs_evaluations,steps,rejected_steps\n");
-  for (const auto& c : cases) {
-    bool wanted = argc == 1;
-    for (int i = 1; i < argc; ++i) wanted = wanted || c.name == argv[i];
-    if (wanted) bench(loader, c);
+  int repeat = 3;
+  std::vector<std::string> names;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--repeat") == 0 && i + 1 < argc)
+      repeat = std::max(1, std::atoi(argv[++i]));
+    else
+      names.emplace_back(argv[i]);
   }
+  fmt::print("case,method,parameter,error,wall_seconds,rhs_evaluations,steps,rejected_steps\n");
+  for (const auto& c : cases)
+    if (names.empty() || std::find(names.begin(), names.end(), c.name) != names.end()) bench(loader, c, repeat);
   return 0;
 }

@@ -6,11 +6,14 @@
 // is the largest of these, and the step is accepted when it is <= 1.
 // The next step is the PI controller's (Gustafsson 1991; SUNDIALS ARKODE's "PI" option)
 //   h' = h safety eps_n^(-alpha/k) eps_{n-1}^(beta/k),  k = embedded order + 1,
-// limited to [0.2 h, 5 h] (to h right after a rejection) and to dt_max; a rejected step is
-// retried with h safety eps_n^(-1/k), at least 0.1 h. A step below dt_min stops the run.
+// limited to [0.2 h, 5 h] (to h right after a rejection, to 10^4 h after the first step, as
+// ARKODE's etamx1) and to dt_max; a rejected step is retried with h safety eps_n^(-1/k), at
+// least 0.1 h and, from the second rejection in a row on, at most 0.3 h (ARKODE's etamxf: the
+// estimate is then not shrinking like h^k). A step below dt_min stops the run.
 #pragma once
 
 #include <algorithm>
+#include <functional>
 #include <string>
 
 #include "strand/api.hpp"
@@ -33,6 +36,11 @@ class STRAND_API StepController {
   bool judge(double h, double eps);
   // The next step to try (not yet clipped to an output time).
   double proposed() const { return proposed_; }
+  // The first step from the initial state (Hairer, Norsett & Wanner, Solving ODEs I, Sec. II.4,
+  // in this controller's norm): with d0 = |u|, d1 = |F(u)|, h0 = 0.01 d0 / d1 and
+  // d2 = |F(u + h0 F(u)) - F(u)| / h0, h = min(100 h0, (0.01 / max(d1, d2))^(1/(order+1))), in
+  // [dt_min, dt_max]. `rate` evaluates F (two calls). Sets the proposal and returns it.
+  double start(const std::function<State(double, const State&)>& rate, double t, const State& u, int order);
   // After an accepted step that was shortened to land on an output time: propose at least the
   // step it was shortened from.
   void at_least(double h) { proposed_ = std::max(proposed_, std::min(h, limits_.dt_max)); }
@@ -48,7 +56,8 @@ class STRAND_API StepController {
   double k_;
   double proposed_;
   double previous_eps_ = 1.0;
-  bool after_rejection_ = false;
+  int failures_ = 0;   // rejections in a row of the step being tried
+  bool first_ = true;  // no step accepted yet
 };
 
 }  // namespace strand

@@ -70,7 +70,14 @@ struct STRAND_API Filter {
   double threshold = 1e-13;  // krasny: modes with |fhat_k| below this are zeroed
   double strength = 10.0;    // exponential: rho(k) = exp(-strength (2|k|/N)^order)
   int order = 25;
-  void apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n) const;
+  // exponential: the step the strength is for; a step h applies rho^(h / step), so the damping
+  // per unit time does not depend on how many steps reach it (0: rho at every step).
+  double step = 0.0;
+  // After a step of size h (0: a step of `step`).
+  void apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n, double h = 0.0) const;
+  // exponential with a step: rho^(h / step) is the exact flow over h of u_t = -rate(k) u, rate(k) =
+  // strength (2|k|/N)^order / step, which a scheme can integrate with its stiff part instead.
+  double rate(int k, int n) const;
   std::string describe() const;
 };
 

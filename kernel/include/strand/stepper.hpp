@@ -13,7 +13,11 @@
 // the explicit table's combination, A is evaluated at them (and the previous stage's fields) and
 // (I - dt ai_ii A_k) Uhat_k = rhat_k solved per mode and block. The step's embedded error
 // estimate dt sum_i (b_i - bhat_i) F(U_i) is kept for the step-size controller.
-// A configured Fourier filter is applied to every field after each step (not to the stages).
+// A configured Fourier filter is applied to every field after each step (not to the stages), as
+// after a step of that size (Filter::step); with an additive Runge-Kutta pair an exponential
+// filter with a step is instead the damping u_t = -Filter::rate(k) u of every mode, added to the
+// stiff part and so integrated to the pair's order (a filter applied after each step is a
+// first-order splitting: the run's result would depend on its step sizes through it).
 #pragma once
 
 #include <deque>
@@ -50,6 +54,8 @@ class STRAND_API Stepper {
   // rejected step retried) reuses the first stage.
   void step(State& u, double t, double h);
   const State& last_error() const { return error_; }
+  // The model's full right-hand side F(t, u) (counted as an evaluation).
+  State rate(double t, const State& u);
   // Right-hand-side evaluations (Model::rhs calls) so far.
   long rhs_evaluations() const { return rhs_evaluations_; }
   // Forgets the history (the next steps are start-up steps again).
@@ -72,9 +78,9 @@ class STRAND_API Stepper {
   // (a0 I - c0dt A_k) uhat_k = rhs_k per mode and block, A prepared at u; fields outside every
   // block get rhs / a0.
   Eigen::ArrayXcd solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const;
-  // The filtered fields of a spectrum into u.
-  void to_fields(Eigen::ArrayXcd uhat, State& u) const;
-  void solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u) const;
+  // The fields of a spectrum into u, filtered as after a step of size h.
+  void to_fields(Eigen::ArrayXcd uhat, State& u, double h) const;
+  void solve(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, State& u, double h) const;
   // One step of the pair; `estimate`: also the error estimate (error_).
   void additive_rk(State& u, double t, double h, bool estimate);
   // additive_rk, then the projection (or, first same as last, the next step's first stage).
@@ -89,7 +95,10 @@ class STRAND_API Stepper {
   const SpectralGrid& grid_;
   ImexScheme scheme_;
   double dt_;
-  Filter filter_;  // applied to every field's spectrum after each solve
+  Filter filter_;              // applied to every field's spectrum after each solve
+  bool filter_in_stiff_part_;  // the exponential filter as a damping rate in A (additive_rk)
+  // The filter's damping rate of mode k when it is part of the stiff part, else 0.
+  double damping(int k) const { return filter_in_stiff_part_ ? filter_.rate(k, grid_.size()) : 0.0; }
   std::vector<StiffBlock> blocks_;
   std::deque<Level> history_;  // newest first
   std::vector<Level> stages_;  // additive_rk: the last step's stages
