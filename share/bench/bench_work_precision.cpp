@@ -135,7 +135,7 @@ int main(int argc, char** argv) {
        {5e-4, 2.5e-4, 1.25e-4},
        {2.5e-5},
        1.25e-5,
-       {1e-5, 1e-6, 1e-7, 1e-8},
+       {1e-5, 3e-6, 1e-6, 1e-7, 1e-8},
        1e-11},
       {"fig09",
        "vortex_sheet",
@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
        {2.5e-4, 1.25e-4},
        {},
        0.0,
-       {1e-5, 1e-6, 1e-7, 1e-8},
+       {1e-6, 1e-7, 1e-8},
        1e-10},
   };
   int repeat = 3;
