@@ -329,6 +329,7 @@ double filter_error(const ImexScheme& scheme, int n) {
   filter.order = 4;
   filter.strength = 2.0;
   filter.step = 0.01;
+  filter.in_stiff_part = true;  // (multistep schemes ignore it)
   const double h = 0.1 / n;
   Stepper stepper(m, grid, scheme, h, filter);
   State u = m.initial_state();

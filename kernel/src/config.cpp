@@ -767,6 +767,9 @@ void declare_kernel_keys(ConfigSpec& spec) {
            "per unit time at every step size (default: time.dt)")
       .greater_than(0.0)
       .may_be_absent();
+  spec.add("filter.in_stiff_part", ValueType::boolean, false,
+           "exponential, with ark213/ark324/ark436: integrate the filter as the damping rate "
+           "strength (2|k|/N)^order / filter.dt in the stiff part instead of applying it after each step");
 }
 
 void declare_curve_keys(ConfigSpec& spec, int dimension) {

@@ -47,6 +47,7 @@ RunSettings RunSettings::from(const Config& config) {
   s.filter.strength = config.real("filter.strength");
   s.filter.order = static_cast<int>(config.integer("filter.order"));
   s.filter.step = config.has("filter.dt") ? config.real("filter.dt") : s.dt;
+  s.filter.in_stiff_part = config.boolean("filter.in_stiff_part");
   return s;
 }
 

@@ -41,7 +41,8 @@ Stepper::Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& schem
       scheme_(scheme),
       dt_(dt),
       filter_(filter),
-      filter_in_stiff_part_(scheme.additive_rk() && filter.kind == FilterKind::exponential && filter.step > 0.0),
+      filter_in_stiff_part_(filter.in_stiff_part && scheme.additive_rk() && filter.kind == FilterKind::exponential &&
+                            filter.step > 0.0),
       blocks_(model.stiff_blocks()) {
   check_stiff_blocks(blocks_, *model.layout());
   scratch_ = State(model.layout(), grid.size());

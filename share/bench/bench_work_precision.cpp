@@ -6,7 +6,9 @@
 // Cartesian runs, with the equal-arclength tangential velocity and the configured filter (without
 // it its points grow a grid-scale instability), against a Cartesian run at half
 // their step). The filtered cases (fig12, fig09) fix filter.dt, so that every run, whatever its
-// steps, applies the same filter per unit time: they all approximate one problem.
+// steps, applies the same filter per unit time: they all approximate one problem; on fig09 the
+// ARK pairs integrate the filter in their stiff part (filter.in_stiff_part), without which the
+// after-step filter's first-order splitting error dominates the differences near the pinch.
 // Each run is repeated (default 3 times) and the shortest wall time is reported: the machine is
 // shared and a single short run's time is mostly noise.
 //   cmake --build build --target bench_work_precision
@@ -140,7 +142,7 @@ int main(int argc, char** argv) {
       {"fig09",
        "vortex_sheet",
        STRAND_SOURCE_DIR "/share/configs/fig09.toml",
-       {"filter.dt=1.25e-4"},
+       {"filter.dt=1.25e-4", "filter.in_stiff_part=true"},
        {},
        {},
        {2.5e-4, 1.25e-4},

@@ -73,6 +73,9 @@ struct STRAND_API Filter {
   // exponential: the step the strength is for; a step h applies rho^(h / step), so the damping
   // per unit time does not depend on how many steps reach it (0: rho at every step).
   double step = 0.0;
+  // exponential with a step, under an additive Runge-Kutta scheme: integrate the filter as the
+  // damping rate(k) in the stiff part instead of applying it after each step.
+  bool in_stiff_part = false;
   // After a step of size h (0: a step of `step`).
   void apply(Eigen::Ref<Eigen::ArrayXcd> fhat, int n, double h = 0.0) const;
   // exponential with a step: rho^(h / step) is the exact flow over h of u_t = -rate(k) u, rate(k) =

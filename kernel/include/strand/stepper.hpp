@@ -14,10 +14,10 @@
 // (I - dt ai_ii A_k) Uhat_k = rhat_k solved per mode and block. The step's embedded error
 // estimate dt sum_i (b_i - bhat_i) F(U_i) is kept for the step-size controller.
 // A configured Fourier filter is applied to every field after each step (not to the stages), as
-// after a step of that size (Filter::step); with an additive Runge-Kutta pair an exponential
-// filter with a step is instead the damping u_t = -Filter::rate(k) u of every mode, added to the
-// stiff part and so integrated to the pair's order (a filter applied after each step is a
-// first-order splitting: the run's result would depend on its step sizes through it).
+// after a step of that size (Filter::step); with an additive Runge-Kutta pair and
+// Filter::in_stiff_part an exponential filter is instead the damping u_t = -Filter::rate(k) u of
+// every mode, added to the stiff part and so integrated to the pair's order (a filter applied
+// after each step is a first-order splitting: the result depends on the step sizes through it).
 #pragma once
 
 #include <deque>
