@@ -22,7 +22,7 @@ Figures (share/plot/plot_sheet.py, run with /usr/bin/python3 for numpy/matplotli
 section.md are written into out_dir; the Markdown links them by file name (relative to
 section.md). Runs go to <repo>/runs/sec73/ (git-ignored). The script itself needs only the
 Python standard library. OMP_NUM_THREADS defaults to 1 (the machine has 2 shared cores).
-Full: ~5 min on the 2-core machine; quick: ~1 min.
+Quick runs everything at N = 512 (a smoke test of the script, not a reproduction).
 """
 import importlib.util
 import json
@@ -123,24 +123,29 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     os.makedirs(out_dir, exist_ok=True)
     os.makedirs(RUNS, exist_ok=True)
     compare = _compare_module().compare
+    # quick (the test suite's smoke run): every run at half the paper's N
+    n = 512 if quick else 1024
+
+    def run(name, sets):  # a later grid.N in sets wins
+        return _run(runner, name, [f"grid.N={n}", *sets])
     every = "output.every=0.05"
 
     # --- the two fig09 runs (figures, neck, invariants) -------------------------------------------
-    kl = _run(runner, "fig09_kappaL", [every])
-    tl = _run(runner, "fig09_thetaL", [every, "model.formulation=theta-L"])
+    kl = run("fig09_kappaL", [every])
+    tl = run("fig09_thetaL", [every, "model.formulation=theta-L"])
     # --- the paper's scheme ---------------------------------------------------------------------------
     # vortex_sheet refuses SBDF3/4 (dispersive block); the override runs it to show why.
-    s4 = {f: _run(runner, f"fig09_sbdf4_{f}", ["time.scheme=sbdf4", "time.override_refusal=true", f"filter.kind={f}"])
+    s4 = {f: run(f"fig09_sbdf4_{f}", ["time.scheme=sbdf4", "time.override_refusal=true", f"filter.kind={f}"])
           for f in ("exponential", "krasny")}
     # --- resolution and time-step differences at t = 1.0 --------------------------------------------
     t1 = "time.t_end=1.0"
-    res = {"kl512": _run(runner, "kappaL_N512", ["grid.N=512"]),
-           "tl512": _run(runner, "thetaL_N512", ["grid.N=512", "model.formulation=theta-L"])}
+    res = {"kl512": run("kappaL_N512", [f"grid.N={n // 2}"]),
+           "tl512": run("thetaL_N512", [f"grid.N={n // 2}", "model.formulation=theta-L"])}
     if not quick:
-        res["kl2048"] = _run(runner, "kappaL_N2048", ["grid.N=2048"])
+        res["kl2048"] = run("kappaL_N2048", ["grid.N=2048"])
         for k, div in (("2", 2), ("4", 4)):
-            res["kl_dt" + k] = _run(runner, f"kappaL_dt{k}", [t1, f"time.dt={DT / div!r}"])
-            res["tl_dt" + k] = _run(runner, f"thetaL_dt{k}", [t1, f"time.dt={DT / div!r}", "model.formulation=theta-L"])
+            res["kl_dt" + k] = run(f"kappaL_dt{k}", [t1, f"time.dt={DT / div!r}"])
+            res["tl_dt" + k] = run(f"thetaL_dt{k}", [t1, f"time.dt={DT / div!r}", "model.formulation=theta-L"])
     def cmp(a, b, t):
         """compare_runs.compare, or None unless both runs reached t (a blown-up run has no snapshot there)."""
         if min(a["t_reached"], b["t_reached"]) < t - 1e-9:
@@ -159,7 +164,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     d_time_kl = cmp(kl, res["kl_dt2"], 1.0) if not quick else None
     # --- max stable dt --------------------------------------------------------------------------------
     if quick:
-        scan_sets, scan_extra = ["time.t_end=0.3"], ["--reference-dt", repr(DT), "--resolution", "0.1"]
+        scan_sets, scan_extra = ["time.t_end=0.3", f"grid.N={n}"], ["--reference-dt", repr(DT), "--resolution", "0.1"]
     else:
         scan_sets, scan_extra = ["time.t_end=1.0"], ["--reference-dt", repr(DT)]
     scans = {f: _scan(runner, f"scan_{f}", scan_sets + [f"model.formulation={f}"], scan_extra)
@@ -197,12 +202,12 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     md = []
     md.append("## §7.3 Inertial vortex sheets (Figs. 9–11)\n")
     md.append("fig09 = `share/configs/fig09.toml`: x = α + 0.01 sin 2πα, y = −0.01 sin 2πα, "
-              "γ = 1, S = 0.005, Atwood 0, N = 1024, Δt = 1.25e-4, exponential filter exp(−10(2|k|/N)^25); "
+              f"γ = 1, S = 0.005, Atwood 0, N = {n}, Δt = 1.25e-4, exponential filter exp(−10(2|k|/N)^25); "
               "our scheme is **SBDF2**, not the paper's SBDF4 (see row 2). Differences of interfaces are "
               "max |X_a − X_b| at equal α (`plugins/vortex_sheet/compare_runs.py`; the finer run subsampled).\n")
     md.append("| # | Paper (HKS 1998 §7.3) | Our measurement | Verdict |")
     md.append("|---|---|---|---|")
-    md.append(f"| 1 | Figs. 9–11: κ–L, N = 1024, Δt = 1.25e-4, computed to t = 1.4 \"very close to the time "
+    md.append(f"| 1 | Figs. 9–11: κ–L, N = {n}, Δt = 1.25e-4, computed to t = 1.4 \"very close to the time "
               f"when a pinching singularity is formed\" | κ–L: {reached(kl)}; max\\|κ\\| = {kl['diag'][-1]['kappa_max']:.3g}, "
               f"L = {kl['diag'][-1]['L']:.6f} at t = 1.4 | {'reproduced (with SBDF2)' if done(kl) else '**NOT reproduced**'} |")
     s4e, s4k = s4["exponential"], s4["krasny"]
@@ -216,11 +221,11 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     md.append(f"| 3 | the same run in the θ–L frame of HLS 1994, eqs. (95)–(98) | θ–L: {reached(tl)} | {'reproduced' if done(tl) else '**NOT reproduced**'} |")
     row4 = (f"κ–L vs θ–L at t = 1.0: max\\|ΔX\\| = {_dx(d_form)}"
             + (f" (max\\|Δγ\\| {_e(d_form['dgamma'])}, max\\|Δκ\\| {_e(d_form['dkappa'])})" if d_form else "")
-            + f"; resolution differences at t = 1.0, same Δt: κ–L N = 512 vs 1024 {_dx(d_res_kl)}, θ–L 512 vs 1024 "
+            + f"; resolution differences at t = 1.0, same Δt: κ–L N = {n // 2} vs {n} {_dx(d_res_kl)}, θ–L {n // 2} vs {n} "
             f"{_dx(d_res_tl)}")
     if not quick:
         row4 += f", κ–L 1024 vs 2048 {_dx(d_res_2048)}"
-    row4 += f". At t = 1.4: κ–L vs θ–L {_dx(d_form14)}; κ–L 512 vs 1024 {_dx(d_res_kl14)}"
+    row4 += f". At t = 1.4: κ–L vs θ–L {_dx(d_form14)}; κ–L {n // 2} vs {n} {_dx(d_res_kl14)}"
     if not quick:
         row4 += f", 1024 vs 2048 {_dx(d_res_2048_14)}"
 
@@ -228,7 +233,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
         return None if not (x and y) else x["dX"] < y["dX"]
 
     v = []
-    v.append(("below" if below(d_form, d_res_kl) else "NOT below") + " the 512/1024 difference at t = 1.0")
+    v.append(("below" if below(d_form, d_res_kl) else "NOT below") + f" the {n // 2}/{n} difference at t = 1.0")
     if not quick:
         if below(d_form, d_res_2048):
             v.append("and below the 1024/2048 one")
@@ -238,7 +243,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                      f"row 5){', below it at Δt/4' if ok4 else ', and still at Δt/4'}")
         v.append(("below" if below(d_form14, d_res_2048_14) else "NOT below") + " the 1024/2048 difference at t = 1.4")
     else:
-        v.append(("below" if below(d_form14, d_res_kl14) else "NOT below") + " the 512/1024 difference at t = 1.4")
+        v.append(("below" if below(d_form14, d_res_kl14) else "NOT below") + f" the {n // 2}/{n} difference at t = 1.4")
     md.append(f"| 4 | \"the θ–L frame and the κ–L frame give us essentially the same numerical result\" | {row4} | "
               f"reproduced: {'; '.join(v)} |")
     if not quick:
@@ -249,7 +254,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   "the formulations differ by far less than either's time error |")
     md.append(f"| 6 | \"using the same number of points, the largest possible time steps that give stable "
               f"discretizations are of the same order for the two methods\" (eqs. (99)–(101): T = T₁) | `runner scan-dt`, "
-              f"N = 1024, SBDF2, to {horizon}, stable = no blow-up and L, max\\|κ\\| within 10⁻³ (relative) of a "
+              f"N = {n}, SBDF2, to {horizon}, stable = no blow-up and L, max\\|κ\\| within 10⁻³ (relative) of a "
               f"Δt = 1.25e-4 run: κ–L Δt_max = {_e(sk['dt_max'], 3)} (unstable {_e(sk['dt_unstable'], 3)}), θ–L "
               f"{_e(st['dt_max'], 3)} (unstable {_e(st['dt_unstable'], 3)}); ratio {ratio:.3f} | reproduced "
               f"(within a factor 2: {'yes' if 0.5 <= ratio <= 2 else 'NO'}) |")
@@ -260,10 +265,10 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   f"{_e(bk['dt_max'], 3)}, θ–L {_e(bt['dt_max'], 3)} (ratio {bk['dt_max'] / bt['dt_max']:.3f}); "
                   f"what stops larger steps: κ–L \"{_first_failure(bk)}\" | same order: reproduced |")
     neck_kl, neck_tl = kl["diag"][-1]["min_neck"], tl["diag"][-1]["min_neck"]
-    h14 = kl["diag"][-1]["L"] / 1024
+    h14 = kl["diag"][-1]["L"] / n
     row8 = (f"min_neck (narrowest gap between non-neighbouring parts) appears at t = {first_neck:.2f}, falls to "
             f"{neck_kl:.3e} (κ–L) / {neck_tl:.3e} (θ–L) at t = 1.4 = {neck_kl / h14:.1f} grid spacings L/N; "
-            f"N = 512: {res['kl512']['diag'][-1]['min_neck']:.3e}")
+            f"N = {n // 2}: {res['kl512']['diag'][-1]['min_neck']:.3e}")
     if not quick:
         row8 += f", N = 2048: {res['kl2048']['diag'][-1]['min_neck']:.3e}"
     row8 += f"; extrapolating the last two outputs linearly, zero at t ≈ {pinch_est:.3f}"
