@@ -29,7 +29,7 @@ def main(argv=None):
     fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
     colour, first, ns = {}, None, []
     for k, spec in enumerate(a.series):
-        label, _, files = spec.partition("=")
+        label, _, files = spec.rpartition("=")  # a label may hold "=" (U = κ)
         if not files:
             fs.fail("plot_dt_max", f"{spec}: not LABEL=JSON,...")
         pts = []
@@ -45,7 +45,7 @@ def main(argv=None):
             ax.loglog(n, dt, "o-", color=colour[label], label=f"{label} (ours)")
             ns += list(n)
     for spec in a.paper:
-        label, _, pts = spec.partition("=")
+        label, _, pts = spec.rpartition("=")
         n, dt = np.array([[float(v) for v in p.split(":")] for p in pts.split(",")]).T
         ax.loglog(n, dt, "s--", mfc="none", color=colour.get(label, "k"), label=f"{label} (paper)")
         ns += list(n)

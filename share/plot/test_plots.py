@@ -107,7 +107,8 @@ def main():
         run(runner, "area_preserving2d", None, "grid.N=32", "time.t_end=0.05", "time.dt=0.0005",
             f"time.scheme={scheme}", command=("scan-dt", "--json", scans[-1], "--resolution", "0.2"))
     require(plot_convergence.main(scans + ["--out", at("figs")]))
-    require(plot_dt_max.main(["kappa-L=" + ",".join(scans), "--paper", "kappa-L=32:0.001,64:0.0005",
+    # A label with "=" in it, as the report's "U = κ, κ–L frenet".
+    require(plot_dt_max.main(["U = κ, kappa-L=" + ",".join(scans), "--paper", "U = κ, kappa-L=32:0.001,64:0.0005",
                               "--out", at("figs")]))
 
     sweep = at("sweep")
