@@ -14,7 +14,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "repro"))
-from common import REPO, read_csv  # noqa: E402
+from common import REPO, load  # noqa: E402
 
 TOLERANCE = 1e-6
 
@@ -38,7 +38,7 @@ def main():
                 n = int(re.search(r"^N\s*=\s*(\d+)", f.read(), re.M).group(1)) * 2
         cmd = [runner, "-q", "--model", model, "--config", config, "--output", out, "--overwrite"]
         subprocess.run(cmd + (["--set", f"grid.N={n}"] if n else []), check=True)
-        rows[factor] = read_csv(os.path.join(out, "diagnostics.csv"))
+        rows[factor] = load(out)[1]
     a, b = rows[1], rows[2]
     if [r["t"] for r in a] != [r["t"] for r in b]:
         sys.exit("error: the two runs wrote diagnostics at different times")

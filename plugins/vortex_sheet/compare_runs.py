@@ -7,25 +7,25 @@ Both runs use the equal-arclength parameter alpha with the same anchor conventio
 so points are compared at equal alpha; with different N the finer run is subsampled onto the
 coarser grid (N must divide). Prints max |X_a - X_b| and max |gamma_a - gamma_b|, |kappa_a - kappa_b|.
 
-Pure Python (no numpy), so share/repro/sec73.py can import `compare` under any python3.
+The runs are read with share/python/strandrun.py (numpy); share/repro/sec73.py imports `compare`.
 """
 import argparse
-import csv
 import math
 import os
-import re
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                "share", "python"))
+import strandrun  # noqa: E402
 
 
 def snapshot(run, t):
-    """(time, {column: [values]}) of the snapshot of `run` nearest to time t."""
-    with open(os.path.join(run, "snapshots.pvd")) as f:
-        snaps = [(float(m.group(1)), m.group(2)) for m in re.finditer(r'timestep="([^"]+)"[^>]*file="([^"]+)"', f.read())]
-    if not snaps:
+    """(time, {column: array}) of the snapshot of `run` nearest to time t."""
+    snaps = strandrun.load(run).snapshots
+    if not len(snaps):
         raise ValueError(f"no snapshots in {run}")
-    ts, path = min(snaps, key=lambda s: abs(s[0] - t))
-    with open(os.path.join(run, path.replace(".vtp", ".csv"))) as f:
-        rows = list(csv.DictReader(ln for ln in f if not ln.startswith("#")))  # '#': the run's metadata
-    return ts, {k: [float(r[k]) for r in rows] for k in rows[0]}
+    s = snaps.at(t)
+    return s.t, s.fields
 
 
 def compare(run_a, run_b, t=1.0):

@@ -1,22 +1,23 @@
-"""What every script in share/plot/ shares: the command line (a run's name, --out, --title), the
-readers of a run folder and of scan-dt JSON, and the figure standards (the paper's symbols on
-labelled axes, time as a colour map with a colour bar, conserved quantities as relative
-deviations on log axes). Scripts import it from their own folder; it needs numpy and matplotlib
-(Debian's /usr/bin/python3 has both) and draws with the Agg backend.
+"""What every script in share/plot/ shares: the command line (a run's name, --out, --title), run
+folders read through share/python/strandrun.py (run.h5, else the CSV files), the reader of
+scan-dt JSON, and the figure standards (the paper's symbols on labelled axes, time as a colour
+map with a colour bar, conserved quantities as relative deviations on log axes). Scripts import it
+from their own folder; it needs numpy and matplotlib (Debian's /usr/bin/python3 has both; h5py,
+python3-h5py, for a run.h5) and draws with the Agg backend.
 """
 import argparse
-import csv
 import json
 import os
-import re
 import sys
-import xml.etree.ElementTree as ET
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
+import strandrun  # noqa: E402
 
 DPI = 120
 CMAP = "viridis"
@@ -71,98 +72,13 @@ def fail(script, message):
 
 # ---- reading ---------------------------------------------------------------------------------
 
-def read_table(path):
-    """A numeric CSV with a header row (diagnostics.csv, a snapshot's CSV) as {column: array};
-    lines starting with '#' (a metadata header) are skipped."""
-    with open(path) as f:
-        rows = [r for r in csv.reader(line for line in f if not line.startswith("#")) if r]
-    header, body = rows[0], rows[1:]
-    data = np.array([[float(v) for v in r] for r in body]) if body else np.zeros((0, len(header)))
-    return {name: data[:, i] for i, name in enumerate(header)}
-
-
-def run_info(folder):
-    """run.json of a run folder ({} when it has none)."""
-    path = os.path.join(folder, "run.json")
-    if not os.path.exists(path):
-        return {}
-    with open(path) as f:
-        return json.load(f)
-
-
-def diagnostics(folder):
-    return read_table(os.path.join(folder, "diagnostics.csv"))
-
-
-def snapshot_files(folder):
-    """[(t, path of the .vtp without its extension)] of a run, in time order: from snapshots.pvd,
-    else the snapshots/snap_*.vtp files with the time each stores."""
-    pvd = os.path.join(folder, "snapshots.pvd")
-    if os.path.exists(pvd):
-        with open(pvd) as f:
-            found = [(float(t), os.path.join(folder, os.path.splitext(p)[0]))
-                     for t, p in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', f.read())]
-        return sorted(s for s in found if os.path.exists(s[1] + ".vtp") or os.path.exists(s[1] + ".csv"))
-    snaps = os.path.join(folder, "snapshots")
-    stems = sorted(os.path.join(snaps, f[:-4]) for f in os.listdir(snaps) if f.endswith(".vtp")) \
-        if os.path.isdir(snaps) else []
-    return sorted((read_curves(s)[1], s) for s in stems)
-
-
-def snapshot_tables(folder):
-    """[(t, {column: array})] of a run's snapshot CSVs (columns curve, x, y, z, alpha and the point
-    fields, kappa, ...), in time order."""
-    return [(t, read_table(stem + ".csv")) for t, stem in snapshot_files(folder) if os.path.exists(stem + ".csv")]
-
-
-def nearest(snaps, t):
-    """The (t, ...) entry of a time-ordered list nearest to t."""
-    return min(snaps, key=lambda s: abs(s[0] - t))
-
-
-def _values(array, dtype=float):
-    return np.array((array.text or "").split(), dtype=dtype)
-
-
-def _strings(array):
-    """A VTK ASCII string array: character codes, each string ended by 0."""
-    out, chars = [], []
-    for code in _values(array, int):
-        if code == 0:
-            out.append("".join(chars))
-            chars = []
-        else:
-            chars.append(chr(code))
-    return out
-
-
-def read_curves(stem):
-    """The curves of one snapshot (stem + ".vtp"): [{"name", "closed", "points" (n x 3), "data"
-    {name: n or n x 3}}], and the time the file stores (nan when it has none)."""
-    poly = ET.parse(stem + ".vtp").getroot().find("PolyData")
-    piece = poly.find("Piece")
-    field = {a.get("Name"): a for a in poly.findall("FieldData/DataArray")}
-    names = _strings(field["curve_name"]) if "curve_name" in field else []
-    t = float(_values(field["TimeValue"])[0]) if "TimeValue" in field else float("nan")
-    points = _values(piece.find("Points/DataArray")).reshape(-1, 3)
-    point_data = {}
-    for a in piece.findall("PointData/DataArray"):
-        v = _values(a)
-        k = int(a.get("NumberOfComponents", "1"))
-        point_data[a.get("Name")] = v.reshape(-1, k) if k > 1 else v
-    cell = {a.get("Name"): _values(a, int) for a in piece.findall("CellData/DataArray")}
-    lines = {a.get("Name"): _values(a, int) for a in piece.findall("Lines/DataArray")}
-    curves, start = [], 0
-    for c, end in enumerate(lines.get("offsets", [])):
-        ids = lines["connectivity"][start:end]
-        start = end
-        repeats = len(ids) > 1 and ids[-1] == ids[0]  # a closed curve repeats its first point
-        closed = bool(cell["closed"][c]) if "closed" in cell else repeats
-        if repeats:
-            ids = ids[:-1]
-        curves.append({"name": names[c] if c < len(names) else f"curve {c}", "closed": closed, "points": points[ids],
-                       "data": {k: v[ids] for k, v in point_data.items() if k != "curve"}})
-    return curves, t
+def load(script, folder):
+    """The run in output folder `folder` (strandrun.load: run.h5, else the CSV files), or exit 2
+    naming the script and the run when it is not strand output."""
+    try:
+        return strandrun.load(folder)
+    except ValueError as e:
+        fail(script, str(e).replace(folder, run_name(folder)))
 
 
 def read_scan(path):

@@ -4,8 +4,8 @@
     /usr/bin/python3 share/plot/plot2d.py RUN_DIR [--out DIR] [--prefix NAME] [--title NAME]
                                          [--panels 4] [--every K]
 
-Reads RUN_DIR/snapshots.pvd, the snapshot CSVs it lists (columns curve, x, y, z, alpha, kappa, ...),
-RUN_DIR/diagnostics.csv and run.json. Writes into DIR (default: RUN_DIR), NAME defaulting to the
+Reads RUN_DIR with share/python/strandrun.py: its snapshots (columns curve, x, y, z, alpha, kappa,
+...), diagnostics and run.json, from run.h5 when it has one, else the CSV files. Writes into DIR (default: RUN_DIR), NAME defaulting to the
 run folder's name, which also titles the figures (--title replaces it):
   NAME_curves.png   the curve (x, y; equal aspect) at the snapshot times, split over --panels
                     panels of consecutive time ranges (the paper's (a)-(d)), coloured by t;
@@ -116,13 +116,13 @@ def main(argv=None):
     out = fs.out_dir(a, a.folder)
     prefix = a.prefix or fs.run_name(a.folder)
     title = a.title or fs.run_name(a.folder)
-    snaps = fs.snapshot_tables(a.folder)
+    run = fs.load("plot2d", a.folder)
+    snaps = list(run.snapshots)  # each unpacks as (t, {column: array})
     if not snaps:
-        fs.fail("plot2d", f"no snapshots in {fs.run_name(a.folder)} (snapshots.pvd and its CSVs)")
-    model = fs.run_info(a.folder).get("model", "")
+        fs.fail("plot2d", f"no snapshots in {fs.run_name(a.folder)} (snapshots.pvd and its CSVs, or run.h5)")
     return [plot_curves(snaps, a.panels, title, os.path.join(out, f"{prefix}_curves.png")),
             plot_kappa(snaps, title, os.path.join(out, f"{prefix}_kappa.png"), max(1, a.every)),
-            plot_history(fs.diagnostics(a.folder), model, title, os.path.join(out, f"{prefix}_history.png"))]
+            plot_history(run.diagnostics, run.meta.get("model", ""), title, os.path.join(out, f"{prefix}_history.png"))]
 
 
 if __name__ == "__main__":

@@ -11,10 +11,10 @@ present) against s/L at the last snapshot.
     /usr/bin/python3 share/plot/plot3d.py --overlay OUT.png FIELD RUN_DIR[=LABEL] ...
         # FIELD (e.g. kappa) of each run's last snapshot against s/L, on one axes (Fig. 13)
 
-Reads RUN_DIR/snapshots.pvd (the snapshot times) and the snapshots/snap_NNNNNN.vtp it lists: one
-polyline per curve (a closed curve repeats its first point; an open, periodic one does not), the
-curve names (field data curve_name) and the point data. Panels are titled with the run's name
-(its folder's, or --title) and the time.
+Reads RUN_DIR with share/python/strandrun.py (run.h5, else snapshots.pvd and the snapshot CSVs it
+lists): each snapshot's curves, with their names, closed or open (a closed curve is drawn joined
+back to its first point; an open, periodic one is not), and their point fields. Panels are titled
+with the run's name (its folder's, or --title) and the time.
 """
 import os
 import sys
@@ -29,12 +29,12 @@ FIELDS = ("kappa", "kappa1", "kappa2", "tau")
 STYLES = ("-", "--", "-.", ":")
 
 
-def require_snapshots(run):
-    """[(t, stem)] of the run, or exit 2 naming the run when it has none."""
-    snaps = fs.snapshot_files(run)
-    if not snaps:
-        fs.fail("plot3d", f"no snapshots in {fs.run_name(run)} (snapshots.pvd, snapshots/snap_*.vtp)")
-    return snaps
+def load(run):
+    """The run in folder `run` (strandrun), or exit 2 naming the run when it has no snapshots."""
+    loaded = fs.load("plot3d", run)
+    if not len(loaded.snapshots):
+        fs.fail("plot3d", f"no snapshots in {fs.run_name(run)} (snapshots.pvd and its CSVs, or run.h5)")
+    return loaded
 
 
 def cube(loaded):
@@ -62,8 +62,7 @@ def time_span(times):
 
 
 def plot_run(run, out, name):
-    snaps = require_snapshots(run)
-    loaded = [(t, fs.read_curves(stem)[0]) for t, stem in snaps]
+    loaded = [(s.t, s.curves) for s in run.snapshots]
     times = [t for t, _ in loaded]
     span = time_span(times)
     norm, colour = fs.time_colours(times)
@@ -124,9 +123,9 @@ def overlay(out, field, runs):
     times = []
     for spec in runs:
         run, label = fs.split_label(spec)
-        t, stem = require_snapshots(run)[-1]
+        last = load(run).snapshots[-1]
+        t, curves = last.t, last.curves
         times.append(t)
-        curves = fs.read_curves(stem)[0]
         for curve in curves:
             if field not in curve["data"]:
                 fs.fail("plot3d", f"{fs.run_name(run)} has no point field {field!r} "
@@ -172,8 +171,7 @@ def gallery(run, out, name, times):
     """DIR/gallery.png: one 3-D panel per requested time (the nearest snapshot), each curve drawn
     as a tube of radius 3 grid spacings (the paper's rod radius, Sec. 7.5) with a stripe along the
     material normal N1 where the snapshot has it, on common axes (the paper's Figs. 15, 16)."""
-    snaps = require_snapshots(run)
-    loaded = [(ts, fs.read_curves(stem)[0]) for ts, stem in (fs.nearest(snaps, t) for t in times)]
+    loaded = [(s.t, s.curves) for s in (run.snapshots.at(t) for t in times)]
     centre, half = cube(loaded)
     cols = min(len(loaded), 4)
     rows = (len(loaded) + cols - 1) // cols
@@ -197,11 +195,11 @@ def gallery(run, out, name, times):
 def history(run, out, name, columns):
     """DIR/history.png: the named diagnostics.csv columns against t, one axes each; the run's
     invariants (run.json invariant_drift) as |q - q(0)| / |q(0)| on a log axis."""
-    d = fs.diagnostics(run)
+    d = run.diagnostics
     missing = [c for c in columns if c not in d]
     if missing:
         fs.fail("plot3d", f"{name} has no diagnostics {', '.join(missing)} (it has {', '.join(list(d)[1:])})")
-    invariants = fs.run_info(run).get("invariant_drift", {})
+    invariants = run.meta.get("invariant_drift", {})
     fig, axes = plt.subplots(1, len(columns), figsize=(4 * len(columns), 3.4), squeeze=False, constrained_layout=True)
     for ax, column in zip(axes[0], columns):
         if column in invariants:
@@ -230,9 +228,10 @@ def main(argv=None):
     if a.overlay:
         return [overlay(a.overlay[0], a.overlay[1], a.runs)]
     written = []
-    for run in a.runs:
-        out = fs.out_dir(a, run)
-        name = a.title or fs.run_name(run)
+    for folder in a.runs:
+        out = fs.out_dir(a, folder)
+        name = a.title or fs.run_name(folder)
+        run = load(folder)
         written += plot_run(run, out, name)
         if a.gallery:
             written.append(gallery(run, out, name, [float(t) for t in a.gallery.split(",")]))

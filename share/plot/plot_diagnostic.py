@@ -29,10 +29,11 @@ def main(argv=None):
     kind = "lines"
     for spec in a.runs:
         run, label = fs.split_label(spec)
-        d = fs.diagnostics(run)
+        loaded = fs.load("plot_diagnostic", run)
+        d = loaded.diagnostics
         if a.column not in d:
             fs.fail("plot_diagnostic", f"{fs.run_name(run)} has no diagnostic {a.column!r} (it has {', '.join(list(d)[1:])})")
-        if a.column in fs.run_info(run).get("invariant_drift", {}):
+        if a.column in loaded.meta.get("invariant_drift", {}):
             kind = "invariant"
             fs.relative_deviation(ax, d["t"], d[a.column], label=label)
         elif a.column in RESIDUALS:

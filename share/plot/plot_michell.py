@@ -7,9 +7,9 @@ twist Tw) and model.gamma (share/configs/sweeps/michell.toml says how to run it)
         # title: the sweep folder's name)
 
 Reads SWEEP_DIR/sweep.csv (one row per point: its folder, model.gamma, model.link, status) and
-each point's diagnostics.csv. The perturbation's amplitude is A(t) = kappa_max - kappa_min
-(first order in the mode-2 bump; 0 for the ring), and its growth rate sigma the least-squares
-slope of ln A over the rows from t = T0 up to the first with A > A_LINEAR (the linear
+each point's diagnostics (share/python/strandrun.py: run.h5, else diagnostics.csv). The
+perturbation's amplitude is A(t) = kappa_max - kappa_min (first order in the mode-2 bump; 0 for
+the ring), and its growth rate sigma the least-squares slope of ln A over the rows from t = T0 up to the first with A > A_LINEAR (the linear
 regime: the bump starts at 1e-4). A point counts as unstable when sigma > SIGMA_MIN: a neutral
 mode, which oscillates, fits |sigma| of a few 0.01 over the config's t_end = 6; the slowest
 growth above a threshold in the study is ten times that. Michell's threshold for the ring is Tw = sqrt(3)/Gamma: the table says, for each Gamma,
@@ -25,23 +25,22 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figstyle as fs  # noqa: E402
-from figstyle import plt  # noqa: E402
+from figstyle import plt, strandrun  # noqa: E402
 
 T0 = 0.2  # s: after the start-up of the rod's motion from rest
 A_LINEAR = 1e-2
 SIGMA_MIN = 0.2
 
 
-def read_rows(path):
-    with open(path) as f:
-        return list(csv.DictReader(f))
-
-
-def growth(diagnostics):
-    """The growth rate sigma of one point's diagnostics.csv (nan without a linear regime)."""
-    rows = read_rows(diagnostics)
-    t = np.array([float(r["t"]) for r in rows])
-    a = np.array([float(r["kappa_max"]) - float(r["kappa_min"]) for r in rows])
+def growth(point):
+    """The growth rate sigma of one point's diagnostics (nan without them or a linear regime)."""
+    try:
+        d = strandrun.load(point).diagnostics
+    except ValueError:  # the point wrote no output
+        return math.nan
+    if not d:
+        return math.nan
+    t, a = d["t"], d["kappa_max"] - d["kappa_min"]
     start = np.searchsorted(t, T0)
     past = np.nonzero(a[start:] > A_LINEAR)[0]
     end = start + past[0] if len(past) else len(t)
@@ -55,13 +54,13 @@ def main(argv=None):
     parser.add_argument("sweep", metavar="SWEEP_DIR", help="the sweep's folder (holds sweep.csv)")
     args = parser.parse_args(argv)
     name = args.title or fs.run_name(args.sweep)
-    rows = read_rows(os.path.join(args.sweep, "sweep.csv"))
+    with open(os.path.join(args.sweep, "sweep.csv")) as f:
+        rows = list(csv.DictReader(f))
     if not rows or "model.gamma" not in rows[0] or "model.link" not in rows[0]:
         fs.fail("plot_michell", f"{name}/sweep.csv: not a sweep over model.gamma and model.link")
     series = {}
     for r in rows:
-        diag = os.path.join(args.sweep, r["point"], "diagnostics.csv")
-        sigma = growth(diag) if os.path.exists(diag) else math.nan
+        sigma = growth(os.path.join(args.sweep, r["point"]))
         series.setdefault(float(r["model.gamma"]), []).append((float(r["model.link"]), sigma))
 
     out = fs.out_dir(args, args.sweep)

@@ -51,10 +51,10 @@ def draw_sheet(ax, s, style, label=None):
 def interface(snaps, other, labels, title, path):
     fig, axes = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
     for ax, t in zip(axes.flat, [0.0, 0.6, 0.8, 1.2, 1.4]):
-        ts, s = fs.nearest(snaps, t)
+        ts, s = snaps.at(t)
         draw_sheet(ax, s, "k-", labels[0])
         if other:
-            draw_sheet(ax, fs.nearest(other, t)[1], "r--", labels[1])
+            draw_sheet(ax, other.at(t).fields, "r--", labels[1])
             if t == 0.0:
                 ax.legend(loc="upper right", fontsize=8)
         ax.set_xlim(0, 1)
@@ -62,13 +62,13 @@ def interface(snaps, other, labels, title, path):
         ax.set_aspect("equal")
         fs.label_axes(ax, "x", "y")
         ax.set_title(f"t = {ts:.2f}")
-    ts, s = fs.nearest(snaps, 1.4)
+    ts, s = snaps.at(1.4)
     d, i, j, shift = neck(s["x"], s["y"])
     cx, cy = 0.5 * (s["x"][i] + s["x"][j] + shift), 0.5 * (s["y"][i] + s["y"][j])
     ax = axes.flat[5]
     draw_sheet(ax, s, "k.-")
     if other:
-        draw_sheet(ax, fs.nearest(other, 1.4)[1], "r--")
+        draw_sheet(ax, other.at(1.4).fields, "r--")
     w = max(6 * d, 0.02)
     ax.set_xlim(cx - w, cx + w)
     ax.set_ylim(cy - w, cy + w)
@@ -82,10 +82,10 @@ def interface(snaps, other, labels, title, path):
 def field_panels(snaps, other, labels, field, fig_no, title, path):
     fig, axes = plt.subplots(2, 3, figsize=(13, 7), constrained_layout=True)
     for ax, t in zip(axes.flat, [0.0, 0.6, 0.8, 1.0, 1.2, 1.4]):
-        ts, s = fs.nearest(snaps, t)
+        ts, s = snaps.at(t)
         ax.plot(s["alpha"], s[field], "k-", lw=0.8, label=labels[0])
         if other:
-            o = fs.nearest(other, t)[1]
+            o = other.at(t).fields
             ax.plot(o["alpha"], o[field], "r--", lw=0.8, label=labels[1])
             if t == 0.0:
                 ax.legend(fontsize=8)
@@ -145,13 +145,15 @@ def main(argv=None):
     out = fs.out_dir(a, a.run)
     title = a.title or fs.run_name(a.run)
     labels = (a.label or fs.run_name(a.run), a.compare_label or (fs.run_name(a.compare) if a.compare else None))
-    snaps = fs.snapshot_tables(a.run)
-    if not snaps:
+    run = fs.load("plot_sheet", a.run)
+    compare = fs.load("plot_sheet", a.compare) if a.compare else None
+    snaps = run.snapshots
+    if not len(snaps):
         fs.fail("plot_sheet", f"no snapshots in {fs.run_name(a.run)}")
-    other = fs.snapshot_tables(a.compare) if a.compare else None
-    diag = fs.diagnostics(a.run)
-    odiag = fs.diagnostics(a.compare) if a.compare else None
-    invariants = fs.run_info(a.run).get("invariant_drift", {})
+    other = compare.snapshots if compare else None
+    diag = run.diagnostics
+    odiag = compare.diagnostics if compare else None
+    invariants = run.meta.get("invariant_drift", {})
     return [interface(snaps, other, labels, title, os.path.join(out, "fig09_interface.png")),
             field_panels(snaps, other, labels, "gamma", 10, title, os.path.join(out, "fig10_gamma.png")),
             field_panels(snaps, other, labels, "kappa", 11, title, os.path.join(out, "fig11_kappa.png")),

@@ -30,10 +30,10 @@ def main(argv=None):
     times = []
     for r, spec in enumerate(a.runs):
         run, label = fs.split_label(spec)
-        snaps = fs.snapshot_tables(run)
-        if not snaps:
+        snaps = fs.load("plot_spectrum", run).snapshots
+        if not len(snaps):
             fs.fail("plot_spectrum", f"no snapshots in {fs.run_name(run)}")
-        t, s = fs.nearest(snaps, a.time)
+        t, s = snaps.at(a.time)
         if a.field not in s:
             fs.fail("plot_spectrum", f"{fs.run_name(run)} has no point field {a.field!r}")
         times.append(t)

@@ -1,9 +1,13 @@
-"""Helpers shared by the reproduction section modules (share/repro/sec*.py) and the driver."""
+"""Helpers shared by the reproduction section modules (share/repro/sec*.py) and the driver; run
+folders are read with share/python/strandrun.py (importable from here as common.strandrun)."""
 import math
 import os
 import subprocess
+import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(REPO, "share", "python"))
+import strandrun  # noqa: E402
 
 
 def stamp():
@@ -26,12 +30,12 @@ def runner_env():
     return env
 
 
-def read_csv(path):
-    """A numeric CSV with a header row (diagnostics.csv, snapshot CSVs; '#' lines skipped) as a list of dicts."""
-    with open(path) as f:
-        lines = [ln.strip() for ln in f if ln.strip() and not ln.startswith("#")]
-    keys = lines[0].split(",")
-    return [dict(zip(keys, (float(v) for v in ln.split(",")))) for ln in lines[1:]]
+def load(folder):
+    """The run in output folder `folder` (strandrun.load) and its diagnostics as a list of rows
+    {column: float}, in file order."""
+    run = strandrun.load(folder)
+    d = run.diagnostics
+    return run, [dict(zip(d, map(float, row))) for row in zip(*d.values())]
 
 
 def ratio_verdict(ours, paper, factor=2.0):

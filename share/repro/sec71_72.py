@@ -6,8 +6,6 @@ Cartesian explicit reference (cartesian-rk4), the evolve reconstruction unfilter
 stable dt against time of Figs. 2 and 5, and the SBDF schemes' observed order on the shrinking
 circle; see share/reproduce.py for the module interface.
 """
-import csv
-import json
 import math
 import os
 import sys
@@ -16,7 +14,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures as plots  # noqa: E402
-from common import ratio_verdict  # noqa: E402
+from common import ratio_verdict, strandrun  # noqa: E402
 
 TITLE = "§7.1–7.2: motion by curvature and by κ − ⟨κ⟩ in 2-D"
 
@@ -38,12 +36,6 @@ LOOSE = ["--tolerance", "0.1"]  # criterion 2 relaxed to 10 %: (nearly) the boun
 
 def in_band(r):
     return r is not None and 1.6 <= r <= 2.5
-
-
-def diagnostics(folder):
-    with open(os.path.join(folder, "diagnostics.csv")) as f:
-        rows = list(csv.DictReader(f))
-    return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}
 
 
 def fmt(v):
@@ -83,7 +75,7 @@ def figures(ctx):
     for name, model, sets, title in runs:
         cfg = ctx.config(name.split("_")[0] + ".toml")
         code, folder = ctx.run(model, cfg, name, sets)
-        d = diagnostics(folder)
+        d = strandrun.load(folder).diagnostics
         res[name] = d
         if len(d["t"]) < 2:
             out.append(f"| {name} | {paper[name]} | exit {code} | {d['t'][-1]:.4g} | — | — | blew up in the first output "
@@ -295,7 +287,7 @@ def convergence(ctx):
         for dt in dts:
             code, folder = ctx.run("curvature2d", ctx.config("circle.toml"), f"circle_{scheme}_{dt}",
                                    [f"time.scheme={scheme}", f"time.dt={dt}"])
-            d = diagnostics(folder)
+            d = strandrun.load(folder).diagnostics
             errs.append(abs(d["L"][-1] - exact) if code == 0 and abs(d["t"][-1] - 0.25) < 1e-12 else float("nan"))
         orders = [math.log2(a / b) for a, b in zip(errs, errs[1:])]
         ok = all(abs(o - order) <= 0.5 for o in orders)
@@ -317,13 +309,10 @@ def evolve_unfiltered(ctx):
             code, folder = ctx.run("curvature2d", ctx.config("table_x2.toml"), f"evolve_nofilter_{n}_{dt}",
                                    [f"grid.N={n}", f"time.dt={dt}", "model.reconstruction=evolve", "filter.kind=none",
                                     "output.every=0.01"])
-            d = diagnostics(folder)
+            run = strandrun.load(folder)
+            d = run.diagnostics
             reached[(n, dt)] = d["t"][-1]
-            msg = ""
-            rj = os.path.join(folder, "run.json")
-            if os.path.exists(rj):
-                with open(rj) as f:
-                    msg = str(json.load(f).get("message", ""))[:110]
+            msg = str(run.meta.get("message", ""))[:110]
             out.append(f"| {n} | {dt:g} | not printed (the paper mentions no filter) | {d['t'][-1]:.4g} | {code} | {msg} | "
                        f"{'blows up' if code == 3 else 'completes' if code == 0 else f'exit {code}'} |")
     change = max(abs(reached[(n, 0.00125)] - reached[(n, 0.0003125)]) / reached[(n, 0.00125)] for n in NS)

@@ -20,8 +20,8 @@ in the returned Markdown is measured here, by running the given runner executabl
 
 Figures (share/plot/plot_sheet.py, run with /usr/bin/python3 for numpy/matplotlib) and
 section.md are written into out_dir; the Markdown links them by file name (relative to
-section.md). Runs go to <repo>/runs/sec73/ (git-ignored). The script itself needs only the
-Python standard library. OMP_NUM_THREADS defaults to 1 (the machine has 2 shared cores).
+section.md). Runs go to <repo>/runs/sec73/ (git-ignored) and are read with
+share/python/strandrun.py (numpy). OMP_NUM_THREADS defaults to 1 (the machine has 2 shared cores).
 Quick runs everything at N = 512 (a smoke test of the script, not a reproduction).
 """
 import importlib.util
@@ -33,7 +33,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import read_csv, runner_env  # noqa: E402
+from common import load, runner_env  # noqa: E402
 import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -61,13 +61,8 @@ def _run(runner, name, sets):
     p = subprocess.run(cmd, env=runner_env(), capture_output=True, text=True)
     if p.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
-    with open(os.path.join(out, "run.json")) as f:
-        info = json.load(f)
-    info["dir"] = out
-    info["rc"] = p.returncode
-    info["sets"] = sets
-    info["diag"] = read_csv(os.path.join(out, "diagnostics.csv"))
-    return info
+    run, diag = load(out)
+    return dict(run.meta, dir=out, rc=p.returncode, sets=sets, diag=diag)
 
 
 def _scan(runner, name, sets, extra):

@@ -23,7 +23,7 @@ in the returned Markdown is measured here, by running the given runner executabl
 
 Figures (share/plot/plot3d.py, run with /usr/bin/python3 for numpy/matplotlib) and section.md
 are written into out_dir; the Markdown links them by file name. Runs go to <repo>/runs/sec74/
-(git-ignored). The script itself needs only the Python standard library.
+(git-ignored) and are read with share/python/strandrun.py (numpy).
 Full: ~6 min on the 2-core machine; quick: ~1 min.
 """
 import cmath
@@ -38,7 +38,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import ratio_verdict, read_csv, runner_env  # noqa: E402
+from common import load, ratio_verdict, runner_env, strandrun  # noqa: E402
 import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -66,12 +66,10 @@ def _run(runner, name, config, sets, timed=False):
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode not in (0, 3):
         raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}): {p.stderr.strip()}")
-    with open(os.path.join(out, "run.json")) as f:
-        info = json.load(f)
-    info.update(dir=out, rc=p.returncode, sets=sets, cmd=cmd, process_wall=wall,
-                process_cpu=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime))
-    info["diag"] = read_csv(os.path.join(out, "diagnostics.csv"))
-    return info
+    run, diag = load(out)
+    return dict(run.meta, dir=out, rc=p.returncode, sets=sets, cmd=cmd, process_wall=wall,
+                process_cpu=(after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+                diag=diag)
 
 
 def _scan(runner, name, config, sets, extra):
@@ -114,10 +112,8 @@ def _g(x, digits=4):
 
 
 def _snapshot(run_dir):
-    """The last snapshot's columns (pure Python)."""
-    snaps = sorted(f for f in os.listdir(os.path.join(run_dir, "snapshots")) if f.endswith(".csv"))
-    rows = read_csv(os.path.join(run_dir, "snapshots", snaps[-1]))
-    return {k: [r[k] for r in rows] for k in rows[0]}
+    """The last snapshot's columns, as lists (for the pure-Python spectral helpers below)."""
+    return {k: v.tolist() for k, v in strandrun.load(run_dir).snapshots[-1].fields.items()}
 
 
 def _tail(values):
@@ -151,14 +147,12 @@ def _derivative(values):
 def _torsion_tail_crossing(run_dir, t_lo, t_hi, limit=0.01):
     """First snapshot time in [t_lo, t_hi] at which the exact torsion of the kappa-omega solution,
     tau = omega + (kappa2 kappa1_s - kappa1 kappa2_s) / kappa^2, has a spectral tail above limit."""
-    with open(os.path.join(run_dir, "snapshots.pvd")) as f:
-        pairs = re.findall(r'timestep="([^"]+)"[^>]*file="snapshots/([^"]+)\.vtp"', f.read())
-    for t, stem in pairs:
-        t = float(t)
+    snaps = strandrun.load(run_dir).snapshots
+    for i, t in enumerate(snaps.times.tolist()):
         if t < t_lo - 1e-12 or t > t_hi + 1e-12:
             continue
-        rows = read_csv(os.path.join(run_dir, "snapshots", stem + ".csv"))
-        k1, k2, w = ([r[c] for r in rows] for c in ("kappa1", "kappa2", "omega"))
+        fields = snaps[i].fields
+        k1, k2, w = (fields[c].tolist() for c in ("kappa1", "kappa2", "omega"))
         d1, d2 = _derivative(k1), _derivative(k2)  # the common 1/s_alpha factor cancels in the tail
         tau = [wi + (b * da - a * db) / (a * a + b * b) for wi, a, b, da, db in zip(w, k1, k2, d1, d2)]
         if _tail(tau) > limit:

@@ -6,7 +6,6 @@ the closest contact against t, scans the largest stable dt of both formulations
 share/report/kirchhoff/README.md (run by share/reproduce.py; `--only sec75` for this one), with
 what the runs measure beside what the paper reports. quick skips the damping study and N = 512.
 """
-import glob
 import json
 import os
 import shutil
@@ -16,7 +15,7 @@ import sys
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import REPO, ratio_verdict, read_csv, runner_env  # noqa: E402
+from common import REPO, load, ratio_verdict, runner_env, strandrun  # noqa: E402
 
 DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
 RUNS = {
@@ -39,9 +38,8 @@ def end_state(run):
     interwinding order |<exp(2 pi i (i + j) / N)>| over those pairs (1 when they pair node i with
     c - i all along: two antiparallel arms, a plectoneme), the strongest Fourier mode of kappa(s)
     (3 for a three-lobed clover), and a name from those."""
-    last = sorted(glob.glob(os.path.join(run, "snapshots", "snap_*.csv")))[-1]
-    rows = read_csv(last)
-    x = np.array([[r["x"], r["y"], r["z"]] for r in rows])
+    last = strandrun.load(run).snapshots[-1].fields
+    x = np.column_stack([last["x"], last["y"], last["z"]])
     n = len(x)
     ds = np.linalg.norm(np.roll(x, -1, 0) - x, axis=1).sum() / n
     i, j = np.indices((n, n))
@@ -49,7 +47,7 @@ def end_state(run):
     near = (np.linalg.norm(x[:, None] - x[None], axis=2) < 12 * ds) & (np.minimum(k, n - k) > np.pi / 2 * 12)
     pairs = (i + j)[near] % n
     order = float(np.abs(np.exp(2j * np.pi * pairs / n).mean())) if pairs.size else 0.0
-    kappa = np.array([r["kappa"] for r in rows])
+    kappa = last["kappa"]
     mode = int(np.argmax(np.abs(np.fft.rfft(kappa - kappa.mean()))[1:n // 4]) + 1)
     name = "plectoneme (interwound)" if order > 0.9 else "clover (three lobes)" if mode == 3 else f"lobed (mode {mode})"
     return {"contact": float(near.any(1).mean()), "order": order, "mode": mode, "name": name}
@@ -62,8 +60,8 @@ def run_rod(runner, config, out, sets=(), check=True):
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, env=runner_env(), check=check, capture_output=not check)
-    with open(os.path.join(out, "run.json")) as f:
-        return read_csv(os.path.join(out, "diagnostics.csv")), json.load(f)
+    run, diag = load(out)
+    return diag, run.meta
 
 
 def scheme_study(runner):

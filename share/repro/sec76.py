@@ -8,7 +8,6 @@ share/configs/bundle.toml: the report section kept as share/report/klein_majda/R
 share/reproduce.py; `--only sec76` for this one), every number measured here beside the paper's.
 ~2 min on the 2-core machine; quick drops N = 2048 and the schemes below the paper's dt.
 """
-import json
 import os
 import re
 import shutil
@@ -22,9 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "plot"))
-from common import REPO, read_csv, runner_env  # noqa: E402
-from figstyle import read_curves, snapshot_files  # noqa: E402
+from common import REPO, load, runner_env, strandrun  # noqa: E402
 
 DIR, CACHE = "klein_majda", "README.md"  # where share/reproduce.py keeps this section
 CONFIG = os.path.join(REPO, "share", "configs", "fig17.toml")
@@ -47,9 +44,8 @@ def run(runner, name, sets, config=CONFIG):
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, env=runner_env(), capture_output=True)
-    with open(os.path.join(out, "run.json")) as f:
-        info = json.load(f)
-    return info, read_csv(os.path.join(out, "diagnostics.csv")), out
+    loaded, diag = load(out)
+    return loaded.meta, diag, out
 
 
 def reason(info):
@@ -87,15 +83,13 @@ def drift(rows, t_max):
 
 def curves_at(folder, t):
     """The snapshot nearest t: (its time, [curve dicts])."""
-    snaps = snapshot_files(folder)
-    time, stem = min(snaps, key=lambda s: abs(s[0] - t))
-    return time, read_curves(stem)[0]
+    s = strandrun.load(folder).snapshots.at(t)
+    return s.t, s.curves
 
 
 def figures(folder, report):
     """Figs. 17-20 from the default run."""
-    snaps = snapshot_files(folder)
-    last = snaps[-1][0]
+    last = strandrun.load(folder).snapshots[-1].t
     times = [0.0, 0.73, last]
     fig = plt.figure(figsize=(13, 8.5))
     for k, t in enumerate(times):
