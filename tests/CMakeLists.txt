@@ -60,10 +60,11 @@ add_test(NAME "pyflakes finds nothing in any .py file of the repository"
          COMMAND bash -c "files=$(find . -name '*.py' -not -path './build*' -not -path './.git/*') && [ -n \"$files\" ] && \
 ${STRAND_PYTHON3} -m pyflakes $files"
          WORKING_DIRECTORY "${CMAKE_SOURCE_DIR}")
-# With the Python module built, plot_stability.py (which needs it) is run too.
+# With the Python module built, plot_stability.py (which needs it) is run too; with HDF5, plot2d.py on a run.h5.
 add_test(NAME "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/plot/test_plots.py" "$<TARGET_FILE:runner>"
-                 "${CMAKE_CURRENT_BINARY_DIR}/plots" $<$<BOOL:${STRAND_PYTHON}>:--module>)
+                 "${CMAKE_CURRENT_BINARY_DIR}/plots" $<$<BOOL:${STRAND_PYTHON}>:--module>
+                 $<$<BOOL:${STRAND_WITH_HDF5}>:--hdf5>)
 set_tests_properties("every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
   PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"

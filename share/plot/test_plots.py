@@ -4,12 +4,13 @@ plot2d.py on curvature2d and area_preserving2d runs, plot3d.py (default figures,
 --history, --overlay) on curvature3d and kirchhoff runs, plot_sheet.py on a vortex_sheet run,
 plot_spectrum.py and plot_diagnostic.py on the 2-D runs, plot_convergence.py and plot_dt_max.py
 on two scan-dt JSON files, plot_michell.py on a two-point sweep, plot_work_precision.py on a
-two-row CSV, and (with --module: the strand Python module is on PYTHONPATH) plot_stability.py.
-Each must write every figure it promises; every axes that shows data has both axis labels; no
+two-row CSV, and (with --module: the strand Python module is on PYTHONPATH) plot_stability.py;
+with --hdf5 (a build with HDF5 output) plot2d.py on the curvature2d run written as run.h5 must
+draw the same pixels as from its CSV files. Each must write every figure it promises; every axes that shows data has both axis labels; no
 title carries the scratch folder's path or a snapshot file name, only the run's name; and every
 script's --help prints its usage and exits 0.
 
-    /usr/bin/python3 share/plot/test_plots.py RUNNER SCRATCH_DIR [--module]
+    /usr/bin/python3 share/plot/test_plots.py RUNNER SCRATCH_DIR [--module] [--hdf5]
 """
 import contextlib
 import io
@@ -21,6 +22,8 @@ import sys
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.image  # noqa: E402
+import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -70,7 +73,8 @@ def require(paths):
 
 
 def main():
-    runner, scratch, with_module = sys.argv[1], os.path.abspath(sys.argv[2]), "--module" in sys.argv[3:]
+    runner, scratch = sys.argv[1], os.path.abspath(sys.argv[2])
+    with_module, with_hdf5 = "--module" in sys.argv[3:], "--hdf5" in sys.argv[3:]
     shutil.rmtree(scratch, ignore_errors=True)
     os.makedirs(scratch)
     for script in SCRIPTS:
@@ -86,6 +90,14 @@ def main():
     run(runner, "curvature2d", at("plane"), "grid.N=32", "time.t_end=0.02", "output.every=0.005")
     run(runner, "area_preserving2d", at("area"), "grid.N=32", "time.t_end=0.02", "output.every=0.005")
     require(plot2d.main([at("plane")]) + plot2d.main([at("area"), "--out", at("figs"), "--title", "ellipse"]))
+    if with_hdf5:
+        run(runner, "curvature2d", at("plane_h5"), "grid.N=32", "time.t_end=0.02", "output.every=0.005",
+            "output.format=hdf5")
+        h5 = plot2d.main([at("plane_h5"), "--out", at("figs", "h5"), "--title", "plane", "--prefix", "plane"])
+        for path in h5:
+            from_csv = os.path.join(at("plane"), os.path.basename(path))
+            if not np.array_equal(matplotlib.image.imread(path), matplotlib.image.imread(from_csv)):
+                sys.exit(f"error: {os.path.basename(path)} from run.h5 differs from the one from the CSV files")
     require(plot_spectrum.main([at("plane"), at("area") + "=ellipse", "--out", at("figs")]))
     require(plot_diagnostic.main([at("plane"), at("area"), "--out", at("figs")]))
 
