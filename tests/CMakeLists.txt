@@ -79,6 +79,9 @@ if(STRAND_WITH_HDF5)
     set_tests_properties("strandrun.py and run.h5: ${check}" PROPERTIES LABELS python)
   endforeach()
 endif()
+add_test(NAME "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_michell.py" "$<TARGET_FILE:runner>"
+                 "${CMAKE_CURRENT_BINARY_DIR}/michell")
 add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_report.py")
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
@@ -87,5 +90,6 @@ add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnosti
 set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
   "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
+  "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
   "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
   "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6" PROPERTIES LABELS python)

@@ -7,14 +7,17 @@ share/report/kirchhoff/README.md (run by share/reproduce.py; `--only sec75` for 
 what the runs measure beside what the paper reports. quick skips the damping study and N = 512.
 """
 import json
+import math
 import os
 import shutil
 import subprocess
 import sys
+import tomllib
 
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import michell  # noqa: E402
 from common import REPO, load, ratio_verdict, runner_env, strandrun  # noqa: E402
 
 DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
@@ -30,6 +33,145 @@ DAMPING = ((0.5, 0.5), (0.5, 2.0), (2.0, 2.0), (0.5, 0.05))
 # Every IMEX scheme on Fig. 15 at the paper's dt to t = 4 (through the writhing), refusals
 # overridden: which are stable, and how well each keeps Tw + Wr.
 SCHEMES = ("sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnab2", "cnlf", "ark213", "ars222", "ark324", "ark436")
+
+# "Writhing starts": the first diagnostics row with kappa_max above this (the ring has 1).
+START = 1.5
+# The linear phase of a run: kappa_max - 1 up to this; its growth is fitted over the rows there
+# where the mode's amplitude is at least FIT_FLOOR (past the start-up from rest).
+LINEAR, FIT_FLOOR = 0.3, 0.01
+# Eq. (104), the paper's bump, read with its first case "0 for |x - pi| >= pi/2" (the printed
+# "<=" contradicts the other two cases); a C-infinity bump of height 1/4 on (pi/2, 3pi/2). With
+# model.link = 5 the twist is 5 (5 + omega1) / (5 + <omega1>), the paper's normalisation.
+BUMP104 = ("5 + ((a > pi/2 && a <= pi) ? 1/(4*cosh((a - pi)/(2*a - pi))^2) : "
+           "((a > pi && a < 3*pi/2) ? 1/(4*cosh((pi - a)/(3*pi - 2*a))^2) : 0))")
+# The short runs of the start-time study: to t = 2.5 with a diagnostics row every 0.01.
+SHORT = ["time.t_end=2.5", "output.every=2.5", "output.diagnostics_every=0.01"]
+
+
+def starts(rows):
+    """The first row's t with kappa_max > START (nan if none)."""
+    return next((r["t"] for r in rows if r["kappa_max"] > START), float("nan"))
+
+
+def crossing(rows, key, level):
+    """The time rows[key] first exceeds level, interpolated linearly between rows (nan if never)."""
+    for a, b in zip(rows, rows[1:]):
+        if b[key] > level >= a[key]:
+            return a["t"] + (level - a[key]) / (b[key] - a[key]) * (b["t"] - a["t"])
+    return float("nan")
+
+
+def model_of(config):
+    """The [model] table of a config file (the repository's path)."""
+    with open(os.path.join(REPO, config), "rb") as f:
+        return tomllib.load(f)["model"]
+
+
+def linear_start(omega, gamma, eta1, eta2, length):
+    """When the linear theory's kappa_max of the ring with initial twist omega(s) passes START
+    (michell.py; inf if not by t = 4)."""
+    t = np.arange(0.0, 4.0, 0.005)
+    k = michell.kappa_max(michell.kappa_response(omega, t, gamma, eta1, eta2, length), len(omega), length)
+    return float(t[np.argmax(k > START)]) if (k > START).any() else math.inf
+
+
+def growth(run, config):
+    """The early growth of a run's kappa(s) against the linear theory (michell.py), from its
+    snapshots: the mode n >= 2 of kappa(s) - 1 strongest at the last snapshot of the linear phase
+    (kappa_max - 1 <= LINEAR), its growth rate (least squares of ln amplitude over the linear-phase
+    snapshots where it is >= FIT_FLOOR), the theory's response to the run's initial twist fitted
+    over the same snapshots, the theory's ratio to the measured amplitude at the last of them, the
+    mode's eigenvalue, the fastest mode's, and the theory's start."""
+    model = model_of(config)
+    data = strandrun.load(run)
+    length = data.diagnostics["L"][0]
+    snaps = [s.fields for s in data.snapshots]
+    t = data.snapshots.times
+    kappa = np.array([s["kappa"] for s in snaps])
+    nodes = kappa.shape[1]
+    amp = 2.0 * np.abs(np.fft.fft(kappa - 2.0 * np.pi / length, axis=1)) / nodes
+    linear = np.cumsum(kappa.max(axis=1) - 2.0 * np.pi / length > LINEAR) == 0
+    last = np.nonzero(linear)[0][-1]
+    n = int(np.argmax(amp[last, 2:michell.NMAX]) + 2)
+    fit = linear & (amp[:, n] >= FIT_FLOOR)
+    omega = snaps[0]["omega"]
+    args = (model["gamma"], model["eta1"], model["eta2"], length)
+    theory = 2.0 * np.abs(michell.kappa_response(omega, t, *args)[:, n])
+    fastest = michell.fastest(float(np.mean(omega)), *args)
+    seeded = theory[last] > 1e-6 * amp[last, n]  # else the theory's amplitude is round-off
+    return {"n": n, "t": (t[fit].min(), t[fit].max()), "sigma": np.polyfit(t[fit], np.log(amp[fit, n]), 1)[0],
+            "theory": np.polyfit(t[fit], np.log(theory[fit]), 1)[0] if seeded else math.nan,
+            "ratio": theory[last] / amp[last, n],
+            "eigen": michell.rate(n, float(np.mean(omega)), *args), "fastest": fastest,
+            "start": linear_start(omega, *args), "omega": omega, "model": model, "length": length}
+
+
+def fit(lo, hi, start, target):
+    """The parameter in [lo, hi] at which the monotone start(x) equals target (bisection)."""
+    rising = start(hi) > start(lo)
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if (start(mid) < target) == rising else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def start_study(runner, growths, quick):
+    """Candidate reasons for the early start, each a change to both configs (or Fig. 15's alone)
+    run to t = 2.5 with rows every 0.01: the start time interpolated to kappa_max = START, and
+    (full runs to t = 12, not in quick) the end states. The rows and what the text needs."""
+    runs = {name: cfg for name, (cfg, *_) in RUNS.items()}
+    paper = {name: p for name, (_, _, _, p, _) in RUNS.items()}
+    g15 = growths["rod"]
+    m15 = g15["model"]
+    gamma_fit = fit(0.5, 1.0, lambda g: linear_start(g15["omega"], g, m15["eta1"], m15["eta2"], g15["length"]),
+                    paper["rod"])
+    eta_fit = fit(0.5, 40.0, lambda e: linear_start(g15["omega"], m15["gamma"], e, m15["eta2"], g15["length"]),
+                  paper["rod"])
+    same = [f"model.eta1={eta_fit:.3g}", f"model.eta2={m15['eta2']!r}"]
+    cases = [
+        ("the configs", "none", {"rod": [], "fig16": []}, False),
+        ("Fig. 15's bump", "Fig. 15's omega: eq. (104) (`BUMP104` in sec75.py) for our sech^2 bump",
+         {"rod": [f'model.omega="{BUMP104}"']}, True),
+        ("Gamma", f"Gamma = {gamma_fit:.3g} (the linear theory's start of Fig. 15 = {paper['rod']})",
+         {"rod": [f"model.gamma={gamma_fit:.3g}"], "fig16": [f"model.gamma={gamma_fit:.3g}"]}, False),
+        ("the damping", f"eta1 = {eta_fit:.3g}, eta2 = {m15['eta2']:g} in both (eta1: the linear theory's start of "
+         f"Fig. 15 = {paper['rod']})", {"rod": same, "fig16": same}, True),
+    ]
+    rows, found = [], {}
+    for label, change, sets, ends in cases:
+        cells, state = [], []
+        for name in runs:
+            if name not in sets:
+                cells.append("(the paper's)")
+                state.append("(the paper's)")
+                continue
+            out = os.path.join(REPO, "runs", "sec75", f"start_{label.split()[-1]}_{name}")
+            d, _ = run_rod(runner, runs[name], out, sets[name] + SHORT)
+            found[label, name] = crossing(d, "kappa_max", START)
+            cells.append(f"{found[label, name]:.3g}")
+            if not ends or quick:
+                state.append("(not run)" if label != "the configs" else "(the table above)")
+                continue
+            out = os.path.join(REPO, "runs", "sec75", f"end_{label.split()[-1]}_{name}")
+            info = run_rod(runner, runs[name], out, sets[name], check=False)[1]
+            stop = "" if info["status"] == "completed" else f" (blew up at t = {info['t_reached']:.3g})"
+            state.append(end_state(out)["name"] + stop)
+        verdict = "; ".join(f"{RUNS[name][1]} {ratio_verdict(found[label, name], paper[name], 1.25)}"
+                            for name in runs if (label, name) in found)
+        rows.append(f"| {label} | {change} | {cells[0]} | {cells[1]} | {' / '.join(state)} | {verdict} |")
+    scale = paper["rod"] / found["the configs", "rod"]
+    rows.append(f"| the time unit | t -> c t (masses c^2, damping / c), c = {scale:.3g} (Fig. 15's start = "
+                f"{paper['rod']}); exact, no run | {paper['rod']} | {scale * found['the configs', 'fig16']:.3g} | "
+                f"(the table above) | Fig. 16 {ratio_verdict(scale * found['the configs', 'fig16'], paper['fig16'], 1.25)} |")
+    return rows, {"found": found, "eta": eta_fit, "gamma": gamma_fit, "scale": scale}
+
+
+def order():
+    """For thresholds on kappa_max and on Wr, when each config (short runs of start_study) first
+    passes it: whether Fig. 15 ever passes later than Fig. 16, as in the paper."""
+    d = {name: load(os.path.join(REPO, "runs", "sec75", f"start_configs_{name}"))[1] for name in RUNS}
+    levels = [("kappa_max", k) for k in (1.1, 1.5, 2.0, 3.0)] + [("writhe", w) for w in (0.1, 0.5, 1.0, 2.0)]
+    return [(key, level, crossing(d["rod"], key, level), crossing(d["fig16"], key, level)) for key, level in levels]
 
 
 def end_state(run):
@@ -92,10 +234,100 @@ def scan(runner, n, sets):
         return json.load(f)["dt_max"]
 
 
+def why_text(growths, growth_rows, hypotheses, fitted, levels):
+    """The part of the section on the start of the writhing: the growth against the linear
+    theory, the candidate explanations, and what they show."""
+    g15, g16 = growths["rod"], growths["fig16"]
+    found, eta = fitted["found"], fitted["eta"]
+    m15 = g15["model"]
+    slow = michell.fastest(float(np.mean(g15["omega"])), m15["gamma"], eta, m15["eta2"], g15["length"])
+    later = [(key, level) for key, level, a, b in levels if not a < b]
+    thresholds = "; ".join(f"{key} {level:g}: {a:.3g} / {b:.3g}" for key, level, a, b in levels)
+    order_text = (f"Fig. 15 passes every one of these thresholds before Fig. 16 here (Fig. 15 / Fig. 16: "
+                  f"{thresholds}), while the paper's Fig. 15 starts {RUNS['rod'][3] - RUNS['fig16'][3]:.2g} after "
+                  "its Fig. 16, so no reading of \"start\" as a later stage of the same runs explains the gap"
+                  if not later else f"Fig. 15 passes {later} after Fig. 16 ({thresholds})")
+    d16 = found["the damping", "fig16"]
+    # The bump height that starts Fig. 15 at the paper's time: the response is linear in it.
+    args = (m15["gamma"], m15["eta1"], m15["eta2"], g15["length"])
+    at = michell.kappa_max(michell.kappa_response(g15["omega"], [RUNS["rod"][3]], *args), len(g15["omega"]),
+                           g15["length"])[0] - 1.0
+    shrink = (START - 1.0) / at
+    return f"""
+### Why the rods writhe earlier than in the paper
+
+Every parameter the paper prints for these runs is the configs' (radius 1, Tw = 5, Gamma = 1,
+N = 256, dt = 0.00125, the mollifier's bands and values, a rod radius of 3 grid spacings, Fig. 16's
+omega = (2 pi / L) Tw (1 + 0.8 sin(2 pi s / L))); it prints no damping, no usable contact constant,
+and Fig. 15's bump only as the self-contradicting eq. (104).
+
+`share/repro/michell.py` linearises the rod about the uniformly twisted ring of each run (its
+Gamma, eta1, eta2, L and Tw = <omega> L / 2 pi = 5) and gives every mode n of kappa(s) its growth
+rate (an eigenvalue) and its response to the run's initial twist; `share/repro/test_michell.py`
+checks the theory against Michell's threshold sqrt(3)/Gamma and the runner's growth rates (to
+1e-3). Here: the mode n >= 2 of kappa(s) - 1 strongest at the last snapshot with kappa_max - 1 <=
+{LINEAR}, its growth rate sigma (least squares of ln amplitude over the snapshots, 0.1 apart, of
+that linear phase where the amplitude is >= {FIT_FLOOR}); the theory's response to the same
+initial twist, fitted over the same snapshots (— when it seeds nothing), and its amplitude over
+the measured one at the last of them; the theory's start: its kappa_max passes {START}. Verdict:
+sigma within 5 % of the theory's and the amplitude within 10 %.
+
+| run | writhing starts, paper / here | linear theory's start | mode n | snapshots fitted [t] | sigma here | sigma, theory (same snapshots) | amplitude, theory / here | eigenvalue sigma_n | fastest mode's sigma | verdict |
+|---|---|---|---|---|---|---|---|---|---|---|
+""" + "\n".join(growth_rows) + f"""
+
+Fig. 15 grows as the linear instability of the twisted ring: mode {g15['n']} at {g15['sigma']:.3g} against
+the theory's {g15['theory']:.3g} over the same snapshots (both above the mode's eigenvalue,
+{g15['eigen']:.3g}, the fastest mode's: the response from rest is not yet a pure exponential), and the
+theory alone, from the config's initial twist, starts it at {g15['start']:.3g}. So the early start
+follows from the printed Gamma = 1, Tw = 5, L = 2 pi with our damping, and the plugin's early
+dynamics show no bug: they are the ring's linear instability. Fig. 16's twist
+perturbation, 0.8 sin(2 pi s / L), is mode 1, which the linear theory couples only to a rigid tilt
+of the ring: it seeds no unstable mode at first order. Its mode {g16['n']} (the plectoneme's) grows at
+{g16['sigma']:.3g}, {g16['sigma'] / g16['eigen']:.2g} times that mode's eigenvalue {g16['eigen']:.3g}: it is
+driven at second order by the order-one twist, so Fig. 16's start is set by the nonlinearity.
+
+Each candidate below changes what the paper leaves open (or what we chose) and runs to t = 2.5 with
+a diagnostics row every 0.01; the start is where kappa_max passes {START}, interpolated (the first
+row of the tables above, 0.1 apart, lags it by up to 0.1). The paper runs its second example with
+"the same parameters" as the first, so one change must move both starts. The end state: the run
+to t = 12 with that change, named by `end_state()`. Verdict: each start within 25 % of the
+paper's.
+
+| candidate | change | Fig. 15 start (paper {RUNS['rod'][3]}) | Fig. 16 start (paper {RUNS['fig16'][3]}) | end state at t = 12, Fig. 15 / Fig. 16 (paper: clover / plectoneme) | verdict |
+|---|---|---|---|---|---|
+""" + "\n".join(hypotheses) + f"""
+
+- {order_text}.
+- A time unit (masses and rotational inertia scaled by c^2, the damping by 1/c, which maps the
+  equations onto ours exactly) multiplies every time by c: Fig. 15's start needs c =
+  {fitted['scale']:.3g}, which puts Fig. 16's at {fitted['scale'] * found['the configs', 'fig16']:.3g}.
+- The paper's own bump, eq. (104) read with ">=", starts Fig. 15 earlier still ({found["Fig. 15's bump", 'rod']:.3g}):
+  its 5 % peak seeds the unstable modes more than our 2 % sech^2 does (and it settles four-lobed:
+  the table). A smaller bump starts Fig. 15 later (the linear theory puts it at the paper's
+  {RUNS['rod'][3]} with our bump's height times {shrink:.2g}) but leaves Fig. 16 (the paper's
+  perturbation) where it is.
+- Gamma (printed as 1) fitted by the linear theory to Fig. 15's start ({fitted['gamma']:.3g}) leaves
+  Fig. 16 at {found['Gamma', 'fig16']:.3g}.
+- The damping is the one parameter the paper does not print (it says only that eta1, eta2 change
+  the rate) and the one that slows the growth: the fastest sigma falls from {g15['fastest'][1]:.3g} at
+  eta1 = {m15['eta1']:g} to {slow[1]:.3g} (mode {slow[0]}) at eta1 = {eta:.3g}, a strongly overdamped rod.
+  Fitted by the linear theory to Fig. 15's start alone, that eta1 starts Fig. 16 at {d16:.3g} against the
+  paper's {RUNS['fig16'][3]} (×{d16 / RUNS['fig16'][3]:.2g}): the only candidate here that gives both starts
+  and the paper's order of them. It does not give the paper's end states (the table's end-state
+  column; the damping study below finds the same four lobes for Fig. 15 at eta1 = eta2 = 2). So the
+  measurements point to strongly overdamped runs in the paper, with end states that then depend on
+  something else our runs do differently; the contact law (a choice here, share/configs/rod.toml)
+  is the first candidate, not tested.
+- Not tested: that the paper's code ran its printed (69), (71) (their lambda2 terms; the derivation
+  kirchhoff-derivation.md rules them out as the physics, not as what was run).
+"""
+
+
 def section(runner, report, quick):
     runner = os.path.abspath(runner)
     os.makedirs(report, exist_ok=True)
-    rows, study = [], []
+    rows, study, growths, growth_rows = [], [], {}, []
     for name, (config, figure, times, paper_start, paper_end) in RUNS.items():
         out = os.path.join(REPO, "runs", "sec75", name)
         d, _ = run_rod(runner, config, out)
@@ -103,13 +335,22 @@ def section(runner, report, quick):
                         "--history", "twist,writhe,link,energy,contact_distance"], check=True, capture_output=True)
         for kind in ("gallery", "history"):
             shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
-        start = next(r["t"] for r in d if r["kappa_max"] > 1.5)
+        start = starts(d)
+        g = growths[name] = growth(out, config)
+        seeded = f"{g['start']:.3g}" if math.isfinite(g["start"]) else "never"
         link = max(abs(r["link"] - d[0]["link"]) for r in d)
         closest = min(r["contact_distance"] for r in d)
         closure = max(r["closure"] for r in d)
         end = d[-1]
         state = end_state(out)
         same = paper_end in state["name"]
+        theory = f"{g['theory']:.3g}" if math.isfinite(g["theory"]) else "—"
+        agree = abs(g["sigma"] / g["theory"] - 1) <= 0.05 and abs(g["ratio"] - 1) <= 0.1
+        growth_rows.append(
+            f"| {figure} | {paper_start} / {start:.2g} | {seeded} | {g['n']} | {g['t'][0]:.2g}-{g['t'][1]:.2g} | "
+            f"{g['sigma']:.3g} | {theory} | {g['ratio']:.2g} | {g['eigen']:.3g} | "
+            f"{g['fastest'][1]:.3g} (n = {g['fastest'][0]}) | "
+            f"{'agrees' if agree else '**differs**: not the linear instability of the ring'} |")
         rows.append(f"| {figure} (`{config}`) | {paper_start} / {start:.2g} | {paper_end} / {state['name']} | {link:.2g} "
                     f"| {closest:.3g} | {closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} "
                     f"| end state {'agrees' if same else '**differs**'}; start {ratio_verdict(start, paper_start, 1.25)} |")
@@ -117,12 +358,14 @@ def section(runner, report, quick):
             sets = [f"model.eta1={eta1!r}", f"model.eta2={eta2!r}"]
             dd = run_rod(runner, config, os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"), sets)[0]
             tail = dd[-1]
-            begins = next(r["t"] for r in dd if r["kappa_max"] > 1.5)
+            begins = starts(dd)
             e = end_state(os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"))
             study.append(f"| {figure} | {paper_end} (damping not printed) | {eta1:g} | {eta2:g} | {begins:.2g} | "
                          f"{e['name']} | {e['order']:.2f} | {e['contact']:.2f} | {e['mode']} | {tail['writhe']:.3f} | "
                          f"{tail['energy']:.4g} | {tail['kinetic']:.2g} | "
                          f"{'agrees' if paper_end in e['name'] else '**differs**'} |")
+    hypotheses, fitted = start_study(runner, growths, quick)
+    why = why_text(growths, growth_rows, hypotheses, fitted, order())
     schemes = scheme_study(runner)
     explicit = ["model.formulation=cartesian-rk4", "time.scheme=rk4", "ref:model.formulation=intrinsic",
                 "ref:time.scheme=sbdf2"]
@@ -163,14 +406,10 @@ the paper's; the start within 25 % of the paper's.
 |---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(rows) + """
 
-The link number is conserved to the scheme's time error (the next table measures it for every
-scheme at the paper's dt; the issue asks for 1e-3). The rods writhe earlier here than in the
-paper. For Fig. 15 the bump's amplitude is our choice (eq. (104) is garbled), and a smaller bump
-starts later; Fig. 16's perturbation is the paper's, and the damping (not given) barely moves the
-start (the damping study's "writhing starts" column), so the gap there is unexplained: a
-different time unit (mass or damping scaling) in the paper's runs is one candidate. The galleries (`rod_gallery.png`,
-`fig16_gallery.png`) draw the rod as a tube of radius 3 grid spacings with a dark stripe along the
-material normal N1.
+The link number is conserved to the scheme's time error (the scheme table below measures it for
+every scheme at the paper's dt; the issue asks for 1e-3). The rods writhe earlier here than in the
+paper; the next part measures why. The galleries (`rod_gallery.png`, `fig16_gallery.png`) draw the
+rod as a tube of radius 3 grid spacings with a dark stripe along the material normal N1.
 
 ![Fig. 15 gallery](rod_gallery.png)
 
@@ -179,7 +418,7 @@ material normal N1.
 ![Fig. 16 gallery](fig16_gallery.png)
 
 ![Fig. 16 history](fig16_history.png)
-
+""" + why + """
 ### The schemes at the paper's dt
 
 Fig. 15 (`share/configs/rod.toml`) to t = 4, through the writhing, with `time.scheme` changed and
