@@ -11,7 +11,7 @@
 //   NOTES.md, with U = kappa1, V = -kappa2, lambda3 = 0. The kernel's 3-D frame
 //   (strand/frame3d.hpp) supplies W, L_t, the full rates, the anchor motion and the
 //   reconstruction. Stiff part: the diffusion kappa_i,ss of kappa1 and kappa2, symbol
-//   -(2 pi k / L)^2 per mode (1 x 1 blocks); omega and L are explicit.
+//   -(2 pi k / L)^2 per mode below Nyquist (1 x 1 blocks); omega and L are explicit.
 // frenet: the kappa-tau-L formulation, eqs. (41)-(43) re-derived from the same kernel
 //   kinematics (kappa1 = kappa, kappa2 = 0, omega = tau, U = kappa, V = 0 and the spin
 //   lambda3 = (2 tau kappa_s + kappa tau_s) / kappa + tau W that keeps N1 the principal normal):
@@ -300,6 +300,10 @@ class Curvature3d final : public Model {
     for (const Filament& f : *set_) stiff_length_[static_cast<std::size_t>(f.index())] = f.length(predicted);
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
+    // kinematics forms kappa_ss as d_s of d_s, which drops the Nyquist mode: a -q^2 there would
+    // leave +q^2 in the explicit part, a real explicit/implicit ratio of 1 that SBDF4 amplifies
+    // (share/docs/time_stepping.md, "Why fig12 needed a filter with SBDF4").
+    if (k == grid_->size() / 2) return;
     const std::size_t i = block / formulation_->diffusive_fields().size();
     const double q = (*set_)[i].wavenumber(*grid_, k, stiff_length_[i]);  // 2 pi k / L_i
     a(0, 0) = -q * q;

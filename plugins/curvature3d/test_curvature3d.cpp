@@ -65,9 +65,39 @@ y = "-1 + 0.5*sin(a)"
 z = "2"
 )toml";
 
+// fig12 (share/configs/fig12.toml) unfiltered at N = 512.
+const char* fig12_unfiltered = R"toml(
+[grid]
+N = 512
+[time]
+dt = 0.0005
+t_end = 0.6
+scheme = "sbdf4"
+[output]
+every = 0.1
+[filter]
+kind = "none"
+[curve]
+x = "sin(2*a)"
+y = "cos(a)"
+z = "sin(a) + 2*cos(2*a)"
+period = 6.283185307179586
+)toml";
+
 }  // namespace
 
 TEST_SUITE("curvature3d") {
+  TEST_CASE("unfiltered SBDF4 on fig12 at N = 512 stays clean: the stiff part has no -q^2 at the Nyquist mode") {
+    // kinematics drops the Nyquist mode from kappa_ss (d_s of d_s); with -q_N^2 in the stiff part
+    // the explicit part held +q_N^2 there, which SBDF4 amplified up to 1.11x per step: this run
+    // blew up at t = 0.32 (share/repro/fig12_stability.py).
+    const Record r = run(fig12_unfiltered);
+    REQUIRE(!r.result.blew_up);
+    CHECK(r.t.back() > 0.6 - 1e-9);
+    CHECK(max_of(r, "closure") < 1e-9);
+  }
+
+
   TEST_CASE("two [[filament]] circles each shrink as r^2 = r0^2 - 2t, with per-filament columns") {
     const Record s = run(two_circles);
     REQUIRE(!s.result.blew_up);

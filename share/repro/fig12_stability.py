@@ -1,128 +1,315 @@
-"""Why unfiltered SBDF4 grows grid-scale modes on fig12 while SBDF2 and CNAB2 do not.
+"""Why unfiltered SBDF4 grew grid-scale modes on fig12, and why it no longer does.
 
-Frozen-coefficient analysis of the kappa1-kappa2-omega-L system of curvature3d (X_t = kappa N,
-U = kappa1, V = -kappa2, lambda3 = 0; the rates of kernel/src/frame3d.cpp, kinematics) about a
-helix, kappa1 = k0, kappa2 = 0, omega = w0 (a uniform state, so the linearisation is diagonal in
-Fourier modes). Per mode q = 2 pi k / L the 3x3 symbol J_q of the full right-hand side is taken
-by finite differences of the nonlinear rates; the kernel's stiff part is A_q = diag(-q^2, -q^2,
-0) and the explicit part E_q = J_q - A_q. The IMEX multistep scheme applied to
-u' = A u + E u has the block companion amplification matrix of its recurrence; the script prints
-its spectral radius over the modes of a grid, for the schemes of the kernel's table.
+The curvature3d kappa1-kappa2-omega-L rates (kernel/src/frame3d.cpp, space::kinematics with
+U = kappa1, V = -kappa2, lambda3 = 0) are re-implemented here in numpy and checked against a step
+of the runner's own SBDF2 to rounding. Their Jacobian J about the actual fig12 state (an
+unfiltered SBDF2 run of share/configs/fig12.toml, through the strand Python module) is taken
+by complex step, split into the kernel's stiff part A (read from the model: -q^2 on kappa1,
+kappa2, q = 2 pi k / L) and the explicit part E = J - A, and each multistep scheme's
+amplification (block companion) matrix is formed; its spectral radius rho is compared with
+exp(dt max Re eig J), the semi-discrete system's own growth per step.
 
-    /usr/bin/python3 share/repro/fig12_stability.py
+The cause: kinematics forms kappa_ss as d_s(d_s kappa) with odd derivatives that drop the Nyquist
+mode k = N/2, so J has no -q^2 there; the stiff symbol used to apply -q_N^2 to it all the same,
+which left +q_N^2 in E -- an explicit/implicit ratio of exactly -1 at the grid scale, for which
+the SBDF-s recurrence in the stiff limit reads a(zeta) + X (zeta - 1)^s = 0 (X = dt q_N^2): a
+root of modulus up to 1.11 for SBDF4, none above 1 for SBDF2, SBDF3 or CNAB2. The model's
+symbol is now 0 at Nyquist; the script shows both splits (the old one built here).
+
+    PYTHONPATH=build/python /usr/bin/python3 share/repro/fig12_stability.py [--quick]
 """
+import argparse
+import os
+import sys
+import time
+
 import numpy as np
 
-SCHEMES = {  # a_0..a_s, b_0..b_s (explicit), c_0..c_s (implicit); kernel/src/scheme.cpp
-    "sbdf2": ([1.5, -2.0, 0.5], [0.0, 2.0, -1.0], [1.0, 0.0, 0.0]),
-    "sbdf3": ([11 / 6, -3.0, 1.5, -1 / 3], [0.0, 3.0, -3.0, 1.0], [1.0, 0.0, 0.0, 0.0]),
-    "sbdf4": ([25 / 12, -4.0, 3.0, -4 / 3, 0.25], [0.0, 4.0, -6.0, 4.0, -1.0], [1.0, 0.0, 0.0, 0.0, 0.0]),
-    "cnab2": ([1.0, -1.0, 0.0], [0.0, 1.5, -0.5], [0.5, 0.5, 0.0]),
-}
+import strand
+from common import REPO
+
+CONFIG = os.path.join(REPO, "share", "configs", "fig12.toml")
+SCHEMES = {s["name"]: tuple(np.array(s[x]) for x in "abc") for s in strand.schemes() if s["kind"] == "multistep"}
+NAMES = ("sbdf2", "sbdf3", "sbdf4", "cnab2")
 
 
-def rates(k1, k2, w, q):
-    """The rates of (kappa1, kappa2, omega) for fields k1 e^{iqs} etc. about the helix (complex
-    amplitudes of one mode, first order in the perturbation handled by the caller)."""
-    n, length = 512, 2 * np.pi
-    s = np.arange(n) * length / n
-    wave = np.fft.fftfreq(n, d=length / n) * 2 * np.pi
+def simulation(n, dt, scheme):
+    """fig12 without the filter, at N = n."""
+    return strand.Simulation("curvature3d", CONFIG,
+                             {"filter.kind": "none", "time.scheme": scheme, "grid.N": n, "time.dt": dt})
+
+
+def vector(sim):
+    """(kappa1, kappa2, omega, L) of the simulation's state."""
+    f = sim.fields
+    return np.concatenate([f["kappa1"], f["kappa2"], f["omega"], [sim.scalars["L"]]])
+
+
+def multiplier(f, symbol, n):
+    """A real Fourier multiplier (rfft symbol) on the last axis; applied to the real and imaginary
+    parts separately, so that a complex step through it is exact."""
+    def real(x):
+        return np.fft.irfft(symbol * np.fft.rfft(x, axis=-1), n, axis=-1)
+    return real(f.real) + 1j * real(f.imag) if np.iscomplexobj(f) else real(f)
+
+
+def rates(y, n):
+    """The kappa-omega rates of curvature3d for states y (..., 3n + 1), as space::kinematics: the
+    grid derivative (Nyquist dropped), W = s_alpha * antiderivative(g) with W(0) = 0, eq. (56);
+    lambda1, lambda2 of eq. (50); the kappa1, kappa2, omega rates and L_t = -L <g>."""
+    period = 2 * np.pi
+    k = np.arange(n // 2 + 1, dtype=float)
+    d_alpha = 1j * k
+    d_alpha[-1] = 0.0
+    anti = np.zeros(n // 2 + 1, dtype=complex)
+    anti[1:-1] = 1 / (1j * k[1:-1])
+    k1, k2, w, length = y[..., :n], y[..., n:2 * n], y[..., 2 * n:3 * n], y[..., 3 * n]
+    s_alpha = (length / period)[..., None]
 
     def d_s(f):
-        return np.fft.ifft(1j * wave * np.fft.fft(f))
+        return multiplier(f, d_alpha, n) / s_alpha
 
-    def field(base, amp):
-        return base + amp * np.exp(1j * q * s)
-
-    kappa1, kappa2, omega = field(K0, k1), field(0.0, k2), field(W0, w)
-    u, v = kappa1, -kappa2
-    g = u * kappa1 - v * kappa2
-    g_hat = np.fft.fft(g - g.mean())
-    g_hat[1:] /= 1j * wave[1:]
-    tangential = np.fft.ifft(g_hat)
-    rate = -g.mean()
-    lambda1 = -d_s(v) - u * omega + tangential * kappa2
-    lambda2 = d_s(u) - v * omega + tangential * kappa1
-    k1_t = d_s(lambda2) + omega * lambda1 - kappa1 * rate
-    k2_t = d_s(lambda1) - omega * lambda2 - kappa2 * rate
-    w_t = kappa2 * lambda2 - kappa1 * lambda1 - omega * rate
-    return np.array([f[0] for f in (k1_t, k2_t, w_t)]), np.exp(1j * q * s[0])
+    g = k1 * k1 + k2 * k2  # U kappa1 - V kappa2
+    a = multiplier(g, anti, n)
+    tangential = s_alpha * (a - a[..., :1])
+    length_t = -length * g.mean(axis=-1)
+    rate = (length_t / length)[..., None]
+    lambda1 = d_s(k2) - k1 * w + tangential * k2
+    lambda2 = d_s(k1) + k2 * w + tangential * k1
+    k1_t = d_s(lambda2) + w * lambda1 - k1 * rate
+    k2_t = d_s(lambda1) - w * lambda2 - k2 * rate
+    w_t = k2 * lambda2 - k1 * lambda1 - w * rate
+    return np.concatenate([k1_t, k2_t, w_t, length_t[..., None]], axis=-1)
 
 
-def symbol(q):
-    """J_q: the linearised rates of one Fourier mode (integer q on the 2 pi-periodic helix)."""
-    eps = 1e-7
-    base, _ = rates(0.0, 0.0, 0.0, q)
-    j = np.zeros((3, 3), dtype=complex)
-    for c in range(3):
-        amp = [0.0, 0.0, 0.0]
-        amp[c] = eps
-        j[:, c] = (rates(*amp, q)[0] - base) / eps
-    return j
+def diffusion(n, nyquist):
+    """The stiff symbol -(2 pi k)^2 (times 1/L^2) of mode k; with nyquist False, 0 at k = N/2."""
+    q2 = -(2 * np.pi * np.arange(n // 2 + 1)) ** 2.0
+    if not nyquist:
+        q2[-1] = 0.0
+    return q2
 
 
-def radius(scheme, a_part, e_part, dt):
-    """Spectral radius of the amplification matrix of the scheme's recurrence for one mode."""
-    a, b, c = (np.array(x) for x in SCHEMES[scheme])
-    steps, m = len(a) - 1, a_part.shape[0]
-    lhs = a[0] * np.eye(m) - dt * c[0] * a_part
-    comp = np.zeros((steps * m, steps * m), dtype=complex)
-    for j in range(1, steps + 1):
-        rhs = -a[j] * np.eye(m) + dt * b[j] * e_part + dt * c[j] * a_part
-        comp[:m, (j - 1) * m:j * m] = np.linalg.solve(lhs, rhs)
-    comp[m:, :-m] = np.eye((steps - 1) * m)
-    return max(abs(np.linalg.eigvals(comp)))
-
-
-def worst(scheme, dt, modes):
-    """Largest growth per step over the modes, and the mode where it is."""
-    best = (0.0, 0)
-    for k in modes:
-        j = symbol(k)
-        a_part = np.diag([-k * k, -k * k, 0.0]).astype(complex)
-        best = max(best, (radius(scheme, a_part, j - a_part, dt), k))
-    return best
-
-
-def stiff_ratio(scheme, imaginary):
-    """The largest explicit eigenvalue, as a fraction mu of the implicit one, that the scheme
-    tolerates in the stiff limit: for dt lambda_I = x -> -infinity and dt lambda_E = mu |x| (i or 1)."""
-    x, lo, hi = -1e6, 0.0, 2.0
-    a_part = np.array([[x]], dtype=complex)
-    for _ in range(50):
-        mid = 0.5 * (lo + hi)
-        e_part = np.array([[mid * abs(x) * (1j if imaginary else 1.0)]])
-        lo, hi = (mid, hi) if radius(scheme, a_part, e_part, 1.0) <= 1.0 + 1e-12 else (lo, mid)
-    return lo
-
-
-def scan(omega, tangential, dt, modes):
-    """Largest |amplification| (and its mode) per scheme on the helix, with a tangential
-    velocity W added to the kappa rows as the advection W d/ds (explicit)."""
-    global W0
-    W0 = omega
-    out = {}
-    for scheme in SCHEMES:
-        best = (0.0, 0)
-        for k in modes:
-            a_part = np.diag([-k * k, -k * k, 0.0]).astype(complex)
-            e_part = symbol(k) - a_part + np.diag([1j * tangential * k, 1j * tangential * k, 0.0])
-            best = max(best, (radius(scheme, a_part, e_part, dt), k))
-        out[scheme] = best
+def stiff(y, n, symbol):
+    """A(L) y: symbol / L^2 on kappa1 and kappa2, nothing on omega and L (complex-step safe in L)."""
+    inv_l2 = 1 / np.asarray(y[..., 3 * n])[..., None] ** 2
+    out = np.zeros_like(y)
+    for f in range(2):
+        x = y[..., f * n:(f + 1) * n]
+        out[..., f * n:(f + 1) * n] = inv_l2 * multiplier(x, symbol, n) if np.iscomplexobj(y) else \
+            inv_l2 * np.fft.irfft(symbol * np.fft.rfft(x, axis=-1), n, axis=-1)
     return out
 
 
-K0, W0 = 1.0, 4.0
+def kernel_symbol(sim, n):
+    """The model's stiff symbol (times L^2), checked to be the same for both kappa blocks."""
+    spectra = sim.stiff_spectrum()
+    symbols = [np.real(b[:, 0]) * sim.scalars["L"] ** 2 for b in spectra]
+    assert len(symbols) == 2 and np.allclose(symbols[0], symbols[1])
+    return symbols[0]
+
+
+def jacobian(fun, y):
+    """d fun / d y by complex step (exact to rounding: every operation is real-analytic)."""
+    step = 1e-30
+    return (fun(y[None, :] + 1j * step * np.eye(y.size)).imag / step).T
+
+
+def step(levels, dt, scheme, n, symbol):
+    """One IMEX multistep step of the nonlinear system, as kernel/src/stepper.cpp: explicit
+    f = F(u) - A(L_j) u at every level, the scalars first, then the stiff solve with L^{n+1}."""
+    a, b, c = SCHEMES[scheme]
+    rhs = np.zeros_like(levels[0])
+    for j in range(1, len(a)):
+        y = levels[j - 1]
+        ay = stiff(y, n, symbol)
+        rhs += -a[j] * y + dt * b[j] * (rates(y, n) - ay) + dt * c[j] * ay
+    out = rhs / a[0]
+    new_l2 = out[3 * n] ** 2
+    for f in range(2):
+        x = rhs[f * n:(f + 1) * n]
+        out[f * n:(f + 1) * n] = np.fft.irfft(np.fft.rfft(x) / (a[0] - dt * c[0] * symbol / new_l2), n)
+    return out
+
+
+def companion(scheme, dt, a_part, e_part):
+    """The amplification matrix of the scheme's recurrence for u' = A u + E u (A implicit)."""
+    a, b, c = SCHEMES[scheme]
+    steps, m = len(a) - 1, a_part.shape[0]
+    lhs = a[0] * np.eye(m) - dt * c[0] * a_part
+    comp = np.zeros((steps * m, steps * m))
+    for j in range(1, steps + 1):
+        comp[:m, (j - 1) * m:j * m] = np.linalg.solve(lhs, -a[j] * np.eye(m) + dt * b[j] * e_part + dt * c[j] * a_part)
+    comp[m:, :-m] = np.eye((steps - 1) * m)
+    return comp
+
+
+def dominant(comp, rng, krylov=100, restarts=3):
+    """The eigenvalue of largest modulus and its eigenvector, by restarted Arnoldi (agrees with
+    numpy's dense eigenvalues to 1e-6 at N = 128, stable and unstable)."""
+    v = rng.standard_normal(comp.shape[0])
+    for _ in range(restarts):
+        basis = np.zeros((comp.shape[0], krylov + 1))
+        hess = np.zeros((krylov + 1, krylov))
+        basis[:, 0] = v / np.linalg.norm(v)
+        for j in range(krylov):
+            w = comp @ basis[:, j]
+            for _ in range(2):  # Gram-Schmidt twice
+                h = basis[:, :j + 1].T @ w
+                w -= basis[:, :j + 1] @ h
+                hess[:j + 1, j] += h
+            hess[j + 1, j] = np.linalg.norm(w)
+            basis[:, j + 1] = w / hess[j + 1, j]
+        lam, y = np.linalg.eig(hess[:krylov, :krylov])
+        i = np.argmax(abs(lam))
+        x = basis[:, :krylov] @ y[:, i]
+        v = x.real + x.imag
+    return lam[i], x / np.linalg.norm(x)
+
+
+def describe(x, n):
+    """Where an eigenvector (its newest level) lives: share of |x|^2 per field, share of the
+    kappa fields' |x|^2 in the Nyquist mode, and where along the curve its kappa envelope peaks."""
+    x = x[:3 * n + 1]
+    total = np.vdot(x, x).real
+    share = [np.vdot(x[f * n:(f + 1) * n], x[f * n:(f + 1) * n]).real / total for f in range(3)]
+    kappa = x[:2 * n].reshape(2, n)
+    top = sum(abs(np.fft.fft(row)[n // 2]) ** 2 / n for row in kappa) / max(np.vdot(kappa, kappa).real, 1e-300)
+    envelope = np.sqrt((abs(kappa) ** 2).sum(axis=0))
+    where, peak = np.argmax(envelope) / n, envelope.max() / np.sqrt((envelope ** 2).mean())
+    return (f"kappa1 {share[0]:.2f}, kappa2 {share[1]:.2f}, omega {share[2]:.2f}; Nyquist {top:.2f}; "
+            f"peak at a/2pi = {where:.2f}, {peak:.1f} x rms")
+
+
+def state_at(n, t):
+    """The unfiltered SBDF2 fig12 state at time t (clean at N = 256, 512 to t = 1.4)."""
+    sim = simulation(n, 5e-4, "sbdf2")
+    sim.run(until=t)
+    return sim
+
+
+def check_rates(n, t):
+    """The largest difference between the runner's SBDF2 step and this script's, at t."""
+    sim = simulation(n, 5e-4, "sbdf2")
+    sim.run(until=t - 5e-4)
+    older = vector(sim)
+    sim.run(until=t)
+    newer = vector(sim)
+    symbol = kernel_symbol(sim, n)
+    sim.run(until=t + 5e-4)
+    return np.abs(step([newer, older], 5e-4, "sbdf2", n, symbol) - vector(sim)).max()
+
+
+def linearised(n, t, runs, rng):
+    """rho of the amplification matrix about the fig12 state at t, for each (dt, schemes) of runs
+    with the kernel's split, and for SBDF4 with the old one (-q^2 at Nyquist), against
+    exp(dt max Re eig J). Returns (split, dt, scheme, rho, exp(dt max Re eig J), X) per line."""
+    sim = state_at(n, t)
+    y = vector(sim)
+    j_full = jacobian(lambda v: rates(v, n), y)
+    growth = np.linalg.eigvals(j_full).real.max()
+    q_n = np.pi * n / y[-1]
+    print(f"N = {n}, t = {t:g} (L = {y[-1]:.3f}, q_N = {q_n:.1f}): max Re eig J = {growth:.3f}")
+    rows = []
+    for split, symbol in (("old", diffusion(n, True)), ("kernel", kernel_symbol(sim, n))):
+        a_part = jacobian(lambda v: stiff(v, n, symbol), y)
+        e_part = j_full - a_part
+        for dt, schemes in runs:
+            for scheme in schemes if split == "kernel" else ("sbdf4",):
+                lam, x = dominant(companion(scheme, dt, a_part, e_part), rng)
+                rows.append((split, dt, scheme, abs(lam), np.exp(dt * growth), dt * q_n ** 2))
+                print(f"  {split} split, dt = {dt:g} (X = dt q_N^2 = {dt * q_n ** 2:.2f}), {scheme}: rho = {abs(lam):.5f} "
+                      f"(exp(dt max Re) {np.exp(dt * growth):.5f}); eigenvector {describe(x, n)}", flush=True)
+    return rows
+
+
+def scalar_nyquist(xs):
+    """Largest |zeta| of the Nyquist mode's recurrence, exact rate 0 split as -q^2 implicit and
+    +q^2 explicit: sum_j a_j zeta^(s-j) = X sum_j (b_j - c_j) zeta^(s-j), X = dt q^2."""
+    print("Nyquist mode alone (rate 0 = -q^2 implicit + q^2 explicit), largest |zeta| against X = dt q_N^2:")
+    for scheme in NAMES:
+        a, b, c = SCHEMES[scheme]
+        row = ", ".join(f"{x:g}: {abs(np.roots(a - x * (b - c))).max():.4f}" for x in xs)
+        print(f"  {scheme}: {row}")
+
+
+def nonlinear(n, dt, t_end):
+    """This script's SBDF4 on the nonlinear system with the old split (-q^2 at Nyquist), from the
+    runner's first four levels: the time its spectral tail (modes above 3N/8, relative to the
+    largest mode) passes 5% (the runner's tail limit; None if never), and the tail's growth rate
+    per unit time while it is between 1000 times its floor and 1e-3 (below saturation)."""
+    sim = simulation(n, dt, "sbdf4")
+    levels = []
+    for i in range(1, 5):
+        sim.run(until=i * dt)
+        levels.insert(0, vector(sim))
+    t, samples, symbol = 4 * dt, [], diffusion(n, True)
+    while t < t_end - 1e-9:
+        levels = [step(levels, dt, "sbdf4", n, symbol)] + levels[:-1]
+        t += dt
+        spectra = [abs(np.fft.rfft(levels[0][f * n:(f + 1) * n])) for f in range(3)]
+        samples.append((t, max(s[3 * n // 8:].max() / s.max() for s in spectra)))
+        if not samples[-1][1] < 0.05:
+            break
+    times, tails = np.array(samples).T
+    window = (tails > 1e3 * tails.min()) & (tails < 1e-3)
+    slope = np.polyfit(times[window], np.log(tails[window]), 1)[0] if window.sum() > 2 else float("nan")
+    return (t if not samples[-1][1] < 0.05 else None), slope
+
+
+def runner_runs(cases):
+    """The runner's unfiltered SBDF4 (the kernel's split): time reached and the spectral tail."""
+    print("the runner's unfiltered SBDF4 now:")
+    for n, dt in cases:
+        sim = simulation(n, dt, "sbdf4")
+        try:
+            sim.run()
+            tail = max(abs(np.fft.rfft(f))[3 * n // 8:].max() / abs(np.fft.rfft(f)).max() for f in sim.fields.values())
+            print(f"  N = {n}, dt = {dt:g}: reaches t = {sim.t:.4g}, spectral tail {tail:.2g}")
+        except strand.BlowUp as e:
+            print(f"  N = {n}, dt = {dt:g}: blows up at t = {e.t:.4g}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="N = 128, one state and step: the checks, in a few seconds")
+    args = parser.parse_args()
+    start = time.process_time()
+    rng = np.random.default_rng(1)
+    failures = []
+    diff = check_rates(128 if args.quick else 256, 0.9)
+    print(f"this script's SBDF2 step against the runner's at t = 0.9: max difference {diff:.2g}")
+    if diff > 1e-13:
+        failures.append("the re-implemented rates differ from the runner's")
+    scalar_nyquist((1, 2, 3, 10, 30, 100, 1000))
+    all_four = (5e-4, NAMES)
+    if args.quick:
+        cases = [(128, 0.9, [(2e-3, ("sbdf2", "sbdf4"))])]
+    else:
+        cases = [(256, 0.95, [all_four, (1e-4, ("sbdf4",)), (2e-3, ("sbdf2", "sbdf4"))]), (512, 0.25, [(5e-4, ("sbdf4",))]),
+                 (512, 0.85, [(1e-4, ("sbdf4",))]), (512, 0.5, [(2e-3, ("sbdf4",))])]
+    for n, t, runs in cases:
+        for split, dt, scheme, rho, own, x in linearised(n, t, runs, rng):
+            # per unit time: a scheme's rho is exp(dt lambda) + O(dt^(p+1)), not exactly own
+            excess = (np.log(rho) - np.log(own)) / dt
+            if split == "kernel" and scheme.startswith("sbdf") and excess > 0.5:
+                failures.append(f"{scheme} at N = {n}, dt = {dt:g} grows faster than the semi-discrete system")
+            if split == "old" and x >= 3 and excess < 10:
+                failures.append(f"the old split leaves sbdf4 at N = {n}, dt = {dt:g} (X = {x:.2g}) stable")
+    if not args.quick:
+        print("this script's SBDF4 with the old split on the nonlinear system (blow-up: the tail passes 5%):")
+        for n, dt, t_end in ((256, 5e-4, 1.4), (512, 5e-4, 1.4), (512, 2e-3, 1.4), (512, 1e-4, 1.4)):
+            end, slope = nonlinear(n, dt, t_end)
+            result = f"blows up at t = {end:.4g}" if end else "clean"
+            print(f"  N = {n}, dt = {dt:g}: {result}; tail growth {slope:.0f} per unit time "
+                  f"({np.exp(slope * dt):.4f} per step)", flush=True)
+        runner_runs(((256, 5e-4), (512, 5e-4), (512, 2e-3), (512, 1e-4)))
+    print(f"CPU time {time.process_time() - start:.0f} s")
+    for f in failures:
+        print("FAILED:", f)
+    sys.exit(1 if failures else 0)
+
+
 if __name__ == "__main__":
-    j = symbol(20)
-    a_part = np.diag([-400.0, -400.0, 0.0])
-    print(f"helix kappa = {K0}, omega = {W0}, mode k = 20 (L = 2 pi): eigenvalues of the explicit part",
-          np.round(np.linalg.eigvals(j - a_part).real, 2), "(real: +- 2 omega q)")
-    print("stiff limit: the largest explicit/implicit eigenvalue ratio each scheme tolerates")
-    for scheme in SCHEMES:
-        print(f"  {scheme}: imaginary (advection W d/ds) {stiff_ratio(scheme, True):.4f}, "
-              f"real positive (2 omega q) {stiff_ratio(scheme, False):.4f}")
-    modes = range(4, 250, 6)
-    for omega, tangential, dt in ((4.0, 0.0, 5e-4), (8.0, 0.0, 2e-3), (4.0, 20.0, 5e-4), (4.0, 20.0, 1e-4)):
-        row = ", ".join(f"{s} {r:.4f} (k = {k})" for s, (r, k) in scan(omega, tangential, dt, modes).items())
-        print(f"omega = {omega:g}, W = {tangential:g}, dt = {dt:g}: largest |amplification| {row}")
+    main()
