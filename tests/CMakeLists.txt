@@ -71,6 +71,12 @@ add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke i
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
                  "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"
                  --work "${CMAKE_CURRENT_BINARY_DIR}/reproduce/work")
+if(STRAND_PYTHON)
+  add_test(NAME "fig12_stability.py --quick: the old stiff split makes SBDF4 grow the Nyquist mode, the kernel's does not"
+           COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/fig12_stability.py" --quick)
+  set_tests_properties("fig12_stability.py --quick: the old stiff split makes SBDF4 grow the Nyquist mode, the kernel's does not"
+    PROPERTIES LABELS python ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1")
+endif()
 if(STRAND_WITH_HDF5)
   foreach(check IN ITEMS hdf5_every_step same_numbers restart_appends)
     add_test(NAME "strandrun.py and run.h5: ${check}"

@@ -132,28 +132,30 @@ def step(levels, dt, scheme, n, symbol):
     return out
 
 
-def companion(scheme, dt, a_part, e_part):
-    """The amplification matrix of the scheme's recurrence for u' = A u + E u (A implicit)."""
+def amplification(scheme, dt, a_part, e_part):
+    """The scheme's recurrence for u' = A u + E u (A implicit) as its amplification (block
+    companion) matrix's action on the levels (u^n, ..., u^{n+1-s}), stacked; and its size."""
     a, b, c = SCHEMES[scheme]
     steps, m = len(a) - 1, a_part.shape[0]
-    lhs = a[0] * np.eye(m) - dt * c[0] * a_part
-    comp = np.zeros((steps * m, steps * m))
-    for j in range(1, steps + 1):
-        comp[:m, (j - 1) * m:j * m] = np.linalg.solve(lhs, -a[j] * np.eye(m) + dt * b[j] * e_part + dt * c[j] * a_part)
-    comp[m:, :-m] = np.eye((steps - 1) * m)
-    return comp
+    inverse = np.linalg.inv(a[0] * np.eye(m) - dt * c[0] * a_part)
+
+    def apply(levels):
+        u = levels.reshape(steps, m)
+        rhs = -a[1:] @ u + dt * (e_part @ (b[1:] @ u) + a_part @ (c[1:] @ u))
+        return np.concatenate([inverse @ rhs, levels[:-m]])
+    return apply, steps * m
 
 
-def dominant(comp, rng, krylov=100, restarts=3):
+def dominant(apply, size, rng, krylov=100, restarts=3):
     """The eigenvalue of largest modulus and its eigenvector, by restarted Arnoldi (agrees with
     numpy's dense eigenvalues to 1e-6 at N = 128, stable and unstable)."""
-    v = rng.standard_normal(comp.shape[0])
+    v = rng.standard_normal(size)
     for _ in range(restarts):
-        basis = np.zeros((comp.shape[0], krylov + 1))
+        basis = np.zeros((size, krylov + 1))
         hess = np.zeros((krylov + 1, krylov))
         basis[:, 0] = v / np.linalg.norm(v)
         for j in range(krylov):
-            w = comp @ basis[:, j]
+            w = apply(basis[:, j])
             for _ in range(2):  # Gram-Schmidt twice
                 h = basis[:, :j + 1].T @ w
                 w -= basis[:, :j + 1] @ h
@@ -216,7 +218,7 @@ def linearised(n, t, runs, rng):
         e_part = j_full - a_part
         for dt, schemes in runs:
             for scheme in schemes if split == "kernel" else ("sbdf4",):
-                lam, x = dominant(companion(scheme, dt, a_part, e_part), rng)
+                lam, x = dominant(*amplification(scheme, dt, a_part, e_part), rng)
                 rows.append((split, dt, scheme, abs(lam), np.exp(dt * growth), dt * q_n ** 2))
                 print(f"  {split} split, dt = {dt:g} (X = dt q_N^2 = {dt * q_n ** 2:.2f}), {scheme}: rho = {abs(lam):.5f} "
                       f"(exp(dt max Re) {np.exp(dt * growth):.5f}); eigenvector {describe(x, n)}", flush=True)
