@@ -301,7 +301,7 @@ class Curvature3d final : public Model {
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
     // kinematics forms kappa_ss as d_s of d_s, which drops the Nyquist mode: a -q^2 there would
-    // leave +q^2 in the explicit part, a real explicit/implicit ratio of 1 that SBDF4 amplifies
+    // leave +q^2 in the explicit part, which SBDF4 amplifies by up to 1.11 per step whatever dt
     // (share/docs/time_stepping.md, "Why fig12 needed a filter with SBDF4").
     if (k == grid_->size() / 2) return;
     const std::size_t i = block / formulation_->diffusive_fields().size();

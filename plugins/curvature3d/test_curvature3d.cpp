@@ -97,7 +97,6 @@ TEST_SUITE("curvature3d") {
     CHECK(max_of(r, "closure") < 1e-9);
   }
 
-
   TEST_CASE("two [[filament]] circles each shrink as r^2 = r0^2 - 2t, with per-filament columns") {
     const Record s = run(two_circles);
     REQUIRE(!s.result.blew_up);

@@ -33,10 +33,10 @@ SCHEMES = {s["name"]: tuple(np.array(s[x]) for x in "abc") for s in strand.schem
 NAMES = ("sbdf2", "sbdf3", "sbdf4", "cnab2")
 
 
-def simulation(n, dt, scheme):
-    """fig12 without the filter, at N = n."""
+def simulation(n, dt, scheme, kind="none"):
+    """fig12 at N = n, without the filter unless kind says."""
     return strand.Simulation("curvature3d", CONFIG,
-                             {"filter.kind": "none", "time.scheme": scheme, "grid.N": n, "time.dt": dt})
+                             {"filter.kind": kind, "time.scheme": scheme, "grid.N": n, "time.dt": dt})
 
 
 def vector(sim):
@@ -202,10 +202,10 @@ def check_rates(n, t):
     return np.abs(step([newer, older], 5e-4, "sbdf2", n, symbol) - vector(sim)).max()
 
 
-def linearised(n, t, runs, rng):
+def linearised(n, t, runs, rng, dense=False):
     """rho of the amplification matrix about the fig12 state at t, for each (dt, schemes) of runs
     with the kernel's split, and for SBDF4 with the old one (-q^2 at Nyquist), against
-    exp(dt max Re eig J). Returns (split, dt, scheme, rho, exp(dt max Re eig J), X) per line."""
+    exp(dt max Re eig J); dense: also numpy's dense eigenvalues. Returns (split, dt, scheme, rho, exp(dt max Re eig J), X) per line."""
     sim = state_at(n, t)
     y = vector(sim)
     j_full = jacobian(lambda v: rates(v, n), y)
@@ -218,10 +218,15 @@ def linearised(n, t, runs, rng):
         e_part = j_full - a_part
         for dt, schemes in runs:
             for scheme in schemes if split == "kernel" else ("sbdf4",):
-                lam, x = dominant(*amplification(scheme, dt, a_part, e_part), rng)
+                apply, size = amplification(scheme, dt, a_part, e_part)
+                lam, x = dominant(apply, size, rng)
+                check = ""
+                if dense:
+                    matrix = np.array([apply(e) for e in np.eye(size)]).T
+                    check = f" [dense eigenvalues: rho = {abs(np.linalg.eigvals(matrix)).max():.5f}]"
                 rows.append((split, dt, scheme, abs(lam), np.exp(dt * growth), dt * q_n ** 2))
                 print(f"  {split} split, dt = {dt:g} (X = dt q_N^2 = {dt * q_n ** 2:.2f}), {scheme}: rho = {abs(lam):.5f} "
-                      f"(exp(dt max Re) {np.exp(dt * growth):.5f}); eigenvector {describe(x, n)}", flush=True)
+                      f"(exp(dt max Re) {np.exp(dt * growth):.5f}){check}; eigenvector {describe(x, n)}", flush=True)
     return rows
 
 
@@ -260,22 +265,27 @@ def nonlinear(n, dt, t_end):
 
 
 def runner_runs(cases):
-    """The runner's unfiltered SBDF4 (the kernel's split): time reached and the spectral tail."""
-    print("the runner's unfiltered SBDF4 now:")
-    for n, dt in cases:
-        sim = simulation(n, dt, "sbdf4")
+    """The runner's SBDF4 (the kernel's split), unfiltered unless said: time reached, spectral
+    tail and closure residual."""
+    print("the runner's SBDF4 now:")
+    for n, dt, kind in cases:
+        sim = simulation(n, dt, "sbdf4", kind)
         try:
             sim.run()
             tail = max(abs(np.fft.rfft(f))[3 * n // 8:].max() / abs(np.fft.rfft(f)).max() for f in sim.fields.values())
-            print(f"  N = {n}, dt = {dt:g}: reaches t = {sim.t:.4g}, spectral tail {tail:.2g}")
+            closure = sim.diagnostics[-1][sim.diagnostic_names.index("closure")]
+            print(f"  N = {n}, dt = {dt:g}, filter {kind}: reaches t = {sim.t:.4g}, spectral tail {tail:.2g}, "
+                  f"closure {closure:.4g}")
         except strand.BlowUp as e:
-            print(f"  N = {n}, dt = {dt:g}: blows up at t = {e.t:.4g}")
+            print(f"  N = {n}, dt = {dt:g}, filter {kind}: blows up at t = {e.t:.4g}")
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true",
                         help="N = 128, one state and step: the checks, in a few seconds")
+    parser.add_argument("--dense", action="store_true",
+                        help="with --quick: also the dense eigenvalues (Arnoldi's check; about a minute)")
     args = parser.parse_args()
     start = time.process_time()
     rng = np.random.default_rng(1)
@@ -292,7 +302,7 @@ def main():
         cases = [(256, 0.95, [all_four, (1e-4, ("sbdf4",)), (2e-3, ("sbdf2", "sbdf4"))]), (512, 0.25, [(5e-4, ("sbdf4",))]),
                  (512, 0.85, [(1e-4, ("sbdf4",))]), (512, 0.5, [(2e-3, ("sbdf4",))])]
     for n, t, runs in cases:
-        for split, dt, scheme, rho, own, x in linearised(n, t, runs, rng):
+        for split, dt, scheme, rho, own, x in linearised(n, t, runs, rng, args.quick and args.dense):
             # per unit time: a scheme's rho is exp(dt lambda) + O(dt^(p+1)), not exactly own
             excess = (np.log(rho) - np.log(own)) / dt
             if split == "kernel" and scheme.startswith("sbdf") and excess > 0.5:
@@ -306,7 +316,8 @@ def main():
             result = f"blows up at t = {end:.4g}" if end else "clean"
             print(f"  N = {n}, dt = {dt:g}: {result}; tail growth {slope:.0f} per unit time "
                   f"({np.exp(slope * dt):.4f} per step)", flush=True)
-        runner_runs(((256, 5e-4), (512, 5e-4), (512, 2e-3), (512, 1e-4)))
+        runner_runs(((256, 5e-4, "none"), (256, 5e-4, "exponential"), (512, 5e-4, "none"), (512, 2e-3, "none"),
+                     (512, 1e-4, "none")))
     print(f"CPU time {time.process_time() - start:.0f} s")
     for f in failures:
         print("FAILED:", f)
