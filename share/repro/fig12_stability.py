@@ -12,8 +12,8 @@ exp(dt max Re eig J), the semi-discrete system's own growth per step.
 The cause: kinematics forms kappa_ss as d_s(d_s kappa) with odd derivatives that drop the Nyquist
 mode k = N/2, so J has no -q^2 there; the stiff symbol used to apply -q_N^2 to it all the same,
 which left +q_N^2 in E -- an explicit/implicit ratio of exactly -1 at the grid scale, for which
-the SBDF-s recurrence in the stiff limit reads a(zeta) + X (zeta - 1)^s = 0 (X = dt q_N^2): a
-root of modulus up to 1.11 for SBDF4, none above 1 for SBDF2, SBDF3 or CNAB2. The model's
+that mode's SBDF-s recurrence reads a(zeta) + X (zeta - 1)^s = 0 (X = dt q_N^2): a root of
+modulus up to 1.11 for SBDF4, none above 1 for SBDF2, SBDF3 or CNAB2. The model's
 symbol is now 0 at Nyquist; the script shows both splits (the old one built here).
 
     PYTHONPATH=build/python /usr/bin/python3 share/repro/fig12_stability.py [--quick]
@@ -96,8 +96,7 @@ def stiff(y, n, symbol):
     out = np.zeros_like(y)
     for f in range(2):
         x = y[..., f * n:(f + 1) * n]
-        out[..., f * n:(f + 1) * n] = inv_l2 * multiplier(x, symbol, n) if np.iscomplexobj(y) else \
-            inv_l2 * np.fft.irfft(symbol * np.fft.rfft(x, axis=-1), n, axis=-1)
+        out[..., f * n:(f + 1) * n] = inv_l2 * multiplier(x, symbol, n)
     return out
 
 
