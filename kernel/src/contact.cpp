@@ -223,10 +223,20 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
     const int k = j - i;  // j > i
     return std::min(k, n - k) < kmin;
   };
+  // The mollifier's bands as squared lengths, so that a pair's band is found from d^2 (no d / ds
+  // per pair); M = strength[b] for d^2 < below2[b] and >= below2[b - 1].
+  band_below2_.resize(law_.bands.size());
+  for (std::size_t b = 0; b < law_.bands.size(); ++b)
+    band_below2_[b] = law_.bands[b].below * law_.bands[b].below * ds * ds;
+  // x^p, with the paper's p = 10 unrolled (the same products as integer_power: x^2 x^8).
+  const auto power = [p](double x) {
+    if (p != 10) return integer_power(x, p);
+    const double x2 = x * x, x4 = x2 * x2;
+    return x2 * (x4 * x4);
+  };
   // The pair (i, j > i): its distance is known to be below the range.
   const auto interact = [&](int i, int j, const Eigen::Vector3d& r, double d2) {
-    const double d = std::sqrt(d2);
-    if (d == 0.0)
+    if (d2 == 0.0)
       throw std::domain_error(fmt::format("self-contact: nodes {} and {} coincide (the rod has crossed itself)", i, j));
     ++stats_.pairs;
     pairs_.push_back({i, j});
@@ -235,15 +245,17 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
       stats_.closest_i = i;
       stats_.closest_j = j;
     }
-    const double m = law_.mollifier(d / ds);
+    std::size_t band = 0;
+    while (band < band_below2_.size() && !(d2 < band_below2_[band])) ++band;
+    if (band == band_below2_.size()) return;
+    const double m = law_.bands[band].strength;
     if (m == 0.0) return;
-    const double inv_d = 1.0 / d;
-    const double rho = d * rho_scale;
-    const double rp = integer_power(inv_d * inv_rho_scale, p);  // ρ^-p
+    const double d = std::sqrt(d2), inv_d = 1.0 / d;
+    const double rp = power(inv_d * inv_rho_scale);  // ρ^-p
     const Eigen::Vector3d f = (force_scale * m * rp * inv_d) * r;
     force_.col(i) += f;
     force_.col(j) -= f;
-    stats_.energy += energy_scale * m * rp * rho;
+    stats_.energy += energy_scale * m * rp * (d * rho_scale);
   };
 
   if (search_ == Search::direct) {
@@ -268,6 +280,10 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
         const int first = std::max({i + std::max(kmin, 1), block * block_size}),
                   end = std::min({n, (block + 1) * block_size, i + n - kmin + 1});
         if (first >= end) continue;
+        // The node against the block's sphere first (conservative, as build_blocks' test).
+        const double reach = (radii_[block] + range) * (1.0 + 1e-12);
+        const double cx = xi - centres_(0, block), cy = yi - centres_(1, block), cz = zi - centres_(2, block);
+        if (!(cx * cx + cy * cy + cz * cz < reach * reach)) continue;
         stats_.candidates += end - first;
         for (int j = first; j < end; ++j) {
           const double dx = xi - points(0, j), dy = yi - points(1, j), dz = zi - points(2, j);

@@ -97,9 +97,28 @@ void SpectralGrid::differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) co
 }
 
 Field SpectralGrid::derivative(const FieldRef& f, int order) const {
-  Spectrum fhat = forward(f);
-  differentiate(fhat, order);
-  return inverse(fhat);
+  if (order != 1) {
+    Spectrum fhat = forward(f);
+    differentiate(fhat, order);
+    return inverse(fhat);
+  }
+  // The first derivative, the most frequent transform pair, in the plans' own buffers: the
+  // arithmetic of forward, differentiate(1) and inverse (the same products, so the same bits),
+  // without the two intermediate spectra.
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_, w = 2.0 * std::numbers::pi / period_;
+  for (int k = 0; k < modes(); ++k) {
+    const double re = plans_->spec[k][0] * scale, im = plans_->spec[k][1] * scale, kp = w * k;
+    // (re + i im) (0 + i kp), as std::complex's product forms it.
+    plans_->spec[k][0] = re * 0.0 - im * kp;
+    plans_->spec[k][1] = re * kp + im * 0.0;
+  }
+  plans_->spec[0][1] = 0.0;
+  plans_->spec[n_ / 2][0] = 0.0;  // dropped by an odd derivative
+  plans_->spec[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->c2r);
+  return Eigen::Map<const Field>(plans_->real, n_);
 }
 
 Field SpectralGrid::hilbert(const FieldRef& f) const {
@@ -111,17 +130,21 @@ Field SpectralGrid::hilbert(const FieldRef& f) const {
 }
 
 Field SpectralGrid::antiderivative(const FieldRef& f) const {
-  Spectrum fhat = forward(f);
-  fhat[0] = 0.0;
-  fhat[n_ / 2] = 0.0;  // its antiderivative vanishes on the grid
+  // In the plans' own buffers, as derivative(f).
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_;
   // (a + ib) / (i w) = b / w - i a / w, in real arithmetic (std::complex's division is a library
   // call handling infinities).
   for (int k = 1; k < n_ / 2; ++k) {
-    const double w = wavenumber(k);
-    fhat[k] = std::complex<double>(fhat[k].imag() / w, -fhat[k].real() / w);
+    const double w = wavenumber(k), re = plans_->spec[k][0] * scale, im = plans_->spec[k][1] * scale;
+    plans_->spec[k][0] = im / w;
+    plans_->spec[k][1] = -re / w;
   }
-  Field out = inverse(fhat);
-  return out - out[0];
+  for (int k : {0, n_ / 2}) plans_->spec[k][0] = plans_->spec[k][1] = 0.0;  // its antiderivative vanishes on the grid
+  fftw_execute(plans_->c2r);
+  const double first = plans_->real[0];
+  return Eigen::Map<const Field>(plans_->real, n_) - first;
 }
 
 Field SpectralGrid::integral(const FieldRef& f) const { return f.mean() * nodes() + antiderivative(f); }

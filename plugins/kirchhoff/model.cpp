@@ -22,6 +22,7 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
+#include <vector>
 
 #include "cartesian.hpp"
 #include "intrinsic.hpp"
@@ -189,10 +190,19 @@ class Kirchhoff final : public Model {
   }
 
   std::vector<StiffBlock> stiff_blocks() const override { return formulation_->stiff_blocks((*set_)[0]); }
-  void prepare_stiff(const State& predicted) override { stiff_length_ = length_of(predicted); }
+  void prepare_stiff(const State& predicted) override {
+    // The kernel asks for every block's symbol at every mode, several times a step, at a length
+    // that seldom changes (never, for the inextensible intrinsic rod): the wavenumbers once per length.
+    const double length = length_of(predicted);
+    if (length == stiff_length_ && !stiff_q_.empty()) return;
+    stiff_length_ = length;
+    stiff_q_.resize(static_cast<std::size_t>(grid_->modes()));
+    for (int k = 0; k < grid_->modes(); ++k)
+      stiff_q_[static_cast<std::size_t>(k)] = (*set_)[0].wavenumber(*grid_, k, stiff_length_);
+  }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
     if (k == grid_->size() / 2) return;  // odd derivatives applied twice drop the Nyquist mode
-    formulation_->stiff_symbol(block, (*set_)[0].wavenumber(*grid_, k, stiff_length_), a);
+    formulation_->stiff_symbol(block, stiff_q_[static_cast<std::size_t>(k)], a);
   }
   void project(State& u) override { formulation_->project(*grid_, (*set_)[0], u); }
 
@@ -341,6 +351,7 @@ class Kirchhoff final : public Model {
   std::string config_source_;
   std::unique_ptr<SelfContact> contact_;
   double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
+  std::vector<double> stiff_q_;  // 2 pi k / stiff_length_ per stored mode k
   double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   std::optional<std::string> crossing_;
 };

@@ -175,6 +175,7 @@ class STRAND_API SelfContact {
   std::vector<std::int64_t> coords_;  // 3 per point
   std::vector<int> cell_of_, cell_start_, cell_points_, neighbour_start_, neighbours_;
   std::vector<int> partners_;
+  std::vector<double> band_below2_;  // the bands' radii squared, in length (force())
   // Blocks of consecutive nodes, reused between calls.
   Eigen::Matrix3Xd centres_;
   Eigen::VectorXd radii_;
