@@ -40,6 +40,11 @@ std::uint64_t hash_cell(std::int64_t x, std::int64_t y, std::int64_t z) {
   return h;
 }
 
+// Out of line, so that the pair evaluation that reports it stays small enough to inline.
+[[noreturn]] [[gnu::noinline]] void coincide(int i, int j) {
+  throw std::domain_error(fmt::format("self-contact: nodes {} and {} coincide (the rod has crossed itself)", i, j));
+}
+
 }  // namespace
 
 void ContactLaw::validate() const {
@@ -236,8 +241,7 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
   };
   // The pair (i, j > i): its distance is known to be below the range.
   const auto interact = [&](int i, int j, const Eigen::Vector3d& r, double d2) {
-    if (d2 == 0.0)
-      throw std::domain_error(fmt::format("self-contact: nodes {} and {} coincide (the rod has crossed itself)", i, j));
+    if (d2 == 0.0) coincide(i, j);
     ++stats_.pairs;
     pairs_.push_back({i, j});
     if (d2 < min_d2) {

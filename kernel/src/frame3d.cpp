@@ -16,23 +16,33 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 
 Field row(const Eigen::Matrix3Xd& m, int d) { return m.row(d).transpose().array(); }
 
-// exp of the skew matrix of v (Rodrigues), an exact rotation. Below 0.25 rad the two
-// coefficients come from their Taylor series (truncation < 0.25^12/13! ~ 1e-17): the
-// reconstruction calls this once per sub-cell, where libm's sincos was a tenth of a rod run.
-Eigen::Matrix3d rotation(const Eigen::Vector3d& v) {
+// r <- r exp([v]x), [v]x the skew matrix of v (Rodrigues: exp = I + s K + c K^2, an exact
+// rotation). Row by row, rho K = rho x v, so r exp = r + s (r K) + c (r K) K: six cross products
+// instead of forming K^2 and a matrix product (the reconstruction does this once per sub-cell and
+// node, and it was most of a rod's right-hand side). Below 0.25 rad the coefficients come from
+// their Taylor series (truncation < 0.25^12/13! ~ 1e-17), where libm's sincos was a tenth of a
+// rod run.
+void rotate_by(Eigen::Matrix3d& r, const Eigen::Vector3d& v) {
   const double a2 = v.squaredNorm();
-  Eigen::Matrix3d k;
-  k << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
   double s, c;  // sin(a)/a and (1 - cos(a))/a^2
   if (a2 < 0.0625) {
-    s = 1.0 - a2 / 6.0 * (1.0 - a2 / 20.0 * (1.0 - a2 / 42.0 * (1.0 - a2 / 72.0 * (1.0 - a2 / 110.0))));
-    c = 0.5 * (1.0 - a2 / 12.0 * (1.0 - a2 / 30.0 * (1.0 - a2 / 56.0 * (1.0 - a2 / 90.0 * (1.0 - a2 / 132.0)))));
+    constexpr double i6 = 1.0 / 6, i20 = 1.0 / 20, i42 = 1.0 / 42, i72 = 1.0 / 72, i110 = 1.0 / 110;
+    constexpr double i12 = 1.0 / 12, i30 = 1.0 / 30, i56 = 1.0 / 56, i90 = 1.0 / 90, i132 = 1.0 / 132;
+    s = 1.0 - a2 * i6 * (1.0 - a2 * i20 * (1.0 - a2 * i42 * (1.0 - a2 * i72 * (1.0 - a2 * i110))));
+    c = 0.5 * (1.0 - a2 * i12 * (1.0 - a2 * i30 * (1.0 - a2 * i56 * (1.0 - a2 * i90 * (1.0 - a2 * i132)))));
   } else {
     const double angle = std::sqrt(a2);
     s = std::sin(angle) / angle;
     c = (1.0 - std::cos(angle)) / a2;
   }
-  return Eigen::Matrix3d::Identity() + s * k + c * k * k;
+  for (int i = 0; i < 3; ++i) {
+    const double x = r(i, 0), y = r(i, 1), z = r(i, 2);
+    const double ux = y * v.z() - z * v.y(), uy = z * v.x() - x * v.z(), uz = x * v.y() - y * v.x();
+    const double wx = uy * v.z() - uz * v.y(), wy = uz * v.x() - ux * v.z(), wz = ux * v.y() - uy * v.x();
+    r(i, 0) = x + s * ux + c * wx;
+    r(i, 1) = y + s * uy + c * wy;
+    r(i, 2) = z + s * uz + c * wz;
+  }
 }
 
 // Rotation of v about the unit axis a by angle theta.
@@ -242,15 +252,13 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
   Spectrum phase[3] = {Spectrum(grid.modes()), Spectrum(grid.modes()), Spectrum(grid.modes())};
   powers(std::polar(1.0, grid.wavenumber(1) * delta), step);
   for (int gp = 0; gp < 3; ++gp) powers(std::polar(1.0, grid.wavenumber(1) * c[gp] * delta), phase[gp]);
-  const int stages = 3 * refine;
-  Eigen::Matrix3Xd body(3, static_cast<Eigen::Index>(n) * stages);
-  Field tmp(n);
+  // body(i n + j, 3 gp + f): field f at Gauss point gp of sub-cell i of cell j, each transform's
+  // output contiguous.
+  Eigen::ArrayXXd body(static_cast<Eigen::Index>(n) * refine, 9);
   for (int i = 0; i < refine; ++i)
     for (int gp = 0; gp < 3; ++gp) {
-      for (int f = 0; f < 3; ++f) {
-        shifted(grid, hat[f], phase[gp], work, tmp);
-        for (int j = 0; j < n; ++j) body(f, static_cast<Eigen::Index>(j) * stages + 3 * i + gp) = tmp[j];
-      }
+      for (int f = 0; f < 3; ++f)
+        shifted(grid, hat[f], phase[gp], work, body.col(3 * gp + f).segment(static_cast<Eigen::Index>(i) * n, n));
       phase[gp] *= step;
     }
   // R = [T N1 N2] solves R_alpha = R B(alpha), B the skew matrix of the body vector b; its
@@ -267,21 +275,26 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
     rec.frame.n1.col(j) = r.col(1);
     rec.frame.n2.col(j) = r.col(2);
     for (int i = 0; i < refine; ++i) {
-      const Eigen::Index at = static_cast<Eigen::Index>(j) * stages + 3 * i;
-      const Eigen::Vector3d a1 = -body.col(at), a2 = -body.col(at + 1), a3 = -body.col(at + 2);
+      const Eigen::Index at = static_cast<Eigen::Index>(i) * n + j;
+      const auto minus_body = [&](int gp) {
+        return Eigen::Vector3d(-body(at, 3 * gp), -body(at, 3 * gp + 1), -body(at, 3 * gp + 2));
+      };
+      const Eigen::Vector3d a1 = minus_body(0), a2 = minus_body(1), a3 = minus_body(2);
       const Eigen::Vector3d b1 = delta * a2, b2 = (sq15 * delta / 3.0) * (a3 - a1),
                             b3 = (10.0 * delta / 3.0) * (a3 - 2.0 * a2 + a1);
       const Eigen::Vector3d c1 = b1.cross(b2);
       const Eigen::Vector3d c2 = -(1.0 / 60.0) * b1.cross(2.0 * b3 + c1);
-      const Eigen::Vector3d m = b1 + b3 / 12.0 + (1.0 / 240.0) * (-20.0 * b1 - b3 + c1).cross(b2 + c2);
-      r = r * rotation(-m);
+      const Eigen::Vector3d m = b1 + (1.0 / 12.0) * b3 + (1.0 / 240.0) * (-20.0 * b1 - b3 + c1).cross(b2 + c2);
+      rotate_by(r, -m);
     }
   }
   const double frame_gap = (r - anchor.frame).cwiseAbs().maxCoeff();
-  // Re-orthonormalise (the Magnus steps are rotations, so this corrects round-off only).
+  // Re-orthonormalise (the Magnus steps are rotations, so this corrects round-off only; one
+  // reciprocal square root per vector, not Eigen's normalized()'s three divisions).
   for (int j = 0; j < n; ++j) {
-    const Eigen::Vector3d t = rec.frame.t.col(j).normalized();
-    const Eigen::Vector3d n1 = (rec.frame.n1.col(j) - rec.frame.n1.col(j).dot(t) * t).normalized();
+    const Eigen::Vector3d t = rec.frame.t.col(j) * (1.0 / rec.frame.t.col(j).norm());
+    Eigen::Vector3d n1 = rec.frame.n1.col(j) - rec.frame.n1.col(j).dot(t) * t;
+    n1 *= 1.0 / n1.norm();
     rec.frame.t.col(j) = t;
     rec.frame.n1.col(j) = n1;
     rec.frame.n2.col(j) = t.cross(n1);
