@@ -26,6 +26,33 @@ TEST_SUITE("spectral") {
     }
   }
 
+  TEST_CASE("the first derivative gives the bits of forward, differentiate and inverse") {
+    const SpectralGrid g(64, 3.5);
+    const Field a = g.nodes();
+    // Every mode present, the Nyquist mode included (cos(pi j) = +-1 at the nodes).
+    const Field f = (2.0 * pi * a / 3.5).sin().exp() + 0.3 * (pi * Field::LinSpaced(64, 0, 63)).cos();
+    Eigen::ArrayXcd fhat = g.forward(f);
+    g.differentiate(fhat, 1);
+    CHECK((g.derivative(f) == g.inverse(fhat)).all());
+  }
+
+  TEST_CASE("two first derivatives at once agree with one at a time, the Nyquist mode dropped from both") {
+    for (double period : {1.0, 2.0 * pi, 3.5}) {
+      CAPTURE(period);
+      const SpectralGrid g(64, period);
+      const Field a = g.nodes(), alternating = (pi * Field::LinSpaced(64, 0, 63)).cos();
+      const double w = 2.0 * pi / period;
+      const Field f = (w * a).sin().exp() + 0.3 * alternating,
+                  h = (2.0 * w * a).cos() / (1.5 + (w * a).sin()) - alternating;
+      Field df(64), dh(64);
+      g.derivatives(f, h, df, dh);
+      CHECK((df - g.derivative(f)).abs().maxCoeff() < 1e-12 * w);
+      CHECK((dh - g.derivative(h)).abs().maxCoeff() < 1e-12 * w);
+      // Against the closed form of the smooth parts (the alternating parts' derivative is dropped).
+      CHECK((df - w * (w * a).cos() * (w * a).sin().exp()).abs().maxCoeff() < 1e-11 * w);
+    }
+  }
+
   TEST_CASE("Hilbert transform maps cos to sin and sin to -cos (symbol -i sgn k)") {
     const SpectralGrid g(32, 2.0 * pi);
     const Field a = g.nodes();

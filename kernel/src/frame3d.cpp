@@ -192,7 +192,19 @@ Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRe
                  double length, const FieldRef& u, const FieldRef& v, const FieldRef& lambda3, const Anchor& anchor,
                  const TangentialGauge& gauge) {
   const double s_alpha = length / grid.period();
-  auto d_s = [&](const FieldRef& f) -> Field { return grid.derivative(f) / s_alpha; };
+  const int n = grid.size();
+  auto d_s = [&](const FieldRef& f) {
+    Field d = grid.derivative(f);
+    d /= s_alpha;  // in place: one field allocated, not two
+    return d;
+  };
+  // d/ds of two fields with one complex transform pair.
+  Field da(n), db(n);
+  auto d_s_pair = [&](const FieldRef& a, const FieldRef& b) {
+    grid.derivatives(a, b, da, db);
+    da /= s_alpha;
+    db /= s_alpha;
+  };
   const Field g = u * kappa1 - v * kappa2;
   Rates r;
   r.tangential = s_alpha * grid.antiderivative(g);  // W_s = g - <g>, W(0) = 0: eq. (56)
@@ -204,11 +216,13 @@ Rates kinematics(const SpectralGrid& grid, const FieldRef& kappa1, const FieldRe
     r.length_t = r.extension_rate;
   }
   const Field& w = r.tangential;
-  r.lambda1 = -d_s(v) - u * omega + w * kappa2;  // eq. (50)
-  r.lambda2 = d_s(u) - v * omega + w * kappa1;
+  d_s_pair(u, v);
+  r.lambda1 = -db - u * omega + w * kappa2;  // eq. (50)
+  r.lambda2 = da - v * omega + w * kappa1;
   const double rate = r.length_t / length;
-  r.kappa1_t = d_s(r.lambda2) + omega * r.lambda1 - kappa2 * lambda3 - kappa1 * rate;
-  r.kappa2_t = d_s(r.lambda1) + kappa1 * lambda3 - omega * r.lambda2 - kappa2 * rate;
+  d_s_pair(r.lambda2, r.lambda1);
+  r.kappa1_t = da + omega * r.lambda1 - kappa2 * lambda3 - kappa1 * rate;
+  r.kappa2_t = db + kappa1 * lambda3 - omega * r.lambda2 - kappa2 * rate;
   r.omega_t = kappa2 * r.lambda2 - kappa1 * r.lambda1 - omega * rate;
   if ((lambda3 != 0.0).any()) r.omega_t += d_s(lambda3);  // no spin (curve shortening): one FFT pair fewer
   const Eigen::Vector3d t0 = anchor.frame.col(0), n10 = anchor.frame.col(1), n20 = anchor.frame.col(2);

@@ -119,16 +119,12 @@ Field PeriodicSolver::solve(const FieldRef& c, const FieldRef& rhs, double s_alp
 
   // v.r <- b - A x, from x itself (two FFTs).
   auto true_residual = [&] {
-    grid_->forward(v.x, v.hat);
-    for (int k = 0; k < m; ++k) v.hat[k] *= v.q2[k];
-    grid_->inverse(v.hat, v.ap);  // -d_ss x
+    grid_->apply_symbol(v.x, v.q2, v.ap);  // -d_ss x
     v.r = -rhs - c * v.x - v.ap;
   };
   // v.z <- M^-1 v.r (two FFTs); returns |z|.
   auto precondition = [&] {
-    grid_->forward(v.r, v.hat);
-    for (int k = 0; k < m; ++k) v.hat[k] *= v.inv[k];
-    grid_->inverse(v.hat, v.z);
+    grid_->apply_symbol(v.r, v.inv, v.z);
     return norm(v.z);
   };
 

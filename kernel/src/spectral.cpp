@@ -21,11 +21,15 @@ std::mutex& planner_mutex() {
 struct SpectralGrid::Plans {
   double* real = nullptr;
   fftw_complex* spec = nullptr;
-  fftw_plan r2c = nullptr, c2r = nullptr;
+  fftw_complex* pair = nullptr;  // derivatives(): a + i b, transformed in place
+  fftw_plan r2c = nullptr, c2r = nullptr, pair_forward = nullptr, pair_backward = nullptr;
   explicit Plans(int n) {
     std::lock_guard lock(planner_mutex());
     real = fftw_alloc_real(n);
     spec = fftw_alloc_complex(n / 2 + 1);
+    pair = fftw_alloc_complex(n);
+    pair_forward = fftw_plan_dft_1d(n, pair, pair, FFTW_FORWARD, FFTW_ESTIMATE);
+    pair_backward = fftw_plan_dft_1d(n, pair, pair, FFTW_BACKWARD, FFTW_ESTIMATE);
     // FFTW_ESTIMATE: the plan (and so the round-off) is the same on every run; FFTW_MEASURE
     // picks plans by timing, which made identical runs differ at the 1e-9 level.
     r2c = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_ESTIMATE);
@@ -35,8 +39,11 @@ struct SpectralGrid::Plans {
     std::lock_guard lock(planner_mutex());
     fftw_destroy_plan(r2c);
     fftw_destroy_plan(c2r);
+    fftw_destroy_plan(pair_forward);
+    fftw_destroy_plan(pair_backward);
     fftw_free(real);
     fftw_free(spec);
+    fftw_free(pair);
   }
 };
 
@@ -81,6 +88,38 @@ Field SpectralGrid::inverse(const SpectrumRef& fhat) const {
   Field out(n_);
   inverse(fhat, out);
   return out;
+}
+
+void SpectralGrid::derivatives(const FieldRef& a, const FieldRef& b, Eigen::Ref<Eigen::ArrayXd> da,
+                               Eigen::Ref<Eigen::ArrayXd> db) const {
+  fftw_complex* z = plans_->pair;
+  for (int j = 0; j < n_; ++j) z[j][0] = a[j], z[j][1] = b[j];
+  fftw_execute(plans_->pair_forward);
+  // Z_k times i w k / N, k = -N/2 + 1 .. N/2 stored at k mod N; the Nyquist mode dropped, as by
+  // derivative(): of a + i b it is a's and b's Nyquist coefficients together.
+  const double w = 2.0 * std::numbers::pi / period_ / n_;
+  for (int k = 0; k < n_; ++k) {
+    const double kw = w * (k < n_ / 2 ? k : k - n_), re = z[k][0];
+    z[k][0] = -kw * z[k][1];
+    z[k][1] = kw * re;
+  }
+  z[n_ / 2][0] = z[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->pair_backward);
+  for (int j = 0; j < n_; ++j) da[j] = z[j][0], db[j] = z[j][1];
+}
+
+void SpectralGrid::apply_symbol(const FieldRef& f, const FieldRef& symbol, Eigen::Ref<Eigen::ArrayXd> out) const {
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_;
+  for (int k = 0; k < modes(); ++k) {
+    plans_->spec[k][0] = plans_->spec[k][0] * scale * symbol[k];
+    plans_->spec[k][1] = plans_->spec[k][1] * scale * symbol[k];
+  }
+  plans_->spec[0][1] = 0.0;
+  plans_->spec[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->c2r);
+  std::copy(plans_->real, plans_->real + n_, out.data());
 }
 
 void SpectralGrid::differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) const {

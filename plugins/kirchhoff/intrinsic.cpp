@@ -26,10 +26,14 @@ void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
                        State& dudt) {
   const int n = grid.size();
   const Field k1 = f.kappa1(u), k2 = f.kappa2(u), w = f.omega(u);
-  const Field uu = f.field(u, "U"), vv = f.field(u, "V"), l3 = f.field(u, "lambda3");
+  const auto uu = f.field(u, "U"), vv = f.field(u, "V"), l3 = f.field(u, "lambda3");  // views, not copies
   const double length = f.length(u), s_alpha = length / grid.period();
   const double wbar = f.scalar(u, "Wbar");
-  auto d_s = [&](const Field& x) -> Field { return grid.derivative(x) / s_alpha; };
+  auto d_s = [&](const FieldRef& x) {
+    Field d = grid.derivative(x);
+    d /= s_alpha;  // in place: one field allocated, not two
+    return d;
+  };
   const space::Rates r = space::kinematics(grid, k1, k2, w, length, uu, vv, l3, f.anchor(u),
                                            {space::TangentialGauge::Kind::material, wbar});
   f.store(r, dudt);
@@ -49,23 +53,37 @@ void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
       gt[j] = g.col(j).dot(rec.frame.t.col(j));
     }
   }
+  // d/ds of two fields with one complex transform pair.
+  auto d_s_pair = [&](const FieldRef& a, const FieldRef& b, Field& da, Field& db) {
+    da.resize(n);
+    db.resize(n);
+    grid.derivatives(a, b, da, db);
+    da /= s_alpha;
+    db /= s_alpha;
+  };
   const double bend = 1.0 / p_.gamma;
-  const Field k1s = d_s(k1), k2s = d_s(k2);
+  Field k1s, k2s, f1s, f2s;
+  d_s_pair(k1, k2, k1s, k2s);
   const Field f1 = -bend * k1s + (1.0 - bend) * w * k2;
   const Field f2 = bend * k2s + (1.0 - bend) * w * k1;
-  const Field f1s = d_s(f1), f2s = d_s(f2);
+  d_s_pair(f1, f2, f1s, f2s);
+  Field w_s, gt_s;
+  if (force)
+    d_s_pair(w, gt, w_s, gt_s);
+  else
+    w_s = d_s(w);
   const Field& l1 = r.lambda1;
   const Field& l2 = r.lambda2;
   const Field& wt = r.tangential;
   Field rhs_t = 2.0 * k1 * f1s - 2.0 * k2 * f2s + k1s * f1 - k2s * f2 - w * (k1 * f2 + k2 * f1) -
                 (l1.square() + l2.square()) + k1 * g1 - k2 * g2;
-  if (force) rhs_t -= d_s(gt);
+  if (force) rhs_t -= gt_s;
   const Field c = k1.square() + k2.square();
   tension_ = solver_.solve(c, rhs_t, s_alpha, tension_.size() == n ? &tension_ : nullptr);
   const Field& ft = tension_;
   f.field(dudt, "U") = f1s - w * f2 + k1 * ft + vv * l3 - wt * l2 - p_.eta1 * uu + g1;
   f.field(dudt, "V") = f2s + w * f1 - k2 * ft - uu * l3 + wt * l1 - p_.eta1 * vv + g2;
-  f.field(dudt, "lambda3") = d_s(w) - p_.eta2 * l3;
+  f.field(dudt, "lambda3") = w_s - p_.eta2 * l3;
   f.scalar(dudt, "Wbar") = (-k1 * f1 + k2 * f2 + uu * l2 - vv * l1 + gt).mean() - p_.eta1 * wbar;
 }
 

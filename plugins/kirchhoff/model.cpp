@@ -191,18 +191,20 @@ class Kirchhoff final : public Model {
 
   std::vector<StiffBlock> stiff_blocks() const override { return formulation_->stiff_blocks((*set_)[0]); }
   void prepare_stiff(const State& predicted) override {
-    // The kernel asks for every block's symbol at every mode, several times a step, at a length
-    // that seldom changes (never, for the inextensible intrinsic rod): the wavenumbers once per length.
+    // The kernel asks for every block's symbol at every mode several times a step, at a length
+    // that seldom changes (never, for the inextensible intrinsic rod): the symbols once per length.
     const double length = length_of(predicted);
-    if (length == stiff_length_ && !stiff_q_.empty()) return;
+    if (length == stiff_length_ && !stiff_table_.empty()) return;
     stiff_length_ = length;
-    stiff_q_.resize(static_cast<std::size_t>(grid_->modes()));
-    for (int k = 0; k < grid_->modes(); ++k)
-      stiff_q_[static_cast<std::size_t>(k)] = (*set_)[0].wavenumber(*grid_, k, stiff_length_);
+    const std::size_t blocks = stiff_blocks().size(), modes = static_cast<std::size_t>(grid_->modes());
+    stiff_table_.assign(blocks * modes, StiffMatrix::Zero());
+    for (std::size_t b = 0; b < blocks; ++b)
+      for (int k = 0; k < grid_->size() / 2; ++k)  // odd derivatives applied twice drop the Nyquist mode
+        formulation_->stiff_symbol(b, (*set_)[0].wavenumber(*grid_, k, stiff_length_),
+                                   stiff_table_[b * modes + static_cast<std::size_t>(k)]);
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
-    if (k == grid_->size() / 2) return;  // odd derivatives applied twice drop the Nyquist mode
-    formulation_->stiff_symbol(block, stiff_q_[static_cast<std::size_t>(k)], a);
+    a = stiff_table_[block * static_cast<std::size_t>(grid_->modes()) + static_cast<std::size_t>(k)];
   }
   void project(State& u) override { formulation_->project(*grid_, (*set_)[0], u); }
 
@@ -351,8 +353,8 @@ class Kirchhoff final : public Model {
   std::string config_source_;
   std::unique_ptr<SelfContact> contact_;
   double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
-  std::vector<double> stiff_q_;  // 2 pi k / stiff_length_ per stored mode k
-  double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
+  std::vector<StiffMatrix> stiff_table_;  // block b, mode k at b * modes + k, at stiff_length_
+  double initial_length_ = 1.0;           // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   std::optional<std::string> crossing_;
 };
 

@@ -40,6 +40,15 @@ class STRAND_API SpectralGrid {
   void inverse(const SpectrumRef& fhat, Eigen::Ref<Eigen::ArrayXd> out) const;
 
   Field derivative(const FieldRef& f, int order = 1) const;
+  // The first derivatives of two fields with one complex transform pair of a + i b instead of
+  // two real pairs (the derivative is real-linear and maps real fields to real fields). Agrees
+  // with derivative() to round-off, not bit for bit.
+  void derivatives(const FieldRef& a, const FieldRef& b, Eigen::Ref<Eigen::ArrayXd> da,
+                   Eigen::Ref<Eigen::ArrayXd> db) const;
+  // out = the field whose spectrum is f's times the real symbol (one value per stored mode):
+  // forward, the product and inverse in one pass, as inverse(forward(f) * symbol) but without
+  // the intermediate spectrum (the same bits). out may be f.
+  void apply_symbol(const FieldRef& f, const FieldRef& symbol, Eigen::Ref<Eigen::ArrayXd> out) const;
   // Multiplies a spectrum by (i k)^order in place (Nyquist dropped for odd order).
   void differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) const;
   // H f with symbol -i sgn(k) (paper eq. (26)); the mean and the Nyquist mode map to zero.
