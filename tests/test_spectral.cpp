@@ -36,6 +36,18 @@ TEST_SUITE("spectral") {
     CHECK((g.derivative(f) == g.inverse(fhat)).all());
   }
 
+  TEST_CASE("apply_symbol gives the bits of inverse(forward(f) * symbol), in place too") {
+    const SpectralGrid g(64, 3.5);
+    Field f = (2.0 * pi * g.nodes() / 3.5).sin().exp() + 0.3 * (pi * Field::LinSpaced(64, 0, 63)).cos();
+    const Field symbol = 1.0 / (1.0 + Field::LinSpaced(g.modes(), 0, g.modes() - 1).square());
+    const Field expected = g.inverse(g.forward(f) * symbol);
+    Field out(64);
+    g.apply_symbol(f, symbol, out);
+    CHECK((out == expected).all());
+    g.apply_symbol(f, symbol, f);
+    CHECK((f == expected).all());
+  }
+
   TEST_CASE("two first derivatives at once agree with one at a time, the Nyquist mode dropped from both") {
     for (double period : {1.0, 2.0 * pi, 3.5}) {
       CAPTURE(period);
