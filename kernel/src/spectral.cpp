@@ -21,11 +21,15 @@ std::mutex& planner_mutex() {
 struct SpectralGrid::Plans {
   double* real = nullptr;
   fftw_complex* spec = nullptr;
-  fftw_plan r2c = nullptr, c2r = nullptr;
+  fftw_complex* pair = nullptr;  // derivatives(): a + i b, transformed in place
+  fftw_plan r2c = nullptr, c2r = nullptr, pair_forward = nullptr, pair_backward = nullptr;
   explicit Plans(int n) {
     std::lock_guard lock(planner_mutex());
     real = fftw_alloc_real(n);
     spec = fftw_alloc_complex(n / 2 + 1);
+    pair = fftw_alloc_complex(n);
+    pair_forward = fftw_plan_dft_1d(n, pair, pair, FFTW_FORWARD, FFTW_ESTIMATE);
+    pair_backward = fftw_plan_dft_1d(n, pair, pair, FFTW_BACKWARD, FFTW_ESTIMATE);
     // FFTW_ESTIMATE: the plan (and so the round-off) is the same on every run; FFTW_MEASURE
     // picks plans by timing, which made identical runs differ at the 1e-9 level.
     r2c = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_ESTIMATE);
@@ -35,8 +39,11 @@ struct SpectralGrid::Plans {
     std::lock_guard lock(planner_mutex());
     fftw_destroy_plan(r2c);
     fftw_destroy_plan(c2r);
+    fftw_destroy_plan(pair_forward);
+    fftw_destroy_plan(pair_backward);
     fftw_free(real);
     fftw_free(spec);
+    fftw_free(pair);
   }
 };
 
@@ -83,6 +90,38 @@ Field SpectralGrid::inverse(const SpectrumRef& fhat) const {
   return out;
 }
 
+void SpectralGrid::derivatives(const FieldRef& a, const FieldRef& b, Eigen::Ref<Eigen::ArrayXd> da,
+                               Eigen::Ref<Eigen::ArrayXd> db) const {
+  fftw_complex* z = plans_->pair;
+  for (int j = 0; j < n_; ++j) z[j][0] = a[j], z[j][1] = b[j];
+  fftw_execute(plans_->pair_forward);
+  // Z_k times i w k / N, k = -N/2 + 1 .. N/2 stored at k mod N; the Nyquist mode dropped, as by
+  // derivative(): of a + i b it is a's and b's Nyquist coefficients together.
+  const double w = 2.0 * std::numbers::pi / period_ / n_;
+  for (int k = 0; k < n_; ++k) {
+    const double kw = w * (k < n_ / 2 ? k : k - n_), re = z[k][0];
+    z[k][0] = -kw * z[k][1];
+    z[k][1] = kw * re;
+  }
+  z[n_ / 2][0] = z[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->pair_backward);
+  for (int j = 0; j < n_; ++j) da[j] = z[j][0], db[j] = z[j][1];
+}
+
+void SpectralGrid::apply_symbol(const FieldRef& f, const FieldRef& symbol, Eigen::Ref<Eigen::ArrayXd> out) const {
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_;
+  for (int k = 0; k < modes(); ++k) {
+    plans_->spec[k][0] = plans_->spec[k][0] * scale * symbol[k];
+    plans_->spec[k][1] = plans_->spec[k][1] * scale * symbol[k];
+  }
+  plans_->spec[0][1] = 0.0;
+  plans_->spec[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->c2r);
+  std::copy(plans_->real, plans_->real + n_, out.data());
+}
+
 void SpectralGrid::differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) const {
   // (i k)^order = k^order * i^order: a real power times one of 1, i, -1, -i.
   static constexpr std::complex<double> i_power[4] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}};
@@ -97,9 +136,28 @@ void SpectralGrid::differentiate(Eigen::Ref<Eigen::ArrayXcd> fhat, int order) co
 }
 
 Field SpectralGrid::derivative(const FieldRef& f, int order) const {
-  Spectrum fhat = forward(f);
-  differentiate(fhat, order);
-  return inverse(fhat);
+  if (order != 1) {
+    Spectrum fhat = forward(f);
+    differentiate(fhat, order);
+    return inverse(fhat);
+  }
+  // The first derivative, the most frequent transform pair, in the plans' own buffers: the
+  // arithmetic of forward, differentiate(1) and inverse (the same products, so the same bits),
+  // without the two intermediate spectra.
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_, w = 2.0 * std::numbers::pi / period_;
+  for (int k = 0; k < modes(); ++k) {
+    const double re = plans_->spec[k][0] * scale, im = plans_->spec[k][1] * scale, kp = w * k;
+    // (re + i im) (0 + i kp), as std::complex's product forms it.
+    plans_->spec[k][0] = re * 0.0 - im * kp;
+    plans_->spec[k][1] = re * kp + im * 0.0;
+  }
+  plans_->spec[0][1] = 0.0;
+  plans_->spec[n_ / 2][0] = 0.0;  // dropped by an odd derivative
+  plans_->spec[n_ / 2][1] = 0.0;
+  fftw_execute(plans_->c2r);
+  return Eigen::Map<const Field>(plans_->real, n_);
 }
 
 Field SpectralGrid::hilbert(const FieldRef& f) const {
@@ -111,17 +169,21 @@ Field SpectralGrid::hilbert(const FieldRef& f) const {
 }
 
 Field SpectralGrid::antiderivative(const FieldRef& f) const {
-  Spectrum fhat = forward(f);
-  fhat[0] = 0.0;
-  fhat[n_ / 2] = 0.0;  // its antiderivative vanishes on the grid
+  // In the plans' own buffers, as derivative(f).
+  std::copy(f.data(), f.data() + n_, plans_->real);
+  fftw_execute(plans_->r2c);
+  const double scale = 1.0 / n_;
   // (a + ib) / (i w) = b / w - i a / w, in real arithmetic (std::complex's division is a library
   // call handling infinities).
   for (int k = 1; k < n_ / 2; ++k) {
-    const double w = wavenumber(k);
-    fhat[k] = std::complex<double>(fhat[k].imag() / w, -fhat[k].real() / w);
+    const double w = wavenumber(k), re = plans_->spec[k][0] * scale, im = plans_->spec[k][1] * scale;
+    plans_->spec[k][0] = im / w;
+    plans_->spec[k][1] = -re / w;
   }
-  Field out = inverse(fhat);
-  return out - out[0];
+  for (int k : {0, n_ / 2}) plans_->spec[k][0] = plans_->spec[k][1] = 0.0;  // its antiderivative vanishes on the grid
+  fftw_execute(plans_->c2r);
+  const double first = plans_->real[0];
+  return Eigen::Map<const Field>(plans_->real, n_) - first;
 }
 
 Field SpectralGrid::integral(const FieldRef& f) const { return f.mean() * nodes() + antiderivative(f); }
