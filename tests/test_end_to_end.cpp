@@ -15,22 +15,15 @@
 #include <string>
 #include <vector>
 
+#include "runner_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& args) {
-  const std::string cmd = std::string(STRAND_RUNNER) + " -q " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run(const std::string& args) { return strand_test::run_runner("-q " + args); }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return strand_test::read_file(p); }
 
 std::vector<std::string> lines(const fs::path& p) {
   std::vector<std::string> out;

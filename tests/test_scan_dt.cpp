@@ -2,7 +2,6 @@
 // (share/docs/stability.md). Under X_t = (kappa - <kappa>) n an ellipse ends at the circle of
 // its area whatever the transient, so the end state alone passes steps that are wrong mid-run.
 #include <doctest/doctest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,22 +14,15 @@
 #include <string>
 #include <vector>
 
+#include "runner_process.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-int run(const std::string& args) {
-  const std::string cmd = std::string(STRAND_RUNNER) + " " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+int run(const std::string& args) { return strand_test::run_runner(args); }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read(const fs::path& p) { return strand_test::read_file(p); }
 
 double json_number(const std::string& json, const std::string& key) {
   const auto at = json.find("\"" + key + "\": ");
