@@ -43,9 +43,12 @@ class MyFilaments final : public strand::Model {
     for (const auto& f : *set_) b.push_back({{f.field_slot("kappa1")}}), b.push_back({{f.field_slot("kappa2")}});
     return b;
   }
-  void prepare_stiff(const strand::State& u) override {
-    length_.clear();
-    for (const auto& f : *set_) length_.push_back(f.length(u));
+  bool prepare_stiff(const strand::State& u) override {
+    std::vector<double> length;
+    for (const auto& f : *set_) length.push_back(f.length(u));
+    const bool changed = length != length_;
+    length_ = std::move(length);
+    return changed;
   }
   void stiff_symbol(std::size_t block, int k, strand::StiffMatrix& a) const override {
     const double q = (*set_)[block / 2].wavenumber(*grid_, k, length_[block / 2]);  // 2 pi k / L_i

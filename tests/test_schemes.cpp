@@ -53,7 +53,11 @@ class LinearTest final : public Model {
     if (dispersive_) return {{{0, 1}}};
     return {{{0}}};
   }
-  void prepare_stiff(const State& predicted) override { length_ = predicted.scalar(0); }
+  bool prepare_stiff(const State& predicted) override {
+    const bool changed = predicted.scalar(0) != length_;
+    length_ = predicted.scalar(0);
+    return changed;
+  }
   void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
     const double q = D * length_ * k * k;
     if (dispersive_) {
@@ -139,7 +143,11 @@ class ForcedStiff final : public Model {
     if (dispersive_) return {{{0, 1}}};
     return {{{0}}};
   }
-  void prepare_stiff(const State& predicted) override { length_ = predicted.scalar(0); }
+  bool prepare_stiff(const State& predicted) override {
+    const bool changed = predicted.scalar(0) != length_;
+    length_ = predicted.scalar(0);
+    return changed;
+  }
   void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
     const double q = D * length_ * k * k;
     if (dispersive_) {

@@ -169,7 +169,11 @@ void FlowModel::project(State& u) {
   u.field(2) = y0 + grid_->antiderivative(scale * ya);
 }
 
-void FlowModel::prepare_stiff(const State& predicted) { stiff_length_ = predicted.scalar(0); }
+bool FlowModel::prepare_stiff(const State& predicted) {
+  const bool changed = predicted.scalar(0) != stiff_length_;
+  stiff_length_ = predicted.scalar(0);
+  return changed;
+}
 
 void FlowModel::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
   const double q = grid_->wavenumber(k) * grid_->period() / stiff_length_;  // 2 pi k / L

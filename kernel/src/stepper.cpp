@@ -12,6 +12,13 @@
 
 namespace strand {
 
+struct Stepper::ModeSolver {
+  // (a0 + c0dt d_k) I - c0dt A_k; for 3 or 4 fields its inverse (a product per solve, no
+  // complex division: the stages reuse one inverse many times)
+  StiffMatrix lhs;
+  std::complex<double> inverse;  // 1-field block: 1 / lhs; 2 fields: 1 / det lhs
+};
+
 struct Stepper::Level {
   Eigen::ArrayXcd u_hat, f_hat, g_hat;  // all fields' spectra: u, explicit remainder, A u
   Eigen::ArrayXd scalars, scalar_rates;
@@ -22,8 +29,8 @@ void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout
   std::vector<int> owner(static_cast<std::size_t>(nf), -1);
   for (std::size_t b = 0; b < blocks.size(); ++b) {
     const auto& fields = blocks[b].fields;
-    if (fields.empty() || fields.size() > 3)
-      throw std::logic_error(fmt::format("stiff block {} couples {} fields; a block couples 1 to 3", b, fields.size()));
+    if (fields.empty() || fields.size() > 4)
+      throw std::logic_error(fmt::format("stiff block {} couples {} fields; a block couples 1 to 4", b, fields.size()));
     for (int f : fields) {
       if (f < 0 || f >= nf) throw std::logic_error(fmt::format("stiff block {} names field {} of {}", b, f, nf));
       auto& o = owner[static_cast<std::size_t>(f)];
@@ -53,6 +60,7 @@ Stepper::~Stepper() = default;
 void Stepper::reset() {
   history_.clear();
   first_valid_ = false;
+  symbols_valid_ = false;
 }
 
 namespace {
@@ -134,6 +142,28 @@ void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
   for (int f = 0; f < u.field_count(); ++f) grid_.forward(u.field(f), out.segment(static_cast<Eigen::Index>(f) * m, m));
 }
 
+void Stepper::refresh_symbols(const State& u) const {
+  // prepare_stiff says whether the symbol may have changed; the first call always tabulates.
+  if (!model_.prepare_stiff(u) && symbols_valid_) return;
+  const int m = grid_.modes();
+  symbols_.assign(blocks_.size() * static_cast<std::size_t>(m), StiffMatrix::Zero());
+  couplings_.assign(blocks_.size(), {});
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    StiffMatrix any = StiffMatrix::Zero();
+    for (int k = 0; k < m; ++k) {
+      StiffMatrix& a = symbols_[b * static_cast<std::size_t>(m) + k];
+      model_.stiff_symbol(b, k, a);
+      any += a.cwiseAbs().cast<std::complex<double>>();
+    }
+    const auto size = static_cast<Eigen::Index>(blocks_[b].fields.size());
+    for (Eigen::Index i = 0; i < size; ++i)
+      for (Eigen::Index j = 0; j < size; ++j)
+        if (any(i, j) != 0.0) couplings_[b].emplace_back(i, j);
+  }
+  symbols_valid_ = true;
+  solvers_valid_ = false;
+}
+
 void Stepper::apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const {
   const int m = grid_.modes();
   out = Eigen::ArrayXcd::Zero(uhat.size());
@@ -141,17 +171,12 @@ void Stepper::apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::Ar
     for (int f = 0; f < u.field_count(); ++f)
       for (int k = 0; k < m; ++k) out[f * m + k] = -damping(k) * uhat[f * m + k];
   if (blocks_.empty()) return;
-  model_.prepare_stiff(u);
-  StiffMatrix a;
+  refresh_symbols(u);
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const auto& fields = blocks_[b].fields;
-    for (int k = 0; k < m; ++k) {
-      a.setZero();
-      model_.stiff_symbol(b, k, a);
-      for (std::size_t i = 0; i < fields.size(); ++i)
-        for (std::size_t j = 0; j < fields.size(); ++j)
-          out[fields[i] * m + k] +=
-              a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) * uhat[fields[j] * m + k];
+    for (const auto& [i, j] : couplings_[b]) {
+      const Eigen::Index to = fields[static_cast<std::size_t>(i)] * m, from = fields[static_cast<std::size_t>(j)] * m;
+      for (int k = 0; k < m; ++k) out[to + k] += symbols_[b * static_cast<std::size_t>(m) + k](i, j) * uhat[from + k];
     }
   }
 }
@@ -204,35 +229,57 @@ std::complex<double> reciprocal(std::complex<double> z) {
 }
 }  // namespace
 
+void Stepper::factorise(double a0, double c0dt) const {
+  if (solvers_valid_ && a0 == solver_a0_ && c0dt == solver_c0dt_) return;
+  const int m = grid_.modes();
+  solvers_.resize(symbols_.size());
+  for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const auto size = blocks_[b].fields.size();
+    for (int k = 0; k < m; ++k) {
+      const std::size_t i = b * static_cast<std::size_t>(m) + k;
+      ModeSolver& s = solvers_[i];
+      s.lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity() - c0dt * symbols_[i];
+      if (size == 1)
+        s.inverse = reciprocal(s.lhs(0, 0));
+      else if (size == 2)  // Cramer's rule with one reciprocal of the determinant
+        s.inverse = reciprocal(s.lhs(0, 0) * s.lhs(1, 1) - s.lhs(0, 1) * s.lhs(1, 0));
+      else if (size == 3)  // Eigen's closed forms: cofactors, one complex division
+        s.lhs.topLeftCorner<3, 3>() = s.lhs.topLeftCorner<3, 3>().inverse().eval();
+      else
+        s.lhs = s.lhs.inverse().eval();
+    }
+  }
+  solver_a0_ = a0;
+  solver_c0dt_ = c0dt;
+  solvers_valid_ = true;
+}
+
 Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, double c0dt, const State& u) const {
   const int m = grid_.modes();
   Eigen::ArrayXcd uhat = rhs_hat / a0;  // fields outside every block
   if (filter_in_stiff_part_)
     for (Eigen::Index f = 0; f < u.field_count(); ++f)
       for (int k = 0; k < m; ++k) uhat[f * m + k] = rhs_hat[f * m + k] / (a0 + c0dt * damping(k));
-  if (!blocks_.empty()) model_.prepare_stiff(u);  // u: the new scalars, the last level's fields
-  StiffMatrix a;
+  if (blocks_.empty()) return uhat;
+  refresh_symbols(u);  // u: the new scalars, the last level's fields
+  factorise(a0, c0dt);
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const auto& fields = blocks_[b].fields;
     const auto size = static_cast<Eigen::Index>(fields.size());
     for (int k = 0; k < m; ++k) {
-      a.setZero();
-      model_.stiff_symbol(b, k, a);
-      const StiffMatrix lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity() - c0dt * a;
+      const ModeSolver& s = solvers_[b * static_cast<std::size_t>(m) + k];
       if (size == 1) {
-        uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] * reciprocal(lhs(0, 0));
+        uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] * s.inverse;
         continue;
       }
-      Eigen::Vector3cd r = Eigen::Vector3cd::Zero();
+      Eigen::Vector4cd r = Eigen::Vector4cd::Zero();
       for (Eigen::Index i = 0; i < size; ++i) r[i] = rhs_hat[fields[static_cast<std::size_t>(i)] * m + k];
-      Eigen::Vector3cd x;
+      Eigen::Vector4cd x;
       if (size == 2) {
-        // Cramer's rule with one reciprocal of the determinant.
-        const std::complex<double> inv = reciprocal(lhs(0, 0) * lhs(1, 1) - lhs(0, 1) * lhs(1, 0));
-        x[0] = (lhs(1, 1) * r[0] - lhs(0, 1) * r[1]) * inv;
-        x[1] = (lhs(0, 0) * r[1] - lhs(1, 0) * r[0]) * inv;
+        x[0] = (s.lhs(1, 1) * r[0] - s.lhs(0, 1) * r[1]) * s.inverse;
+        x[1] = (s.lhs(0, 0) * r[1] - s.lhs(1, 0) * r[0]) * s.inverse;
       } else {
-        x = lhs.partialPivLu().solve(r);
+        x.noalias() = s.lhs * r;
       }
       for (Eigen::Index i = 0; i < size; ++i) uhat[fields[static_cast<std::size_t>(i)] * m + k] = x[i];
     }

@@ -296,8 +296,14 @@ class Curvature3d final : public Model {
       for (const auto& field : formulation_->diffusive_fields()) blocks.push_back({{f.field_slot(field)}});
     return blocks;
   }
-  void prepare_stiff(const State& predicted) override {
-    for (const Filament& f : *set_) stiff_length_[static_cast<std::size_t>(f.index())] = f.length(predicted);
+  bool prepare_stiff(const State& predicted) override {
+    bool changed = false;
+    for (const Filament& f : *set_) {
+      double& length = stiff_length_[static_cast<std::size_t>(f.index())];
+      changed |= f.length(predicted) != length;
+      length = f.length(predicted);
+    }
+    return changed;
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
     // kinematics forms kappa_ss as d_s of d_s, which drops the Nyquist mode: a -q^2 there would

@@ -110,28 +110,28 @@ Rod IntrinsicRod::rod(const SpectralGrid& grid, const space::Filament& f, const 
 }
 
 std::vector<StiffBlock> IntrinsicRod::stiff_blocks(const space::Filament& f) const {
-  return {{{f.field_slot("kappa1"), f.field_slot("U")}},
-          {{f.field_slot("kappa2"), f.field_slot("V")}},
+  return {{{f.field_slot("kappa1"), f.field_slot("kappa2"), f.field_slot("U"), f.field_slot("V")}},
           {{f.field_slot("omega"), f.field_slot("lambda3")}}};
 }
 
-void IntrinsicRod::stiff_symbol(std::size_t block, double q, StiffMatrix& a) const {
+void IntrinsicRod::stiff_symbol(std::size_t block, double q, double mean_twist, StiffMatrix& a) const {
   const double bend = 1.0 / p_.gamma;
-  switch (block) {
-    case 0:
-      a(0, 1) = -q * q;
-      a(1, 0) = bend * q * q;
-      a(1, 1) = -p_.eta1;
-      break;
-    case 1:
-      a(0, 1) = q * q;
-      a(1, 0) = -bend * q * q;
-      a(1, 1) = -p_.eta1;
-      break;
-    default:
-      a(0, 1) = std::complex<double>(0.0, q);
-      a(1, 0) = std::complex<double>(0.0, q);
-      a(1, 1) = -p_.eta2;
+  const std::complex<double> iq(0.0, q), twist_q = mean_twist * iq;
+  if (block == 0) {  // (kappa1, kappa2, U, V), intrinsic.hpp
+    a(0, 2) = -q * q;
+    a(0, 3) = -2.0 * twist_q;
+    a(1, 2) = -2.0 * twist_q;
+    a(1, 3) = q * q;
+    a(2, 0) = bend * q * q;
+    a(2, 1) = (1.0 - 2.0 * bend) * twist_q;
+    a(2, 2) = -p_.eta1;
+    a(3, 0) = (1.0 - 2.0 * bend) * twist_q;
+    a(3, 1) = -bend * q * q;
+    a(3, 3) = -p_.eta1;
+  } else {  // (omega, lambda3)
+    a(0, 1) = iq;
+    a(1, 0) = iq;
+    a(1, 1) = -p_.eta2;
   }
 }
 

@@ -13,14 +13,21 @@
 //   F_T,ss - (k1^2 + k2^2) F_T = 2 k1 F1_s - 2 k2 F2_s + k1_s F1 - k2_s F2 - w (k1 F2 + k2 F1)
 //                                - (lambda1^2 + lambda2^2) + k1 g1 - k2 g2 - gT_s
 // (the tension, solved every right-hand side by the kernel's PeriodicSolver).
-// Stiff blocks per rod, q = 2 pi k / L, linearised at leading order in q (kappa1_t ~ U_ss,
-// U_t ~ -kappa1_ss / G, kappa2_t ~ -V_ss, V_t ~ kappa2_ss / G, omega_t ~ lambda3_s,
-// lambda3_t ~ omega_s), damping on the diagonal:
-//   (kappa1, U): [[0, -q^2], [q^2 / G, -eta1]]     eigenvalues ~ +- i q^2 / sqrt(G): bending waves
-//   (kappa2, V): [[0,  q^2], [-q^2 / G, -eta1]]
+// Stiff blocks per rod, q = 2 pi k / L: the linearisation about a straight rod of uniform twist
+// w0 (the rod's mean twist, which the model refreshes between steps) at orders q^2 and q, with
+// the damping on the diagonal. With lambda1 ~ -V_s - w0 U, lambda2 ~ U_s - w0 V (the W k terms
+// are quadratic): kappa1_t ~ U_ss - 2 w0 V_s, kappa2_t ~ -V_ss - 2 w0 U_s, and with
+// b = 1/G, F1_s - w F2 ~ -b kappa1_ss + (1 - 2b) w0 kappa2_s (likewise for V); the w0^2 terms
+// are of order 1, explicit. In Fourier (d_s -> i q):
+//   (kappa1, kappa2, U, V): [[0, 0, -q^2, -2 i w0 q], [0, 0, -2 i w0 q, q^2],
+//                            [b q^2, (1 - 2b) i w0 q, -eta1, 0], [(1 - 2b) i w0 q, -b q^2, 0, -eta1]]
+//     eigenvalues ~ +- i (q^2 / sqrt(G) +- O(w0 q)): the bending waves, split by the twist
 //   (omega, lambda3): [[0, i q], [i q, -eta2]]       twist waves, +- i q
-// All three are dispersive. The second derivatives are formed as two first derivatives (the
-// Nyquist mode dropped), so the symbols vanish at k = N/2 and project() removes that mode.
+// Both are dispersive. Left explicit, the twist couplings (2 w0 q ~ 1300 at N = 256, Tw = 5)
+// make the remainder's eigenvalues dt * 2 w0 q ~ 1.6 on the imaginary axis, where CN-AB2 and
+// the explicit halves of the short ARK pairs grow (the ring blew up before it writhed).
+// The second derivatives are formed as two first derivatives (the Nyquist mode dropped), so
+// the symbols vanish at k = N/2 and project() removes that mode.
 #pragma once
 
 #include <memory>
@@ -40,7 +47,7 @@ class IntrinsicRod final : public Formulation {
            State& dudt) override;
   Rod rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const override;
   std::vector<StiffBlock> stiff_blocks(const space::Filament& f) const override;
-  void stiff_symbol(std::size_t block, double q, StiffMatrix& a) const override;
+  void stiff_symbol(std::size_t block, double q, double mean_twist, StiffMatrix& a) const override;
   void project(const SpectralGrid& grid, const space::Filament& f, State& u) const override;
 
   // The last tension solved is the warm start of the next solve: a checkpoint carries it, so a

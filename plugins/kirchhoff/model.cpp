@@ -139,20 +139,22 @@ class Kirchhoff final : public Model {
       return fmt::format(
           "{} amplifies on part of the imaginary axis and the rod's bending waves are dispersive (+- i q^2 / "
           "sqrt(Gamma)): at dt = {:g} the modes span y = dt q^2 / sqrt(Gamma) up to {:.3g}, through the band where it "
-          "grows (SBDF3: y < 1.94, SBDF4: y < 4.71); use ark324 or sbdf2",
+          "grows (SBDF3: y < 1.94, SBDF4: y < 4.71); use ars222, ark324 or ark436",
           scheme.name, dt, y);
     // A Crank-Nicolson implicit part leaves the stiff modes undamped, alternating in sign from
-    // step to step, and the explicit remainder (the twist couplings omega U_s, ...) extrapolated
-    // from such alternating levels amplifies them. Measured: cnab2 grows from round-off on a
-    // steady twisted ring (N = 64, Tw = 1) and blows up by t = 0.24 at dt = 0.01 and by t = 0.22
-    // at dt = 0.001 alike; cnlf blows up on Fig. 15 by t = 0.5 at the paper's dt. SBDF's and the
-    // L-stable ARK pairs' implicit parts damp the stiff limit.
+    // step to step, and the explicit remainder extrapolated from such alternating levels
+    // amplifies them. The twist couplings are in the stiff block (intrinsic.hpp), so cnab2 now
+    // keeps a steady twisted ring (N = 64, Tw = 1, to t = 3 at dt = 0.01 and 0.001); what is left
+    // explicit, the curvature couplings (omega_t ~ kappa2 U_s + kappa1 V_s, ...), grows once the
+    // rod writhes: measured on Fig. 15 at the paper's dt, cnab2 blows up at t = 1.3, cnlf at
+    // t = 0.59 (share/report/kirchhoff). SBDF's and the L-stable ARK pairs' implicit parts damp
+    // the stiff limit.
     if (!scheme.stiff_decay)
       return fmt::format(
           "{} has a Crank-Nicolson implicit part that leaves the rod's stiff bending and twist waves undamped "
-          "(y up to {:.3g} at dt = {:g}); their coupling through the explicit twist terms then grows from round-off "
-          "(cnab2 on a steady twisted ring blows up by t = 0.24 at any dt, cnlf on Fig. 15 by t = 0.5); use ark324 or "
-          "sbdf2",
+          "(y up to {:.3g} at dt = {:g}); their coupling through the explicit curvature terms grows once the rod "
+          "writhes (on Fig. 15 at the paper's dt cnab2 blows up at t = 1.3, cnlf at t = 0.59); use ars222, ark324 or "
+          "ark436",
           scheme.name, y, dt);
     return std::nullopt;
   }
@@ -169,6 +171,7 @@ class Kirchhoff final : public Model {
     formulation_->initialise(*grid_, f, in, c.points, u);
     const Rod rod = formulation_->rod(*grid_, f, u);
     initial_link_ = twist(rod) + space::writhe(*grid_, rod.points);
+    stiff_twist_ = cartesian_ ? 0.0 : f.omega(u).mean();
     return u;
   }
 
@@ -190,35 +193,51 @@ class Kirchhoff final : public Model {
   }
 
   std::vector<StiffBlock> stiff_blocks() const override { return formulation_->stiff_blocks((*set_)[0]); }
-  void prepare_stiff(const State& predicted) override {
-    // The kernel asks for every block's symbol at every mode several times a step, at a length
-    // that seldom changes (never, for the inextensible intrinsic rod): the symbols once per length.
+  bool prepare_stiff(const State& predicted) override {
+    // The kernel asks for the symbols again only when this reports a change: of the length (never,
+    // for the inextensible intrinsic rod) or of the twist the blocks are linearised about.
     const double length = length_of(predicted);
-    if (length == stiff_length_ && !stiff_table_.empty()) return;
+    if (length == stiff_length_ && stiff_twist_ == table_twist_ && !stiff_table_.empty()) return false;
     stiff_length_ = length;
+    table_twist_ = stiff_twist_;
     const std::size_t blocks = stiff_blocks().size(), modes = static_cast<std::size_t>(grid_->modes());
     stiff_table_.assign(blocks * modes, StiffMatrix::Zero());
     for (std::size_t b = 0; b < blocks; ++b)
       for (int k = 0; k < grid_->size() / 2; ++k)  // odd derivatives applied twice drop the Nyquist mode
-        formulation_->stiff_symbol(b, (*set_)[0].wavenumber(*grid_, k, stiff_length_),
+        formulation_->stiff_symbol(b, (*set_)[0].wavenumber(*grid_, k, stiff_length_), stiff_twist_,
                                    stiff_table_[b * modes + static_cast<std::size_t>(k)]);
+    return true;
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
     a = stiff_table_[block * static_cast<std::size_t>(grid_->modes()) + static_cast<std::size_t>(k)];
   }
-  void project(State& u) override { formulation_->project(*grid_, (*set_)[0], u); }
+  void project(State& u) override {
+    formulation_->project(*grid_, (*set_)[0], u);
+    refresh_stiff_twist(u);
+  }
+  // The stiff blocks are linearised about the mean twist of a step's result (rod.hpp), so the
+  // split is the same in every stage of a step. It follows the rod once the mean has moved by
+  // 1e-2 (1 + |twist|): the twist coupling left explicit, 2 |mean - twist| q, stays about 1% of
+  // the coupling itself, and the symbols are tabulated tens of times in a run, not every step.
+  void refresh_stiff_twist(const State& u) {
+    if (cartesian_) return;
+    const double mean = (*set_)[0].omega(u).mean();
+    if (std::abs(mean - stiff_twist_) > 1e-2 * (1.0 + std::abs(stiff_twist_))) stiff_twist_ = mean;
+  }
 
   std::optional<std::string> breakdown(const State&) const override { return crossing_; }
 
   std::string save_state() const override {
     std::string out(reinterpret_cast<const char*>(&initial_link_), sizeof initial_link_);
+    out.append(reinterpret_cast<const char*>(&stiff_twist_), sizeof stiff_twist_);
     return out + formulation_->save_state();
   }
   void load_state(const std::string& bytes) override {
-    if (bytes.size() < sizeof initial_link_)
-      throw InputError("kirchhoff: the checkpoint's model state is not this model's");
+    constexpr std::size_t head = sizeof initial_link_ + sizeof stiff_twist_;
+    if (bytes.size() < head) throw InputError("kirchhoff: the checkpoint's model state is not this model's");
     std::memcpy(&initial_link_, bytes.data(), sizeof initial_link_);
-    formulation_->load_state(bytes.substr(sizeof initial_link_));
+    std::memcpy(&stiff_twist_, bytes.data() + sizeof initial_link_, sizeof stiff_twist_);
+    formulation_->load_state(bytes.substr(head));
   }
 
   std::vector<Diagnostic> diagnostic_columns() const override {
@@ -354,7 +373,8 @@ class Kirchhoff final : public Model {
   std::unique_ptr<SelfContact> contact_;
   double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
   std::vector<StiffMatrix> stiff_table_;  // block b, mode k at b * modes + k, at stiff_length_
-  double initial_length_ = 1.0;           // of the initial curve (refuse_scheme's estimate of the wavenumbers)
+  double stiff_twist_ = 0.0, table_twist_ = 0.0;
+  double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   std::optional<std::string> crossing_;
 };
 

@@ -60,9 +60,11 @@ class Formulation {
                    State& dudt) = 0;
   virtual Rod rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const = 0;
   // The stiff part (none for an explicit formulation): blocks of this filament's fields and
-  // the symbol per block and mode at the length prepare_stiff saw.
+  // the symbol per block and mode at the length prepare_stiff saw, linearised about the mean
+  // twist density mean_twist (the model's, refreshed between steps).
   virtual std::vector<StiffBlock> stiff_blocks(const space::Filament&) const { return {}; }
-  virtual void stiff_symbol(std::size_t /*block_of_filament*/, double /*q*/, StiffMatrix& /*a*/) const {}
+  virtual void stiff_symbol(std::size_t /*block_of_filament*/, double /*q*/, double /*mean_twist*/,
+                            StiffMatrix& /*a*/) const {}
   virtual void project(const SpectralGrid&, const space::Filament&, State&) const {}
   // State beyond the State vector that a restart needs to continue bit for bit (e.g. the
   // tension solver's warm start).

@@ -5,10 +5,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <string>
 
+#include "strand/config.hpp"
 #include "strand/record.hpp"
+#include "strand/simulation.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 
@@ -80,6 +83,60 @@ z = "0"
     CHECK(r.at(1.0, "kinetic") < 1e-20);
     CHECK(std::abs(r.at(1.0, "kappa_max") - 1.0) < 1e-10);
     CHECK(std::abs(r.at(1.0, "kappa_min") - 1.0) < 1e-10);
+  }
+
+  TEST_CASE("the stiff block's symbol is the rod's linearisation at orders q^2 and q about its mean twist") {
+    // A unit ring at rest with a strong uniform twist w0 = 20 (an equilibrium, Michell-unstable,
+    // which does not matter for a derivative): the full right-hand side's response to one Fourier
+    // mode k of one field, by central differences, against the symbol (intrinsic.hpp). Entry by
+    // entry the difference is of order 1 + kappa q + w0^2 (terms the symbol leaves explicit),
+    // small beside the q^2 bending entries and the 2 w0 q twist couplings that it carries (a
+    // symbol without them, as before, misses those entries by 100%).
+    for (double gamma : {1.0, 0.7}) {
+      CAPTURE(gamma);
+      ModelPtr model = make_model(strand_plugin_entry());
+      Config config = Config::from_string(strand_plugin_entry()->default_toml, "default.toml");
+      for (const std::string s : {"grid.N=256", "contact.kind=\"none\"", "model.omega=\"20\"", "model.link=20.0",
+                                  "model.eta1=0.3", "curve.x=\"cos(a)\"", "curve.y=\"sin(a)\"", "curve.z=\"0\""})
+        config.set(s);
+      config.set("model.gamma=" + std::to_string(gamma));
+      validated_spec(*model, config);
+      Simulation sim(*model, config);
+      const SpectralGrid& grid = sim.grid();
+      const State u = model->initial_state();
+      model->prepare_stiff(u);
+      const auto blocks = model->stiff_blocks();
+      REQUIRE(blocks.size() == 2);
+      const std::vector<int>& fields = blocks[0].fields;  // kappa1, kappa2, U, V
+      REQUIRE(fields.size() == 4);
+      const double w0 = 20.0, eps = 1e-7;
+      for (int k : {40, 80}) {
+        CAPTURE(k);
+        const double q = k;  // 2 pi k / L with L = 2 pi
+        StiffMatrix a = StiffMatrix::Zero();
+        model->stiff_symbol(0, k, a);
+        for (int j = 0; j < 4; ++j) {
+          State plus = u, minus = u, fp = u, fm = u;
+          const Field wave = eps * (k * grid.nodes()).cos();
+          plus.field(fields[j]) += wave;
+          minus.field(fields[j]) -= wave;
+          model->rhs(0.0, plus, fp);
+          model->rhs(0.0, minus, fm);
+          const std::complex<double> input = grid.forward(wave)[k];
+          for (int i = 0; i < 4; ++i) {
+            const Field response = (fp.field(fields[i]) - fm.field(fields[i])) / 2.0;
+            const std::complex<double> j_ij = grid.forward(response)[k] / input;
+            CAPTURE(i);
+            CAPTURE(j);
+            CAPTURE(j_ij);
+            CAPTURE(a(i, j));
+            // Of order 1 + kappa q + w0^2 with kappa = 1 (measured: w0^2 in kappa1_t ~ -w0^2 U).
+            CHECK(std::abs(j_ij - a(i, j)) < 1.25 * (1.0 + q + w0 * w0));
+            if (std::abs(a(i, j)) > 0.0) CHECK(std::abs(j_ij - a(i, j)) < 0.3 * std::abs(a(i, j)));
+          }
+        }
+      }
+    }
   }
 
   TEST_CASE("without damping the energy and Tw + Wr are conserved to the scheme's order (sbdf2: 2, ark324: 3)") {

@@ -183,15 +183,19 @@ class KleinMajda final : public Model {
       for (const space::Filament& f : *set_) blocks.push_back({{f.field_slot("kappa1"), f.field_slot("kappa2")}});
     return blocks;
   }
-  void prepare_stiff(const State& predicted) override {
+  bool prepare_stiff(const State& predicted) override {
+    bool changed = stiff_length_.size() != set_->size();
+    stiff_length_.resize(set_->size());
     for (const space::Filament& f : *set_) {
       const auto i = static_cast<std::size_t>(f.index());
       const double length = f.length(predicted);
       // The frozen coefficient of the (kappa1, kappa2) block (model.hpp); the length enters q.
-      stiff_coefficient_[i] = self_ == Self::kappa_b ? gamma_[i] : gamma_[i] * length / std::abs(f.shift().z());
-      stiff_length_.resize(set_->size());
+      const double coefficient = self_ == Self::kappa_b ? gamma_[i] : gamma_[i] * length / std::abs(f.shift().z());
+      changed |= coefficient != stiff_coefficient_[i] || length != stiff_length_[i];
+      stiff_coefficient_[i] = coefficient;
       stiff_length_[i] = length;
     }
+    return changed;
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
     if (k == grid_->size() / 2) return;  // the first derivatives applied twice drop the Nyquist mode

@@ -163,7 +163,11 @@ void VortexSheet::rhs(double, const State& u, State& dudt) {
 
 std::vector<StiffBlock> VortexSheet::stiff_blocks() const { return {{{shape_field_, gamma_field_}}}; }
 
-void VortexSheet::prepare_stiff(const State& predicted) { stiff_length_ = predicted.scalar(frame_.length); }
+bool VortexSheet::prepare_stiff(const State& predicted) {
+  const bool changed = predicted.scalar(frame_.length) != stiff_length_;
+  stiff_length_ = predicted.scalar(frame_.length);
+  return changed;
+}
 
 void VortexSheet::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
   if (k == grid_->size() / 2) return;  // the Nyquist mode: H and odd derivatives drop it

@@ -34,7 +34,7 @@ class VortexSheet final : public Model {
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
-  void prepare_stiff(const State& predicted) override;
+  bool prepare_stiff(const State& predicted) override;
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
                                            const SpectralGrid& grid) const override;

@@ -375,7 +375,9 @@ class PySimulation {
     auto model = std::make_unique<strand::LoadedModel>(loader_.create(model_name_));
     strand::Simulation sim(**model, config_);  // configures the model on its grid
     const int modes = static_cast<int>(state_.size() / 2 + 1);
-    (*model)->prepare_stiff(state_);
+    strand::State projected = state_;  // a symbol may follow the last projected state (model.hpp)
+    (*model)->project(projected);
+    (*model)->prepare_stiff(projected);
     py::list out;
     const auto blocks = (*model)->stiff_blocks();
     for (std::size_t b = 0; b < blocks.size(); ++b) {

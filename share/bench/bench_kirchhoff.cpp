@@ -1,6 +1,6 @@
 // Cost of the kirchhoff rod: the whole Fig. 15 run (the plugin's default experiment: N = 256,
-// dt = 0.00125, 9600 steps, contact on, diagnostics every 0.1, no output files) with ark324 (the
-// default), ars222 and sbdf2, and the same without contact, wall and CPU time (the machine is
+// dt = 0.00125, 9600 steps, contact on, diagnostics every 0.1, no output files) with ars222 (the
+// default), ark324 and ark436, and the same without contact, wall and CPU time (the machine is
 // shared: CPU time is the steadier figure); the intrinsic step (the default scheme) beside the
 // Cartesian RK4 step at N = 64 .. 512, and the stable step of each (the explicit one from the
 // measured dt ~ 12 / N^2 of plugins/kirchhoff's test, the intrinsic one is the paper's dt,
@@ -13,6 +13,7 @@
 #include <ctime>
 #include <string>
 
+#include "strand/config.hpp"
 #include "strand/plugin.hpp"
 #include "strand/record.hpp"
 #include "strand/simulation.hpp"
@@ -46,8 +47,8 @@ double step_seconds(int n, const std::vector<std::string>& sets, double dt) {
 
 int main() {
   using namespace strand;
-  // The default (ark324, 4 right-hand sides a step), ars222 (2) and sbdf2 (1), at the paper's dt.
-  for (const char* scheme : {"ark324", "ars222", "sbdf2"})
+  // The default (ars222, 2 right-hand sides a step), ark324 (4) and ark436 (6), at the paper's dt.
+  for (const char* scheme : {"ars222", "ark324", "ark436"})
     for (const char* contact : {"paper", "none"}) {
       ModelPtr model = make_model(strand_plugin_entry());
       const auto t0 = std::chrono::steady_clock::now();
@@ -63,9 +64,12 @@ int main() {
           scheme, contact, r.result.t, r.result.steps, seconds_since(t0), cpu, link,
           r.result.blew_up ? " (stopped early)" : "");
     }
+  const std::string scheme =
+      Config::from_string(strand_plugin_entry()->default_toml, "default.toml").string("time.scheme");
   std::printf(
-      "\n    N  ark324 step [us]  cartesian-rk4 step [us]  explicit dt_max  steps per unit time, explicit / "
-      "intrinsic at dt = 0.00125\n");
+      "\n    N  %s step [us]  cartesian-rk4 step [us]  explicit dt_max  steps per unit time, explicit / "
+      "intrinsic at dt = 0.00125\n",
+      scheme.c_str());
   for (int n : {64, 128, 256, 512}) {
     const double intrinsic = step_seconds(n, {"contact.kind=none"}, 0.00125);
     // The measured RK4 limit dt N^2 ~ 12 (test_cartesian.cpp); timed at half of it.

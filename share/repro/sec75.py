@@ -61,10 +61,15 @@ def crossing(rows, key, level):
     return float("nan")
 
 
+def table_of(config, name):
+    """A table ([model], [time], ...) of a config file (the repository's path)."""
+    with open(os.path.join(REPO, config), "rb") as f:
+        return tomllib.load(f)[name]
+
+
 def model_of(config):
     """The [model] table of a config file (the repository's path)."""
-    with open(os.path.join(REPO, config), "rb") as f:
-        return tomllib.load(f)["model"]
+    return table_of(config, "model")
 
 
 def linear_start(omega, gamma, eta1, eta2, length):
@@ -392,9 +397,10 @@ nodes with such a partner; kappa mode: the strongest Fourier mode of kappa(s).
 | run | paper's end state | eta1 | eta2 | writhing starts | end state | interwound order | contact share | kappa mode | Wr(12) | E(12) | kinetic(12) | verdict |
 |---|---|---|---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(study) + "\n")
-    text = """## §7.5 The Kirchhoff rod (`kirchhoff`, Figs. 15, 16)
+    scheme = table_of(RUNS["rod"][0], "time")["scheme"]
+    text = f"""## §7.5 The Kirchhoff rod (`kirchhoff`, Figs. 15, 16)
 
-N = 256, dt = 0.00125, ark324, Gamma = 1, contact stiffness M(d) (d0/d)^10 with d0 = 6 grid
+N = 256, dt = 0.00125, {scheme}, Gamma = 1, contact stiffness M(d) (d0/d)^10 with d0 = 6 grid
 spacings; damping eta1 = eta2 = 0.5 for Fig. 15, eta1 = 0.5, eta2 = 2 for Fig. 16 (the paper gives
 none; the study below shows why Fig. 16's matters). The configs explain each choice.
 "Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1). The end state is named

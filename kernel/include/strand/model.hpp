@@ -19,11 +19,11 @@
 
 namespace strand {
 
-// Up to three fields coupled by the stiff part, e.g. (kappa, gamma) for the vortex sheet.
+// Up to four fields coupled by the stiff part, e.g. (kappa, gamma) for the vortex sheet.
 struct StiffBlock {
-  std::vector<int> fields;  // state field indices, 1 to 3 of them
+  std::vector<int> fields;  // state field indices, 1 to 4 of them
 };
-using StiffMatrix = Eigen::Matrix3cd;  // the top-left m x m corner is used for an m-field block
+using StiffMatrix = Eigen::Matrix4cd;  // the top-left m x m corner is used for an m-field block
 
 // One curve of a snapshot: its name ("curve", or "filament_1", "filament_2", ...), points
 // (3 x N; z = 0 in 2-D), named scalar point data and named vector point data (3 x N each,
@@ -79,15 +79,18 @@ class STRAND_API Model {
 
   // The stiff part, a linear operator block-diagonal in Fourier space. The kernel treats the
   // blocks implicitly and every other field explicitly; blocks must not share a field (checked
-  // when the simulation is set up). Per step the kernel calls prepare_stiff(predicted) once,
-  // with the state whose scalars are the new ones and whose fields are the last level's (for a
-  // multistep scheme: u^n's fields, u^{n+1}'s scalars), and then stiff_symbol for every block
-  // and mode: the symbol is a pure function of what prepare_stiff saw, so a frozen coefficient
-  // taken from the fields (a mean tension, say) is well defined. A linear damping term -eta u
-  // belongs on a block's diagonal: treated explicitly it is unstable with CNLF, whose explicit
-  // leapfrog part amplifies any real negative eigenvalue.
+  // when the simulation is set up). Before it needs the symbol the kernel calls
+  // prepare_stiff(predicted), with the state whose scalars are the new ones and whose fields are
+  // the last level's (for a multistep scheme: u^n's fields, u^{n+1}'s scalars; for a stage of an
+  // additive Runge-Kutta pair: the stage's scalars, the previous stage's fields), and asks
+  // stiff_symbol for every block and mode again only when prepare_stiff returns true (the
+  // symbol may have changed; the first call's answer is not needed). The symbol is a pure
+  // function of what prepare_stiff saw, so a frozen coefficient taken from the fields (a mean
+  // tension, say) is well defined, or of the last state project() saw (then it is fixed within
+  // a step). A linear damping term -eta u belongs on a block's diagonal: treated explicitly it
+  // is unstable with CNLF, whose explicit leapfrog part amplifies any real negative eigenvalue.
   virtual std::vector<StiffBlock> stiff_blocks() const { return {}; }
-  virtual void prepare_stiff(const State& /*predicted*/) {}
+  virtual bool prepare_stiff(const State& /*predicted*/) { return false; }
   // The symbol A_k of block b at stored mode k (0..N/2), into the top-left m x m corner.
   virtual void stiff_symbol(std::size_t /*block*/, int /*k*/, StiffMatrix& /*a*/) const {}
   // Asked after configure: whether a scheme suits this model's stiff part at this dt and grid
@@ -97,7 +100,8 @@ class STRAND_API Model {
                                                    const SpectralGrid& /*grid*/) const {
     return std::nullopt;
   }
-  // Post-step projection (filters, redistribution, re-orthonormalising a frame).
+  // Post-step projection (filters, redistribution, re-orthonormalising a frame): called once per
+  // step on its result, before that result is evaluated as the next step's first level.
   virtual void project(State& /*u*/) {}
   // Model-specific breakdown (e.g. a torsion singularity); a message stops the run.
   virtual std::optional<std::string> breakdown(const State& /*u*/) const { return std::nullopt; }

@@ -65,7 +65,7 @@ class STRAND_API FlowModel : public Model {
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
-  void prepare_stiff(const State& predicted) override;
+  bool prepare_stiff(const State& predicted) override;
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
   std::vector<Diagnostic> diagnostic_columns() const override;
   std::vector<double> diagnostics(double t, const State& u) override;

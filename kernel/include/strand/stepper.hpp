@@ -23,6 +23,8 @@
 #include <deque>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "strand/api.hpp"
 #include "strand/model.hpp"
@@ -90,6 +92,10 @@ class STRAND_API Stepper {
   void runge_kutta(State& u, double t);
   void spectra(const State& u, Eigen::ArrayXcd& out) const;
   void apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const;
+  // The model's symbols, asked again only when prepare_stiff(u) reports a change.
+  void refresh_symbols(const State& u) const;
+  // The per-mode solvers for (a0, c0dt) and the current symbols.
+  void factorise(double a0, double c0dt) const;
 
   Model& model_;
   const SpectralGrid& grid_;
@@ -100,6 +106,16 @@ class STRAND_API Stepper {
   // The filter's damping rate of mode k when it is part of the stiff part, else 0.
   double damping(int k) const { return filter_in_stiff_part_ ? filter_.rate(k, grid_.size()) : 0.0; }
   std::vector<StiffBlock> blocks_;
+  // Memos of the const solves (not state: a copied or restored stepper recomputes them): the
+  // symbols A_k of every block (block b, mode k at b * modes + k) as the model last gave them,
+  // and their per-mode solvers for one (a0, c0dt), the same for every stage of an ESDIRK pair
+  // and every step of a fixed-step multistep scheme.
+  struct ModeSolver;
+  mutable std::vector<StiffMatrix> symbols_;
+  mutable std::vector<std::vector<std::pair<Eigen::Index, Eigen::Index>>> couplings_;  // (i, j) not 0 at some k
+  mutable std::vector<ModeSolver> solvers_;
+  mutable bool symbols_valid_ = false, solvers_valid_ = false;
+  mutable double solver_a0_ = 0.0, solver_c0dt_ = 0.0;
   std::deque<Level> history_;  // newest first
   std::vector<Level> stages_;  // additive_rk: the last step's stages
   State first_input_;          // additive_rk: the state (and time) stages_[0] was evaluated at
