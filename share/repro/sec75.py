@@ -258,6 +258,10 @@ def why_text(growths, growth_rows, hypotheses, fitted, levels):
     at = michell.kappa_max(michell.kappa_response(g15["omega"], [RUNS["rod"][3]], *args), len(g15["omega"]),
                            g15["length"])[0] - 1.0
     shrink = (START - 1.0) / at
+    touch = (f"- The contact law does not set the starts: no two strands come within its outer band before "
+             f"t = {g15['contact']:.3g} in Fig. 15 and {g16['contact']:.3g} in Fig. 16 (the first diagnostics row "
+             f"with a pair in range), after the writhing starts ({g15['begins']:.2g} and {g16['begins']:.2g}); "
+             "until then the contact force is exactly zero.")
     return f"""
 ### Why the rods writhe earlier than in the paper
 
@@ -304,6 +308,7 @@ paper's.
 """ + "\n".join(hypotheses) + f"""
 
 - {order_text}.
+{touch}
 - A time unit (masses and rotational inertia scaled by c^2, the damping by 1/c, which maps the
   equations onto ours exactly) multiplies every time by c: Fig. 15's start needs c =
   {fitted['scale']:.3g}, which puts Fig. 16's at {fitted['scale'] * found['the configs', 'fig16']:.3g}.
@@ -342,6 +347,10 @@ def section(runner, report, quick):
             shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
         start = starts(d)
         g = growths[name] = growth(out, config)
+        # The first row with a pair of strands inside the contact's outer band (before it the
+        # contact force is zero), and the start of the writhing beside it.
+        g["contact"] = next((r["t"] for r in d if math.isfinite(r["contact_distance"])), math.inf)
+        g["begins"] = start
         seeded = f"{g['start']:.3g}" if math.isfinite(g["start"]) else "never"
         link = max(abs(r["link"] - d[0]["link"]) for r in d)
         closest = min(r["contact_distance"] for r in d)
