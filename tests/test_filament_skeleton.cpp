@@ -43,7 +43,7 @@ class MyFilaments final : public strand::Model {
     for (const auto& f : *set_) b.push_back({{f.field_slot("kappa1")}}), b.push_back({{f.field_slot("kappa2")}});
     return b;
   }
-  bool prepare_stiff(const strand::State& u) override {
+  bool prepare_stiff(const strand::State& u) override {  // true: the symbols changed
     std::vector<double> length;
     for (const auto& f : *set_) length.push_back(f.length(u));
     const bool changed = length != length_;

@@ -34,7 +34,7 @@
 
 namespace strand {
 
-// Throws std::logic_error (a model bug) if a block couples 0 or more than 3 fields, names a field
+// Throws std::logic_error (a model bug) if a block couples 0 or more than 4 fields, names a field
 // the layout lacks, or shares a field with another block.
 STRAND_API void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout& layout);
 
