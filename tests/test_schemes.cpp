@@ -10,6 +10,7 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <string>
 
 #include "strand/scheme.hpp"
 #include "strand/stepper.hpp"
@@ -54,11 +55,13 @@ class LinearTest final : public Model {
     return {{{0}}};
   }
   bool prepare_stiff(const State& predicted) override {
+    if (frozen_symbol) return false;  // the symbol stays at L = 1; the rest is explicit
     const bool changed = predicted.scalar(0) != length_;
     length_ = predicted.scalar(0);
     return changed;
   }
   void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
+    ++symbol_calls;
     const double q = D * length_ * k * k;
     if (dispersive_) {
       a(0, 1) = q;
@@ -93,6 +96,8 @@ class LinearTest final : public Model {
   }
 
   static constexpr double D = 1.0, c = -0.4, lambda = 0.5;
+  bool frozen_symbol = false;
+  mutable long symbol_calls = 0;
 
  private:
   bool dispersive_;
@@ -499,6 +504,29 @@ TEST_SUITE("schemes") {
 
   TEST_CASE("unknown scheme names list the valid ones") {
     CHECK_THROWS_WITH_AS(scheme_by_name("sbdf5"), doctest::Contains("valid: sbdf1, sbdf2"), InputError);
+  }
+
+  TEST_CASE("the stepper asks for the symbols again only when prepare_stiff reports a change") {
+    for (const std::string name : {"sbdf2", "ark324"}) {
+      CAPTURE(name);
+      LinearTest frozen(true), following(true);
+      frozen.frozen_symbol = true;
+      const SpectralGrid grid(16, 2.0 * std::numbers::pi);
+      const double dt = 0.01;
+      Stepper a(frozen, grid, scheme_by_name(name), dt), b(following, grid, scheme_by_name(name), dt);
+      State u = frozen.initial_state(), v = following.initial_state();
+      const int steps = 50;
+      for (int i = 0; i < steps; ++i) a.step(u, i * dt), b.step(v, i * dt);
+      CHECK(frozen.symbol_calls == grid.modes());            // one table for the whole run
+      CHECK(following.symbol_calls > steps * grid.modes());  // L changes every stage
+      // Both splits are consistent: the frozen symbol only moves part of the stiff term into
+      // the explicit remainder, and both runs land on the exact solution to the scheme's error
+      // (sbdf2: order 2, ark324: 3).
+      const State exact = following.exact(steps * dt);
+      const double bound = 10.0 * std::pow(dt, scheme_by_name(name).order);  // measured: 4-6 and 1-2.4 dt^p
+      CHECK((u.data - exact.data).abs().maxCoeff() < bound);
+      CHECK((v.data - exact.data).abs().maxCoeff() < bound);
+    }
   }
 
   TEST_CASE("the stiff part the kernel applies is the model's symbol") {
