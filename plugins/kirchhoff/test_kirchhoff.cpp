@@ -139,12 +139,14 @@ z = "0"
     }
   }
 
-  TEST_CASE("without damping the energy and Tw + Wr are conserved to the scheme's order (sbdf2: 2, ark324: 3)") {
+  TEST_CASE(
+      "without damping the energy and Tw + Wr are conserved to the scheme's order (sbdf2, ars222: 2, ark324: 3)") {
     struct Case {
       const char* scheme;
       double dt, min_order, max_fine_drift;  // the drift bounds: twice the measured value
     };
-    for (const Case c : {Case{"sbdf2", 0.002, 1.7, 3e-6}, Case{"ark324", 0.004, 2.6, 2e-6}}) {
+    for (const Case c :
+         {Case{"sbdf2", 0.002, 1.7, 3e-6}, Case{"ars222", 0.002, 1.7, 4e-7}, Case{"ark324", 0.004, 2.6, 2e-6}}) {
       const std::string name = c.scheme;
       CAPTURE(name);
       const std::string scheme = std::string("time.scheme=") + c.scheme;
