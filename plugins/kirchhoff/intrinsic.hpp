@@ -23,9 +23,11 @@
 //                            [b q^2, (1 - 2b) i w0 q, -eta1, 0], [(1 - 2b) i w0 q, -b q^2, 0, -eta1]]
 //     eigenvalues ~ +- i (q^2 / sqrt(G) +- O(w0 q)): the bending waves, split by the twist
 //   (omega, lambda3): [[0, i q], [i q, -eta2]]       twist waves, +- i q
-// Both are dispersive. Left explicit, the twist couplings (2 w0 q ~ 1300 at N = 256, Tw = 5)
-// make the remainder's eigenvalues dt * 2 w0 q ~ 1.6 on the imaginary axis, where CN-AB2 and
-// the explicit halves of the short ARK pairs grow (the ring blew up before it writhed).
+// Both are dispersive. Left explicit (as the 2x2 blocks (kappa1, U), (kappa2, V) did), the twist
+// couplings shift the bending waves' frequencies by ~ w0 q (+- 960 at q = 128, Tw = 5: dt times
+// that is 1.2) on the imaginary axis, where CN-AB2 and the explicit halves of the short ARK
+// pairs grow: on Fig. 15 at the paper's dt cnab2 blew up at t = 0.12, before the ring writhed.
+// test_kirchhoff checks the symbol entry by entry against the right-hand side's derivative.
 // The second derivatives are formed as two first derivatives (the Nyquist mode dropped), so
 // the symbols vanish at k = N/2 and project() removes that mode.
 #pragma once
