@@ -1,7 +1,7 @@
 // Cost of the kirchhoff rod: the whole Fig. 15 run (the plugin's default experiment: N = 256,
 // dt = 0.00125, 9600 steps, contact on, diagnostics every 0.1, no output files) with ars222 (the
-// default), ark324 and ark436, and the same without contact, wall and CPU time (the machine is
-// shared: CPU time is the steadier figure); the intrinsic step (the default scheme) beside the
+// default), ark324 and ark436, and the same without contact, the least wall time of three runs and
+// its CPU time (the machine is shared); the intrinsic step (the default scheme) beside the
 // Cartesian RK4 step at N = 64 .. 512, and the stable step of each (the explicit one from the
 // measured dt ~ 12 / N^2 of plugins/kirchhoff's test, the intrinsic one is the paper's dt,
 // stable here).
@@ -47,22 +47,27 @@ double step_seconds(int n, const std::vector<std::string>& sets, double dt) {
 
 int main() {
   using namespace strand;
-  // The default (ars222, 2 right-hand sides a step), ark324 (4) and ark436 (6), at the paper's dt.
+  // The default (ars222, 2 right-hand sides a step), ark324 (4) and ark436 (6), at the paper's dt;
+  // the least wall time of three runs (the machine is shared: single runs vary by 30 %).
   for (const char* scheme : {"ars222", "ark324", "ark436"})
     for (const char* contact : {"paper", "none"}) {
-      ModelPtr model = make_model(strand_plugin_entry());
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::clock_t c0 = std::clock();
-      const Record r = record(*model, strand_plugin_entry()->default_toml,
-                              {std::string("contact.kind=") + contact, std::string("time.scheme=") + scheme});
-      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-      double link = 0.0;
+      double wall = INFINITY, cpu = INFINITY, link = 0.0;
+      Record r;
+      for (int repeat = 0; repeat < 3; ++repeat) {
+        ModelPtr model = make_model(strand_plugin_entry());
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::clock_t c0 = std::clock();
+        r = record(*model, strand_plugin_entry()->default_toml,
+                   {std::string("contact.kind=") + contact, std::string("time.scheme=") + scheme});
+        const double seconds = seconds_since(t0);
+        if (seconds < wall) wall = seconds, cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+      }
       for (double v : r.column("link")) link = std::max(link, std::abs(v - 5.0));
       std::printf(
-          "Fig. 15 (default experiment), %s, contact %s: t = %g in %ld steps, wall %.3f s, cpu %.3f s, max |link - 5| "
-          "%.2g%s\n",
-          scheme, contact, r.result.t, r.result.steps, seconds_since(t0), cpu, link,
-          r.result.blew_up ? " (stopped early)" : "");
+          "Fig. 15 (default experiment), %s, contact %s: t = %g in %ld steps, wall %.3f s, cpu %.3f s (least of 3), "
+          "max "
+          "|link - 5| %.2g%s\n",
+          scheme, contact, r.result.t, r.result.steps, wall, cpu, link, r.result.blew_up ? " (stopped early)" : "");
     }
   const std::string scheme =
       Config::from_string(strand_plugin_entry()->default_toml, "default.toml").string("time.scheme");
