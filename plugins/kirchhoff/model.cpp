@@ -197,19 +197,14 @@ class Kirchhoff final : public Model {
     // The kernel asks for the symbols again only when this reports a change: of the length (never,
     // for the inextensible intrinsic rod) or of the twist the blocks are linearised about.
     const double length = length_of(predicted);
-    if (length == stiff_length_ && stiff_twist_ == table_twist_ && !stiff_table_.empty()) return false;
+    const bool changed = length != stiff_length_ || stiff_twist_ != symbol_twist_;
     stiff_length_ = length;
-    table_twist_ = stiff_twist_;
-    const std::size_t blocks = stiff_blocks().size(), modes = static_cast<std::size_t>(grid_->modes());
-    stiff_table_.assign(blocks * modes, StiffMatrix::Zero());
-    for (std::size_t b = 0; b < blocks; ++b)
-      for (int k = 0; k < grid_->size() / 2; ++k)  // odd derivatives applied twice drop the Nyquist mode
-        formulation_->stiff_symbol(b, (*set_)[0].wavenumber(*grid_, k, stiff_length_), stiff_twist_,
-                                   stiff_table_[b * modes + static_cast<std::size_t>(k)]);
-    return true;
+    symbol_twist_ = stiff_twist_;
+    return changed;
   }
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
-    a = stiff_table_[block * static_cast<std::size_t>(grid_->modes()) + static_cast<std::size_t>(k)];
+    if (k == grid_->size() / 2) return;  // odd derivatives applied twice drop the Nyquist mode
+    formulation_->stiff_symbol(block, (*set_)[0].wavenumber(*grid_, k, stiff_length_), symbol_twist_, a);
   }
   void project(State& u) override {
     formulation_->project(*grid_, (*set_)[0], u);
@@ -372,8 +367,9 @@ class Kirchhoff final : public Model {
   std::string config_source_;
   std::unique_ptr<SelfContact> contact_;
   double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
-  std::vector<StiffMatrix> stiff_table_;  // block b, mode k at b * modes + k, at stiff_length_
-  double stiff_twist_ = 0.0, table_twist_ = 0.0;
+  // The twist the stiff blocks are linearised about (refreshed by project), and the one the last
+  // prepare_stiff saw, which the symbol uses.
+  double stiff_twist_ = 0.0, symbol_twist_ = 0.0;
   double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   std::optional<std::string> crossing_;
 };
