@@ -98,8 +98,11 @@ TEST_SUITE("curve") {
           const Eigen::ArrayXd x = c.points.row(0).transpose().array() + 0.6 * std::sqrt(a2);
           const Eigen::ArrayXd y = c.points.row(1).transpose().array();
           const Eigen::ArrayXd kappa = (x * x / (a2 * a2) + y * y / (b2 * b2)).pow(-1.5) / (a2 * b2);
-          // Round-off amplified by the second derivative up to the band: (M/2)^2 eps ~ 4e-12.
-          CHECK((plane::intrinsic(c).kappa - kappa).abs().maxCoeff() < 1e-11);
+          // Round-off amplified by the second derivative up to the band: (M/2)^2 eps ~ 4e-12,
+          // times a constant that depends on FFTW's plan (measured 5e-12 with the heuristic's
+          // plans, 1.003e-11 with the compiled wisdom's): 2.5e-11 still tells these points'
+          // curvature from the formula's (1.6e-10).
+          CHECK((plane::intrinsic(c).kappa - kappa).abs().maxCoeff() < 2.5e-11);
           MESSAGE("curvature: from the points " << (plane::intrinsic(c).kappa - kappa).abs().maxCoeff()
                                                 << ", from the formula "
                                                 << (plane::intrinsic(exact).kappa - kappa).abs().maxCoeff());

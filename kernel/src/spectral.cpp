@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -16,6 +17,19 @@ std::mutex& planner_mutex() {
   static std::mutex m;
   return m;
 }
+
+// The wisdom compiled into the kernel: FFTW_PATIENT plans of the four transforms a grid uses,
+// for the sizes bench_fft --wisdom was given (fft_wisdom.inc says which and how it was made).
+constexpr const char* compiled_wisdom =
+#include "fft_wisdom.inc"
+    ;
+
+// Imports the compiled wisdom once, under the planner's lock. False when this FFTW rejects it
+// (another FFTW version or configuration): every plan is then FFTW_ESTIMATE's heuristic.
+bool import_compiled_wisdom() {
+  static const bool imported = fftw_import_wisdom_from_string(compiled_wisdom) != 0;
+  return imported;
+}
 }  // namespace
 
 struct SpectralGrid::Plans {
@@ -23,17 +37,21 @@ struct SpectralGrid::Plans {
   fftw_complex* spec = nullptr;
   fftw_complex* pair = nullptr;  // derivatives(): a + i b, transformed in place
   fftw_plan r2c = nullptr, c2r = nullptr, pair_forward = nullptr, pair_backward = nullptr;
-  explicit Plans(int n) {
+  // The plan, and so the round-off, must be the same on every run: FFTW_MEASURE picks plans by
+  // timing, which made identical runs differ at the 1e-9 level. FFTW_ESTIMATE plans are built
+  // from wisdom where FFTW has some for the problem (wisdom from a more patient planner serves a
+  // less patient one), else by its heuristic; both are fixed. The compiled wisdom's plans are
+  // about twice as fast as the heuristic's at N = 256 (bench_fft).
+  Plans(int n, unsigned flags) {
     std::lock_guard lock(planner_mutex());
+    if (flags == FFTW_ESTIMATE) import_compiled_wisdom();
     real = fftw_alloc_real(n);
     spec = fftw_alloc_complex(n / 2 + 1);
     pair = fftw_alloc_complex(n);
-    pair_forward = fftw_plan_dft_1d(n, pair, pair, FFTW_FORWARD, FFTW_ESTIMATE);
-    pair_backward = fftw_plan_dft_1d(n, pair, pair, FFTW_BACKWARD, FFTW_ESTIMATE);
-    // FFTW_ESTIMATE: the plan (and so the round-off) is the same on every run; FFTW_MEASURE
-    // picks plans by timing, which made identical runs differ at the 1e-9 level.
-    r2c = fftw_plan_dft_r2c_1d(n, real, spec, FFTW_ESTIMATE);
-    c2r = fftw_plan_dft_c2r_1d(n, spec, real, FFTW_ESTIMATE);
+    pair_forward = fftw_plan_dft_1d(n, pair, pair, FFTW_FORWARD, flags);
+    pair_backward = fftw_plan_dft_1d(n, pair, pair, FFTW_BACKWARD, flags);
+    r2c = fftw_plan_dft_r2c_1d(n, real, spec, flags);
+    c2r = fftw_plan_dft_c2r_1d(n, spec, real, flags);
   }
   ~Plans() {
     std::lock_guard lock(planner_mutex());
@@ -50,10 +68,32 @@ struct SpectralGrid::Plans {
 SpectralGrid::SpectralGrid(int n, double period) : n_(n), period_(period) {
   if (n < 4 || n % 2 != 0) throw std::invalid_argument(fmt::format("grid size N = {} must be even and >= 4", n));
   if (!(period > 0)) throw std::invalid_argument("grid period must be > 0");
-  plans_ = std::make_unique<Plans>(n);
+  plans_ = std::make_unique<Plans>(n, FFTW_ESTIMATE);
 }
 SpectralGrid::SpectralGrid(const SpectralGrid& other) : SpectralGrid(other.n_, other.period_) {}
 SpectralGrid::~SpectralGrid() = default;
+
+std::string SpectralGrid::measure_wisdom(const std::vector<int>& sizes) {
+  {
+    std::lock_guard lock(planner_mutex());
+    import_compiled_wisdom();  // once only: it must not return over the new wisdom later
+    fftw_forget_wisdom();
+  }
+  for (int n : sizes) {
+    if (n < 4 || n % 2 != 0) throw std::invalid_argument(fmt::format("grid size N = {} must be even and >= 4", n));
+    const Plans plans(n, FFTW_PATIENT);
+  }
+  std::lock_guard lock(planner_mutex());
+  char* text = fftw_export_wisdom_to_string();
+  std::string wisdom(text);
+  std::free(text);
+  return wisdom;
+}
+
+bool SpectralGrid::compiled_wisdom_accepted() {
+  std::lock_guard lock(planner_mutex());
+  return import_compiled_wisdom();
+}
 
 double SpectralGrid::wavenumber(int k) const { return 2.0 * std::numbers::pi * k / period_; }
 

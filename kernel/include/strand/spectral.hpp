@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <complex>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "strand/api.hpp"
 
@@ -19,9 +21,19 @@ using Spectrum = Eigen::ArrayXcd;
 using FieldRef = Eigen::Ref<const Eigen::ArrayXd>;
 using SpectrumRef = Eigen::Ref<const Eigen::ArrayXcd>;
 
+// FFTW plans. A grid's plans are fixed, so that identical runs give identical bits: FFTW's
+// heuristic (FFTW_ESTIMATE), or, for the sizes the wisdom compiled into the kernel holds
+// (kernel/src/fft_wisdom.inc), the plans FFTW_PATIENT chose when that wisdom was made.
 class STRAND_API SpectralGrid {
  public:
   SpectralGrid(int n, double period);
+  // Forgets all of FFTW's wisdom, plans a grid's transforms for each size with FFTW_PATIENT
+  // (by timing them) and returns the wisdom: bench_fft --wisdom writes fft_wisdom.inc from it.
+  // Grids made after it, in this process, use the new wisdom.
+  static std::string measure_wisdom(const std::vector<int>& sizes);
+  // Whether this FFTW accepted the compiled wisdom (it rejects wisdom of another FFTW version or
+  // configuration: every plan is then the heuristic's).
+  static bool compiled_wisdom_accepted();
   ~SpectralGrid();
   SpectralGrid(const SpectralGrid& other);
   SpectralGrid& operator=(const SpectralGrid&) = delete;
