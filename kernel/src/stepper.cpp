@@ -12,12 +12,28 @@
 
 namespace strand {
 
-struct Stepper::ModeSolver {
-  // (a0 + c0dt d_k) I - c0dt A_k; for 3 or 4 fields its inverse (a product per solve, no
-  // complex division: the stages reuse one inverse many times)
-  StiffMatrix lhs;
-  std::complex<double> inverse;  // 1-field block: 1 / lhs; 2 fields: 1 / det lhs
+// One entry (i, j) of a block's per-mode matrices, over all modes k: the stiff symbol A_k or
+// the solve's inverse, the field it maps from and the field it adds to (fields' spectra are
+// contiguous in k, so the products run over k without a gather and vectorise).
+struct Stepper::ModeCoupling {
+  Eigen::Index to = 0, from = 0;  // offsets of the fields' spectra in the all-fields spectrum
+  Eigen::ArrayXcd value;          // one per mode
 };
+
+namespace {
+// out[to + k] += value[k] in[from + k] for every mode k, in real arithmetic: the complex product
+// ar br - ai bi, ar bi + ai br (std::complex's, without its NaN check's library call).
+void add_product(const Eigen::ArrayXcd& value, const std::complex<double>* in, std::complex<double>* out) {
+  const auto* a = reinterpret_cast<const double*>(value.data());
+  const auto* b = reinterpret_cast<const double*>(in);
+  auto* o = reinterpret_cast<double*>(out);
+  for (Eigen::Index k = 0; k < value.size(); ++k) {
+    const double ar = a[2 * k], ai = a[2 * k + 1], br = b[2 * k], bi = b[2 * k + 1];
+    o[2 * k] += ar * br - ai * bi;
+    o[2 * k + 1] += ar * bi + ai * br;
+  }
+}
+}  // namespace
 
 struct Stepper::Level {
   Eigen::ArrayXcd u_hat, f_hat, g_hat;  // all fields' spectra: u, explicit remainder, A u
@@ -147,7 +163,7 @@ void Stepper::refresh_symbols(const State& u) const {
   if (!model_.prepare_stiff(u) && symbols_valid_) return;
   const int m = grid_.modes();
   symbols_.assign(blocks_.size() * static_cast<std::size_t>(m), StiffMatrix::Zero());
-  couplings_.assign(blocks_.size(), {});
+  couplings_.clear();
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     StiffMatrix any = StiffMatrix::Zero();
     for (int k = 0; k < m; ++k) {
@@ -155,10 +171,18 @@ void Stepper::refresh_symbols(const State& u) const {
       model_.stiff_symbol(b, k, a);
       any += a.cwiseAbs().cast<std::complex<double>>();
     }
-    const auto size = static_cast<Eigen::Index>(blocks_[b].fields.size());
+    const auto& fields = blocks_[b].fields;
+    const auto size = static_cast<Eigen::Index>(fields.size());
     for (Eigen::Index i = 0; i < size; ++i)
-      for (Eigen::Index j = 0; j < size; ++j)
-        if (any(i, j) != 0.0) couplings_[b].emplace_back(i, j);
+      for (Eigen::Index j = 0; j < size; ++j) {
+        if (any(i, j) == 0.0) continue;
+        ModeCoupling c;
+        c.to = fields[static_cast<std::size_t>(i)] * static_cast<Eigen::Index>(m);
+        c.from = fields[static_cast<std::size_t>(j)] * static_cast<Eigen::Index>(m);
+        c.value.resize(m);
+        for (int k = 0; k < m; ++k) c.value[k] = symbols_[b * static_cast<std::size_t>(m) + k](i, j);
+        couplings_.push_back(std::move(c));
+      }
   }
   symbols_valid_ = true;
   solvers_valid_ = false;
@@ -172,13 +196,7 @@ void Stepper::apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::Ar
       for (int k = 0; k < m; ++k) out[f * m + k] = -damping(k) * uhat[f * m + k];
   if (blocks_.empty()) return;
   refresh_symbols(u);
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const auto& fields = blocks_[b].fields;
-    for (const auto& [i, j] : couplings_[b]) {
-      const Eigen::Index to = fields[static_cast<std::size_t>(i)] * m, from = fields[static_cast<std::size_t>(j)] * m;
-      for (int k = 0; k < m; ++k) out[to + k] += symbols_[b * static_cast<std::size_t>(m) + k](i, j) * uhat[from + k];
-    }
-  }
+  for (const ModeCoupling& c : couplings_) add_product(c.value, uhat.data() + c.from, out.data() + c.to);
 }
 
 State Stepper::stiff_part(const State& u) const {
@@ -232,21 +250,41 @@ std::complex<double> reciprocal(std::complex<double> z) {
 void Stepper::factorise(double a0, double c0dt) const {
   if (solvers_valid_ && a0 == solver_a0_ && c0dt == solver_c0dt_) return;
   const int m = grid_.modes();
-  solvers_.resize(symbols_.size());
+  solvers_.clear();
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const auto size = blocks_[b].fields.size();
+    const auto& fields = blocks_[b].fields;
+    const auto size = static_cast<Eigen::Index>(fields.size());
+    const std::size_t first = solvers_.size();
+    for (Eigen::Index i = 0; i < size; ++i)
+      for (Eigen::Index j = 0; j < size; ++j) {
+        ModeCoupling c;
+        c.to = fields[static_cast<std::size_t>(i)] * static_cast<Eigen::Index>(m);
+        c.from = fields[static_cast<std::size_t>(j)] * static_cast<Eigen::Index>(m);
+        c.value.resize(m);
+        solvers_.push_back(std::move(c));
+      }
+    // The inverse of (a0 + c0dt d_k) I - c0dt A_k per mode: a reciprocal for one field, Cramer's
+    // rule with one reciprocal of the determinant for two, Eigen's closed forms (cofactors, one
+    // complex division) for three or four.
     for (int k = 0; k < m; ++k) {
-      const std::size_t i = b * static_cast<std::size_t>(m) + k;
-      ModeSolver& s = solvers_[i];
-      s.lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity() - c0dt * symbols_[i];
-      if (size == 1)
-        s.inverse = reciprocal(s.lhs(0, 0));
-      else if (size == 2)  // Cramer's rule with one reciprocal of the determinant
-        s.inverse = reciprocal(s.lhs(0, 0) * s.lhs(1, 1) - s.lhs(0, 1) * s.lhs(1, 0));
-      else if (size == 3)  // Eigen's closed forms: cofactors, one complex division
-        s.lhs.topLeftCorner<3, 3>() = s.lhs.topLeftCorner<3, 3>().inverse().eval();
-      else
-        s.lhs = s.lhs.inverse().eval();
+      StiffMatrix lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity() - c0dt * symbols_[b * m + k];
+      StiffMatrix inverse = StiffMatrix::Zero();
+      if (size == 1) {
+        inverse(0, 0) = reciprocal(lhs(0, 0));
+      } else if (size == 2) {
+        const std::complex<double> r = reciprocal(lhs(0, 0) * lhs(1, 1) - lhs(0, 1) * lhs(1, 0));
+        inverse(0, 0) = lhs(1, 1) * r;
+        inverse(0, 1) = -lhs(0, 1) * r;
+        inverse(1, 0) = -lhs(1, 0) * r;
+        inverse(1, 1) = lhs(0, 0) * r;
+      } else if (size == 3) {
+        inverse.topLeftCorner<3, 3>() = lhs.topLeftCorner<3, 3>().inverse();
+      } else {
+        inverse = lhs.inverse();
+      }
+      for (Eigen::Index i = 0; i < size; ++i)
+        for (Eigen::Index j = 0; j < size; ++j)
+          solvers_[first + static_cast<std::size_t>(i * size + j)].value[k] = inverse(i, j);
     }
   }
   solver_a0_ = a0;
@@ -263,27 +301,9 @@ Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, 
   if (blocks_.empty()) return uhat;
   refresh_symbols(u);  // u: the new scalars, the last level's fields
   factorise(a0, c0dt);
-  for (std::size_t b = 0; b < blocks_.size(); ++b) {
-    const auto& fields = blocks_[b].fields;
-    const auto size = static_cast<Eigen::Index>(fields.size());
-    for (int k = 0; k < m; ++k) {
-      const ModeSolver& s = solvers_[b * static_cast<std::size_t>(m) + k];
-      if (size == 1) {
-        uhat[fields[0] * m + k] = rhs_hat[fields[0] * m + k] * s.inverse;
-        continue;
-      }
-      Eigen::Vector4cd r = Eigen::Vector4cd::Zero();
-      for (Eigen::Index i = 0; i < size; ++i) r[i] = rhs_hat[fields[static_cast<std::size_t>(i)] * m + k];
-      Eigen::Vector4cd x;
-      if (size == 2) {
-        x[0] = (s.lhs(1, 1) * r[0] - s.lhs(0, 1) * r[1]) * s.inverse;
-        x[1] = (s.lhs(0, 0) * r[1] - s.lhs(1, 0) * r[0]) * s.inverse;
-      } else {
-        x.noalias() = s.lhs * r;
-      }
-      for (Eigen::Index i = 0; i < size; ++i) uhat[fields[static_cast<std::size_t>(i)] * m + k] = x[i];
-    }
-  }
+  for (const auto& b : blocks_)
+    for (int f : b.fields) uhat.segment(static_cast<Eigen::Index>(f) * m, m).setZero();
+  for (const ModeCoupling& c : solvers_) add_product(c.value, rhs_hat.data() + c.from, uhat.data() + c.to);
   return uhat;
 }
 

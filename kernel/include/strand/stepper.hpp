@@ -110,10 +110,10 @@ class STRAND_API Stepper {
   // symbols A_k of every block (block b, mode k at b * modes + k) as the model last gave them,
   // and their per-mode solvers for one (a0, c0dt), the same for every stage of an ESDIRK pair
   // and every step of a fixed-step multistep scheme.
-  struct ModeSolver;
+  struct ModeCoupling;
   mutable std::vector<StiffMatrix> symbols_;
-  mutable std::vector<std::vector<std::pair<Eigen::Index, Eigen::Index>>> couplings_;  // (i, j) not 0 at some k
-  mutable std::vector<ModeSolver> solvers_;
+  mutable std::vector<ModeCoupling> couplings_;  // the symbols' entries (i, j) not 0 at some k
+  mutable std::vector<ModeCoupling> solvers_;    // every entry of every block's inverse
   mutable bool symbols_valid_ = false, solvers_valid_ = false;
   mutable double solver_a0_ = 0.0, solver_c0dt_ = 0.0;
   std::deque<Level> history_;  // newest first
