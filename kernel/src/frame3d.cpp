@@ -7,6 +7,7 @@
 #include <complex>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 namespace strand::space {
 
@@ -16,32 +17,39 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 
 Field row(const Eigen::Matrix3Xd& m, int d) { return m.row(d).transpose().array(); }
 
-// r <- r exp([v]x), [v]x the skew matrix of v (Rodrigues: exp = I + s K + c K^2, an exact
-// rotation). Row by row, rho K = rho x v, so r exp = r + s (r K) + c (r K) K: six cross products
-// instead of forming K^2 and a matrix product (the reconstruction does this once per sub-cell and
-// node, and it was most of a rod's right-hand side). Below 0.25 rad the coefficients come from
-// their Taylor series (truncation < 0.25^12/13! ~ 1e-17), where libm's sincos was a tenth of a
-// rod run.
-void rotate_by(Eigen::Matrix3d& r, const Eigen::Vector3d& v) {
-  const double a2 = v.squaredNorm();
-  double s, c;  // sin(a)/a and (1 - cos(a))/a^2
-  if (a2 < 0.0625) {
-    constexpr double i6 = 1.0 / 6, i20 = 1.0 / 20, i42 = 1.0 / 42, i72 = 1.0 / 72, i110 = 1.0 / 110;
-    constexpr double i12 = 1.0 / 12, i30 = 1.0 / 30, i56 = 1.0 / 56, i90 = 1.0 / 90, i132 = 1.0 / 132;
-    s = 1.0 - a2 * i6 * (1.0 - a2 * i20 * (1.0 - a2 * i42 * (1.0 - a2 * i72 * (1.0 - a2 * i110))));
-    c = 0.5 * (1.0 - a2 * i12 * (1.0 - a2 * i30 * (1.0 - a2 * i56 * (1.0 - a2 * i90 * (1.0 - a2 * i132)))));
-  } else {
-    const double angle = std::sqrt(a2);
-    s = std::sin(angle) / angle;
-    c = (1.0 - std::cos(angle)) / a2;
-  }
+// The rotation exp([v]x), [v]x the skew matrix of v, as Rodrigues' I + s K + c K^2 (an exact
+// rotation): v and its coefficients s = sin(a)/a, c = (1 - cos(a))/a^2, a = |v|.
+struct Increment {
+  double x, y, z, s, c;
+};
+
+// s and c of |v|^2 = a2. Below 0.25 rad from their Taylor series (truncation < 0.25^12/13! ~
+// 1e-17), where libm's sincos was a tenth of a rod run; the caller redoes larger angles with
+// exact_coefficients (this one has no branch, so a loop of it vectorises).
+inline void series_coefficients(double a2, double& s, double& c) {
+  constexpr double i6 = 1.0 / 6, i20 = 1.0 / 20, i42 = 1.0 / 42, i72 = 1.0 / 72, i110 = 1.0 / 110;
+  constexpr double i12 = 1.0 / 12, i30 = 1.0 / 30, i56 = 1.0 / 56, i90 = 1.0 / 90, i132 = 1.0 / 132;
+  s = 1.0 - a2 * i6 * (1.0 - a2 * i20 * (1.0 - a2 * i42 * (1.0 - a2 * i72 * (1.0 - a2 * i110))));
+  c = 0.5 * (1.0 - a2 * i12 * (1.0 - a2 * i30 * (1.0 - a2 * i56 * (1.0 - a2 * i90 * (1.0 - a2 * i132)))));
+}
+constexpr double series_limit = 0.0625;  // a2 below which the series serve
+void exact_coefficients(double a2, double& s, double& c) {
+  const double angle = std::sqrt(a2);
+  s = std::sin(angle) / angle;
+  c = (1.0 - std::cos(angle)) / a2;
+}
+
+// r <- r exp([v]x). Row by row, rho K = rho x v, so r exp = r + s (r K) + c (r K) K: six cross
+// products instead of forming K^2 and a matrix product (the reconstruction does this once per
+// sub-cell and node, in sequence).
+void rotate_by(Eigen::Matrix3d& r, const Increment& v) {
   for (int i = 0; i < 3; ++i) {
     const double x = r(i, 0), y = r(i, 1), z = r(i, 2);
-    const double ux = y * v.z() - z * v.y(), uy = z * v.x() - x * v.z(), uz = x * v.y() - y * v.x();
-    const double wx = uy * v.z() - uz * v.y(), wy = uz * v.x() - ux * v.z(), wz = ux * v.y() - uy * v.x();
-    r(i, 0) = x + s * ux + c * wx;
-    r(i, 1) = y + s * uy + c * wy;
-    r(i, 2) = z + s * uz + c * wz;
+    const double ux = y * v.z - z * v.y, uy = z * v.x - x * v.z, uz = x * v.y - y * v.x;
+    const double wx = uy * v.z - uz * v.y, wy = uz * v.x - ux * v.z, wz = ux * v.y - uy * v.x;
+    r(i, 0) = x + v.s * ux + v.c * wx;
+    r(i, 1) = y + v.s * uy + v.c * wy;
+    r(i, 2) = z + v.s * uz + v.c * wz;
   }
 }
 
@@ -282,25 +290,55 @@ Reconstruction reconstruct(const SpectralGrid& grid, const FieldRef& kappa1, con
   rec.frame.t.resize(3, n);
   rec.frame.n1.resize(3, n);
   rec.frame.n2.resize(3, n);
-  Eigen::Matrix3d r = anchor.frame;
+  // The sub-cells' Magnus exponents do not depend on the frame: all of them first, in a loop
+  // without branches that vectorises (in sub-cell order i n + j, as body), then the product
+  // along the rod, the only part in sequence.
   const double sq15 = std::sqrt(15.0);
+  const Eigen::Index subcells = static_cast<Eigen::Index>(n) * refine;
+  std::vector<Increment> increments(static_cast<std::size_t>(subcells));
+  for (Eigen::Index at = 0; at < subcells; ++at) {
+    // a_g = -body at Gauss point g; b1, b2, b3 their combinations, c1 = b1 x b2,
+    // c2 = -(1/60) b1 x (2 b3 + c1), m = b1 + b3/12 + (1/240) (-20 b1 - b3 + c1) x (b2 + c2).
+    double a[3][3];
+    for (int g = 0; g < 3; ++g)
+      for (int f = 0; f < 3; ++f) a[g][f] = -body(at, 3 * g + f);
+    double b1[3], b2[3], b3[3];
+    for (int f = 0; f < 3; ++f) {
+      b1[f] = delta * a[1][f];
+      b2[f] = (sq15 * delta / 3.0) * (a[2][f] - a[0][f]);
+      b3[f] = (10.0 * delta / 3.0) * (a[2][f] - 2.0 * a[1][f] + a[0][f]);
+    }
+    const auto cross = [](const double* x, const double* y, double* out) {
+      out[0] = x[1] * y[2] - x[2] * y[1];
+      out[1] = x[2] * y[0] - x[0] * y[2];
+      out[2] = x[0] * y[1] - x[1] * y[0];
+    };
+    double c1[3], c2[3], e[3], g[3], h[3], cr[3];
+    cross(b1, b2, c1);
+    for (int f = 0; f < 3; ++f) e[f] = 2.0 * b3[f] + c1[f];
+    cross(b1, e, c2);
+    for (int f = 0; f < 3; ++f) {
+      c2[f] = -(1.0 / 60.0) * c2[f];
+      g[f] = -20.0 * b1[f] - b3[f] + c1[f];
+      h[f] = b2[f] + c2[f];
+    }
+    cross(g, h, cr);
+    Increment& v = increments[static_cast<std::size_t>(at)];
+    v.x = -(b1[0] + (1.0 / 12.0) * b3[0] + (1.0 / 240.0) * cr[0]);
+    v.y = -(b1[1] + (1.0 / 12.0) * b3[1] + (1.0 / 240.0) * cr[1]);
+    v.z = -(b1[2] + (1.0 / 12.0) * b3[2] + (1.0 / 240.0) * cr[2]);
+    series_coefficients(v.x * v.x + v.y * v.y + v.z * v.z, v.s, v.c);
+  }
+  for (Increment& v : increments) {
+    const double a2 = v.x * v.x + v.y * v.y + v.z * v.z;
+    if (!(a2 < series_limit)) exact_coefficients(a2, v.s, v.c);
+  }
+  Eigen::Matrix3d r = anchor.frame;
   for (int j = 0; j < n; ++j) {
     rec.frame.t.col(j) = r.col(0);
     rec.frame.n1.col(j) = r.col(1);
     rec.frame.n2.col(j) = r.col(2);
-    for (int i = 0; i < refine; ++i) {
-      const Eigen::Index at = static_cast<Eigen::Index>(i) * n + j;
-      const auto minus_body = [&](int gp) {
-        return Eigen::Vector3d(-body(at, 3 * gp), -body(at, 3 * gp + 1), -body(at, 3 * gp + 2));
-      };
-      const Eigen::Vector3d a1 = minus_body(0), a2 = minus_body(1), a3 = minus_body(2);
-      const Eigen::Vector3d b1 = delta * a2, b2 = (sq15 * delta / 3.0) * (a3 - a1),
-                            b3 = (10.0 * delta / 3.0) * (a3 - 2.0 * a2 + a1);
-      const Eigen::Vector3d c1 = b1.cross(b2);
-      const Eigen::Vector3d c2 = -(1.0 / 60.0) * b1.cross(2.0 * b3 + c1);
-      const Eigen::Vector3d m = b1 + (1.0 / 12.0) * b3 + (1.0 / 240.0) * (-20.0 * b1 - b3 + c1).cross(b2 + c2);
-      rotate_by(r, -m);
-    }
+    for (int i = 0; i < refine; ++i) rotate_by(r, increments[static_cast<std::size_t>(i) * n + j]);
   }
   const double frame_gap = (r - anchor.frame).cwiseAbs().maxCoeff();
   // Re-orthonormalise (the Magnus steps are rotations, so this corrects round-off only; one
