@@ -8,7 +8,10 @@
 
 namespace strand::kirchhoff {
 
-IntrinsicRod::IntrinsicRod(const SpectralGrid& grid, const Parameters& p) : p_(p), solver_(grid) {}
+// The tension to a preconditioned relative residual of 1e-11 (the solver's default is 1e-13):
+// five orders below a step's relative error at the paper's dt, and on Fig. 15 (contact on) about
+// 2.2 CG iterations fewer per solve than 1e-13 (13.9 instead of 16.1 on average; 2 FFTs each).
+IntrinsicRod::IntrinsicRod(const SpectralGrid& grid, const Parameters& p) : p_(p), solver_(grid, tension_tolerance) {}
 
 space::FilamentFields IntrinsicRod::fields() const {
   space::FilamentFields f;

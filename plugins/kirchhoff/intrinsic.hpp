@@ -58,6 +58,7 @@ class IntrinsicRod final : public Formulation {
   void load_state(const std::string& bytes) override;
 
  private:
+  static constexpr double tension_tolerance = 1e-11;
   Parameters p_;
   PeriodicSolver solver_;
   Field tension_;
