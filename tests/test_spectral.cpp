@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 
 #include "strand/spectral.hpp"
 
@@ -24,6 +26,19 @@ TEST_SUITE("spectral") {
       CHECK((g.derivative(f, 1) - f1).abs().maxCoeff() < 1e-11 * w);
       CHECK((g.derivative(f, 2) - f2).abs().maxCoeff() < 1e-10 * w * w);
     }
+  }
+
+  TEST_CASE("wisdom measured for a grid's transforms serves the grids made after it, which stay exact") {
+    // Whether this FFTW took the compiled wisdom depends on its version and configuration (the
+    // plans are then FFTW_ESTIMATE's); bench_fft reports it with the plans' speed.
+    MESSAGE("compiled wisdom accepted: " << SpectralGrid::compiled_wisdom_accepted());
+    const std::string wisdom = SpectralGrid::measure_wisdom({32});
+    CHECK(wisdom.rfind("(fftw-3", 0) == 0);
+    CHECK(wisdom.find("codelet") != std::string::npos);  // plans, not an empty header
+    const SpectralGrid g(32, 2.0 * pi);
+    const Field a = g.nodes();
+    CHECK((g.derivative(a.sin().exp()) - a.cos() * a.sin().exp()).abs().maxCoeff() < 1e-12);
+    CHECK_THROWS_AS(SpectralGrid::measure_wisdom({32, 7}), std::invalid_argument);  // before forgetting any
   }
 
   TEST_CASE("the first derivative gives the bits of forward, differentiate and inverse") {

@@ -74,15 +74,14 @@ SpectralGrid::SpectralGrid(const SpectralGrid& other) : SpectralGrid(other.n_, o
 SpectralGrid::~SpectralGrid() = default;
 
 std::string SpectralGrid::measure_wisdom(const std::vector<int>& sizes) {
+  for (int n : sizes)
+    if (n < 4 || n % 2 != 0) throw std::invalid_argument(fmt::format("grid size N = {} must be even and >= 4", n));
   {
     std::lock_guard lock(planner_mutex());
     import_compiled_wisdom();  // once only: it must not return over the new wisdom later
     fftw_forget_wisdom();
   }
-  for (int n : sizes) {
-    if (n < 4 || n % 2 != 0) throw std::invalid_argument(fmt::format("grid size N = {} must be even and >= 4", n));
-    const Plans plans(n, FFTW_PATIENT);
-  }
+  for (int n : sizes) const Plans plans(n, FFTW_PATIENT);
   std::lock_guard lock(planner_mutex());
   char* text = fftw_export_wisdom_to_string();
   std::string wisdom(text);

@@ -313,7 +313,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
               "SBDF2's time error at this Δt is given in row 5 (full mode).")
     md.append("- Max stable Δt (rows 6–7) uses the runner's single definition of a stable Δt (`runner scan-dt`), "
               "applied identically to both formulations: bisection over whole step counts, reference at Δt = 1.25e-4.")
-    md.append("- Every run repeats to the bit (the kernel plans its FFTs with FFTW_ESTIMATE and the runs use one "
+    md.append("- Every run repeats to the bit (the kernel's FFT plans are fixed, not timed, and the runs use one "
               "thread; tests/test_end_to_end.cpp compares two runs), so rerunning this section gives these numbers "
               "again, the SBDF4 blow-up times and the differences near 10⁻⁸ included.")
     text = "\n".join(md) + "\n"

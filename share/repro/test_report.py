@@ -4,7 +4,7 @@
   * one commit stamp, of a full run from a clean tree, and every kept section file (the
     first-line comment share/reproduce.py writes) generated at that same commit;
   * no statement the code contradicts: the claim that runs are not bit-reproducible because
-    of FFTW's measured plans (the kernel plans with FFTW_ESTIMATE; runs repeat to the bit);
+    of FFTW's measured plans (the kernel's plans are fixed, not timed; runs repeat to the bit);
   * every section module of share/repro/ present and none failed;
   * every table with a column for the paper's value and a verdict column.
 

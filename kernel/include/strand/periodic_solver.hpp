@@ -29,7 +29,7 @@
 // .cpp) plus 6 per solve (10 with a guess): best of 200 solves, 19-20 iterations: 7 us at N = 64,
 // 26 us at N = 256, 92 us at N = 1024, 355 us at N = 4096 (one FFT pair: 2.5 us at N = 1024).
 //
-// Deterministic: no randomness, no threads, FFTW plans made with FFTW_ESTIMATE (spectral.cpp);
+// Deterministic: no randomness, no threads, fixed FFTW plans (strand/spectral.hpp);
 // the same inputs give the same iterations and the same bits.
 #pragma once
 
