@@ -184,7 +184,8 @@ void SelfContact::build_blocks(const Eigen::Matrix3Xd& points, double range) {
     const int first = b * block_size, count = std::min(n, first + block_size) - first;
     const Eigen::Vector3d c = points.middleCols(first, count).rowwise().mean();
     centres_.col(b) = c;
-    radii_[b] = (points.middleCols(first, count).colwise() - c).colwise().norm().maxCoeff();
+    // sqrt is monotonic and correctly rounded: the largest norm, with one square root.
+    radii_[b] = std::sqrt((points.middleCols(first, count).colwise() - c).colwise().squaredNorm().maxCoeff());
   }
   near_start_.assign(blocks + 1, 0);
   near_.clear();
