@@ -6,13 +6,11 @@
 // O(N^2); pairs/N and cand./N (distances computed per node) are the work per node, which the fast searches' time/N
 // follows.
 //   cmake --build build --target bench_contact && build/bin/bench_contact
-#include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <numbers>
 
+#include "least_time.hpp"
 #include "strand/contact.hpp"
 
 namespace {
@@ -31,24 +29,10 @@ Eigen::Matrix3Xd coil(int n) {
   return x;
 }
 
-// The best of 5 batches of >= 0.05 s each (the machines are shared: the minimum is the figure
-// least disturbed by other load).
+// One force evaluation, past the warm-up call that allocates the buffers.
 double seconds_per_call(strand::SelfContact& contact, const Eigen::Matrix3Xd& x, double ds) {
-  contact.force(x, ds);  // warm-up (allocates the buffers)
-  int reps = 1;
-  double best = std::numeric_limits<double>::infinity();
-  for (int batch = 0; batch < 5;) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < reps; ++i) contact.force(x, ds);
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (t < 0.05) {
-      reps *= 2;
-      continue;
-    }
-    best = std::min(best, t / reps);
-    ++batch;
-  }
-  return best;
+  contact.force(x, ds);
+  return strand::bench::least_seconds_per_call([&] { contact.force(x, ds); });
 }
 
 }  // namespace

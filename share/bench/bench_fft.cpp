@@ -8,23 +8,22 @@
 // prints the wisdom as the source file the kernel compiles in.
 #include <fftw3.h>
 
-#include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <limits>
 #include <string>
 #include <vector>
 
+#include "least_time.hpp"
 #include "strand/spectral.hpp"
 
 namespace {
 
 const std::vector<int> bench_sizes = {64, 128, 256, 512, 1024, 4096};
 
-// Plans of the transforms SpectralGrid makes, on buffers of its shapes (the wisdom is keyed by
-// the problem: size, in- or out-of-place, alignment).
+// Plans of the transforms SpectralGrid makes (spectral.cpp's Plans), on buffers of the same
+// shapes: FFTW keys wisdom by the problem (size, in or out of place, alignment), and the
+// heuristic's plans must be made here, before a grid imports the compiled wisdom.
 struct Transforms {
   double* real;
   fftw_complex *spec, *pair;
@@ -47,26 +46,6 @@ struct Transforms {
   }
 };
 
-// The least time per call of 5 batches of >= 0.05 s (the machines are shared: the minimum is the
-// figure least disturbed by other load).
-template <class F>
-double seconds_per_call(F&& call) {
-  int reps = 1;
-  double best = std::numeric_limits<double>::infinity();
-  for (int batch = 0; batch < 5;) {
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < reps; ++i) call();
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (t < 0.05) {
-      reps *= 2;
-      continue;
-    }
-    best = std::min(best, t / reps);
-    ++batch;
-  }
-  return best;
-}
-
 struct Timing {
   double real_pair, complex_pair;  // seconds
 };
@@ -75,12 +54,12 @@ Timing time_transforms(int n) {
   Transforms t(n);
   const double scale = 1.0 / n;
   Timing out;
-  out.real_pair = seconds_per_call([&] {
+  out.real_pair = strand::bench::least_seconds_per_call([&] {
     fftw_execute(t.r2c);
     fftw_execute(t.c2r);
     for (int j = 0; j < n; ++j) t.real[j] *= scale;  // keeps the data bounded
   });
-  out.complex_pair = seconds_per_call([&] {
+  out.complex_pair = strand::bench::least_seconds_per_call([&] {
     fftw_execute(t.forward);
     fftw_execute(t.backward);
     for (int j = 0; j < n; ++j) t.pair[j][0] *= scale, t.pair[j][1] *= scale;
