@@ -16,9 +16,23 @@ namespace strand {
 // the solve's inverse, the field it maps from and the field it adds to (fields' spectra are
 // contiguous in k, so the products run over k without a gather and vectorise).
 struct Stepper::ModeCoupling {
+  std::size_t block = 0;
+  Eigen::Index row = 0, col = 0;  // the entry (i, j) in the block's matrix
   Eigen::Index to = 0, from = 0;  // offsets of the fields' spectra in the all-fields spectrum
   Eigen::ArrayXcd value;          // one per mode
 };
+
+Stepper::ModeCoupling Stepper::entry(std::size_t b, const std::vector<int>& fields, Eigen::Index i, Eigen::Index j,
+                                     int m) {
+  ModeCoupling c;
+  c.block = b;
+  c.row = i;
+  c.col = j;
+  c.to = fields[static_cast<std::size_t>(i)] * static_cast<Eigen::Index>(m);
+  c.from = fields[static_cast<std::size_t>(j)] * static_cast<Eigen::Index>(m);
+  c.value.resize(m);
+  return c;
+}
 
 namespace {
 // out[to + k] += value[k] in[from + k] for every mode k, in real arithmetic: the complex product
@@ -162,12 +176,13 @@ void Stepper::refresh_symbols(const State& u) const {
   // prepare_stiff says whether the symbol may have changed; the first call always tabulates.
   if (!model_.prepare_stiff(u) && symbols_valid_) return;
   const int m = grid_.modes();
-  symbols_.assign(blocks_.size() * static_cast<std::size_t>(m), StiffMatrix::Zero());
   couplings_.clear();
+  std::vector<StiffMatrix> symbol(static_cast<std::size_t>(m));
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     StiffMatrix any = StiffMatrix::Zero();
     for (int k = 0; k < m; ++k) {
-      StiffMatrix& a = symbols_[b * static_cast<std::size_t>(m) + k];
+      StiffMatrix& a = symbol[static_cast<std::size_t>(k)];
+      a.setZero();
       model_.stiff_symbol(b, k, a);
       any += a.cwiseAbs().cast<std::complex<double>>();
     }
@@ -176,11 +191,8 @@ void Stepper::refresh_symbols(const State& u) const {
     for (Eigen::Index i = 0; i < size; ++i)
       for (Eigen::Index j = 0; j < size; ++j) {
         if (any(i, j) == 0.0) continue;
-        ModeCoupling c;
-        c.to = fields[static_cast<std::size_t>(i)] * static_cast<Eigen::Index>(m);
-        c.from = fields[static_cast<std::size_t>(j)] * static_cast<Eigen::Index>(m);
-        c.value.resize(m);
-        for (int k = 0; k < m; ++k) c.value[k] = symbols_[b * static_cast<std::size_t>(m) + k](i, j);
+        ModeCoupling c = entry(b, fields, i, j, m);
+        for (int k = 0; k < m; ++k) c.value[k] = symbol[static_cast<std::size_t>(k)](i, j);
         couplings_.push_back(std::move(c));
       }
   }
@@ -256,18 +268,14 @@ void Stepper::factorise(double a0, double c0dt) const {
     const auto size = static_cast<Eigen::Index>(fields.size());
     const std::size_t first = solvers_.size();
     for (Eigen::Index i = 0; i < size; ++i)
-      for (Eigen::Index j = 0; j < size; ++j) {
-        ModeCoupling c;
-        c.to = fields[static_cast<std::size_t>(i)] * static_cast<Eigen::Index>(m);
-        c.from = fields[static_cast<std::size_t>(j)] * static_cast<Eigen::Index>(m);
-        c.value.resize(m);
-        solvers_.push_back(std::move(c));
-      }
+      for (Eigen::Index j = 0; j < size; ++j) solvers_.push_back(entry(b, fields, i, j, m));
     // The inverse of (a0 + c0dt d_k) I - c0dt A_k per mode: a reciprocal for one field, Cramer's
     // rule with one reciprocal of the determinant for two, Eigen's closed forms (cofactors, one
     // complex division) for three or four.
     for (int k = 0; k < m; ++k) {
-      StiffMatrix lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity() - c0dt * symbols_[b * m + k];
+      StiffMatrix lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity();  // minus c0dt A_k:
+      for (const ModeCoupling& c : couplings_)
+        if (c.block == b) lhs(c.row, c.col) -= c0dt * c.value[k];
       StiffMatrix inverse = StiffMatrix::Zero();
       if (size == 1) {
         inverse(0, 0) = reciprocal(lhs(0, 0));

@@ -107,11 +107,12 @@ class STRAND_API Stepper {
   double damping(int k) const { return filter_in_stiff_part_ ? filter_.rate(k, grid_.size()) : 0.0; }
   std::vector<StiffBlock> blocks_;
   // Memos of the const solves (not state: a copied or restored stepper recomputes them): the
-  // symbols A_k of every block (block b, mode k at b * modes + k) as the model last gave them,
-  // and their per-mode solvers for one (a0, c0dt), the same for every stage of an ESDIRK pair
-  // and every step of a fixed-step multistep scheme.
-  struct ModeCoupling;
-  mutable std::vector<StiffMatrix> symbols_;
+  // symbols A_k of every block as the model last gave them, entry by entry over the modes, and
+  // their per-mode solvers for one (a0, c0dt), the same for every stage of an ESDIRK pair and
+  // every step of a fixed-step multistep scheme.
+  struct ModeCoupling;  // one entry of a block's per-mode matrices (stepper.cpp)
+  // Entry (i, j) of block b, whose fields are `fields`, with m modes per field (values unset).
+  static ModeCoupling entry(std::size_t b, const std::vector<int>& fields, Eigen::Index i, Eigen::Index j, int m);
   mutable std::vector<ModeCoupling> couplings_;  // the symbols' entries (i, j) not 0 at some k
   mutable std::vector<ModeCoupling> solvers_;    // every entry of every block's inverse
   mutable bool symbols_valid_ = false, solvers_valid_ = false;
