@@ -7,20 +7,37 @@ add_custom_target(strand_commit
           -P ${CMAKE_SOURCE_DIR}/share/cmake/StrandCommit.cmake
   BYPRODUCTS ${STRAND_COMMIT_SOURCE}
   COMMENT "stamping the git commit")
+# STRAND_INTERFACE_HASH: the public headers' hash (share/cmake/StrandInterface.cmake), compiled
+# into the kernel and, through strand/plugin.hpp, into every plugin; regenerated when a header
+# changes. kernel/interface.lock holds the version and hash of the last deliberate change.
+file(GLOB_RECURSE STRAND_INTERFACE_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/strand/*")
+set(STRAND_INTERFACE_SCRIPT "${CMAKE_SOURCE_DIR}/share/cmake/StrandInterface.cmake")
+set(STRAND_INTERFACE_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/include/strand/interface_hash.hpp")
+add_custom_command(OUTPUT ${STRAND_INTERFACE_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DMODE=header -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include/strand
+          -DOUT=${STRAND_INTERFACE_HEADER} -P ${STRAND_INTERFACE_SCRIPT}
+  DEPENDS ${STRAND_INTERFACE_HEADERS} ${STRAND_INTERFACE_SCRIPT}
+  COMMENT "hashing the strand interface headers")
+add_custom_target(strand_update_interface_lock
+  COMMAND ${CMAKE_COMMAND} -DMODE=update -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include/strand
+          -DLOCK=${CMAKE_CURRENT_SOURCE_DIR}/interface.lock -P ${STRAND_INTERFACE_SCRIPT}
+  COMMENT "writing kernel/interface.lock")
 # run.h5 through HDF5 when the build has it (STRAND_HDF5), else a stub that is never reached.
 if(STRAND_WITH_HDF5)
   set(STRAND_RUN_FILE_SOURCE src/hdf5/run_file.cpp)
 else()
   set(STRAND_RUN_FILE_SOURCE src/hdf5/no_run_file.cpp)
 endif()
-add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES} ${STRAND_COMMIT_SOURCE} ${STRAND_RUN_FILE_SOURCE})
+add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES} ${STRAND_COMMIT_SOURCE} ${STRAND_RUN_FILE_SOURCE}
+  ${STRAND_INTERFACE_HEADER})
 add_dependencies(strand_kernel strand_commit)
 if(STRAND_WITH_HDF5)
   target_link_libraries(strand_kernel PRIVATE HDF5::HDF5)
 endif()
 add_library(strand::kernel ALIAS strand_kernel)
 target_include_directories(strand_kernel PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(strand_kernel
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog
   PRIVATE tomlplusplus::tomlplusplus muparser::muparser PkgConfig::FFTW3 ${CMAKE_DL_LIBS})
@@ -38,3 +55,18 @@ set_target_properties(strand_kernel PROPERTIES EXPORT_NAME kernel)
 install(TARGETS strand_kernel EXPORT strandTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT strandTargets NAMESPACE strand:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)
 install(DIRECTORY include/strand DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Out-of-tree plugins include strand/plugin.hpp from the install: the same hash as this kernel's.
+install(FILES ${STRAND_INTERFACE_HEADER} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strand)
+
+if(STRAND_BUILD_TESTS)
+  add_test(NAME "the interface headers are those of kernel/interface.lock, or STRAND_ABI_VERSION was bumped"
+           COMMAND ${CMAKE_COMMAND} -DMODE=check -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include/strand
+                   -DLOCK=${CMAKE_CURRENT_SOURCE_DIR}/interface.lock -P ${STRAND_INTERFACE_SCRIPT})
+  add_test(NAME "the interface lock check fails for a changed header with the same version, and for a stale lock"
+           COMMAND ${CMAKE_COMMAND} -DINCLUDE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/include/strand
+                   -DSCRIPT=${STRAND_INTERFACE_SCRIPT} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/interface_lock_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/test_interface_lock.cmake)
+  set_tests_properties("the interface headers are those of kernel/interface.lock, or STRAND_ABI_VERSION was bumped"
+    "the interface lock check fails for a changed header with the same version, and for a stale lock"
+    PROPERTIES LABELS abi)
+endif()

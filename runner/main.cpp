@@ -123,10 +123,16 @@ int run(Options opt) {
 
   if (opt.print_config) {
     strand::Config defaults = strand::Config::from_string(info.default_toml, opt.model + " default.toml");
+    const strand::Config experiment = defaults;  // as written, before validation fills in the defaults
     const strand::ConfigSpec spec = strand::validated_spec(*model, defaults);
-    std::cout << fmt::format("# {}: {}\n# The default configuration; every key with its meaning.\n\n", opt.model,
-                             info.summary)
-              << defaults.to_toml(&spec);
+    std::cout << fmt::format(
+                     "# {}: {}\n"
+                     "# The default experiment (the model's default.toml: what `runner -m {}` runs without --config),\n"
+                     "# every key with its meaning. A key the experiment does not set shows its default, what a\n"
+                     "# config that omits it gets; where the experiment sets another value, a comment line\n"
+                     "# \"# default experiment's value; the key's default: ...\" above the key gives the default.\n\n",
+                     opt.model, info.summary, opt.model)
+              << defaults.to_toml(&spec, &experiment);
     return ok;
   }
 

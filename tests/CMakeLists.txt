@@ -30,6 +30,13 @@ target_link_libraries(broken_wrong_abi PRIVATE strand::kernel)
 set_target_properties(broken_no_entry broken_wrong_abi PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
   "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 add_dependencies(test_runner broken_no_entry broken_wrong_abi)
+# A working model compiled with a fake interface hash (the loader's exit 4, one line).
+add_library(strand_wrong_interface MODULE fixtures/wrong_interface.cpp)
+target_link_libraries(strand_wrong_interface PRIVATE strand::kernel)
+target_compile_definitions(strand_wrong_interface PRIVATE STRAND_MODEL_NAME="wrong_interface")
+set_target_properties(strand_wrong_interface PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY
+  "${CMAKE_CURRENT_BINARY_DIR}/fixtures")
+add_dependencies(test_runner strand_wrong_interface)
 # A working model whose rhs throws a std::logic_error mid-run (the runner's exit 5), built by
 # hand as strand_add_model would: its name and its embedded default TOML defined here.
 add_library(strand_throws_midrun MODULE fixtures/throws_midrun.cpp)

@@ -2,6 +2,7 @@
 // fails, restarts from a checkpoint (bit for bit, and refused under another computation), the
 // diagnostics and snapshot cadences.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "runner_process.hpp"
+#include "strand/interface_hash.hpp"
 
 namespace fs = std::filesystem;
 
@@ -426,6 +428,15 @@ TEST_SUITE("runner") {
 }
 
 TEST_SUITE("runner") {
+  TEST_CASE("a plugin built against another interface exits 4 with one line naming both hashes") {
+    const Outcome o = run_err("-q -m wrong_interface -o " + (fs::temp_directory_path() / "strand-e2e-iface").string(),
+                              "STRAND_PLUGIN_PATH=" STRAND_FIXTURE_DIR " ");
+    CHECK(o.code == 4);
+    CHECK(o.err == fmt::format("error: plugin 'wrong_interface' was built against strand interface 0123456789abcdef, "
+                               "this kernel has {}: rebuild the plugin\n",
+                               STRAND_INTERFACE_HASH));
+  }
+
   TEST_CASE("a model that throws a logic error mid-run exits 5 with status failed, not 3 'blew up'") {
     const fs::path out = fs::temp_directory_path() / "strand-e2e-throws";
     fs::remove_all(out);

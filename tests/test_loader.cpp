@@ -1,6 +1,7 @@
 // The plugin loader through the real dlopen path: every built plugin loads, and every failure
 // mode is explained.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include "strand/error.hpp"
 #include "strand/plugin.hpp"
@@ -36,8 +37,26 @@ TEST_SUITE("loader") {
   }
 
   TEST_CASE("a plugin built for another ABI version is refused") {
+    const std::string why = fmt::format("was built for plugin ABI {}, but this strand uses ABI {}",
+                                        STRAND_ABI_VERSION + 1, STRAND_ABI_VERSION);
     CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_FIXTURE_DIR "/broken_wrong_abi.so", "wrong_abi"),
-                         doctest::Contains("was built for plugin ABI 2, but this strand uses ABI 1"), PluginError);
+                         doctest::Contains(why.c_str()), PluginError);
+  }
+
+  TEST_CASE("a plugin built against another interface hash is refused with one line naming both hashes") {
+    // fixtures/wrong_interface.cpp: this ABI version, its descriptor's hash "0123456789abcdef".
+    const std::string why = fmt::format(
+        "plugin 'wrong_interface' was built against strand interface 0123456789abcdef, this kernel has {}: rebuild "
+        "the plugin",
+        STRAND_INTERFACE_HASH);
+    CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_FIXTURE_DIR "/strand_wrong_interface.so", "wrong_interface"),
+                         why.c_str(), PluginError);
+  }
+
+  TEST_CASE("the interface hash is the build's hash of the headers, 16 hex digits") {
+    const std::string hash = STRAND_INTERFACE_HASH;
+    CHECK(hash.size() == 16);
+    CHECK(hash.find_first_not_of("0123456789abcdef") == std::string::npos);
   }
 
   TEST_CASE("dlopen's own message is passed on for a file that is not a shared library") {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include "strand/scheme.hpp"
 
@@ -23,6 +24,22 @@ KeySpec& ConfigSpec::add(std::string key, ValueType type, std::optional<Value> f
   for (auto& k : keys_)
     if (k.key == spec.key) return k = std::move(spec);
   return keys_.emplace_back(std::move(spec));
+}
+
+KeySpec& ConfigSpec::set_default(std::string_view key, Value value) {
+  auto k = std::find_if(keys_.begin(), keys_.end(), [&](const KeySpec& spec) { return spec.key == key; });
+  if (k == keys_.end())
+    throw std::logic_error(fmt::format("set_default(\"{}\"): no such key is declared (declare it first)", key));
+  static constexpr ValueType type_of[] = {ValueType::integer, ValueType::real, ValueType::string, ValueType::boolean,
+                                          ValueType::real_array};
+  if (type_of[value.index()] != k->type)
+    throw std::logic_error(fmt::format("set_default(\"{}\"): the value is not of the key's type", key));
+  if (const auto* s = std::get_if<std::string>(&value))
+    if (!k->choices.empty() && std::find(k->choices.begin(), k->choices.end(), *s) == k->choices.end())
+      throw std::logic_error(
+          fmt::format("set_default(\"{}\", \"{}\"): not one of {}", key, *s, fmt::join(k->choices, ", ")));
+  k->fallback = std::move(value);
+  return *k;
 }
 
 const KeySpec* ConfigSpec::find(std::string_view key) const {
@@ -577,6 +594,19 @@ namespace {
 double as_double(const toml::node& n) {
   return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
 }
+
+// Whether a validated node holds the value v (an integer written for a real key is that real).
+bool holds(const toml::node& n, const Value& v) {
+  if (const auto* d = std::get_if<double>(&v)) return n.is_number() && as_double(n) == *d;
+  if (const auto* a = std::get_if<std::vector<double>>(&v)) {
+    const toml::array* arr = n.as_array();
+    if (!arr || arr->size() != a->size()) return false;
+    for (std::size_t i = 0; i < a->size(); ++i)
+      if (!arr->get(i)->is_number() || as_double(*arr->get(i)) != (*a)[i]) return false;
+    return true;
+  }
+  return format_node(n) == format_value(v);
+}
 }  // namespace
 
 double Config::real(std::string_view key) const {
@@ -633,7 +663,7 @@ void Config::fail(std::string_view key, std::string_view message) const {
   throw InputError(fmt::format("{}: {}: {}", where(key), ref.shown(), message));
 }
 
-std::string Config::to_toml(const ConfigSpec* spec) const {
+std::string Config::to_toml(const ConfigSpec* spec, const Config* written) const {
   std::string out;
   std::vector<std::string> sections;
   if (spec) sections = spec->sections();
@@ -645,14 +675,18 @@ std::string Config::to_toml(const ConfigSpec* spec) const {
     if (!k.choices.empty()) line += fmt::format(" ({})", fmt::join(k.choices, " | "));
     return line;
   };
-  // The keys of one table: the spec's (in declaration order), then any others.
-  auto body = [&](const std::string& sec, const toml::table* t) {
+  // The keys of one table: the spec's (in declaration order), then any others. `as_written`
+  // is the same table of `written`.
+  auto body = [&](const std::string& sec, const toml::table* t, const toml::table* as_written) {
     std::string text;
     if (spec)
       for (const auto& k : spec->keys()) {
         auto [s, name] = split_key(k.key);
         if (s != sec) continue;
         const toml::node* node = t ? t->get(name) : nullptr;
+        if (node && k.fallback && as_written && as_written->get(name) && !holds(*node, *k.fallback))
+          text += fmt::format("# default experiment's value; the key's default: {} = {}\n", name,
+                              format_value(*k.fallback));
         text += documented(node ? fmt::format("{} = {}", name, format_node(*node)) : fmt::format("# {} =", name), k) +
                 (node ? "" : " (optional)") + "\n";
       }
@@ -673,7 +707,9 @@ std::string Config::to_toml(const ConfigSpec* spec) const {
       for (std::size_t i = 0; i < n; ++i) {
         std::string header = fmt::format("[[{}]]", sec);
         if (array_spec) header = fmt::format("{:<40} # {}: {}", header, i + 1, array_spec->doc);
-        append(header + "\n" + body(sec, node->as_array()->get(i)->as_table()));
+        const toml::table* as_written =
+            written ? section_table(*written->table_, KeyRef{sec, true, i + 1, ""}) : nullptr;
+        append(header + "\n" + body(sec, node->as_array()->get(i)->as_table(), as_written));
       }
       continue;
     }
@@ -690,7 +726,8 @@ std::string Config::to_toml(const ConfigSpec* spec) const {
       append(block);
       continue;
     }
-    const std::string text = body(sec, node ? node->as_table() : nullptr);
+    const toml::table* as_written = written ? (*written->table_)[sec].as_table() : nullptr;
+    const std::string text = body(sec, node ? node->as_table() : nullptr, as_written);
     if (!text.empty()) append(fmt::format("[{}]\n", sec) + text);
   }
   return out;
@@ -716,8 +753,9 @@ void declare_kernel_keys(ConfigSpec& spec) {
            "fixed time step (with time.adaptive: the step filter.dt defaults to; the first step is estimated from the "
            "initial state)")
       .greater_than(0.0);
-  spec.add("time.adaptive", ValueType::boolean, false,
-           "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ars222, ark324, ark436)");
+  spec.add(
+      "time.adaptive", ValueType::boolean, false,
+      "adapt the step to the embedded error estimate (time.rtol, time.atol; schemes ark213, ars222, ark324, ark436)");
   spec.add("time.rtol", ValueType::real, 1e-6, "adaptive: relative tolerance per step").greater_than(0.0);
   spec.add("time.atol", ValueType::real, 1e-9, "adaptive: absolute tolerance per step").greater_than(0.0);
   spec.add("time.dt_min", ValueType::real, 1e-12, "adaptive: a step below this stops the run (exit 3)")

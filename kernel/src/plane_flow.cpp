@@ -39,11 +39,6 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
   formulation_ =
       config.string("model.formulation") == cartesian_name ? Formulation::cartesian_rk4 : Formulation::kappa_l;
   if (formulation_ == Formulation::cartesian_rk4) {
-    if (config.string("time.scheme") != "rk4")
-      config.fail("time.scheme",
-                  fmt::format("model.formulation = \"{}\" evolves the points explicitly and needs time.scheme = "
-                              "\"rk4\" (it has no stiff part for an IMEX scheme to treat implicitly)",
-                              cartesian_name));
     layout_ = std::make_shared<StateLayout>(StateLayout{{"x", "y"}, {}});
     equal_arclength_ = config.string("model.tangential") == "equal-arclength";
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <set>
+#include <string_view>
 
 #include "strand/config.hpp"
 #include "strand/error.hpp"
@@ -94,6 +95,12 @@ void check_descriptor(const strand_plugin_descriptor* d, const fs::path& file, c
         fmt::format("{} was built for plugin ABI {}, but this strand uses ABI {}: rebuild the plugin "
                     "against this strand",
                     file.string(), d ? d->abi : -1, STRAND_ABI_VERSION));
+  // Read only once the version is known: an older descriptor has no hash field.
+  if (!d->interface_hash || std::string_view(d->interface_hash) != STRAND_INTERFACE_HASH)
+    throw PluginError(
+        fmt::format("plugin '{}' was built against strand interface {}, this kernel has {}: rebuild the "
+                    "plugin",
+                    expected_name, d->interface_hash ? d->interface_hash : "(none)", STRAND_INTERFACE_HASH));
   if (!d->name || expected_name != d->name)
     throw PluginError(fmt::format("{} says it is the model '{}', not '{}'", file.string(), d->name ? d->name : "(null)",
                                   expected_name));

@@ -59,6 +59,35 @@ ConfigSpec validated_spec(const Model& model, Config& config) {
   return spec;
 }
 
+namespace {
+// The model's scheme requirement against the scheme's kind (never its name). A refusal names
+// the formulation by model.formulation when the model has that key, and suggests a scheme: an
+// explicit one, or the model's default scheme.
+void require_suitable_scheme(const Model& model, const ImexScheme& scheme, const Config& config) {
+  const SchemeRequirement need = model.scheme_requirement();
+  const std::string formulation = config.has("model.formulation")
+                                      ? fmt::format("model.formulation = \"{}\"", config.string("model.formulation"))
+                                      : std::string("this model");
+  if (need == SchemeRequirement::explicit_only && !scheme.explicit_rk()) {
+    std::vector<std::string> explicit_schemes;
+    for (const ImexScheme& s : schemes())
+      if (s.explicit_rk()) explicit_schemes.push_back(fmt::format("\"{}\"", s.name));
+    config.fail("time.scheme", fmt::format("{} is explicit, with no stiff part for an IMEX scheme to treat implicitly: "
+                                           "set time.scheme = {}",
+                                           formulation, fmt::join(explicit_schemes, " or ")));
+  }
+  if (need == SchemeRequirement::imex && scheme.explicit_rk()) {
+    ConfigSpec spec;
+    declare_kernel_keys(spec);
+    model.declare(spec);
+    const std::string usual = std::get<std::string>(*spec.find("time.scheme")->fallback);
+    config.fail("time.scheme", fmt::format("{} treats its stiff part implicitly: choose an IMEX scheme such as \"{}\" "
+                                           "(\"{}\" is explicit and would step the stiff part explicitly)",
+                                           formulation, usual, scheme.name));
+  }
+}
+}  // namespace
+
 std::uint64_t config_hash(const Config& config) {
   Config c = config;
   c.set("time.t_end=0.0");
@@ -84,6 +113,7 @@ Simulation::Simulation(Model& model, const Config& config) : model_(model), sett
   settings_.period = model.period(config);
   grid_ = std::make_unique<SpectralGrid>(settings_.n, settings_.period);
   model_.configure(config, *grid_);
+  require_suitable_scheme(model_, scheme, config);
   if (auto why = model.refuse_scheme(scheme, settings_.dt, *grid_)) {
     if (!config.boolean("time.override_refusal"))
       config.fail("time.scheme", *why + " (time.override_refusal = true runs it anyway)");

@@ -248,6 +248,7 @@ class Curvature3d final : public Model {
  public:
   void declare(ConfigSpec& spec) const override {
     FilamentSet::declare(spec);
+    spec.set_default("time.scheme", std::string("sbdf4"));  // the paper's (Sec. 3)
     spec.add("model.formulation", ValueType::string, std::string("kappa-omega"),
              "kappa-omega (kappa1-kappa2-omega-L, implicit diffusion), frenet (kappa-tau-L, eqs. (41)-(43)), or "
              "cartesian-rk4 (explicit RK4 on the points; needs time.scheme = \"rk4\")")
@@ -265,9 +266,8 @@ class Curvature3d final : public Model {
   void configure(const Config& config, const SpectralGrid& grid) override {
     grid_ = std::make_unique<SpectralGrid>(grid);
     const std::string name = config.string("model.formulation");
-    const bool cartesian = name == "cartesian-rk4";
-    require_matching_scheme(config, cartesian, "sbdf4");
-    if (cartesian)
+    cartesian_ = name == "cartesian-rk4";
+    if (cartesian_)
       formulation_ = std::make_unique<Cartesian>(config.string("model.tangential") == "arclength");
     else if (name == "frenet")
       formulation_ = std::make_unique<Frenet>(config.real("model.frenet_tail_limit"));
@@ -275,6 +275,10 @@ class Curvature3d final : public Model {
       formulation_ = std::make_unique<KappaOmega>();
     set_ = std::make_unique<FilamentSet>(config, grid, formulation_->fields());
     stiff_length_.assign(set_->size(), 1.0);
+  }
+
+  SchemeRequirement scheme_requirement() const override {
+    return cartesian_ ? SchemeRequirement::explicit_only : SchemeRequirement::imex;
   }
 
   std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
@@ -367,6 +371,7 @@ class Curvature3d final : public Model {
 
  private:
   std::unique_ptr<SpectralGrid> grid_;
+  bool cartesian_ = false;
   std::unique_ptr<Formulation> formulation_;
   std::unique_ptr<FilamentSet> set_;
   std::vector<double> stiff_length_;  // each filament's L, as prepare_stiff saw it

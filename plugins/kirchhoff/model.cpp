@@ -42,6 +42,9 @@ class Kirchhoff final : public Model {
  public:
   void declare(ConfigSpec& spec) const override {
     space::FilamentSet::declare(spec);
+    // ars222: L-stable and imaginary-axis stable, as the rod's dispersive, undamped bending
+    // waves need (refuse_scheme); the kernel's sbdf4 is refused.
+    spec.set_default("time.scheme", std::string("ars222"));
     spec.add("model.formulation", ValueType::string, std::string("intrinsic"),
              "intrinsic (kappa1-kappa2-omega-L with U, V, lambda3, W-bar; implicit bending and twist waves) or "
              "cartesian-rk4 (X, X_t, N1 and the spin evolved directly with explicit RK4; needs time.scheme = \"rk4\")")
@@ -96,7 +99,6 @@ class Kirchhoff final : public Model {
     const auto g = config.reals("model.body_force");
     p_.body_force = Eigen::Vector3d(g[0], g[1], g[2]);
     cartesian_ = config.string("model.formulation") == "cartesian-rk4";
-    require_matching_scheme(config, cartesian_, "sbdf2");
     if (cartesian_)
       formulation_ = std::make_unique<CartesianRod>(grid, p_);
     else
@@ -127,6 +129,10 @@ class Kirchhoff final : public Model {
       law.strength = config.real("contact.stiffness") * std::pow(config.real("contact.diameter"), law.power);
       contact_ = std::make_unique<SelfContact>(law);
     }
+  }
+
+  SchemeRequirement scheme_requirement() const override {
+    return cartesian_ ? SchemeRequirement::explicit_only : SchemeRequirement::imex;
   }
 
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "strand/config.hpp"
+#include "strand/error.hpp"
 #include "strand/record.hpp"
 #include "strand/simulation.hpp"
 
@@ -256,5 +257,31 @@ z = "0"
       CHECK(rate_i > 0.5);
       CHECK(std::abs(rate_i - rate_c) < 0.02 * rate_c);
     }
+  }
+
+  TEST_CASE("a config without [time] runs with kirchhoff's own default scheme, ars222, not the kernel's sbdf4") {
+    // perturbed_ring without its [time] section: time.scheme comes from the model's declaration.
+    const char* no_time = R"toml(
+[grid]
+N = 64
+period = 6.283185307179586
+[output]
+every = 0.02
+diagnostics_every = 0.005
+[model]
+omega = "1"
+link = 1.0
+[curve]
+x = "cos(a) + 0.02*cos(2*a)"
+y = "sin(a) - 0.03*sin(3*a)"
+z = "0.04*sin(2*a)"
+)toml";
+    const Record own = run(no_time, {"time.t_end=0.02"});
+    INFO(own.result.message);
+    REQUIRE(!own.result.blew_up);
+    CHECK(own.rows == run(no_time, {"time.t_end=0.02", "time.scheme=ars222"}).rows);
+    CHECK(own.rows != run(no_time, {"time.t_end=0.02", "time.scheme=sbdf2"}).rows);
+    // The kernel's default would be refused (the rod's bending waves are dispersive).
+    CHECK_THROWS_AS(run(no_time, {"time.t_end=0.02", "time.scheme=sbdf4"}), InputError);
   }
 }

@@ -45,9 +45,7 @@ class KleinMajda final : public Model {
     space::FilamentSet::declare_key(spec, "circulation", ValueType::real, std::nullopt,
                                     "circulation Gamma of the filament (required; sign = sense of rotation about "
                                     "the filament's direction of increasing a)");
-    const KeySpec scheme = *spec.find("time.scheme");
-    spec.add("time.scheme", ValueType::string, std::string("cnlf"), scheme.doc + " (klein_majda: cnlf, eq. (109))")
-        .one_of(scheme.choices);
+    spec.set_default("time.scheme", std::string("cnlf")).doc += " (klein_majda: cnlf, eq. (109))";
     spec.add("model.formulation", ValueType::string, std::string("intrinsic"),
              "intrinsic (kappa1-kappa2-omega-L per filament, the self-induction's Schroedinger-like block implicit) "
              "or cartesian-rk4 (the points evolved directly by explicit RK4; needs time.scheme = \"rk4\")")
@@ -73,8 +71,8 @@ class KleinMajda final : public Model {
   void configure(const Config& config, const SpectralGrid& grid) override {
     grid_ = std::make_unique<SpectralGrid>(grid);
     const std::string name = config.string("model.formulation");
-    require_matching_scheme(config, name == "cartesian-rk4", "cnlf");
-    if (name == "cartesian-rk4")
+    cartesian_ = name == "cartesian-rk4";
+    if (cartesian_)
       formulation_ = std::make_unique<CartesianFilaments>();
     else
       formulation_ = std::make_unique<IntrinsicFilaments>();
@@ -118,6 +116,10 @@ class KleinMajda final : public Model {
     for (const space::Filament& f : *set_)
       located_.push_back(fmt::format("{}: {} = \"{}\"", config.where(f.key("x")), Config::shown(f.key("x")),
                                      config.string(f.key("x"))));
+  }
+
+  SchemeRequirement scheme_requirement() const override {
+    return cartesian_ ? SchemeRequirement::explicit_only : SchemeRequirement::imex;
   }
 
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
@@ -359,6 +361,7 @@ class KleinMajda final : public Model {
   }
 
   std::unique_ptr<SpectralGrid> grid_;
+  bool cartesian_ = false;
   std::unique_ptr<Formulation> formulation_;
   std::unique_ptr<space::FilamentSet> set_;
   std::vector<double> gamma_, stiff_coefficient_, stiff_length_;

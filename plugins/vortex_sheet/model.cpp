@@ -42,6 +42,9 @@ constexpr double two_pi = 2.0 * std::numbers::pi;
 
 void VortexSheet::declare(ConfigSpec& spec) const {
   declare_curve_keys(spec, 2);
+  // sbdf2 (fig09's): A-stable, so it does not amplify the dispersive block's imaginary
+  // eigenvalues, as the kernel's sbdf4 does (refuse_scheme).
+  spec.set_default("time.scheme", std::string("sbdf2"));
   spec.add("model.S", ValueType::real, 0.005, "surface tension S (rescaled, as in eq. (21))").at_least(0.0);
   spec.add("model.atwood", ValueType::real, 0.0,
            "Atwood ratio A = (rho1 - rho2) / (rho1 + rho2); only 0 is implemented")

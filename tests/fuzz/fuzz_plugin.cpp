@@ -1,5 +1,6 @@
-// The plugin descriptor check: a descriptor built from the input (ABI number, name, summary,
-// default TOML, create and destroy each present or null) passes check_descriptor only if the
+// The plugin descriptor check: a descriptor built from the input (ABI number; name, summary,
+// default TOML, create and destroy each present or null; the interface hash this kernel's or,
+// with flag bit 6, read from the input after the other strings, or null) passes check_descriptor only if the
 // loader can then use it as it does (PluginInfo's strings, create, destroy); otherwise it is
 // a PluginError.
 #include <cstddef>
@@ -31,19 +32,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string in(reinterpret_cast<const char*>(data) + 5, size - 5);  // c_str() ends it
   std::size_t pos = 0;
   const char* expected = next_string(in, pos, 0xff, 0);
-  strand_plugin_descriptor d{abi,
-                             next_string(in, pos, flags, 0),
-                             next_string(in, pos, flags, 1),
-                             next_string(in, pos, flags, 2),
-                             (flags & 8) ? no_model : nullptr,
-                             (flags & 16) ? destroy : nullptr};
+  const char* name = next_string(in, pos, flags, 0);
+  const char* summary = next_string(in, pos, flags, 1);
+  const char* toml = next_string(in, pos, flags, 2);
+  const char* hash = (flags & 64) ? next_string(in, pos, 0xff, 0) : STRAND_INTERFACE_HASH;
+  strand_plugin_descriptor d{
+      abi, hash, name, summary, toml, (flags & 8) ? no_model : nullptr, (flags & 16) ? destroy : nullptr};
   try {
     strand::check_descriptor((flags & 32) ? nullptr : &d, "fuzz.so", expected);
   } catch (const strand::PluginError&) {
     return 0;
   }
   // What PluginLoader::info and create do with a descriptor that passed.
-  const std::string name = d.name, summary = d.summary ? d.summary : "", toml = d.default_toml ? d.default_toml : "";
+  const std::string info[] = {d.name, d.summary ? d.summary : "", d.default_toml ? d.default_toml : ""};
   if (strand::Model* m = d.create()) d.destroy(m);
   return 0;
 }

@@ -82,6 +82,11 @@ class STRAND_API ConfigSpec {
   //   spec.add("time.dt", ValueType::real, 1e-3, "fixed time step").greater_than(0);
   // A key without a fallback is required unless marked may_be_absent().
   KeySpec& add(std::string key, ValueType type, std::optional<Value> fallback, std::string doc);
+  // A model's own default for a key declared before (a kernel key, say), what a config that
+  // omits the key gets: spec.set_default("time.scheme", std::string("ars222")). Throws
+  // std::logic_error (a bug in the model) when the key is not declared, or the value is not of
+  // the key's type or not one of its choices.
+  KeySpec& set_default(std::string_view key, Value value);
   const KeySpec* find(std::string_view key) const;
   const std::vector<KeySpec>& keys() const { return keys_; }
   // Every section with a declared key, and every declared table array, in declaration order.
@@ -161,7 +166,10 @@ class STRAND_API Config {
   // The resolved configuration as TOML; with a spec, every key carries its doc as a comment.
   // Each table of a table array is a [[section]] block; a declared table array with no tables
   // is shown as a commented-out template. The text parses back to the same values.
-  std::string to_toml(const ConfigSpec* spec = nullptr) const;
+  // With `written`, this config as written before validate() filled in the defaults (the
+  // default experiment, for --print-config), a key it sets to a value other than the key's
+  // default is preceded by the line "# default experiment's value; the key's default: k = v".
+  std::string to_toml(const ConfigSpec* spec = nullptr, const Config* written = nullptr) const;
 
  private:
   std::string where_line(std::size_t line) const;

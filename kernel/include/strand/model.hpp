@@ -60,6 +60,17 @@ STRAND_API std::vector<std::string> names_of(const std::vector<Diagnostic>& colu
 STRAND_API double accuracy_error(const std::vector<Diagnostic>& columns, const std::vector<double>& row,
                                  const std::vector<double>& reference);
 
+// Which kind of scheme suits a model's configured formulation; Simulation refuses the others at
+// time.scheme (an explicit scheme is one whose ImexScheme::explicit_rk() holds):
+//   imex              the stiff blocks need an IMEX scheme (an explicit one would step them
+//                     explicitly); the default for a model with stiff blocks
+//   imex_or_explicit  as imex, but a fully explicit run is allowed knowingly (stiff part
+//                     included, at dt ~ h^2)
+//   explicit_only     an explicit reference formulation with no stiff part: an IMEX scheme
+//                     would have nothing to treat implicitly
+//   any               no constraint; the default for a model without stiff blocks
+enum class SchemeRequirement { any, imex, imex_or_explicit, explicit_only };
+
 class STRAND_API Model {
  public:
   virtual ~Model() = default;
@@ -100,6 +111,11 @@ class STRAND_API Model {
                                                    const SpectralGrid& /*grid*/) const {
     return std::nullopt;
   }
+  // Asked after configure (the formulation is known); the default is imex when the model has
+  // stiff blocks, any otherwise.
+  virtual SchemeRequirement scheme_requirement() const {
+    return stiff_blocks().empty() ? SchemeRequirement::any : SchemeRequirement::imex;
+  }
   // Post-step projection (filters, redistribution, re-orthonormalising a frame): called once per
   // step on its result, before that result is evaluated as the next step's first level.
   virtual void project(State& /*u*/) {}
@@ -115,11 +131,5 @@ class STRAND_API Model {
   virtual std::vector<double> diagnostics(double t, const State& u) = 0;
   virtual std::vector<CurveGeometry> geometry(const State& u) = 0;
 };
-
-// For a model with an explicit reference formulation (cartesian-rk4) beside IMEX ones: the
-// explicit one runs with time.scheme = "rk4" only, an IMEX one with an IMEX scheme only (rk4
-// would treat its stiff part explicitly). Otherwise an InputError at time.scheme, suggesting
-// `imex` (the model's usual scheme) for an IMEX formulation. Reads model.formulation.
-STRAND_API void require_matching_scheme(const Config& config, bool explicit_formulation, std::string_view imex);
 
 }  // namespace strand

@@ -67,6 +67,11 @@ class STRAND_API FlowModel : public Model {
   std::vector<StiffBlock> stiff_blocks() const override;
   bool prepare_stiff(const State& predicted) override;
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
+  // kappa-L allows rk4 knowingly (the same system fully explicitly); cartesian-rk4 is explicit.
+  SchemeRequirement scheme_requirement() const override {
+    return formulation_ == Formulation::cartesian_rk4 ? SchemeRequirement::explicit_only
+                                                      : SchemeRequirement::imex_or_explicit;
+  }
   std::vector<Diagnostic> diagnostic_columns() const override;
   std::vector<double> diagnostics(double t, const State& u) override;
   std::vector<CurveGeometry> geometry(const State& u) override;

@@ -1,6 +1,8 @@
 // The plugin ABI. Each model plugin (a MODULE library strand_<name>.so) exports one
 // extern "C" function, strand_plugin_entry, returning a static descriptor. STRAND_ABI_VERSION
-// is bumped on any change to Model or to the descriptor; the loader refuses a mismatch.
+// is bumped on any change to the interface headers (a test compares them with
+// kernel/interface.lock); STRAND_INTERFACE_HASH, the build's hash of those headers, is compiled
+// into the kernel and every plugin. The loader refuses a plugin whose version or hash differs.
 #pragma once
 
 #include <filesystem>
@@ -9,13 +11,15 @@
 #include <vector>
 
 #include "strand/api.hpp"
+#include "strand/interface_hash.hpp"
 #include "strand/model.hpp"
 
-#define STRAND_ABI_VERSION 1
+#define STRAND_ABI_VERSION 2
 
 extern "C" {
 struct strand_plugin_descriptor {
-  int abi;
+  int abi;                     // STRAND_ABI_VERSION; the layout below is that version's
+  const char* interface_hash;  // STRAND_INTERFACE_HASH
   const char* name;
   const char* summary;
   const char* default_toml;
@@ -34,6 +38,7 @@ using strand_plugin_entry_fn = const strand_plugin_descriptor* (*)();
   extern const char TOML_SYMBOL[];                                                                   \
   extern "C" STRAND_API const strand_plugin_descriptor* strand_plugin_entry() noexcept {             \
     static const strand_plugin_descriptor descriptor{STRAND_ABI_VERSION,                             \
+                                                     STRAND_INTERFACE_HASH,                          \
                                                      STRAND_MODEL_NAME,                              \
                                                      SUMMARY,                                        \
                                                      TOML_SYMBOL,                                    \
@@ -46,9 +51,11 @@ namespace strand {
 
 class PluginLibrary;
 
-// What the loader checks of a plugin's descriptor before it uses it: present, this ABI, the
-// name expected from the file name, a create and a destroy function (summary and default_toml
-// may be null). Throws PluginError naming the file.
+// What the loader checks of a plugin's descriptor before it uses it: present, this ABI, this
+// interface hash, the name expected from the file name, a create and a destroy function
+// (summary and default_toml may be null). Throws PluginError naming the file, or for a hash
+// mismatch the one line "plugin '<name>' was built against strand interface <hash>, this kernel
+// has <hash>: rebuild the plugin".
 STRAND_API void check_descriptor(const strand_plugin_descriptor* d, const std::filesystem::path& file,
                                  const std::string& expected_name);
 
