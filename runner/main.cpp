@@ -225,7 +225,8 @@ int main(int argc, char** argv) {
   app.add_flag("--overwrite", opt.overwrite,
                "replace the run that the output folder holds (without it a folder holding another run is refused)");
   app.add_flag("--list-models", opt.list, "list the models that can be loaded");
-  app.add_flag("--print-config", opt.print_config, "print the model's default configuration, documented");
+  app.add_flag("--print-config", opt.print_config,
+               "print the model's default experiment, every key with its meaning and default");
   app.add_flag("--quiet,-q", opt.quiet, "no progress or log lines");
   strand::runner::ScanOptions scan;
   CLI::App* scan_cmd =

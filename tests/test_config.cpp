@@ -2,6 +2,8 @@
 // of tables ([[filament]]).
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -205,8 +207,9 @@ TEST_SUITE("config") {
         "[[filament]]\nx = \"cos(a)\"\ny = \"sin(a)\"\nz = \"0\"\n[[filament]]\nz = \"0\"\n"
         "points = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0]\n",
         "b.toml");
-    CHECK(error_of(both, filament_spec()) ==
-          "b.toml:6: filament[2].z and filament[2].points both given; give the curve's formulas, its points or its file");
+    CHECK(
+        error_of(both, filament_spec()) ==
+        "b.toml:6: filament[2].z and filament[2].points both given; give the curve's formulas, its points or its file");
   }
 
   TEST_CASE("the number of tables is checked against the declared bounds") {
@@ -339,5 +342,40 @@ TEST_SUITE("config") {
     CHECK(tables.written("filament"));
     CHECK_FALSE(tables.written("curve"));  // only defaults
     CHECK_FALSE(tables.written("time"));
+  }
+
+  TEST_CASE("set_default gives a config that omits the key the model's default, and refuses an undeclared key") {
+    ConfigSpec s = spec();
+    s.set_default("time.scheme", std::string("ars222"));
+    Config omitted = Config::from_string(good, "good.toml");
+    omitted.validate(s);
+    CHECK(omitted.string("time.scheme") == "ars222");
+    Config written = Config::from_string(good, "good.toml");
+    written.set("time.scheme=cnlf");
+    written.validate(s);
+    CHECK(written.string("time.scheme") == "cnlf");
+    CHECK_THROWS_AS(s.set_default("time.schema", std::string("ars222")), std::logic_error);
+    CHECK_THROWS_AS(s.set_default("time.scheme", 2.0), std::logic_error);                   // not a string
+    CHECK_THROWS_AS(s.set_default("time.scheme", std::string("sbdf5")), std::logic_error);  // not a choice
+  }
+
+  TEST_CASE("to_toml with the config as written marks only the keys it sets away from their default") {
+    const std::string text = std::string(good) + "[filter]\nkind = \"none\"\n";  // filter.kind: its default
+    const Config as_written = Config::from_string(text, "good.toml");
+    Config resolved = as_written;
+    const ConfigSpec s = spec();
+    resolved.validate(s);
+    const std::string toml = resolved.to_toml(&s, &as_written);
+    CAPTURE(toml);
+    CHECK(toml.find("# default experiment's value; the key's default: N = 128\nN = 64") != std::string::npos);
+    CHECK(toml.find("# default experiment's value; the key's default: dt = 0.001\ndt = 0.01") != std::string::npos);
+    CHECK(toml.find("default: t_end") == std::string::npos);   // written, but equal to the default (1.0)
+    CHECK(toml.find("default: kind") == std::string::npos);    // likewise
+    CHECK(toml.find("default: scheme") == std::string::npos);  // not written
+    const std::string plain = resolved.to_toml(&s);
+    CHECK(std::count(toml.begin(), toml.end(), '\n') == std::count(plain.begin(), plain.end(), '\n') + 2);
+    Config back = Config::from_string(toml, "printed.toml");
+    back.validate(s);
+    CHECK(back.to_toml(&s) == plain);
   }
 }
