@@ -65,6 +65,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 # `runner sweep` over MPI ranks (Debian libopenmpi-dev): AUTO builds it when MPI is found.

@@ -1,5 +1,6 @@
-# Every src/*.cpp is part of the kernel.
-file(GLOB STRAND_KERNEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+# Every src/*.cpp and src/io/*.cpp is part of the kernel.
+file(GLOB STRAND_KERNEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp")
 # strand::commit(): the source tree's git commit, stamped at every build (StrandCommit.cmake).
 set(STRAND_COMMIT_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/generated/commit.cpp")
 add_custom_target(strand_commit
@@ -23,7 +24,7 @@ target_include_directories(strand_kernel PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(strand_kernel
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog
-  PRIVATE tomlplusplus::tomlplusplus muparser::muparser PkgConfig::FFTW3 ${CMAKE_DL_LIBS})
+  PRIVATE tomlplusplus::tomlplusplus muparser::muparser PkgConfig::FFTW3 ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_definitions(strand_kernel PRIVATE
   STRAND_PLUGIN_SUBDIR="${STRAND_PLUGIN_SUBDIR}"
   STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}")

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 namespace strand {
@@ -62,19 +61,16 @@ bool StepController::judge(double h, double eps) {
   return true;
 }
 
-std::string StepController::save() const {
-  std::string out(sizeof(double) * 2 + 1, '\0');
-  std::memcpy(out.data(), &proposed_, sizeof(double));
-  std::memcpy(out.data() + sizeof(double), &previous_eps_, sizeof(double));
-  out[2 * sizeof(double)] = static_cast<char>(first_ ? 1 : 0);  // failures_ is 0 between steps
-  return out;
+void StepController::save(CheckpointWriter& out) const {
+  out.put("proposed", proposed_);
+  out.put("previous_eps", previous_eps_);
+  out.put("first", std::int64_t{first_});  // failures_ is 0 between steps
 }
 
-void StepController::load(const std::string& bytes) {
-  if (bytes.size() != sizeof(double) * 2 + 1) throw std::runtime_error("checkpoint: malformed step controller state");
-  std::memcpy(&proposed_, bytes.data(), sizeof(double));
-  std::memcpy(&previous_eps_, bytes.data() + sizeof(double), sizeof(double));
-  first_ = bytes[2 * sizeof(double)] != 0;
+void StepController::load(CheckpointReader& in) {
+  proposed_ = in.get_real("proposed");
+  previous_eps_ = in.get_real("previous_eps");
+  first_ = in.get_integer("first") != 0;
   failures_ = 0;
 }
 

@@ -7,10 +7,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <fstream>
-#include <iterator>
-#include <limits>
 
 #include "strand/error.hpp"
 #include "strand/output.hpp"
@@ -213,13 +209,17 @@ RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& obser
   check_restart(checkpoint);
   State u(model_.layout(), grid_->size());
   u.data = checkpoint.state;
-  model_.load_state(checkpoint.model_state);
+  CheckpointReader model_state(checkpoint.model_state, checkpoint.origin, "model");
+  model_.load_state(model_state);
+  model_state.finish();
   closure_baseline_ = checkpoint.closure_baseline;
   invariant_baseline_ = checkpoint.invariant_baseline;
   invariant_drift_.assign(invariants_.size(), 0.0);
   initial_tail_ = checkpoint.initial_tail;
   Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), settings_.dt, settings_.filter);
-  stepper.load_history(checkpoint.history);
+  CheckpointReader history(checkpoint.history, checkpoint.origin, "history");
+  stepper.load_history(history);
+  history.finish();
   return advance(std::move(u), 0.0, &checkpoint, stepper, observer, start);
 }
 
@@ -257,9 +257,11 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
   std::optional<StepController> control;
   if (adaptive) {
     control.emplace(settings_.limits, stepper.scheme().ark->embedded_order, dt);
-    if (resumed)
-      control->load(resumed->controller);
-    else
+    if (resumed) {
+      CheckpointReader state(resumed->controller, resumed->origin, "controller");
+      control->load(state);
+      state.finish();
+    } else
       control->start([&](double t, const State& s) { return stepper.rate(t, s); }, t0, u, stepper.scheme().order);
   }
   long rejected = resumed ? resumed->rejected_steps : 0;
@@ -273,9 +275,13 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
     c.closure_baseline = closure_baseline_;
     c.invariant_baseline = invariant_baseline_;
     c.state = s.data;
-    c.history = stepper.save_history();
-    if (control) c.controller = control->save();
-    c.model_state = model_.save_state();
+    CheckpointWriter history, controller, model_state;
+    stepper.save_history(history);
+    if (control) control->save(controller);
+    model_.save_state(model_state);
+    c.history = history.records();
+    c.controller = controller.records();
+    c.model_state = model_state.records();
     observer.checkpoint(c);
   };
   auto finish = [&](RunResult& r) {
@@ -411,113 +417,6 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
   if (!adaptive) result.steps = total;
   result.last_good = std::move(good);
   return finish(result);
-}
-
-namespace {
-constexpr char checkpoint_magic[8] = {'S', 'T', 'R', 'A', 'N', 'D', 'C', '3'};
-template <class T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof v);
-}
-void put_bytes(std::string& out, const std::string& bytes) {
-  put(out, static_cast<std::uint64_t>(bytes.size()));
-  out += bytes;
-}
-void put_doubles(std::string& out, const double* values, std::size_t count) {
-  // (an empty vector's data() may be null, which std::string(ptr, 0) must not see)
-  put_bytes(out, count ? std::string(reinterpret_cast<const char*>(values), sizeof(double) * count) : std::string());
-}
-}  // namespace
-
-std::string encode_checkpoint(const std::string& model, const Checkpoint& c) {
-  std::string out(checkpoint_magic, sizeof checkpoint_magic);
-  put_bytes(out, model);
-  put(out, static_cast<std::int64_t>(c.step));
-  put(out, static_cast<std::int64_t>(c.rejected_steps));
-  put(out, static_cast<std::int64_t>(c.rhs_evaluations));
-  put(out, c.t);
-  put(out, static_cast<std::int64_t>(c.n));
-  put(out, c.dt);
-  put_bytes(out, c.scheme);
-  put(out, c.config_hash);
-  put(out, c.initial_tail);
-  put_doubles(out, c.closure_baseline.data(), c.closure_baseline.size());
-  put_doubles(out, c.invariant_baseline.data(), c.invariant_baseline.size());
-  put_doubles(out, c.state.data(), static_cast<std::size_t>(c.state.size()));
-  put_bytes(out, c.history);
-  put_bytes(out, c.controller);
-  put_bytes(out, c.model_state);
-  return out;
-}
-
-void write_checkpoint(const std::filesystem::path& path, const std::string& model, const Checkpoint& c) {
-  write_atomically(path, encode_checkpoint(model, c));
-}
-
-Checkpoint decode_checkpoint(const std::string& bytes, const std::string& name, std::string& model) {
-  std::size_t pos = 0;
-  auto corrupt = [&](const char* what) { throw InputError(fmt::format("{}: corrupt checkpoint ({})", name, what)); };
-  auto need = [&](std::uint64_t n) {  // (written so that no length can overflow the sum)
-    if (n > bytes.size() - pos) corrupt("truncated");
-  };
-  auto get = [&](auto& v) {
-    need(sizeof v);
-    std::memcpy(&v, bytes.data() + pos, sizeof v);
-    pos += sizeof v;
-  };
-  auto get_bytes = [&] {
-    std::uint64_t n = 0;
-    get(n);
-    need(n);
-    std::string s = bytes.substr(pos, n);
-    pos += n;
-    return s;
-  };
-  auto get_doubles = [&] {
-    const std::string raw = get_bytes();
-    if (raw.size() % sizeof(double) != 0) corrupt("an array of doubles with a partial value");
-    std::vector<double> v(raw.size() / sizeof(double));
-    if (!v.empty()) std::memcpy(static_cast<void*>(v.data()), raw.data(), v.size() * sizeof(double));
-    return v;
-  };
-  if (bytes.size() < sizeof checkpoint_magic ||
-      bytes.compare(0, sizeof checkpoint_magic, checkpoint_magic, sizeof checkpoint_magic) != 0)
-    throw InputError(fmt::format("{}: not a strand checkpoint (or one of another version)", name));
-  pos = sizeof checkpoint_magic;
-  Checkpoint c;
-  model = get_bytes();
-  std::int64_t step = 0, n = 0, rejected = 0, evaluations = 0;
-  get(step);
-  get(rejected);
-  get(evaluations);
-  get(c.t);
-  get(n);
-  if (step < 0 || rejected < 0 || evaluations < 0 || n < 0 || n > std::numeric_limits<int>::max())
-    corrupt("a negative count or grid size");
-  c.step = step;
-  c.rejected_steps = rejected;
-  c.rhs_evaluations = evaluations;
-  c.n = static_cast<int>(n);
-  get(c.dt);
-  c.scheme = get_bytes();
-  get(c.config_hash);
-  get(c.initial_tail);
-  c.closure_baseline = get_doubles();
-  c.invariant_baseline = get_doubles();
-  const std::vector<double> state = get_doubles();
-  c.state = Eigen::Map<const Eigen::ArrayXd>(state.data(), static_cast<Eigen::Index>(state.size()));
-  c.history = get_bytes();
-  c.controller = get_bytes();
-  c.model_state = get_bytes();
-  if (pos != bytes.size()) corrupt("bytes after its end");
-  return c;
-}
-
-Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: no checkpoint to restart from", path.string()));
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return decode_checkpoint(bytes, path.string(), model);
 }
 
 }  // namespace strand

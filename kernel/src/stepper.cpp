@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -93,77 +92,58 @@ void Stepper::reset() {
   symbols_valid_ = false;
 }
 
-namespace {
-template <class Array>
-void put(std::string& out, const Array& a) {
-  const auto n = static_cast<std::uint64_t>(a.size());
-  out.append(reinterpret_cast<const char*>(&n), sizeof n);
-  if (a.size() > 0) out.append(reinterpret_cast<const char*>(a.data()), sizeof(typename Array::Scalar) * a.size());
-}
-template <class Array>
-void get(const std::string& in, std::size_t& pos, Array& a) {
-  std::uint64_t n = 0;
-  if (pos + sizeof n > in.size()) throw std::runtime_error("checkpoint: truncated stepper history");
-  std::memcpy(&n, in.data() + pos, sizeof n);
-  pos += sizeof n;
-  const std::size_t bytes = sizeof(typename Array::Scalar) * n;
-  if (pos + bytes > in.size()) throw std::runtime_error("checkpoint: truncated stepper history");
-  a.resize(static_cast<Eigen::Index>(n));
-  if (bytes > 0) std::memcpy(static_cast<void*>(a.data()), in.data() + pos, bytes);
-  pos += bytes;
-}
-}  // namespace
-
-std::string Stepper::save_history() const {
-  std::string out;
-  const auto put_level = [&](const Level& lv) {
-    put(out, lv.u_hat);
-    put(out, lv.f_hat);
-    put(out, lv.g_hat);
-    put(out, lv.scalars);
-    put(out, lv.scalar_rates);
+// Per level a section of its arrays; an additive pair whose last stage is the step also keeps
+// its next first stage (so a restart evaluates no extra right-hand side).
+void Stepper::save_history(CheckpointWriter& out) const {
+  const auto put_level = [&](std::string_view key, const Level& lv) {
+    CheckpointWriter level;
+    level.put("u_hat", lv.u_hat);
+    level.put("f_hat", lv.f_hat);
+    level.put("g_hat", lv.g_hat);
+    level.put("scalars", lv.scalars);
+    level.put("scalar_rates", lv.scalar_rates);
+    out.put_section(key, level.records());
   };
-  const auto levels = static_cast<std::uint64_t>(history_.size());
-  out.append(reinterpret_cast<const char*>(&levels), sizeof levels);
-  for (const Level& lv : history_) put_level(lv);
-  // A first-same-as-last pair's next first stage (so a restart evaluates no extra right-hand side).
-  if (scheme_.additive_rk() && scheme_.ark->last_stage_is_step() && first_valid_) {
-    Eigen::ArrayXd time(1);
-    time[0] = first_time_;
-    put(out, time);
-    put(out, first_input_.data);
-    put_level(stages_.front());
-  }
-  return out;
+  out.put("levels", static_cast<std::int64_t>(history_.size()));
+  for (const Level& lv : history_) put_level("level", lv);
+  const bool first_stage = scheme_.additive_rk() && scheme_.ark->last_stage_is_step() && first_valid_;
+  out.put("first_stage", std::int64_t{first_stage});
+  if (!first_stage) return;
+  out.put("first_time", first_time_);
+  out.put("first_input", first_input_.data);
+  put_level("first_level", stages_.front());
 }
 
-void Stepper::load_history(const std::string& bytes) {
-  std::uint64_t levels = 0;
-  if (bytes.size() < sizeof levels) throw std::runtime_error("checkpoint: truncated stepper history");
-  std::memcpy(&levels, bytes.data(), sizeof levels);
-  std::size_t pos = sizeof levels;
-  const auto get_level = [&](Level& lv) {
-    get(bytes, pos, lv.u_hat);
-    get(bytes, pos, lv.f_hat);
-    get(bytes, pos, lv.g_hat);
-    get(bytes, pos, lv.scalars);
-    get(bytes, pos, lv.scalar_rates);
+void Stepper::load_history(CheckpointReader& in) {
+  const Eigen::Index spectrum = static_cast<Eigen::Index>(scratch_.field_count()) * grid_.modes();
+  const Eigen::Index scalars = scratch_.scalars().size();
+  const auto sized = [&](CheckpointReader& from, std::string_view key, auto array, Eigen::Index size) {
+    if (array.size() != size)
+      from.corrupt(fmt::format("history: '{}' holds {} values, this model and grid need {}", key, array.size(), size));
+    return array;
+  };
+  const auto get_level = [&](std::string_view key) {
+    CheckpointReader level = in.section(key);
+    Level lv;
+    lv.u_hat = sized(level, "u_hat", level.get_complexes("u_hat"), spectrum);
+    lv.f_hat = sized(level, "f_hat", level.get_complexes("f_hat"), spectrum);
+    lv.g_hat = sized(level, "g_hat", level.get_complexes("g_hat"), spectrum);
+    lv.scalars = sized(level, "scalars", level.get_reals("scalars"), scalars);
+    lv.scalar_rates = sized(level, "scalar_rates", level.get_reals("scalar_rates"), scalars);
+    level.finish();
+    return lv;
   };
   history_.clear();
-  for (std::uint64_t i = 0; i < levels; ++i) {
-    Level lv;
-    get_level(lv);
-    history_.push_back(std::move(lv));
-  }
-  first_valid_ = pos < bytes.size();
+  const std::int64_t levels = in.get_integer("levels");
+  for (std::int64_t i = 0; i < levels; ++i) history_.push_back(get_level("level"));
+  first_valid_ = in.get_integer("first_stage") != 0;
   if (!first_valid_) return;
-  Eigen::ArrayXd time;
-  get(bytes, pos, time);
-  first_time_ = time[0];
+  if (!scheme_.additive_rk()) in.corrupt("history: a first stage kept for a scheme that has none");
+  first_time_ = in.get_real("first_time");
   first_input_ = scratch_;
-  get(bytes, pos, first_input_.data);
+  first_input_.data = sized(in, "first_input", in.get_reals("first_input"), scratch_.data.size());
   stages_.resize(static_cast<std::size_t>(scheme_.ark->stages));
-  get_level(stages_.front());
+  stages_.front() = get_level("first_level");
 }
 
 void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {

@@ -76,8 +76,8 @@ class Formulation {
   virtual std::optional<std::string> breakdown(const SpectralGrid&, const Filament&, const State&) const {
     return std::nullopt;
   }
-  virtual std::string save_state() const { return {}; }
-  virtual void load_state(const std::string&) {}
+  virtual void save_state(CheckpointWriter&) const {}
+  virtual void load_state(CheckpointReader&) {}
 };
 
 // kappa1-kappa2-omega-L with U = kappa1, V = -kappa2, lambda3 = 0 (X_t = kappa N).
@@ -179,14 +179,10 @@ class Frenet final : public Formulation {
   }
 
   // The torsion's initial tail is the breakdown test's baseline: a restart must keep it.
-  std::string save_state() const override {
-    if (initial_tau_tail_.empty()) return {};
-    return std::string(reinterpret_cast<const char*>(initial_tau_tail_.data()),
-                       sizeof(double) * initial_tau_tail_.size());
-  }
-  void load_state(const std::string& bytes) override {
-    initial_tau_tail_.resize(bytes.size() / sizeof(double));
-    if (!bytes.empty()) std::memcpy(static_cast<void*>(initial_tau_tail_.data()), bytes.data(), bytes.size());
+  void save_state(CheckpointWriter& out) const override { out.put("initial_tau_tail", initial_tau_tail_); }
+  void load_state(CheckpointReader& in) override {
+    const Eigen::ArrayXd tail = in.get_reals("initial_tau_tail");
+    initial_tau_tail_.assign(tail.begin(), tail.end());
   }
 
  private:
@@ -323,8 +319,8 @@ class Curvature3d final : public Model {
     return std::nullopt;
   }
 
-  std::string save_state() const override { return formulation_->save_state(); }
-  void load_state(const std::string& bytes) override { formulation_->load_state(bytes); }
+  void save_state(CheckpointWriter& out) const override { formulation_->save_state(out); }
+  void load_state(CheckpointReader& in) override { formulation_->load_state(in); }
 
   std::vector<Diagnostic> diagnostic_columns() const override {
     std::vector<Diagnostic> columns;

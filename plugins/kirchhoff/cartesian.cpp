@@ -92,44 +92,21 @@ space::FilamentFields CartesianRod::fields() const {
 
 const Field& CartesianRod::tension(int index) const { return tension_.at(static_cast<std::size_t>(index)); }
 
-// Layout: the number of filaments, then per filament its size and values (native doubles).
-std::string CartesianRod::save_state() const {
-  std::string out;
-  auto put = [&](const void* p, std::size_t bytes) { out.append(static_cast<const char*>(p), bytes); };
-  const auto count = static_cast<std::uint64_t>(tension_.size());
-  put(&count, sizeof count);
-  for (const Field& t : tension_) {
-    const auto size = static_cast<std::uint64_t>(t.size());
-    put(&size, sizeof size);
-    put(t.data(), sizeof(double) * t.size());
-  }
-  return out;
+// The number of filaments, then per filament its last tension (empty before the first solve).
+void CartesianRod::save_state(CheckpointWriter& out) const {
+  out.put("filaments", static_cast<std::int64_t>(tension_.size()));
+  for (const Field& t : tension_) out.put("tension", t);
 }
 
-void CartesianRod::load_state(const std::string& bytes) {
-  std::size_t at = 0;
-  auto get = [&](void* p, std::size_t n) {
-    if (bytes.size() - at < n) throw std::invalid_argument("kirchhoff cartesian: truncated model state");
-    std::memcpy(p, bytes.data() + at, n);
-    at += n;
-  };
-  std::uint64_t count = 0;
-  if (bytes.empty()) {
-    tension_.clear();
-    return;
+void CartesianRod::load_state(CheckpointReader& in) {
+  const std::int64_t count = in.get_integer("filaments");
+  std::vector<Field> tension;
+  for (std::int64_t i = 0; i < count; ++i) {
+    tension.push_back(in.get_reals("tension"));
+    if (tension.back().size() != 0 && tension.back().size() != speed_.size())
+      in.corrupt(fmt::format("kirchhoff cartesian: a saved tension of {} points on a grid of {}", tension.back().size(),
+                             speed_.size()));
   }
-  get(&count, sizeof count);
-  std::vector<Field> tension(count);
-  for (Field& t : tension) {
-    std::uint64_t size = 0;
-    get(&size, sizeof size);
-    if (size != 0 && size != static_cast<std::uint64_t>(speed_.size()))
-      throw std::invalid_argument(
-          fmt::format("kirchhoff cartesian: a saved tension of {} points on a grid of {}", size, speed_.size()));
-    t.resize(static_cast<Eigen::Index>(size));
-    get(t.data(), sizeof(double) * size);
-  }
-  if (at != bytes.size()) throw std::invalid_argument("kirchhoff cartesian: trailing bytes in the model state");
   tension_ = std::move(tension);
 }
 

@@ -55,8 +55,8 @@ class CartesianRod final : public Formulation {
 
   // The last tension solved (per filament) is the warm start of the next solve: a checkpoint
   // carries it, so a restarted run takes the same iterations and the same bits.
-  std::string save_state() const override;
-  void load_state(const std::string& bytes) override;
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
   // The tension F_T of filament `index` at the last rhs evaluation (empty before the first).
   const Field& tension(int index = 0) const;

@@ -153,14 +153,8 @@ void IntrinsicRod::project(const SpectralGrid& grid, const space::Filament& f, S
   }
 }
 
-std::string IntrinsicRod::save_state() const {
-  if (tension_.size() == 0) return {};
-  return std::string(reinterpret_cast<const char*>(tension_.data()), sizeof(double) * tension_.size());
-}
+void IntrinsicRod::save_state(CheckpointWriter& out) const { out.put("tension", tension_); }
 
-void IntrinsicRod::load_state(const std::string& bytes) {
-  tension_.resize(static_cast<Eigen::Index>(bytes.size() / sizeof(double)));
-  if (!bytes.empty()) std::memcpy(static_cast<void*>(tension_.data()), bytes.data(), bytes.size());
-}
+void IntrinsicRod::load_state(CheckpointReader& in) { tension_ = in.get_reals("tension"); }
 
 }  // namespace strand::kirchhoff

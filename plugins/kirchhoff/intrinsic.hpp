@@ -54,8 +54,8 @@ class IntrinsicRod final : public Formulation {
 
   // The last tension solved is the warm start of the next solve: a checkpoint carries it, so a
   // restarted run takes the same iterations.
-  std::string save_state() const override;
-  void load_state(const std::string& bytes) override;
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
  private:
   static constexpr double tension_tolerance = 1e-11;

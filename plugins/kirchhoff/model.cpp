@@ -222,17 +222,15 @@ class Kirchhoff final : public Model {
 
   std::optional<std::string> breakdown(const State&) const override { return crossing_; }
 
-  std::string save_state() const override {
-    std::string out(reinterpret_cast<const char*>(&initial_link_), sizeof initial_link_);
-    out.append(reinterpret_cast<const char*>(&stiff_twist_), sizeof stiff_twist_);
-    return out + formulation_->save_state();
+  void save_state(CheckpointWriter& out) const override {
+    out.put("initial_link", initial_link_);
+    out.put("stiff_twist", stiff_twist_);
+    formulation_->save_state(out);
   }
-  void load_state(const std::string& bytes) override {
-    constexpr std::size_t head = sizeof initial_link_ + sizeof stiff_twist_;
-    if (bytes.size() < head) throw InputError("kirchhoff: the checkpoint's model state is not this model's");
-    std::memcpy(&initial_link_, bytes.data(), sizeof initial_link_);
-    std::memcpy(&stiff_twist_, bytes.data() + sizeof initial_link_, sizeof stiff_twist_);
-    formulation_->load_state(bytes.substr(head));
+  void load_state(CheckpointReader& in) override {
+    initial_link_ = in.get_real("initial_link");
+    stiff_twist_ = in.get_real("stiff_twist");
+    formulation_->load_state(in);
   }
 
   std::vector<Diagnostic> diagnostic_columns() const override {

@@ -68,8 +68,8 @@ class Formulation {
   virtual void project(const SpectralGrid&, const space::Filament&, State&) const {}
   // State beyond the State vector that a restart needs to continue bit for bit (e.g. the
   // tension solver's warm start).
-  virtual std::string save_state() const { return {}; }
-  virtual void load_state(const std::string& /*bytes*/) {}
+  virtual void save_state(CheckpointWriter& /*out*/) const {}
+  virtual void load_state(CheckpointReader& /*in*/) {}
 };
 
 }  // namespace strand::kirchhoff

@@ -225,15 +225,9 @@ std::vector<Diagnostic> VortexSheet::diagnostic_columns() const {
           {"energy"}};
 }
 
-std::string VortexSheet::save_state() const {
-  return std::string(reinterpret_cast<const char*>(&winding_), sizeof winding_);
-}
+void VortexSheet::save_state(CheckpointWriter& out) const { out.put("winding", winding_); }
 
-void VortexSheet::load_state(const std::string& bytes) {
-  if (bytes.size() != sizeof winding_)
-    throw InputError("vortex_sheet: the checkpoint's model state is not this model's");
-  std::memcpy(&winding_, bytes.data(), sizeof winding_);
-}
+void VortexSheet::load_state(CheckpointReader& in) { winding_ = in.get_real("winding"); }
 
 std::vector<double> VortexSheet::diagnostics(double, const State& u) {
   const Kinematics k = kinematics(u);

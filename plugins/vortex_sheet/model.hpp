@@ -39,8 +39,8 @@ class VortexSheet final : public Model {
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
                                            const SpectralGrid& grid) const override;
   void project(State& u) override;
-  std::string save_state() const override;
-  void load_state(const std::string& bytes) override;
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
   std::vector<Diagnostic> diagnostic_columns() const override;
   std::vector<double> diagnostics(double t, const State& u) override;
   std::vector<CurveGeometry> geometry(const State& u) override;

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "strand/api.hpp"
+#include "strand/io/checkpoint_codec.hpp"
 #include "strand/state.hpp"
 
 namespace strand {
@@ -46,8 +47,8 @@ class STRAND_API StepController {
   void at_least(double h) { proposed_ = std::max(proposed_, std::min(h, limits_.dt_max)); }
   const StepLimits& limits() const { return limits_; }
   // The controller's memory, for checkpoints.
-  std::string save() const;
-  void load(const std::string& bytes);
+  void save(CheckpointWriter& out) const;
+  void load(CheckpointReader& in);
 
   static constexpr double safety = 0.9, alpha = 0.7, beta = 0.4;
 

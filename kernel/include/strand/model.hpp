@@ -13,6 +13,7 @@
 
 #include "strand/api.hpp"
 #include "strand/config.hpp"
+#include "strand/io/checkpoint_codec.hpp"
 #include "strand/scheme.hpp"
 #include "strand/spectral.hpp"
 #include "strand/state.hpp"
@@ -107,9 +108,10 @@ class STRAND_API Model {
   virtual std::optional<std::string> breakdown(const State& /*u*/) const { return std::nullopt; }
 
   // The model's own state beyond the State vector (caches, baselines, winding numbers), saved
-  // in every checkpoint and restored before a restarted run continues.
-  virtual std::string save_state() const { return {}; }
-  virtual void load_state(const std::string& /*bytes*/) {}
+  // in every checkpoint (its section "model") and restored before a restarted run continues;
+  // load_state reads the records save_state wrote, in order (the kernel refuses any left over).
+  virtual void save_state(CheckpointWriter& /*out*/) const {}
+  virtual void load_state(CheckpointReader& /*in*/) {}
 
   virtual std::vector<Diagnostic> diagnostic_columns() const = 0;
   virtual std::vector<double> diagnostics(double t, const State& u) = 0;

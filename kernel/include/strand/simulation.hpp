@@ -22,6 +22,7 @@
 #include "strand/api.hpp"
 #include "strand/config.hpp"
 #include "strand/controller.hpp"
+#include "strand/io/checkpoint.hpp"
 #include "strand/model.hpp"
 #include "strand/output.hpp"
 #include "strand/spectral.hpp"
@@ -62,35 +63,6 @@ struct RunResult {
   std::vector<std::pair<std::string, double>> invariant_drift;
 };
 
-// Everything a run needs to continue bit for bit: the step count from t = 0, the state, the
-// scheme's history, the blow-up baselines of the original start and the model's own state;
-// plus what identifies the computation (N, dt, scheme, a hash of the resolved config apart
-// from time.t_end), so a restart under another configuration is refused.
-struct Checkpoint {
-  long step = 0;
-  long rejected_steps = 0, rhs_evaluations = 0;
-  double t = 0.0;
-  int n = 0;
-  double dt = 0.0;
-  std::string scheme;
-  std::uint64_t config_hash = 0;
-  double initial_tail = 0.0;
-  std::vector<double> closure_baseline, invariant_baseline;
-  Eigen::ArrayXd state;
-  std::string history;      // Stepper::save_history()
-  std::string controller;   // StepController::save() (adaptive runs)
-  std::string model_state;  // Model::save_state()
-};
-// A checkpoint file (binary, with the model's name); reading a missing or foreign file is an
-// InputError.
-STRAND_API void write_checkpoint(const std::filesystem::path& path, const std::string& model,
-                                 const Checkpoint& checkpoint);
-STRAND_API Checkpoint read_checkpoint(const std::filesystem::path& path, std::string& model);
-// The file's bytes (STRANDC3: magic, then every field in order, arrays and strings with a
-// 64-bit length). Decoding any bytes that are not exactly such a file (truncated, trailing
-// bytes, a partial double, a negative step or N) is an InputError naming `name`.
-STRAND_API std::string encode_checkpoint(const std::string& model, const Checkpoint& checkpoint);
-STRAND_API Checkpoint decode_checkpoint(const std::string& bytes, const std::string& name, std::string& model);
 // FNV-1a of the resolved configuration with time.t_end left out (the one key a restart may change).
 STRAND_API std::uint64_t config_hash(const Config& config);
 

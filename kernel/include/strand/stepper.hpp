@@ -62,9 +62,9 @@ class STRAND_API Stepper {
   long rhs_evaluations() const { return rhs_evaluations_; }
   // Forgets the history (the next steps are start-up steps again).
   void reset();
-  // The history as bytes, and back (for checkpoints: a restored stepper continues bit for bit).
-  std::string save_history() const;
-  void load_history(const std::string& bytes);
+  // The history as checkpoint records, and back (a restored stepper continues bit for bit).
+  void save_history(CheckpointWriter& out) const;
+  void load_history(CheckpointReader& in);
   double dt() const { return dt_; }
   const ImexScheme& scheme() const { return scheme_; }
   // Largest spectral-tail fraction over the fields of the last state produced.
