@@ -236,6 +236,31 @@ TEST_SUITE("runner") {
 }
 
 TEST_SUITE("runner") {
+  TEST_CASE("a restart from a damaged, truncated or foreign checkpoint is exit 2 with one line") {
+    const fs::path out = fs::temp_directory_path() / "strand-e2e-damaged";
+    fs::remove_all(out);
+    REQUIRE(run("-m curvature2d --set grid.N=16 --set time.t_end=0.002 --set output.every=0.001 -o " + out.string()) ==
+            0);
+    const std::string good = read(out / "checkpoint.bin");
+    REQUIRE(good.size() > 100);
+    std::string flipped_header = good, flipped_payload = good;
+    flipped_header[9] ^= 0x01;  // the format version
+    flipped_payload[good.size() / 2] ^= 0x01;
+    for (const std::string& bytes : {flipped_header, flipped_payload, good.substr(0, good.size() - 1),
+                                     good.substr(0, 20), std::string("[grid]\nN = 16\n")}) {
+      write(out / "checkpoint.bin", bytes);
+      const Outcome o = run_err("--restart " + out.string());
+      CHECK(o.code == 2);
+      CHECK(count(o.err, "\n") == 1);
+      CHECK(o.err.find((out / "checkpoint.bin").string() + ": ") != std::string::npos);
+    }
+    CHECK(run_err("--restart " + out.string()).err.find("not a strand checkpoint") != std::string::npos);
+    write(out / "checkpoint.bin", good);
+    CHECK(run("--restart " + out.string() + " --set time.t_end=0.003") == 0);
+  }
+}
+
+TEST_SUITE("runner") {
   TEST_CASE("an adaptive run restarted from its checkpoint ends identical to the bit to one never stopped") {
     const fs::path whole = fs::temp_directory_path() / "strand-e2e-adaptive-whole",
                    parts = fs::temp_directory_path() / "strand-e2e-adaptive-parts";

@@ -489,7 +489,10 @@ TEST_SUITE("schemes") {
       for (int n = 0; n < 10; ++n) a.step(u, n * dt);
       CHECK(a.rhs_evaluations() == 1 + 10 * (scheme.ark->stages - 1));
       Stepper b(m, grid, scheme, dt);
-      b.load_history(a.save_history());
+      CheckpointWriter history;
+      a.save_history(history);
+      CheckpointReader saved(history.records(), "history.bin");
+      b.load_history(saved);
       State w = u;
       for (int n = 10; n < 15; ++n) a.step(u, n * dt), b.step(w, n * dt);
       CHECK((u.data == w.data).all());
