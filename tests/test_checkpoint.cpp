@@ -83,23 +83,25 @@ std::string message_of(const auto& action) {
 
 TEST_SUITE("checkpoint") {
   TEST_CASE("records read back as written, each getter checking the key, the type and what is left") {
+    const Eigen::ArrayXcd u_hat = Eigen::ArrayXcd::Constant(3, {1.0, -2.0});
+    const Eigen::ArrayXd state = Eigen::ArrayXd::LinSpaced(4, 0.0, 1.0);
     CheckpointWriter level;
-    level.put("u_hat", Eigen::ArrayXcd::Constant(3, {1.0, -2.0}));
+    level.put("u_hat", u_hat);
     CheckpointWriter w;
     w.put("t", 0.25);
     w.put("step", std::int64_t{-7});
     w.put("baseline", std::vector<double>{1.0, 2.0});
-    w.put("state", Eigen::ArrayXd::LinSpaced(4, 0.0, 1.0));
+    w.put("state", state);
     w.put("scheme", "sbdf4");
     w.put_section("level", level.records());
     CheckpointReader r = CheckpointReader::from_file(w.file(), "c.bin");
     CHECK(r.get_real("t") == 0.25);
     CHECK(r.get_integer("step") == -7);
     CHECK((r.get_reals("baseline") == Eigen::ArrayXd::LinSpaced(2, 1.0, 2.0)).all());
-    CHECK((r.get_reals("state") == Eigen::ArrayXd::LinSpaced(4, 0.0, 1.0)).all());
+    CHECK((r.get_reals("state") == state).all());
     CHECK(r.get_text("scheme") == "sbdf4");
     CheckpointReader s = r.section("level");
-    CHECK((s.get_complexes("u_hat") == Eigen::ArrayXcd::Constant(3, {1.0, -2.0})).all());
+    CHECK((s.get_complexes("u_hat") == u_hat).all());
     CHECK_NOTHROW(s.finish());
     CHECK(r.at_end());
 
