@@ -101,7 +101,11 @@ TEST_SUITE("controller") {
   TEST_CASE("the controller's memory survives save and load") {
     StepController a({1e-6, 1e-6, 1e-12, 1.0}, 2, 1e-4), b({1e-6, 1e-6, 1e-12, 1.0}, 2, 1.0);
     a.judge(1e-4, 0.3);
-    b.load(a.save());
+    CheckpointWriter saved;
+    a.save(saved);
+    CheckpointReader memory(saved.records(), "controller.bin");
+    b.load(memory);
+    CHECK(memory.at_end());
     for (double eps : {0.5, 2.0, 0.7}) {
       const double h = a.proposed();
       CHECK(b.proposed() == h);

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "strand/api.hpp"
+#include "strand/io/checkpoint_codec.hpp"
 #include "strand/model.hpp"
 #include "strand/scheme.hpp"
 #include "strand/spectral.hpp"
