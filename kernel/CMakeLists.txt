@@ -38,3 +38,18 @@ set_target_properties(strand_kernel PROPERTIES EXPORT_NAME kernel)
 install(TARGETS strand_kernel EXPORT strandTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT strandTargets NAMESPACE strand:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)
 install(DIRECTORY include/strand DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# strand::test_support: doctest's main and strand/testing.hpp (the stiff-symbol check), what a
+# plugin's suite links; installed with its own export set, which find_package(strand) loads
+# when doctest is found.
+if(STRAND_BUILD_TESTS)
+  add_library(strand_test_support STATIC test_support/doctest_main.cpp test_support/testing.cpp)
+  add_library(strand::test_support ALIAS strand_test_support)
+  target_include_directories(strand_test_support PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/test_support/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(strand_test_support PUBLIC strand_kernel doctest::doctest)
+  set_target_properties(strand_test_support PROPERTIES EXPORT_NAME test_support)
+  install(TARGETS strand_test_support EXPORT strandTestSupportTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT strandTestSupportTargets NAMESPACE strand:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)
+  install(DIRECTORY test_support/include/strand DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()

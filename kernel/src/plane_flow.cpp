@@ -1,8 +1,12 @@
 #include "strand/plane_flow.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 
 #include "strand/frame2d.hpp"
@@ -12,7 +16,73 @@ namespace strand::plane {
 namespace {
 const std::string kappa_l_name = "kappa-L";
 const std::string cartesian_name = "cartesian-rk4";
+
+// The largest amplification of one step of `scheme` on the split test u' = -a q^2 u, c q^2
+// implicit and (c - a) q^2 explicit, with a / c = ratio, over dt c q^2 = mu in [1e-4, 1e10]:
+// the largest root of the characteristic polynomial (multistep), or |R(mu)| of the stability
+// function (additive Runge-Kutta).
+double split_amplification(const ImexScheme& scheme, double ratio) {
+  double worst = 0.0;
+  for (double e = -4.0; e <= 10.0; e += 0.05) {
+    const double mu = std::pow(10.0, e), implicit = -mu, explicit_part = mu * (1.0 - ratio);
+    if (scheme.multistep()) {
+      // sum_j (a_j - dt lambda_E b_j - dt lambda_I c_j) z^(s - j) = 0 as a companion matrix.
+      const int s = scheme.steps;
+      const auto coefficient = [&](int j) {
+        const auto i = static_cast<std::size_t>(j);
+        return scheme.a[i] - explicit_part * (j == 0 ? 0.0 : scheme.b[i]) - implicit * scheme.c[i];
+      };
+      Eigen::MatrixXd companion = Eigen::MatrixXd::Zero(s, s);
+      for (int j = 1; j <= s; ++j) companion(0, j - 1) = -coefficient(j) / coefficient(0);
+      for (int j = 1; j < s; ++j) companion(j, j - 1) = 1.0;
+      worst = std::max(worst, companion.eigenvalues().cwiseAbs().maxCoeff());
+    } else if (scheme.additive_rk()) {
+      // Stages Y = 1 + Z Y, Z = dt (lambda_E A_E + lambda_I A_I); u_new = 1 + (dt lambda b)^T Y.
+      const ArkTableau& t = *scheme.ark;
+      Eigen::MatrixXd z(t.stages, t.stages);
+      Eigen::VectorXd weights(t.stages);
+      for (int i = 0; i < t.stages; ++i) {
+        const auto r = static_cast<std::size_t>(i);
+        for (int j = 0; j < t.stages; ++j) {
+          const auto c = static_cast<std::size_t>(j);
+          z(i, j) = explicit_part * t.ae[r][c] + implicit * t.ai[r][c];
+        }
+        weights[i] = explicit_part * t.explicit_b()[r] + implicit * t.b[r];
+      }
+      const Eigen::VectorXd stages =
+          (Eigen::MatrixXd::Identity(t.stages, t.stages) - z).partialPivLu().solve(Eigen::VectorXd::Ones(t.stages));
+      worst = std::max(worst, std::abs(1.0 + weights.dot(stages)));
+    }
+  }
+  return worst;
+}
+
+// Whether `scheme` is stable on the split for every a / c in [spread, 1] (c = max a).
+bool holds_spread(const ImexScheme& scheme, double spread) {
+  for (int i = 0; i <= 8; ++i)
+    if (split_amplification(scheme, spread + (1.0 - spread) * i / 8.0) > 1.0 + 1e-6)
+      return false;  // a double root on |z| = 1 is found to ~1e-8
+  return true;
+}
 }  // namespace
+
+double leading_symbol(int power, double q, double c) {
+  const double q2 = q * q;
+  return -c * (power == 4 ? q2 * q2 : q2);
+}
+
+FlowInput::FlowInput(const SpectralGrid& grid, const Field& kappa, double length, const Field* speed)
+    : grid_(grid), kappa_(kappa), length_(length), speed_(speed) {}
+
+double FlowInput::arclength_mean(const Field& f) const {
+  if (speed_ == nullptr) return f.mean();
+  return (f * *speed_).sum() / speed_->sum();
+}
+
+Field FlowInput::d_ds(const Field& f) const {
+  if (speed_ == nullptr) return grid_.derivative(f) * (grid_.period() / length_);
+  return grid_.derivative(f) / *speed_;
+}
 
 void FlowModel::declare(ConfigSpec& spec) const {
   declare_curve_keys(spec, 2);
@@ -58,6 +128,9 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
   } else {
     layout_ = std::make_shared<StateLayout>(StateLayout{frame_field_names(), frame_scalar_names()});
   }
+  const LeadingOrder lead = leading_order(initial_state());
+  if (auto why = unsuitable(lead)) config.fail("model", *why + " (strand/plane_flow.hpp)");
+  initial_spread_ = lead.coefficient.minCoeff() / lead.coefficient.maxCoeff();
 }
 
 std::vector<StiffBlock> FlowModel::stiff_blocks() const {
@@ -84,18 +157,36 @@ State FlowModel::initial_state() {
   return u;
 }
 
-double FlowModel::arclength_mean(const Field& f) const {
-  if (weights_ == nullptr) return f.mean();
-  return (f * *weights_).sum() / weights_->sum();
+LeadingOrder FlowModel::leading_order(const State& u) const {
+  if (formulation_ == Formulation::cartesian_rk4) {
+    const Cartesian c = cartesian(u);
+    return leading_order(FlowInput(*grid_, c.kappa, c.length, &c.speed));
+  }
+  const Field kappa = u.field(0);
+  return leading_order(FlowInput(*grid_, kappa, u.scalar(0), nullptr));
 }
 
-Field FlowModel::velocity(const Field& kappa, double length, const Field* speed) const {
-  weights_ = speed;
-  struct Reset {
-    const Field*& w;
-    ~Reset() { w = nullptr; }
-  } reset{weights_};
-  return normal_velocity(kappa, length);
+std::optional<std::string> FlowModel::unsuitable(const LeadingOrder& lead) const {
+  if (lead.power != 2 && lead.power != 4)
+    return fmt::format(
+        "the velocity law declares a leading order q^{}; the kernel treats q^2 (U = f(kappa)) and "
+        "q^4 (U = -b kappa_ss) implicitly",
+        lead.power);
+  if (lead.coefficient.size() != grid_->size())
+    return fmt::format("the velocity law's leading coefficient has {} values, not one per grid point ({})",
+                       lead.coefficient.size(), grid_->size());
+  Eigen::Index at = 0;
+  const double least = lead.coefficient.minCoeff(&at);
+  if (!std::isfinite(least) || !std::isfinite(lead.coefficient.maxCoeff()))
+    return std::string("the velocity law's leading coefficient is not finite");
+  const double alpha = grid_->nodes()[at];
+  if (least < 0.0)
+    return fmt::format("U {} at alpha = {:.4g} (leading coefficient {:.4g} < 0): backward diffusion, ill-posed",
+                       lead.power == 2 ? "decreases with kappa" : "has -b kappa_ss with b < 0", alpha, least);
+  if (lead.coefficient.maxCoeff() == 0.0)
+    return std::string(
+        "the velocity law's leading coefficient is zero everywhere: no parabolic leading order for the implicit part");
+  return std::nullopt;
 }
 
 Eigen::MatrixXd FlowModel::points(const State& u) const {
@@ -125,7 +216,7 @@ FlowModel::Cartesian FlowModel::cartesian(const State& u) const {
 void FlowModel::rhs(double, const State& u, State& dudt) {
   if (formulation_ == Formulation::cartesian_rk4) {
     const Cartesian c = cartesian(u);
-    const Field un = velocity(c.kappa, c.length, &c.speed);
+    const Field un = normal_velocity(FlowInput(*grid_, c.kappa, c.length, &c.speed));
     // X_t = U n + T s, n = (-y_a, x_a) / s_a, s = (x_a, y_a) / s_a; the shift's part of X does
     // not move. With T_a = U kappa s_a - <U kappa s_a> (zero when tangential = "none") the
     // speed s_a of every point changes at the same rate, so points that start at equal
@@ -139,7 +230,7 @@ void FlowModel::rhs(double, const State& u, State& dudt) {
   }
   const Field kappa = u.field(0);
   const double length = u.scalar(0);
-  const Field un = velocity(kappa, length, nullptr);
+  const Field un = normal_velocity(FlowInput(*grid_, kappa, length, nullptr));
   if (reconstruction_ == Reconstruction::evolve) {
     const Rates r = kappa_l_rates(*grid_, kappa, length, un, 0.0);
     dudt.field(0) = r.kappa_t;
@@ -170,14 +261,36 @@ void FlowModel::project(State& u) {
 }
 
 bool FlowModel::prepare_stiff(const State& predicted) {
-  const bool changed = predicted.scalar(0) != stiff_length_;
+  const LeadingOrder lead = leading_order(predicted);
+  const double c = lead.coefficient.maxCoeff();
+  const bool changed = predicted.scalar(0) != stiff_length_ || lead.power != stiff_power_ || c != stiff_coefficient_;
   stiff_length_ = predicted.scalar(0);
+  stiff_power_ = lead.power;
+  stiff_coefficient_ = c;
   return changed;
 }
 
 void FlowModel::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
   const double q = grid_->wavenumber(k) * grid_->period() / stiff_length_;  // 2 pi k / L
-  a(0, 0) = -q * q;
+  a(0, 0) = leading_symbol(stiff_power_, q, stiff_coefficient_);
+}
+
+std::optional<std::string> FlowModel::refuse_scheme(const ImexScheme& scheme, double, const SpectralGrid&) const {
+  if (formulation_ == Formulation::cartesian_rk4 || scheme.explicit_rk() || holds_spread(scheme, initial_spread_))
+    return std::nullopt;
+  std::vector<std::string> holding;
+  for (const ImexScheme& s : schemes())
+    if (!s.explicit_rk() && holds_spread(s, initial_spread_)) holding.emplace_back(s.name);
+  return fmt::format(
+      "the velocity law's leading coefficient spreads over the curve (min / max = {:.3g}); {} treats "
+      "it frozen at its maximum stably only for a narrower spread and would amplify the high modes "
+      "where it is small; schemes that hold this spread: {}",
+      initial_spread_, scheme.name, fmt::join(holding, ", "));
+}
+
+std::optional<std::string> FlowModel::breakdown(const State& u) const {
+  if (auto why = unsuitable(leading_order(u))) return "the flow left the contract: " + *why;
+  return std::nullopt;
 }
 
 std::vector<Diagnostic> FlowModel::diagnostic_columns() const {

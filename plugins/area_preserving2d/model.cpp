@@ -10,8 +10,8 @@
 // The enclosed area changes at the rate A_t = -\oint U ds = -L (<kappa> - <kappa>) = 0.
 // The kernel's strand::plane::FlowModel supplies both formulations (kappa-L with the paper's
 // eqs. (30)-(32), or the points evolved directly), the reconstruction and the diagnostics; this
-// model states only U. U differs from kappa by a constant, so the stiff symbol
-// -(2 pi k / L)^2 of the base class is the leading part of U_aa / s_alpha^2 unchanged.
+// model states only U and its leading order: U differs from kappa by a constant, so dU/dkappa = 1
+// and the stiff symbol is -(2 pi k / L)^2 as for curvature2d.
 #include "strand/plane_flow.hpp"
 #include "strand/plugin.hpp"
 
@@ -19,7 +19,12 @@ namespace strand::area_preserving2d {
 
 class AreaPreservingFlow final : public plane::FlowModel {
  public:
-  Field normal_velocity(const Field& kappa, double) const override { return kappa - arclength_mean(kappa); }
+  Field normal_velocity(const plane::FlowInput& in) const override {
+    return in.kappa() - in.arclength_mean(in.kappa());
+  }
+  plane::LeadingOrder leading_order(const plane::FlowInput& in) const override {
+    return {2, Field::Ones(in.kappa().size())};
+  }
 };
 
 }  // namespace strand::area_preserving2d

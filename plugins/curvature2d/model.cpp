@@ -13,7 +13,11 @@ namespace {
 
 class CurvatureFlow final : public strand::plane::FlowModel {
  public:
-  strand::Field normal_velocity(const strand::Field& kappa, double) const override { return kappa; }
+  strand::Field normal_velocity(const strand::plane::FlowInput& in) const override { return in.kappa(); }
+  // U = kappa: dU/dkappa = 1, the paper's symbol -(2 pi k / L)^2.
+  strand::plane::LeadingOrder leading_order(const strand::plane::FlowInput& in) const override {
+    return {2, strand::Field::Ones(in.kappa().size())};
+  }
 };
 
 }  // namespace

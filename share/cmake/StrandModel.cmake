@@ -3,7 +3,10 @@
 # Builds one physics model as
 #   strand_<name>_obj   an OBJECT library with the model and its embedded default.toml,
 #   strand_<name>       the MODULE loaded by `runner --model <name>` (file strand_<name>.so),
-#   test_<name>         its doctest suite, linked against the OBJECT library (label <name>).
+#   test_<name>         its doctest suite, linked against the OBJECT library and strand::test_support
+#                       (doctest's main, strand/testing.hpp), labelled <name>; built when
+#                       strand::test_support exists (in tree: STRAND_BUILD_TESTS; out of tree:
+#                       find_package(strand) found doctest and an install that has it).
 function(strand_add_model name)
   cmake_parse_arguments(ARG "" "" "SOURCES;TESTS" ${ARGN})
   set(toml "${CMAKE_CURRENT_SOURCE_DIR}/default.toml")
@@ -26,9 +29,9 @@ function(strand_add_model name)
                         LIBRARY_OUTPUT_DIRECTORY "${STRAND_PLUGIN_OUTPUT_DIR}")
   install(TARGETS strand_${name} LIBRARY DESTINATION "${STRAND_PLUGIN_SUBDIR}")
 
-  if(STRAND_BUILD_TESTS AND ARG_TESTS)
+  if(ARG_TESTS AND TARGET strand::test_support)
     add_executable(test_${name} ${ARG_TESTS})
-    target_link_libraries(test_${name} PRIVATE strand_${name}_obj strand::test_main)
+    target_link_libraries(test_${name} PRIVATE strand_${name}_obj strand::test_support)
     add_dependencies(test_${name} strand_${name})
     doctest_discover_tests(test_${name} ADD_LABELS 1)
   endif()

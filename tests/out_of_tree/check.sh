@@ -1,22 +1,38 @@
 #!/usr/bin/env bash
-# Installs strand from the build tree into a scratch prefix, builds the plugin in this folder
-# against it, and runs it with the installed runner through STRAND_PLUGIN_PATH.
+# Installs strand from the build tree into a scratch prefix and does what the README's plugin
+# tutorial tells an author to do with share/examples/plugins/power_flow: configure and build it
+# against the install (find_package(strand)), run its doctest suite, run it with the installed
+# runner (STRAND_PLUGIN_PATH) at N = 64 and 256 with dt = 1e-3, and check that scan-dt's dt_max
+# does not depend on N (64, 128, 256 within 20 %: the stiffness is removed).
 set -euo pipefail
 build="$1"
-here="$(cd "$(dirname "$0")" && pwd)"
+example="$2"
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
 cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
-cmake -S "$here" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$scratch/build" >/dev/null
-STRAND_PLUGIN_PATH="$scratch/build/lib/strand/plugins" "$scratch/prefix/bin/runner" -q --model cubic_flow \
-  --output "$scratch/run"
-# r^4 = 1 - 4t: L(0.1) = 2 pi (0.6)^(1/4).
-/usr/bin/python3 - "$scratch/run/diagnostics.csv" <<'PY'
-import csv, math, sys
-rows = list(csv.DictReader(open(sys.argv[1])))
-L = float(rows[-1]["L"])
-exact = 2 * math.pi * 0.6 ** 0.25
-print(f"L(0.1) = {L:.12g}, exact {exact:.12g}")
-sys.exit(0 if abs(L - exact) < 1e-6 * exact else 1)
+cmake -S "$example" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" >/dev/null
+cmake --build "$scratch/build" -j2 >/dev/null
+ctest --test-dir "$scratch/build" --output-on-failure
+export STRAND_PLUGIN_PATH="$scratch/build/lib/strand/plugins"
+runner="$scratch/prefix/bin/runner"
+for n in 64 256; do
+  "$runner" -q --model power_flow --set grid.N=$n --set time.dt=1e-3 --output "$scratch/run$n"
+done
+for n in 64 128 256; do
+  "$runner" scan-dt -q --model power_flow --set grid.N=$n --json "$scratch/scan$n.json" >/dev/null
+done
+# R^4 = 1 - 4t: L(0.2) = 2 pi 0.2^(1/4).
+/usr/bin/python3 - "$scratch" <<'PY'
+import csv, json, math, sys
+d = sys.argv[1]
+exact = 2 * math.pi * 0.2 ** 0.25
+ok = True
+for n in (64, 256):
+    L = float(list(csv.DictReader(open(f"{d}/run{n}/diagnostics.csv")))[-1]["L"])
+    print(f"N = {n}, dt = 1e-3: L(0.2) = {L:.12g}, exact {exact:.12g}")
+    ok &= abs(L - exact) < 1e-8 * exact
+dt = {n: json.load(open(f"{d}/scan{n}.json"))["dt_max"] for n in (64, 128, 256)}
+print("scan-dt dt_max:", ", ".join(f"N = {n}: {v:.4g}" for n, v in dt.items()))
+ok &= max(dt.values()) <= 1.2 * min(dt.values())
+sys.exit(0 if ok else 1)
 PY

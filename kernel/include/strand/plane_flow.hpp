@@ -38,11 +38,42 @@
 // isoperimetric ratio 4 pi A / L^2 for closed curves or y_max, y_min for x-periodic ones, and
 // a closure residual), computed from the Cartesian points of the curve.
 //
-// A velocity law that needs an average over the curve must use arclength_mean(), not
-// Field::mean(): in the Cartesian formulation the points are not at equal arclength.
+// The stiff part. From kappa_t = U_ss + T kappa_s + kappa^2 U (frame2d.hpp, s = arclength) the
+// highest derivative of kappa comes from U_ss alone (T is an integral of U kappa, one order
+// lower than U, and kappa^2 U has no derivative of what U has), so a velocity law's leading
+// order in kappa sets the stiffness:
+//   U = f(kappa) + lower order: U_ss = f'(kappa) kappa_ss + f''(kappa) kappa_s^2, leading part
+//     a(alpha) kappa_ss, a = f'(kappa): per Fourier mode the symbol -a q^2, q = 2 pi k / L;
+//   U = -b kappa_ss + lower order (surface-diffusion-like): leading part -b kappa_ssss, symbol
+//     -b q^4.
+// A model states it as a LeadingOrder: the power of q and the pointwise coefficient a(alpha)
+// (or b) of the state it is given. A mode's symbol must be one number, so the kernel freezes
+// the coefficient at c = max a over the curve and treats a kappa_ss as the split
+//   a kappa_ss = c kappa_ss (implicit) + (a - c) kappa_ss (explicit).
+// Why the maximum: frozen at a point, the split is the scalar test u' = -a q^2 u with
+// lambda_I = -c q^2 implicit and lambda_E = (c - a) q^2 explicit. In the stiff limit
+// dt c q^2 -> infinity a multistep scheme's roots solve sum_j (c_j - (1 - a/c) b_j) z^(s-j) = 0,
+// and SBDF1 (IMEX Euler) amplifies by 1 - a/c: stable iff 0 <= a <= 2c, the condition of Douglas
+// & Dupont (1971) for the alternating-direction / stabilised Galerkin methods and of Smereka,
+// J. Sci. Comput. 19 (2003) and Duchemin & Eggers, J. Comput. Phys. 263 (2014) (the explicit-
+// implicit-null method) for this add-and-subtract split. Measured over dt c q^2 in [1e-4, 1e10]
+// (every root of the scheme's characteristic polynomial, |z| <= 1), the schemes are stable for
+//   sbdf1, cnlf: 0 < a/c <= 2;  sbdf2: 0 < a/c <= 4/3;  cnab2: 0 < a/c <= 1;
+//   sbdf3: 1/2 <= a/c <= 8/7;   sbdf4: 4/5 <= a/c <= 16/15.
+// Every scheme's window reaches a/c = 1 and cnab2's ends there, so c must bound a from above: a
+// mean (c < max a) is unstable wherever a exceeds the window (U = kappa^3 on the 2:1 ellipse has
+// a from 0.19 to 12). SBDF3/4 also need a not far below c: a flow whose a(alpha) spreads wider
+// than their window (min a < 0.5 max a, 0.8 max a) is refused with them at configure, naming
+// the schemes whose window holds it. For U = kappa (a = 1) c = 1 and the symbol is the paper's
+// -(2 pi k / L)^2 exactly.
+// Refused at configure, with the reason, rather than run with the stiffness left explicit: a
+// coefficient negative anywhere (U decreasing in kappa: backward diffusion, ill-posed), none
+// positive (no parabolic leading order for an implicit part to take), or a power other than
+// 2 and 4. During a run a coefficient turning negative is reported as a breakdown.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "strand/curve.hpp"
@@ -53,11 +84,43 @@ namespace strand::plane {
 enum class Formulation { kappa_l, cartesian_rk4 };
 enum class Reconstruction { frenet, evolve };
 
+// Everything a velocity law may use: the curvature at the grid points, the curve's length, and
+// the arclength operations of the curve (in the Cartesian formulation the points are not at
+// equal arclength, so a plain mean over alpha or d/d alpha would be wrong).
+class STRAND_API FlowInput {
+ public:
+  FlowInput(const SpectralGrid& grid, const Field& kappa, double length, const Field* speed);
+  const Field& kappa() const { return kappa_; }
+  double length() const { return length_; }
+  // (1/L) \oint f ds.
+  double arclength_mean(const Field& f) const;
+  // df/ds.
+  Field d_ds(const Field& f) const;
+
+ private:
+  const SpectralGrid& grid_;
+  const Field& kappa_;
+  double length_;
+  const Field* speed_;  // s_alpha of Cartesian points; null: uniform, L / P
+};
+
+// The leading order of U in kappa (see above): U = f(kappa) + ..., coefficient f'(kappa) (power
+// 2), or U = -b kappa_ss + ..., coefficient b (power 4); pointwise, at the grid points.
+struct LeadingOrder {
+  int power = 2;
+  Field coefficient;
+};
+// The stiff symbol of mode wavenumber q = 2 pi k / L for a frozen coefficient c.
+STRAND_API double leading_symbol(int power, double q, double c);
+
 class STRAND_API FlowModel : public Model {
  public:
-  // U as a function of the curvature field at the grid points and the curve's length
-  // (e.g. kappa - arclength_mean(kappa)).
-  virtual Field normal_velocity(const Field& kappa, double length) const = 0;
+  // U at the grid points, e.g. in.kappa() - in.arclength_mean(in.kappa()). n = (-sin theta,
+  // cos theta) is the tangent turned left: on a counter-clockwise circle it points inwards.
+  virtual Field normal_velocity(const FlowInput& in) const = 0;
+  // U's leading order in kappa at the same input (evaluated at configure and before every
+  // stiff solve, so a state-dependent coefficient refreshes the symbols).
+  virtual LeadingOrder leading_order(const FlowInput& in) const = 0;
 
   void declare(ConfigSpec& spec) const override;
   void configure(const Config& config, const SpectralGrid& grid) override;
@@ -66,6 +129,9 @@ class STRAND_API FlowModel : public Model {
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
   bool prepare_stiff(const State& predicted) override;
+  std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
+                                           const SpectralGrid& grid) const override;
+  std::optional<std::string> breakdown(const State& u) const override;
   void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
   std::vector<Diagnostic> diagnostic_columns() const override;
   std::vector<double> diagnostics(double t, const State& u) override;
@@ -81,10 +147,6 @@ class STRAND_API FlowModel : public Model {
  protected:
   const SpectralGrid& grid() const { return *grid_; }
   bool closed() const { return shift_.norm() == 0.0; }
-  // (1/L) \oint f ds over the curve whose velocity is being evaluated: the plain mean over
-  // alpha in the kappa-L formulation (equal arclength), the s_alpha-weighted mean in the
-  // Cartesian one. Only valid inside normal_velocity().
-  double arclength_mean(const Field& f) const;
 
  private:
   struct Cartesian {  // geometry of Cartesian points
@@ -93,7 +155,9 @@ class STRAND_API FlowModel : public Model {
     double length = 0.0;
   };
   Cartesian cartesian(const State& u) const;
-  Field velocity(const Field& kappa, double length, const Field* speed) const;
+  // The leading order at a state, checked: the reason it cannot be treated, if it cannot.
+  std::optional<std::string> unsuitable(const LeadingOrder& lead) const;
+  LeadingOrder leading_order(const State& u) const;
 
   std::shared_ptr<const StateLayout> layout_ =
       std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
@@ -108,8 +172,11 @@ class STRAND_API FlowModel : public Model {
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
   bool equal_arclength_ = true;
-  mutable const Field* weights_ = nullptr;  // s_alpha of the curve being evaluated (Cartesian)
-  double stiff_length_ = 1.0;               // L of the state prepare_stiff saw
+  // What prepare_stiff saw: L, and the leading order's power and frozen coefficient c.
+  double stiff_length_ = 1.0;
+  int stiff_power_ = 2;
+  double stiff_coefficient_ = 1.0;
+  double initial_spread_ = 1.0;  // min a / max a of the initial state (refuse_scheme)
 };
 
 }  // namespace strand::plane
