@@ -64,12 +64,19 @@
 // mean (c < max a) is unstable wherever a exceeds the window (U = kappa^3 on the 2:1 ellipse has
 // a from 0.19 to 12). SBDF3/4 also need a not far below c: a flow whose a(alpha) spreads wider
 // than their window (min a < 0.5 max a, 0.8 max a) is refused with them at configure, naming
-// the schemes whose window holds it. For U = kappa (a = 1) c = 1 and the symbol is the paper's
+// the schemes whose window holds it (computed from the scheme's coefficients, refuse_scheme).
+// Measured (power_flow, U = kappa^3 on the 2:1 ellipse, sbdf2, to t = 0.1): c = max a runs at
+// N = 64, 128, 256 with dt = 2e-4 and scan-dt's dt_max is 2.15e-4 at all three; c = the mean
+// of a blows up at N = 128 (t = 0.0038) and N = 256 (t = 0.0015) with dt = 1e-4. For U = kappa (a = 1) c = 1 and the
+// symbol is the paper's
 // -(2 pi k / L)^2 exactly.
 // Refused at configure, with the reason, rather than run with the stiffness left explicit: a
 // coefficient negative anywhere (U decreasing in kappa: backward diffusion, ill-posed), none
 // positive (no parabolic leading order for an implicit part to take), or a power other than
 // 2 and 4. During a run a coefficient turning negative is reported as a breakdown.
+// Not removed by this split: explicit lower-order terms of a power-4 law (kappa^2 U =
+// -kappa^2 kappa_ss is a q^2 term), and the limited smoothness of a degenerate law where its
+// coefficient vanishes (U = kappa^3 at an inflection point is a porous-medium equation there).
 #pragma once
 
 #include <memory>
