@@ -40,28 +40,30 @@ class MyFilaments final : public strand::Model {
   }
   std::vector<strand::StiffBlock> stiff_blocks() const override {
     std::vector<strand::StiffBlock> b;
-    for (const auto& f : *set_) b.push_back({{f.field_slot("kappa1")}}), b.push_back({{f.field_slot("kappa2")}});
+    for (const auto& f : *set_) b.push_back({{f.kappa1_id()}}), b.push_back({{f.kappa2_id()}});
     return b;
   }
-  bool prepare_stiff(const strand::State& u) override {  // true: the symbols changed
-    std::vector<double> length;
-    for (const auto& f : *set_) length.push_back(f.length(u));
-    const bool changed = length != length_;
-    length_ = std::move(length);
-    return changed;
+  // The symbols depend on each filament's length; the kernel re-tabulates them when one changes.
+  void stiff_parameters(const strand::State& u, std::vector<double>& lengths) const override {
+    for (const auto& f : *set_) lengths.push_back(f.length(u));
   }
-  void stiff_symbol(std::size_t block, int k, strand::StiffMatrix& a) const override {
-    const double q = (*set_)[block / 2].wavenumber(*grid_, k, length_[block / 2]);  // 2 pi k / L_i
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& lengths,
+                    strand::StiffMatrix& a) const override {
+    const double q = (*set_)[block / 2].wavenumber(*grid_, k, lengths[block / 2]);  // 2 pi k / L_i
     a(0, 0) = -q * q;
   }
-  void project(strand::State& u) override { set_->project(u); }  // re-orthonormalise the anchors
-  std::vector<strand::Diagnostic> diagnostic_columns() const override {
-    return set_->columns({{"L", strand::Role::accuracy}, {"closure", strand::Role::closure}});  // L_1, closure_1, ...
+  void project(strand::State& u) override { set_->project(u); }        // re-orthonormalise the anchors
+  void declare_diagnostics(strand::DiagnosticTable& table) override {  // L_1, closure_1, L_2, ...
+    for (const auto& f : *set_)
+      columns_.push_back({table.add(f.column({"L", strand::Role::accuracy})),
+                          table.add(f.column({"closure", strand::Role::closure}))});
   }
-  std::vector<double> diagnostics(double, const strand::State& u) override {
-    std::vector<double> d;
-    for (const auto& f : *set_) d.push_back(f.length(u)), d.push_back(f.reconstruct(*grid_, u).closure);
-    return d;
+  void measure(double, const strand::State& u, strand::Measurement& m) override {
+    for (const auto& f : *set_) {
+      const auto& [length, closure] = columns_[static_cast<std::size_t>(f.index())];
+      m.set(length, f.length(u));
+      m.set(closure, f.reconstruct(*grid_, u).closure);
+    }
   }
   std::vector<strand::CurveGeometry> geometry(const strand::State& u) override {
     std::vector<strand::CurveGeometry> g;
@@ -72,7 +74,8 @@ class MyFilaments final : public strand::Model {
  private:
   std::unique_ptr<strand::SpectralGrid> grid_;
   std::unique_ptr<strand::space::FilamentSet> set_;
-  std::vector<double> c_, length_;
+  std::vector<double> c_;
+  std::vector<std::pair<strand::DiagnosticId, strand::DiagnosticId>> columns_;  // L and closure per filament
 };
 // --- end of the README's code ----------------------------------------------------------------
 

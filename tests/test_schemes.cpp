@@ -19,6 +19,13 @@ namespace {
 
 using namespace strand;
 
+// The stiff block of the test models: u, or (u, v) when dispersive; their right-hand sides take
+// second derivatives at once, which keep the Nyquist mode.
+std::vector<StiffBlock> blocks(const StateLayout& layout, bool dispersive) {
+  if (dispersive) return {{{layout.field("u"), layout.field("v")}, true}};
+  return {{{layout.field("u")}, true}};
+}
+
 // Fields u (and v for the dispersive case); scalar L with L_t = lambda L.
 // Diffusive:  u_t = -D L k^2 u + c u                    (stiff: -D L k^2; explicit: c u)
 // Dispersive: (u, v)_t = q_k [[0, 1], [-1, 0]] (u, v) + c (u, v),  q_k = D L k^2.
@@ -50,19 +57,14 @@ class LinearTest final : public Model {
     }
     dudt.scalar(0) = lambda * L;
   }
-  std::vector<StiffBlock> stiff_blocks() const override {
-    if (dispersive_) return {{{0, 1}}};
-    return {{{0}}};
+  std::vector<StiffBlock> stiff_blocks() const override { return blocks(*layout_, dispersive_); }
+  // Frozen: no parameter, so the symbol stays at L = 1 and the rest is explicit.
+  void stiff_parameters(const State& predicted, std::vector<double>& p) const override {
+    if (!frozen_symbol) p.push_back(predicted.scalar(0));
   }
-  bool prepare_stiff(const State& predicted) override {
-    if (frozen_symbol) return false;  // the symbol stays at L = 1; the rest is explicit
-    const bool changed = predicted.scalar(0) != length_;
-    length_ = predicted.scalar(0);
-    return changed;
-  }
-  void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
+  void stiff_symbol(std::size_t, int k, const std::vector<double>& p, StiffMatrix& a) const override {
     ++symbol_calls;
-    const double q = D * length_ * k * k;
+    const double q = D * (p.empty() ? 1.0 : p[0]) * k * k;
     if (dispersive_) {
       a(0, 1) = q;
       a(1, 0) = -q;
@@ -70,8 +72,6 @@ class LinearTest final : public Model {
       a(0, 0) = -q;
     }
   }
-  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
-  std::vector<double> diagnostics(double, const State&) override { return {}; }
   std::vector<CurveGeometry> geometry(const State&) override { return {}; }
 
   // Exact solution at time t.
@@ -103,7 +103,6 @@ class LinearTest final : public Model {
   bool dispersive_;
   SpectralGrid grid_;
   std::shared_ptr<StateLayout> layout_;
-  double length_ = 1.0;
 };
 
 // A stiff mode driven by a smooth forcing: u_t = A (u - phi) + phi_t + c (u - phi), exact
@@ -144,17 +143,12 @@ class ForcedStiff final : public Model {
     }
     dudt.scalar(0) = lambda * L;
   }
-  std::vector<StiffBlock> stiff_blocks() const override {
-    if (dispersive_) return {{{0, 1}}};
-    return {{{0}}};
+  std::vector<StiffBlock> stiff_blocks() const override { return blocks(*layout_, dispersive_); }
+  void stiff_parameters(const State& predicted, std::vector<double>& p) const override {
+    p.push_back(predicted.scalar(0));
   }
-  bool prepare_stiff(const State& predicted) override {
-    const bool changed = predicted.scalar(0) != length_;
-    length_ = predicted.scalar(0);
-    return changed;
-  }
-  void stiff_symbol(std::size_t, int k, StiffMatrix& a) const override {
-    const double q = D * length_ * k * k;
+  void stiff_symbol(std::size_t, int k, const std::vector<double>& p, StiffMatrix& a) const override {
+    const double q = D * p[0] * k * k;
     if (dispersive_) {
       a(0, 1) = q;
       a(1, 0) = -q;
@@ -162,8 +156,6 @@ class ForcedStiff final : public Model {
       a(0, 0) = -q;
     }
   }
-  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
-  std::vector<double> diagnostics(double, const State&) override { return {}; }
   std::vector<CurveGeometry> geometry(const State&) override { return {}; }
   State exact(double t) const {
     State s(layout_, grid_.size());
@@ -177,7 +169,6 @@ class ForcedStiff final : public Model {
   bool dispersive_;
   SpectralGrid grid_;
   std::shared_ptr<StateLayout> layout_;
-  double length_ = 1.0;
 };
 
 template <class M>
@@ -316,8 +307,6 @@ class Still final : public Model {
   }
   void rhs(double, const State&, State& dudt) override { dudt.data.setZero(); }
   std::vector<StiffBlock> stiff_blocks() const override { return {}; }
-  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
-  std::vector<double> diagnostics(double, const State&) override { return {}; }
   std::vector<CurveGeometry> geometry(const State&) override { return {}; }
   // The state after time t of damping mode k at the filter's rate(k) (exactly rho^(t / step)).
   State filtered(const Filter& filter, double t) const {
@@ -506,7 +495,7 @@ TEST_SUITE("schemes") {
     CHECK_THROWS_WITH_AS(scheme_by_name("sbdf5"), doctest::Contains("valid: sbdf1, sbdf2"), InputError);
   }
 
-  TEST_CASE("the stepper asks for the symbols again only when prepare_stiff reports a change") {
+  TEST_CASE("the stepper asks for the symbols again only when the stiff parameters change") {
     for (const std::string name : {"sbdf2", "ark324"}) {
       CAPTURE(name);
       LinearTest frozen(true), following(true);

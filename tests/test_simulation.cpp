@@ -32,22 +32,34 @@ class Scripted final : public Model {
     dudt.data.setZero();
   }
   std::vector<StiffBlock> stiff_blocks() const override {
-    if (mode_ == Mode::overlap) return {{{0, 1}}, {{1}}};
+    const FieldId u = layout_->field("u"), v = layout_->field("v");
+    if (mode_ == Mode::overlap) return {{{u, v}}, {{v}}};
     return {};
   }
-  std::vector<Diagnostic> diagnostic_columns() const override {
-    if (mode_ == Mode::invariant) return {{"mass", Role::invariant}, {"energy"}};
-    return {{"closure_1", Role::closure}, {"closure_2", Role::closure}};
+  void declare_diagnostics(DiagnosticTable& table) override {
+    if (mode_ == Mode::invariant) {
+      first_ = table.add({"mass", Role::invariant});
+      second_ = table.add({"energy"});
+    } else {
+      first_ = table.add({"closure_1", Role::closure});
+      second_ = table.add({"closure_2", Role::closure});
+    }
   }
-  std::vector<double> diagnostics(double t, const State&) override {
-    if (mode_ == Mode::invariant) return {2.0 * (1.0 + 1e-3 * t), t};
-    return {0.0, t};  // closure_2 grows by t; closure_1 never
+  void measure(double t, const State&, Measurement& m) override {
+    if (mode_ == Mode::invariant) {
+      m.set(first_, 2.0 * (1.0 + 1e-3 * t));
+      m.set(second_, t);
+      return;
+    }
+    m.set(first_, 0.0);  // closure_1 never grows
+    m.set(second_, t);   // closure_2 grows by t
   }
   std::vector<CurveGeometry> geometry(const State&) override { return {}; }
 
  private:
   Mode mode_;
   int n_ = 0;
+  DiagnosticId first_, second_;
   std::shared_ptr<const StateLayout> layout_ = std::make_shared<StateLayout>(StateLayout{{"u", "v"}, {}});
 };
 
@@ -70,8 +82,6 @@ class JumpingRate final : public Model {
   }
   void rhs(double t, const State& u, State& dudt) override { dudt.data = -g(t) * u.data; }
   std::vector<StiffBlock> stiff_blocks() const override { return {}; }
-  std::vector<Diagnostic> diagnostic_columns() const override { return {}; }
-  std::vector<double> diagnostics(double, const State&) override { return {}; }
   std::vector<CurveGeometry> geometry(const State&) override { return {}; }
   static constexpr double w = 0.01;
 

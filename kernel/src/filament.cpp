@@ -9,13 +9,15 @@ namespace strand::space {
 namespace {
 constexpr const char* anchor_names[] = {"x0", "y0", "z0", "tx0", "ty0", "tz0", "n1x0", "n1y0", "n1z0"};
 
-int find(const std::vector<std::pair<std::string, int>>& slots, std::string_view name, const std::string& filament,
-         const char* what) {
-  for (const auto& [n, i] : slots)
-    if (n == name) return i;
-  throw std::logic_error(fmt::format("{} has no {} '{}'", filament, what, name));
+int find(const std::vector<std::string>& names, std::string_view name, const char* what) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<int>(i);
+  throw std::logic_error(fmt::format("the filaments have no {} '{}' (FilamentFields)", what, name));
 }
 }  // namespace
+
+FilamentField FilamentSet::field(std::string_view name) const { return {find(fields_.fields, name, "field")}; }
+FilamentScalar FilamentSet::scalar(std::string_view name) const { return {find(fields_.scalars, name, "scalar")}; }
 
 Diagnostic Filament::column(Diagnostic d) const {
   d.name += suffix_;
@@ -25,22 +27,19 @@ Diagnostic Filament::column(Diagnostic d) const {
 
 std::string Filament::key(std::string_view key) const { return fmt::format("{}.{}", key_prefix_, key); }
 
-int Filament::field_slot(std::string_view name) const { return find(fields_, name, name_, "field"); }
-int Filament::scalar_slot(std::string_view name) const { return find(scalars_, name, name_, "scalar"); }
-
-Field Filament::kappa1(const State& u) const { return u.field(kappa1_); }
+Field Filament::kappa1(const State& u) const { return u[kappa1_]; }
 Field Filament::kappa2(const State& u) const {
-  return kappa2_ < 0 ? Field(Field::Zero(u.size())) : Field(u.field(kappa2_));
+  return kappa2_.valid() ? Field(u[kappa2_]) : Field(Field::Zero(u.size()));
 }
-Field Filament::omega(const State& u) const { return u.field(omega_); }
-double Filament::length(const State& u) const { return u.scalar(length_); }
+Field Filament::omega(const State& u) const { return u[omega_]; }
+double Filament::length(const State& u) const { return u[length_]; }
 
 Anchor Filament::anchor(const State& u) const {
   Anchor a;
   for (int d = 0; d < 3; ++d) {
-    a.x[d] = u.scalar(anchor_ + d);
-    a.frame(d, 0) = u.scalar(anchor_ + 3 + d);
-    a.frame(d, 1) = u.scalar(anchor_ + 6 + d);
+    a.x[d] = u.scalar(anchor_.slot + d);
+    a.frame(d, 0) = u.scalar(anchor_.slot + 3 + d);
+    a.frame(d, 1) = u.scalar(anchor_.slot + 6 + d);
   }
   a.frame.col(2) = a.frame.col(0).cross(a.frame.col(1));
   return a;
@@ -48,29 +47,29 @@ Anchor Filament::anchor(const State& u) const {
 
 void Filament::write_anchor(const Anchor& a, State& u) const {
   for (int d = 0; d < 3; ++d) {
-    u.scalar(anchor_ + d) = a.x[d];
-    u.scalar(anchor_ + 3 + d) = a.frame(d, 0);
-    u.scalar(anchor_ + 6 + d) = a.frame(d, 1);
+    u.scalar(anchor_.slot + d) = a.x[d];
+    u.scalar(anchor_.slot + 3 + d) = a.frame(d, 0);
+    u.scalar(anchor_.slot + 6 + d) = a.frame(d, 1);
   }
 }
 
 void Filament::write(const Intrinsic& in, State& u) const {
-  u.field(kappa1_) = in.kappa1;
-  if (kappa2_ >= 0) u.field(kappa2_) = in.kappa2;
-  u.field(omega_) = in.omega;
-  u.scalar(length_) = in.length;
+  u[kappa1_] = in.kappa1;
+  if (kappa2_.valid()) u[kappa2_] = in.kappa2;
+  u[omega_] = in.omega;
+  u[length_] = in.length;
   write_anchor(in.anchor, u);
 }
 
 void Filament::store(const Rates& r, State& dudt) const {
-  dudt.field(kappa1_) = r.kappa1_t;
-  if (kappa2_ >= 0) dudt.field(kappa2_) = r.kappa2_t;
-  dudt.field(omega_) = r.omega_t;
-  dudt.scalar(length_) = r.length_t;
+  dudt[kappa1_] = r.kappa1_t;
+  if (kappa2_.valid()) dudt[kappa2_] = r.kappa2_t;
+  dudt[omega_] = r.omega_t;
+  dudt[length_] = r.length_t;
   for (int d = 0; d < 3; ++d) {
-    dudt.scalar(anchor_ + d) = r.anchor_x_t[d];
-    dudt.scalar(anchor_ + 3 + d) = r.anchor_frame_t(d, 0);
-    dudt.scalar(anchor_ + 6 + d) = r.anchor_frame_t(d, 1);
+    dudt.scalar(anchor_.slot + d) = r.anchor_x_t[d];
+    dudt.scalar(anchor_.slot + 3 + d) = r.anchor_frame_t(d, 0);
+    dudt.scalar(anchor_.slot + 6 + d) = r.anchor_frame_t(d, 1);
   }
 }
 
@@ -100,7 +99,7 @@ Eigen::Matrix3Xd Filament::points(const SpectralGrid& grid, const State& u) cons
   if (kind_ == FilamentFields::Kind::frame) return reconstruct(grid, u).points;
   const Field alpha = grid.nodes() / grid.period();
   Eigen::Matrix3Xd x(3, grid.size());
-  for (int d = 0; d < 3; ++d) x.row(d) = (u.field(x_ + d) + shift_[d] * alpha).matrix().transpose();
+  for (int d = 0; d < 3; ++d) x.row(d) = (u[point_id(d)] + shift_[d] * alpha).matrix().transpose();
   return x;
 }
 
@@ -141,16 +140,8 @@ FilamentSet::FilamentSet(const Config& config, const SpectralGrid& grid, Filamen
           fmt::format("{}: the curve's period {} is not the grid's {}", tables[i], f.formula_->period, grid.period()));
     f.shift_ = f.formula_->shift;
     f.kind_ = fields_.kind;
-    auto add_field = [&](const std::string& name) {
-      f.fields_.emplace_back(name, static_cast<int>(layout.fields.size()));
-      layout.fields.push_back(name + f.suffix_);
-      return f.fields_.back().second;
-    };
-    auto add_scalar = [&](const std::string& name) {
-      f.scalars_.emplace_back(name, static_cast<int>(layout.scalars.size()));
-      layout.scalars.push_back(name + f.suffix_);
-      return f.scalars_.back().second;
-    };
+    auto add_field = [&](const std::string& name) { return layout.add_field(name + f.suffix_); };
+    auto add_scalar = [&](const std::string& name) { return layout.add_scalar(name + f.suffix_); };
     if (fields_.kind == FilamentFields::Kind::frame) {
       f.kappa1_ = add_field(fields_.kappa1);
       if (!fields_.kappa2.empty()) f.kappa2_ = add_field(fields_.kappa2);
@@ -163,12 +154,12 @@ FilamentSet::FilamentSet(const Config& config, const SpectralGrid& grid, Filamen
       add_field("y");
       add_field("z");
     }
-    for (const auto& name : fields_.fields) add_field(name);
-    for (const auto& name : fields_.scalars) add_scalar(name);
+    for (const auto& name : fields_.fields) f.fields_.push_back(add_field(name));
+    for (const auto& name : fields_.scalars) f.scalars_.push_back(add_scalar(name));
     filaments_.push_back(std::move(f));
   }
-  for (auto& name : global_fields) layout.fields.push_back(std::move(name));
-  for (auto& name : global_scalars) layout.scalars.push_back(std::move(name));
+  for (auto& name : global_fields) layout.add_field(std::move(name));
+  for (auto& name : global_scalars) layout.add_scalar(std::move(name));
   layout_ = std::make_shared<const StateLayout>(std::move(layout));
 }
 
@@ -181,7 +172,7 @@ State FilamentSet::initial_state(const SpectralGrid& grid) const {
       f.write(intrinsic(grid, c), u);
     } else {
       const Eigen::MatrixXd y = periodic_part(c.points, f.shift());
-      for (int d = 0; d < 3; ++d) u.field(f.x_ + d) = y.row(d).transpose().array();
+      for (int d = 0; d < 3; ++d) u[f.point_id(d)] = y.row(d).transpose().array();
     }
   }
   return u;
@@ -189,13 +180,6 @@ State FilamentSet::initial_state(const SpectralGrid& grid) const {
 
 void FilamentSet::project(State& u) const {
   for (const Filament& f : filaments_) f.orthonormalise(u);
-}
-
-std::vector<Diagnostic> FilamentSet::columns(const std::vector<Diagnostic>& per_filament) const {
-  std::vector<Diagnostic> out;
-  for (const Filament& f : filaments_)
-    for (const Diagnostic& d : per_filament) out.push_back(f.column(d));
-  return out;
 }
 
 }  // namespace strand::space

@@ -83,24 +83,23 @@ FrameSlots frame_slots(const StateLayout& layout, const std::string& suffix) {
 }
 
 void write(const Intrinsic& in, const FrameSlots& slots, State& u) {
-  u.field(slots.kappa) = in.kappa;
-  u.scalar(slots.length) = in.length;
-  u.scalar(slots.theta0) = in.theta0;
-  u.scalar(slots.x0) = in.anchor[0];
-  u.scalar(slots.y0) = in.anchor[1];
+  u[slots.kappa] = in.kappa;
+  u[slots.length] = in.length;
+  u[slots.theta0] = in.theta0;
+  u[slots.x0] = in.anchor[0];
+  u[slots.y0] = in.anchor[1];
 }
 
 void store_rates(const Rates& r, const FrameSlots& slots, State& dudt) {
-  dudt.field(slots.kappa) = r.kappa_t;
-  dudt.scalar(slots.length) = r.length_t;
-  dudt.scalar(slots.theta0) = r.theta0_t;
-  dudt.scalar(slots.x0) = r.anchor_t[0];
-  dudt.scalar(slots.y0) = r.anchor_t[1];
+  dudt[slots.kappa] = r.kappa_t;
+  dudt[slots.length] = r.length_t;
+  dudt[slots.theta0] = r.theta0_t;
+  dudt[slots.x0] = r.anchor_t[0];
+  dudt[slots.y0] = r.anchor_t[1];
 }
 
 Curve reconstruct(const SpectralGrid& grid, const State& u, const FrameSlots& slots, const Eigen::Vector2d& shift) {
-  return reconstruct(grid, u.field(slots.kappa), u.scalar(slots.length), u.scalar(slots.theta0),
-                     {u.scalar(slots.x0), u.scalar(slots.y0)}, shift);
+  return reconstruct(grid, u[slots.kappa], u[slots.length], u[slots.theta0], {u[slots.x0], u[slots.y0]}, shift);
 }
 
 }  // namespace strand::plane

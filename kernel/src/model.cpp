@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "strand/curve.hpp"
 
@@ -30,6 +31,52 @@ double accuracy_error(const std::vector<Diagnostic>& columns, const std::vector<
     worst = std::isnan(worst) ? e : std::max(worst, e);
   }
   return worst;
+}
+
+DiagnosticId DiagnosticTable::add(Diagnostic d) {
+  for (const Diagnostic& c : columns_)
+    if (c.name == d.name) throw std::logic_error(fmt::format("diagnostics: a second column named '{}'", d.name));
+  if (d.role == Role::closure && d.watch_every == 0) d.watch_every = 1;
+  if (d.jump_limit && d.watch_every == 0)
+    throw std::logic_error(fmt::format("diagnostics: '{}' must not jump, so it must be watched", d.name));
+  columns_.push_back(std::move(d));
+  return {static_cast<int>(columns_.size()) - 1};
+}
+
+Measurement::Measurement(std::size_t columns) : values_(columns, NAN), wanted_(columns, false), set_(columns, false) {}
+
+bool Measurement::any_wanted(std::initializer_list<DiagnosticId> ds) const {
+  return std::any_of(ds.begin(), ds.end(), [&](DiagnosticId d) { return wanted(d); });
+}
+
+void Measurement::set(DiagnosticId d, double value) {
+  const auto i = static_cast<std::size_t>(d.index);
+  values_.at(i) = value;
+  set_[i] = true;
+}
+
+void Measurement::want(std::size_t column, bool wanted) {
+  wanted_.at(column) = wanted;
+  set_[column] = false;
+  values_[column] = NAN;
+}
+
+void Measurement::want_all() {
+  for (std::size_t i = 0; i < wanted_.size(); ++i) want(i, true);
+}
+
+bool Measurement::anything_wanted() const { return std::find(wanted_.begin(), wanted_.end(), true) != wanted_.end(); }
+
+std::optional<std::size_t> Measurement::first_unset() const {
+  for (std::size_t i = 0; i < wanted_.size(); ++i)
+    if (wanted_[i] && !set_[i]) return i;
+  return std::nullopt;
+}
+
+std::vector<Diagnostic> declared_diagnostics(Model& model) {
+  DiagnosticTable table;
+  model.declare_diagnostics(table);
+  return table.columns();
 }
 
 double Model::period(const Config& config) const { return curve_period(config); }

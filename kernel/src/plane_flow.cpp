@@ -44,25 +44,30 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
                   fmt::format("model.formulation = \"{}\" evolves the points explicitly and needs time.scheme = "
                               "\"rk4\" (it has no stiff part for an IMEX scheme to treat implicitly)",
                               cartesian_name));
-    layout_ = std::make_shared<StateLayout>(StateLayout{{"x", "y"}, {}});
     equal_arclength_ = config.string("model.tangential") == "equal-arclength";
   }
   reconstruction_ = config.string("model.reconstruction") == "evolve" ? Reconstruction::evolve : Reconstruction::frenet;
-  if (formulation_ == Formulation::cartesian_rk4) {
-    if (reconstruction_ == Reconstruction::evolve)
-      config.fail("model.reconstruction",
-                  fmt::format("\"evolve\" applies to the kappa-L formulation; \"{}\" always evolves the points",
-                              cartesian_name));
-  } else if (reconstruction_ == Reconstruction::evolve) {
-    layout_ = std::make_shared<StateLayout>(StateLayout{{"kappa", "x", "y"}, {"L"}});
-  } else {
-    layout_ = std::make_shared<StateLayout>(StateLayout{frame_field_names(), frame_scalar_names()});
+  if (formulation_ == Formulation::cartesian_rk4 && reconstruction_ == Reconstruction::evolve)
+    config.fail(
+        "model.reconstruction",
+        fmt::format("\"evolve\" applies to the kappa-L formulation; \"{}\" always evolves the points", cartesian_name));
+  auto layout = std::make_shared<StateLayout>();
+  if (formulation_ == Formulation::kappa_l) kappa_ = layout->add_field("kappa");
+  if (points_in_state()) x_ = layout->add_field("x"), y_ = layout->add_field("y");
+  if (reconstruction_ == Reconstruction::evolve) {
+    length_ = layout->add_scalar("L");
+  } else if (formulation_ == Formulation::kappa_l) {
+    for (const std::string& name : frame_scalar_names()) layout->add_scalar(name);
+    slots_ = frame_slots(*layout);
+    length_ = slots_.length;
   }
+  layout_ = std::move(layout);
 }
 
 std::vector<StiffBlock> FlowModel::stiff_blocks() const {
   if (formulation_ == Formulation::cartesian_rk4) return {};
-  return {{{0}}};
+  // U_aa is a second derivative taken at once (frame2d.cpp), which keeps the Nyquist mode.
+  return {{{kappa_}, true}};
 }
 
 State FlowModel::initial_state() {
@@ -70,17 +75,17 @@ State FlowModel::initial_state() {
   State u(layout_, grid_->size());
   if (points_in_state()) {
     const Eigen::MatrixXd p = periodic_part(c.points, shift_);
-    u.field(x_field()) = p.row(0).transpose().array();
-    u.field(x_field() + 1) = p.row(1).transpose().array();
+    u[x_] = p.row(0).transpose().array();
+    u[y_] = p.row(1).transpose().array();
     if (formulation_ == Formulation::cartesian_rk4) return u;
   }
   const Intrinsic in = intrinsic(c);
   if (reconstruction_ == Reconstruction::evolve) {
-    u.field(0) = in.kappa;
-    u.scalar(0) = in.length;
+    u[kappa_] = in.kappa;
+    u[length_] = in.length;
     return u;
   }
-  write(in, frame_slots(*layout_), u);
+  write(in, slots_, u);
   return u;
 }
 
@@ -102,11 +107,11 @@ Eigen::MatrixXd FlowModel::points(const State& u) const {
   if (points_in_state()) {
     Eigen::MatrixXd p(2, grid_->size());
     const Field alpha = grid_->nodes() / grid_->period();
-    p.row(0) = (u.field(x_field()) + shift_[0] * alpha).matrix().transpose();
-    p.row(1) = (u.field(x_field() + 1) + shift_[1] * alpha).matrix().transpose();
+    p.row(0) = (u[x_] + shift_[0] * alpha).matrix().transpose();
+    p.row(1) = (u[y_] + shift_[1] * alpha).matrix().transpose();
     return p;
   }
-  return reconstruct(*grid_, u, frame_slots(*layout_), shift_).points;
+  return reconstruct(*grid_, u, slots_, shift_).points;
 }
 
 FlowModel::Cartesian FlowModel::cartesian(const State& u) const {
@@ -133,28 +138,27 @@ void FlowModel::rhs(double, const State& u, State& dudt) {
     Field tangential = Field::Zero(grid_->size());
     if (equal_arclength_) tangential = grid_->antiderivative(un * c.kappa * c.speed);
     const Field xs = c.d1.row(0).transpose().array() / c.speed, ys = c.d1.row(1).transpose().array() / c.speed;
-    dudt.field(0) = -un * ys + tangential * xs;
-    dudt.field(1) = un * xs + tangential * ys;
+    dudt[x_] = -un * ys + tangential * xs;
+    dudt[y_] = un * xs + tangential * ys;
     return;
   }
-  const Field kappa = u.field(0);
-  const double length = u.scalar(0);
+  const Field kappa = u[kappa_];
+  const double length = u[length_];
   const Field un = velocity(kappa, length, nullptr);
   if (reconstruction_ == Reconstruction::evolve) {
     const Rates r = kappa_l_rates(*grid_, kappa, length, un, 0.0);
-    dudt.field(0) = r.kappa_t;
-    dudt.scalar(0) = r.length_t;
+    dudt[kappa_] = r.kappa_t;
+    dudt[length_] = r.length_t;
     // X_t = U n + T s with s = X_a / |X_a|, n = (-s_y, s_x) from the evolved points themselves.
     const Eigen::MatrixXd d1 = curve_derivative(*grid_, points(u), shift_, 1);
     const Field xa = d1.row(0).transpose().array(), ya = d1.row(1).transpose().array();
     const Field speed = (xa * xa + ya * ya).sqrt();
     const Field xs = xa / speed, ys = ya / speed;
-    dudt.field(1) = -un * ys + r.tangential * xs;
-    dudt.field(2) = un * xs + r.tangential * ys;
+    dudt[x_] = -un * ys + r.tangential * xs;
+    dudt[y_] = un * xs + r.tangential * ys;
     return;
   }
-  const FrameSlots slots = frame_slots(*layout_);
-  store_rates(kappa_l_rates(*grid_, kappa, length, un, u.scalar(slots.theta0)), slots, dudt);
+  store_rates(kappa_l_rates(*grid_, kappa, length, un, u[slots_.theta0]), slots_, dudt);
 }
 
 void FlowModel::project(State& u) {
@@ -163,36 +167,39 @@ void FlowModel::project(State& u) {
   // antiderivative drops the mean of X_a, so X(P) - X(0) stays the shift (periodic part stored).
   const Eigen::MatrixXd d1 = curve_derivative(*grid_, points(u), shift_, 1);
   const Field xa = d1.row(0).transpose().array(), ya = d1.row(1).transpose().array();
-  const Field scale = (u.scalar(0) / grid_->period()) / (xa * xa + ya * ya).sqrt();
-  const double x0 = u.field(1)[0], y0 = u.field(2)[0];
-  u.field(1) = x0 + grid_->antiderivative(scale * xa);
-  u.field(2) = y0 + grid_->antiderivative(scale * ya);
+  const Field scale = (u[length_] / grid_->period()) / (xa * xa + ya * ya).sqrt();
+  const double x0 = u[x_][0], y0 = u[y_][0];
+  u[x_] = x0 + grid_->antiderivative(scale * xa);
+  u[y_] = y0 + grid_->antiderivative(scale * ya);
 }
 
-bool FlowModel::prepare_stiff(const State& predicted) {
-  const bool changed = predicted.scalar(0) != stiff_length_;
-  stiff_length_ = predicted.scalar(0);
-  return changed;
+void FlowModel::stiff_parameters(const State& predicted, std::vector<double>& parameters) const {
+  parameters.push_back(predicted[length_]);
 }
 
-void FlowModel::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
-  const double q = grid_->wavenumber(k) * grid_->period() / stiff_length_;  // 2 pi k / L
+void FlowModel::stiff_symbol(std::size_t, int k, const std::vector<double>& parameters, StiffMatrix& a) const {
+  const double q = grid_->wavenumber(k) * grid_->period() / parameters[0];  // 2 pi k / L
   a(0, 0) = -q * q;
 }
 
-std::vector<Diagnostic> FlowModel::diagnostic_columns() const {
+void FlowModel::declare_diagnostics(DiagnosticTable& table) {
   // kappa_max is compared relative to the larger of |kappa_max| and |kappa_min| (scale "kappa").
-  std::vector<Diagnostic> c{
-      {"L", Role::accuracy}, {"kappa_max", Role::accuracy, "kappa"}, {"kappa_min", Role::info, "kappa"}};
-  if (closed())
-    c.insert(c.end(), {{"area"}, {"isoperimetric"}});
-  else
-    c.insert(c.end(), {{"y_max"}, {"y_min"}});
-  c.push_back({"closure", Role::closure});
-  return c;
+  diagnostics_.length = table.add(Diagnostic("L", Role::accuracy).means("length of the curve", "length"));
+  diagnostics_.kappa_max =
+      table.add(Diagnostic("kappa_max", Role::accuracy, "kappa").means("largest curvature", "1/length"));
+  diagnostics_.kappa_min = table.add(Diagnostic("kappa_min", Role::info, "kappa").means("least curvature", "1/length"));
+  if (closed()) {
+    diagnostics_.area = table.add(Diagnostic("area").means("signed enclosed area", "length^2"));
+    diagnostics_.isoperimetric = table.add(Diagnostic("isoperimetric").means("4 pi A / L^2, 1 for a circle"));
+  } else {
+    diagnostics_.y_max = table.add(Diagnostic("y_max").means("highest point of the curve", "length"));
+    diagnostics_.y_min = table.add(Diagnostic("y_min").means("lowest point of the curve", "length"));
+  }
+  diagnostics_.closure =
+      table.add(Diagnostic("closure", Role::closure).means("how far the intrinsic variables fail to close the curve"));
 }
 
-std::vector<double> FlowModel::diagnostics(double, const State& u) {
+void FlowModel::measure(double, const State& u, Measurement& m) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
   Eigen::MatrixXd p;
   double length = 0.0, closure = 0.0;
@@ -207,20 +214,27 @@ std::vector<double> FlowModel::diagnostics(double, const State& u) {
     const double turning = grid_->period() * (c.kappa * c.speed).mean();
     closure = std::abs(turning - two_pi * std::round(turning / two_pi)) / two_pi;
     if (reconstruction_ == Reconstruction::evolve)  // and whether (kappa, L) still close a curve
-      closure = std::max(closure, reconstruct(*grid_, u.field(0), u.scalar(0), 0.0, {0.0, 0.0}, shift_).closure);
+      closure = std::max(closure, reconstruct(*grid_, u[kappa_], u[length_], 0.0, {0.0, 0.0}, shift_).closure);
   } else {
-    kappa = u.field(0);
-    length = u.scalar(0);
-    const Curve c = reconstruct(*grid_, u, frame_slots(*layout_), shift_);
+    kappa = u[kappa_];
+    length = u[length_];
+    const Curve c = reconstruct(*grid_, u, slots_, shift_);
     p = c.points;
     closure = c.closure;
   }
+  m.set(diagnostics_.closure, closure);
+  if (!m.wanted(diagnostics_.length)) return;  // a watched step: only the closure
+  m.set(diagnostics_.length, length);
+  m.set(diagnostics_.kappa_max, kappa.maxCoeff());
+  m.set(diagnostics_.kappa_min, kappa.minCoeff());
   if (closed()) {
     const double area = plane_area(*grid_, p);
-    return {length, kappa.maxCoeff(), kappa.minCoeff(), area, 2.0 * two_pi * std::abs(area) / (length * length),
-            closure};
+    m.set(diagnostics_.area, area);
+    m.set(diagnostics_.isoperimetric, 2.0 * two_pi * std::abs(area) / (length * length));
+  } else {
+    m.set(diagnostics_.y_max, p.row(1).maxCoeff());
+    m.set(diagnostics_.y_min, p.row(1).minCoeff());
   }
-  return {length, kappa.maxCoeff(), kappa.minCoeff(), p.row(1).maxCoeff(), p.row(1).minCoeff(), closure};
 }
 
 std::vector<CurveGeometry> FlowModel::geometry(const State& u) {
@@ -239,13 +253,13 @@ std::vector<CurveGeometry> FlowModel::geometry(const State& u) {
     g.point_data = {{"alpha", grid_->nodes()}, {"kappa", c.kappa}, {"theta", theta}, {"s_alpha", c.speed}};
     return {g};
   }
-  const Field kappa = u.field(0);
-  const Curve c = reconstruct(*grid_, u, frame_slots(*layout_), shift_);
+  const Field kappa = u[kappa_];
+  const Curve c = reconstruct(*grid_, u, slots_, shift_);
   g.points.topRows(2) = c.points;
   g.point_data = {{"alpha", grid_->nodes()},
                   {"kappa", kappa},
                   {"theta", c.theta},
-                  {"s_alpha", Field::Constant(grid_->size(), u.scalar(0) / grid_->period())}};
+                  {"s_alpha", Field::Constant(grid_->size(), u[length_] / grid_->period())}};
   return {g};
 }
 

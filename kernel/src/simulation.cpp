@@ -90,11 +90,16 @@ Simulation::Simulation(Model& model, const Config& config) : model_(model), sett
     spdlog::warn("time.scheme = \"{}\" runs although the model refuses it: {}", settings_.scheme, *why);
   }
   check_stiff_blocks(model_.stiff_blocks(), *model_.layout());
-  columns_ = model_.diagnostic_columns();
+  DiagnosticTable table;
+  model_.declare_diagnostics(table);
+  columns_ = table.columns();
   for (std::size_t i = 0; i < columns_.size(); ++i) {
     if (columns_[i].role == Role::closure) closures_.push_back(i);
     if (columns_[i].role == Role::invariant) invariants_.push_back(i);
+    if (columns_[i].jump_limit && columns_[i].role != Role::invariant)
+      throw std::logic_error(fmt::format("diagnostic '{}' must not jump but is not an invariant", columns_[i].name));
   }
+  measurement_ = Measurement(columns_.size());
   columns_.emplace_back("dt");  // the step that reached the row's time (0 at the start)
   config_hash_ = config_hash(config);
 }
@@ -109,7 +114,20 @@ void Simulation::set_baselines(const State& u, const std::vector<double>& diagno
   initial_tail_ = largest_tail_fraction(*grid_, u);
 }
 
-std::optional<std::string> Simulation::check(const State& u, const std::vector<double>& diagnostics, double tail) {
+const std::vector<double>& Simulation::measure(double t, const State& u, long step, bool row) {
+  Measurement& m = measurement_;
+  for (std::size_t c = 0; c + 1 < columns_.size(); ++c) {
+    const int every = columns_[c].watch_every;
+    m.want(c, row || (every > 0 && step % every == 0));
+  }
+  if (!m.anything_wanted()) return m.values();
+  model_.measure(t, u, m);
+  if (auto c = m.first_unset())
+    throw std::logic_error(fmt::format("the model did not measure its diagnostic '{}'", columns_[*c].name));
+  return m.values();
+}
+
+std::optional<std::string> Simulation::check(const State& u, double t, double tail) {
   if (!u.all_finite()) {
     for (int f = 0; f < u.field_count(); ++f)
       if (!u.field(f).allFinite()) return fmt::format("field '{}' is no longer finite", u.layout().fields[f]);
@@ -123,30 +141,36 @@ std::optional<std::string> Simulation::check(const State& u, const std::vector<d
         "spectral tail grew to {:.3g} of a field's amplitude (limit {:.3g}, from run.tail_limit and "
         "twice the initial tail); the time step is probably above the stability limit",
         tail, tail_limit);
-  if (!diagnostics.empty()) {
-    // Growth counts, not the initial value: an under-resolved initial curve (fig01 at N = 128)
-    // starts with a residual that is the sampling's, not the integration's.
-    for (std::size_t c = 0; c < closures_.size(); ++c) {
-      const double closure = diagnostics[closures_[c]];
-      if (!(closure <= closure_baseline_[c] + settings_.closure_limit))
-        return fmt::format("{} grew from {:.3g} to {:.3g}, more than run.closure_limit = {:g}",
-                           columns_[closures_[c]].name, closure_baseline_[c], closure, settings_.closure_limit);
-    }
-    invariant_drift_.resize(invariants_.size(), 0.0);
-    for (std::size_t c = 0; c < invariants_.size(); ++c) {
-      const double x0 = invariant_baseline_[c], x = diagnostics[invariants_[c]];
-      // Relative to the largest initial magnitude in the column's scale group (an invariant
-      // that starts at zero, such as a centre of vorticity at the origin, shares its group's).
-      double reference = std::abs(x0);
-      const std::string& group = columns_[invariants_[c]].scale;
-      for (std::size_t o = 0; o < invariants_.size() && !group.empty(); ++o)
-        if (columns_[invariants_[o]].scale == group) reference = std::max(reference, std::abs(invariant_baseline_[o]));
-      const double drift = reference != 0.0 ? std::abs(x - x0) / reference : std::abs(x);
-      invariant_drift_[c] = std::max(invariant_drift_[c], drift);
-      if (settings_.invariant_limit && !(drift <= *settings_.invariant_limit))
-        return fmt::format("invariant {} drifted by {:.3g} from {:.10g}, more than run.invariant_limit = {:g}",
-                           columns_[invariants_[c]].name, drift, x0, *settings_.invariant_limit);
-    }
+  const Measurement& m = measurement_;
+  const std::vector<double>& values = m.values();
+  // Growth counts, not the initial value: an under-resolved initial curve (fig01 at N = 128)
+  // starts with a residual that is the sampling's, not the integration's.
+  for (std::size_t c = 0; c < closures_.size(); ++c) {
+    if (!m.wanted({static_cast<int>(closures_[c])})) continue;
+    const double closure = values[closures_[c]];
+    if (!(closure <= closure_baseline_[c] + settings_.closure_limit))
+      return fmt::format("{} grew from {:.3g} to {:.3g}, more than run.closure_limit = {:g}",
+                         columns_[closures_[c]].name, closure_baseline_[c], closure, settings_.closure_limit);
+  }
+  invariant_drift_.resize(invariants_.size(), 0.0);
+  for (std::size_t c = 0; c < invariants_.size(); ++c) {
+    if (!m.wanted({static_cast<int>(invariants_[c])})) continue;
+    const Diagnostic& column = columns_[invariants_[c]];
+    const double x0 = invariant_baseline_[c], x = values[invariants_[c]];
+    if (column.jump_limit && !(std::abs(x - x0) <= *column.jump_limit))
+      return fmt::format("{} jumped from {:.6g} to {:.6g} by t = {:.6g} (more than {:g}): {}", column.name, x0, x, t,
+                         *column.jump_limit, column.violation);
+    // Relative to the largest initial magnitude in the column's scale group (an invariant
+    // that starts at zero, such as a centre of vorticity at the origin, shares its group's).
+    double reference = std::abs(x0);
+    for (std::size_t o = 0; o < invariants_.size() && !column.scale.empty(); ++o)
+      if (columns_[invariants_[o]].scale == column.scale)
+        reference = std::max(reference, std::abs(invariant_baseline_[o]));
+    const double drift = reference != 0.0 ? std::abs(x - x0) / reference : std::abs(x);
+    invariant_drift_[c] = std::max(invariant_drift_[c], drift);
+    if (settings_.invariant_limit && !(drift <= *settings_.invariant_limit))
+      return fmt::format("invariant {} drifted by {:.3g} from {:.10g}, more than run.invariant_limit = {:g}",
+                         column.name, drift, x0, *settings_.invariant_limit);
   }
   return model_.breakdown(u);
 }
@@ -164,10 +188,10 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
   const auto start = std::chrono::steady_clock::now();
   RunResult result;
   State u = initial;
-  const std::vector<double> diag = model_.diagnostics(t0, u);
+  const std::vector<double> diag = measure(t0, u, 0, true);
   set_baselines(u, diag);
   invariant_drift_.assign(invariants_.size(), 0.0);
-  if (auto why = check(u, diag, 0.0)) {
+  if (auto why = check(u, t0, 0.0)) {
     result.blew_up = true;
     result.message = fmt::format("the initial state is not valid: {}", *why);
     result.last_good = u;
@@ -297,7 +321,7 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
   // has moved past it, a checkpoint) when a run ends.
   auto emit_final = [&](long n, double t, const State& s, bool checkpoint) {
     if (t_row != t) {
-      if (observer.diagnostics) observer.diagnostics(t, s, with_step(model_.diagnostics(t, s), h_good));
+      if (observer.diagnostics) observer.diagnostics(t, s, with_step(measure(t, s, n, true), h_good));
       t_row = t;
     }
     if (t_snapshot != t) {
@@ -358,8 +382,9 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
     const bool snapshot_now = snapshots.due(t) || last;
     if (!failure && !numerical) {
       try {
-        if (row_now) diag = model_.diagnostics(t, u);
-        numerical = check(u, row_now ? diag : std::vector<double>{}, stepper.last_tail_fraction());
+        const std::vector<double>& values = measure(t, u, n, row_now);
+        if (row_now) diag = values;
+        numerical = check(u, t, stepper.last_tail_fraction());
       } catch (const InputError&) {
         throw;
       } catch (const std::exception& e) {

@@ -22,14 +22,14 @@ struct Stepper::ModeCoupling {
   Eigen::ArrayXcd value;          // one per mode
 };
 
-Stepper::ModeCoupling Stepper::entry(std::size_t b, const std::vector<int>& fields, Eigen::Index i, Eigen::Index j,
+Stepper::ModeCoupling Stepper::entry(std::size_t b, const std::vector<FieldId>& fields, Eigen::Index i, Eigen::Index j,
                                      int m) {
   ModeCoupling c;
   c.block = b;
   c.row = i;
   c.col = j;
-  c.to = fields[static_cast<std::size_t>(i)] * static_cast<Eigen::Index>(m);
-  c.from = fields[static_cast<std::size_t>(j)] * static_cast<Eigen::Index>(m);
+  c.to = fields[static_cast<std::size_t>(i)].slot * static_cast<Eigen::Index>(m);
+  c.from = fields[static_cast<std::size_t>(j)].slot * static_cast<Eigen::Index>(m);
   c.value.resize(m);
   return c;
 }
@@ -61,7 +61,8 @@ void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout
     const auto& fields = blocks[b].fields;
     if (fields.empty() || fields.size() > 4)
       throw std::logic_error(fmt::format("stiff block {} couples {} fields; a block couples 1 to 4", b, fields.size()));
-    for (int f : fields) {
+    for (const FieldId id : fields) {
+      const int f = id.slot;
       if (f < 0 || f >= nf) throw std::logic_error(fmt::format("stiff block {} names field {} of {}", b, f, nf));
       auto& o = owner[static_cast<std::size_t>(f)];
       if (o >= 0)
@@ -172,20 +173,41 @@ void Stepper::spectra(const State& u, Eigen::ArrayXcd& out) const {
   for (int f = 0; f < u.field_count(); ++f) grid_.forward(u.field(f), out.segment(static_cast<Eigen::Index>(f) * m, m));
 }
 
+namespace {
+// Block b's symbol at every stored mode for the stiff parameters p; zero at the Nyquist mode (the
+// last stored one, N being even) unless the block keeps it.
+std::vector<StiffMatrix> tabulate(const Model& model, std::size_t b, const StiffBlock& block, int m,
+                                  const std::vector<double>& p) {
+  std::vector<StiffMatrix> symbol(static_cast<std::size_t>(m), StiffMatrix::Zero());
+  const int modes = block.keeps_nyquist ? m : m - 1;
+  for (int k = 0; k < modes; ++k) model.stiff_symbol(b, k, p, symbol[static_cast<std::size_t>(k)]);
+  return symbol;
+}
+}  // namespace
+
+std::vector<std::vector<StiffMatrix>> stiff_symbols(const Model& model, const SpectralGrid& grid,
+                                                    const State& predicted) {
+  std::vector<double> p;
+  model.stiff_parameters(predicted, p);
+  const std::vector<StiffBlock> blocks = model.stiff_blocks();
+  std::vector<std::vector<StiffMatrix>> out;
+  for (std::size_t b = 0; b < blocks.size(); ++b) out.push_back(tabulate(model, b, blocks[b], grid.modes(), p));
+  return out;
+}
+
 void Stepper::refresh_symbols(const State& u) const {
-  // prepare_stiff says whether the symbol may have changed; the first call always tabulates.
-  if (!model_.prepare_stiff(u) && symbols_valid_) return;
+  // The symbols are a pure function of the model's stiff parameters: tabulated again only when
+  // one of them changed (the first call always tabulates).
+  parameters_scratch_.clear();
+  model_.stiff_parameters(u, parameters_scratch_);
+  if (symbols_valid_ && parameters_scratch_ == parameters_) return;
+  std::swap(parameters_, parameters_scratch_);
   const int m = grid_.modes();
   couplings_.clear();
-  std::vector<StiffMatrix> symbol(static_cast<std::size_t>(m));
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
+    const std::vector<StiffMatrix> symbol = tabulate(model_, b, blocks_[b], m, parameters_);
     StiffMatrix any = StiffMatrix::Zero();
-    for (int k = 0; k < m; ++k) {
-      StiffMatrix& a = symbol[static_cast<std::size_t>(k)];
-      a.setZero();
-      model_.stiff_symbol(b, k, a);
-      any += a.cwiseAbs().cast<std::complex<double>>();
-    }
+    for (const StiffMatrix& a : symbol) any += a.cwiseAbs().cast<std::complex<double>>();
     const auto& fields = blocks_[b].fields;
     const auto size = static_cast<Eigen::Index>(fields.size());
     for (Eigen::Index i = 0; i < size; ++i)
@@ -310,7 +332,7 @@ Eigen::ArrayXcd Stepper::solve_modes(const Eigen::ArrayXcd& rhs_hat, double a0, 
   refresh_symbols(u);  // u: the new scalars, the last level's fields
   factorise(a0, c0dt);
   for (const auto& b : blocks_)
-    for (int f : b.fields) uhat.segment(static_cast<Eigen::Index>(f) * m, m).setZero();
+    for (const FieldId f : b.fields) uhat.segment(static_cast<Eigen::Index>(f.slot) * m, m).setZero();
   for (const ModeCoupling& c : solvers_) add_product(c.value, rhs_hat.data() + c.from, uhat.data() + c.to);
   return uhat;
 }

@@ -65,7 +65,7 @@ class Formulation {
   virtual void initialise(const SpectralGrid&, const Filament&, State&) {}
   virtual void rhs(const SpectralGrid& grid, const Filament& f, const State& u, State& dudt) const = 0;
   // The stiff fields, each a 1 x 1 diffusion block with symbol -(2 pi k / L)^2.
-  virtual std::vector<std::string> diffusive_fields() const { return {}; }
+  virtual std::vector<FieldId> diffusive_fields(const Filament&) const { return {}; }
   virtual bool has_closure() const { return true; }
   virtual Shape shape(const SpectralGrid& grid, const Filament& f, const State& u) const {
     const space::Reconstruction rec = f.reconstruct(grid, u);
@@ -88,7 +88,7 @@ class KappaOmega final : public Formulation {
     const Field zero = Field::Zero(grid.size());
     f.store(space::kinematics(grid, k1, k2, f.omega(u), f.length(u), k1, -k2, zero, f.anchor(u)), dudt);
   }
-  std::vector<std::string> diffusive_fields() const override { return {"kappa1", "kappa2"}; }
+  std::vector<FieldId> diffusive_fields(const Filament& f) const override { return {f.kappa1_id(), f.kappa2_id()}; }
   void point_data(const Filament& f, const State& u, CurveGeometry& g) const override {
     g.point_data.emplace_back("kappa1", f.kappa1(u));
     g.point_data.emplace_back("kappa2", f.kappa2(u));
@@ -111,8 +111,8 @@ class Frenet final : public Formulation {
     // kappa = |X_a x X_aa| / |X_a|^3, tau = X_a . (X_aa x X_aaa) / |X_a x X_aa|^2 from the
     // formula's exact derivatives; the anchor frame is the Frenet frame at alpha = 0.
     const EqualArclengthCurve c = equal_arclength(f.formula(), grid.size());
-    auto kappa = f.field(u, "kappa");
-    auto tau = f.field(u, "tau");
+    auto kappa = u[f.kappa1_id()];
+    auto tau = u[f.omega_id()];
     for (int j = 0; j < grid.size(); ++j) {
       const Eigen::Vector3d d1 = c.derivatives[0].col(j), d2 = c.derivatives[1].col(j), d3 = c.derivatives[2].col(j);
       const Eigen::Vector3d b = d1.cross(d2);
@@ -133,9 +133,9 @@ class Frenet final : public Formulation {
     a.frame.col(1) = bn.cross(t);
     a.frame.col(2) = bn;
     f.write_anchor(a, u);
-    f.scalar(u, "L") = c.length;
+    u[f.length_id()] = c.length;
     initial_tau_tail_.resize(static_cast<std::size_t>(f.index()) + 1, 0.0);
-    initial_tau_tail_[static_cast<std::size_t>(f.index())] = tail_fraction(grid.forward(f.field(u, "tau")));
+    initial_tau_tail_[static_cast<std::size_t>(f.index())] = tail_fraction(grid.forward(f.omega(u)));
   }
 
   void rhs(const SpectralGrid& grid, const Filament& f, const State& u, State& dudt) const override {
@@ -146,7 +146,7 @@ class Frenet final : public Formulation {
         (2.0 * tau * grid.derivative(kappa) + kappa * grid.derivative(tau)) / (s_alpha * kappa) + tau * w;
     f.store(space::kinematics(grid, kappa, zero, tau, length, kappa, zero, lambda3, f.anchor(u)), dudt);
   }
-  std::vector<std::string> diffusive_fields() const override { return {"kappa", "tau"}; }
+  std::vector<FieldId> diffusive_fields(const Filament& f) const override { return {f.kappa1_id(), f.omega_id()}; }
   void point_data(const Filament& f, const State& u, CurveGeometry& g) const override {
     g.point_data.emplace_back("tau", f.omega(u));
   }
@@ -220,10 +220,7 @@ class Cartesian final : public Formulation {
       const Field w = grid.antiderivative(k2s);
       for (int j = 0; j < n; ++j) v.col(j) += w[j] * xa.col(j).normalized();
     }
-    for (const char* axis : {"x", "y", "z"}) {
-      const int d = axis[0] - 'x';
-      f.field(dudt, axis) = v.row(d).transpose().array();
-    }
+    for (int d = 0; d < 3; ++d) dudt[f.point_id(d)] = v.row(d).transpose().array();
   }
 
   Shape shape(const SpectralGrid& grid, const Filament& f, const State& u) const override {
@@ -274,7 +271,7 @@ class Curvature3d final : public Model {
     else
       formulation_ = std::make_unique<KappaOmega>();
     set_ = std::make_unique<FilamentSet>(config, grid, formulation_->fields());
-    stiff_length_.assign(set_->size(), 1.0);
+    blocks_per_filament_ = formulation_->diffusive_fields((*set_)[0]).size();
   }
 
   std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
@@ -293,25 +290,18 @@ class Curvature3d final : public Model {
   std::vector<StiffBlock> stiff_blocks() const override {
     std::vector<StiffBlock> blocks;
     for (const Filament& f : *set_)
-      for (const auto& field : formulation_->diffusive_fields()) blocks.push_back({{f.field_slot(field)}});
+      for (const FieldId field : formulation_->diffusive_fields(f)) blocks.push_back({{field}});
     return blocks;
   }
-  bool prepare_stiff(const State& predicted) override {
-    bool changed = false;
-    for (const Filament& f : *set_) {
-      double& length = stiff_length_[static_cast<std::size_t>(f.index())];
-      changed |= f.length(predicted) != length;
-      length = f.length(predicted);
-    }
-    return changed;
+  // Each filament's L (its blocks' wavenumbers 2 pi k / L_i).
+  void stiff_parameters(const State& predicted, std::vector<double>& parameters) const override {
+    for (const Filament& f : *set_) parameters.push_back(f.length(predicted));
   }
-  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
-    // kinematics forms kappa_ss as d_s of d_s, which drops the Nyquist mode: a -q^2 there would
-    // leave +q^2 in the explicit part, which SBDF4 amplifies by up to 1.11 per step whatever dt
-    // (share/docs/time_stepping.md, "Why fig12 needed a filter with SBDF4").
-    if (k == grid_->size() / 2) return;
-    const std::size_t i = block / formulation_->diffusive_fields().size();
-    const double q = (*set_)[i].wavenumber(*grid_, k, stiff_length_[i]);  // 2 pi k / L_i
+  // kinematics forms kappa_ss as d_s of d_s, which drops the Nyquist mode (the kernel leaves it
+  // out: StiffBlock::keeps_nyquist).
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& lengths, StiffMatrix& a) const override {
+    const std::size_t i = block / blocks_per_filament_;
+    const double q = (*set_)[i].wavenumber(*grid_, k, lengths[i]);  // 2 pi k / L_i
     a(0, 0) = -q * q;
   }
 
@@ -326,27 +316,34 @@ class Curvature3d final : public Model {
   std::string save_state() const override { return formulation_->save_state(); }
   void load_state(const std::string& bytes) override { formulation_->load_state(bytes); }
 
-  std::vector<Diagnostic> diagnostic_columns() const override {
-    std::vector<Diagnostic> columns;
+  void declare_diagnostics(DiagnosticTable& table) override {
+    columns_.clear();
     for (const Filament& f : *set_) {
-      columns.push_back(f.column({"L", Role::accuracy}));
-      columns.push_back(f.column({"kappa_max", Role::accuracy, "kappa"}));
-      columns.push_back(f.column({"kappa_min", Role::info, "kappa"}));
-      if (formulation_->has_closure()) columns.push_back(f.column({"closure", Role::closure}));
-      if (f.closed()) columns.push_back(f.column({"writhe"}));
+      Columns c;
+      c.length = table.add(f.column(Diagnostic("L", Role::accuracy).means("length of the curve", "length")));
+      c.kappa_max =
+          table.add(f.column(Diagnostic("kappa_max", Role::accuracy, "kappa").means("largest curvature", "1/length")));
+      c.kappa_min =
+          table.add(f.column(Diagnostic("kappa_min", Role::info, "kappa").means("least curvature", "1/length")));
+      if (formulation_->has_closure())
+        c.closure = table.add(f.column(
+            Diagnostic("closure", Role::closure).means("how far the intrinsic variables fail to close the curve")));
+      if (f.closed()) c.writhe = table.add(f.column(Diagnostic("writhe").means("writhe of the closed curve")));
+      columns_.push_back(c);
     }
-    return columns;
   }
 
-  std::vector<double> diagnostics(double, const State& u) override {
-    std::vector<double> d;
+  void measure(double, const State& u, Measurement& m) override {
     for (const Filament& f : *set_) {
+      const Columns& c = columns_[static_cast<std::size_t>(f.index())];
       const Shape s = formulation_->shape(*grid_, f, u);
-      d.insert(d.end(), {s.length, s.kappa.maxCoeff(), s.kappa.minCoeff()});
-      if (formulation_->has_closure()) d.push_back(s.closure);
-      if (f.closed()) d.push_back(space::writhe(*grid_, s.points));
+      if (formulation_->has_closure()) m.set(c.closure, s.closure);
+      if (!m.wanted(c.length)) continue;  // a watched step: only the closure
+      m.set(c.length, s.length);
+      m.set(c.kappa_max, s.kappa.maxCoeff());
+      m.set(c.kappa_min, s.kappa.minCoeff());
+      if (f.closed()) m.set(c.writhe, space::writhe(*grid_, s.points));
     }
-    return d;
   }
 
   std::vector<CurveGeometry> geometry(const State& u) override {
@@ -369,7 +366,11 @@ class Curvature3d final : public Model {
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<Formulation> formulation_;
   std::unique_ptr<FilamentSet> set_;
-  std::vector<double> stiff_length_;  // each filament's L, as prepare_stiff saw it
+  std::size_t blocks_per_filament_ = 0;
+  struct Columns {
+    DiagnosticId length, kappa_max, kappa_min, closure, writhe;
+  };
+  std::vector<Columns> columns_;  // per filament
 };
 
 }  // namespace

@@ -44,10 +44,6 @@ namespace strand::kirchhoff {
 
 namespace {
 
-constexpr std::array<std::string_view, 3> position = {"x", "y", "z"};
-constexpr std::array<std::string_view, 3> velocity = {"vx", "vy", "vz"};
-constexpr std::array<std::string_view, 3> normal = {"n1x", "n1y", "n1z"};
-
 using Vectors = Eigen::Array<double, Eigen::Dynamic, 3>;
 
 // out = a x b per node (out must not alias a or b).
@@ -88,6 +84,16 @@ space::FilamentFields CartesianRod::fields() const {
   f.fields = {"vx", "vy", "vz", "n1x", "n1y", "n1z", "spin"};
   f.scalars = {"L"};
   return f;
+}
+
+void CartesianRod::bind(const space::FilamentSet& set) {
+  const char* axes[] = {"x", "y", "z"};
+  for (std::size_t d = 0; d < 3; ++d) {
+    velocity_[d] = set.field(fmt::format("v{}", axes[d]));
+    normal_[d] = set.field(fmt::format("n1{}", axes[d]));
+  }
+  spin_ = set.field("spin");
+  length_ = set.scalar("L");
 }
 
 const Field& CartesianRod::tension(int index) const { return tension_.at(static_cast<std::size_t>(index)); }
@@ -151,7 +157,7 @@ void CartesianRod::derivative(const SpectralGrid& grid, const Vectors& in, int o
 void CartesianRod::tangent(const SpectralGrid& grid, const space::Filament& f, const State& u) const {
   check_grid(grid, speed_.size());
   for (int d = 0; d < 3; ++d) {
-    derivative(grid, f.field(u, position[static_cast<std::size_t>(d)]), 1, 1.0, xa_.col(d));
+    derivative(grid, u[f.point_id(static_cast<int>(d))], 1, 1.0, xa_.col(d));
     xa_.col(d) += f.shift()[d] / grid.period();  // X = x + shift alpha / P
   }
   speed_ = xa_.square().rowwise().sum().sqrt();
@@ -167,26 +173,26 @@ void CartesianRod::initialise(const SpectralGrid& grid, const space::Filament& f
   const Field alpha = grid.nodes() / grid.period();
   for (std::size_t d = 0; d < 3; ++d) {
     const auto i = static_cast<Eigen::Index>(d);
-    f.field(u, position[d]) = points.row(i).transpose().array() - f.shift()[i] * alpha;
-    f.field(u, velocity[d]).setZero();
-    f.field(u, normal[d]) = in.frame.n1.row(i).transpose().array();
+    u[f.point_id(static_cast<int>(d))] = points.row(i).transpose().array() - f.shift()[i] * alpha;
+    f.field(u, velocity_[static_cast<std::size_t>(d)]).setZero();
+    f.field(u, normal_[static_cast<std::size_t>(d)]) = in.frame.n1.row(i).transpose().array();
   }
-  f.field(u, "spin").setZero();
+  f.field(u, spin_).setZero();
   // The material length, measured once: the rod is inextensible, so s_alpha = L / P for good.
   tangent(grid, f, u);
-  f.scalar(u, "L") = speed_.mean() * grid.period();
+  f.scalar(u, length_) = speed_.mean() * grid.period();
 }
 
 void CartesianRod::rhs(const SpectralGrid& grid, const space::Filament& f, const State& u, const ExternalForce* force,
                        State& dudt) {
-  const double s_alpha = f.scalar(u, "L") / grid.period();
+  const double s_alpha = f.scalar(u, length_) / grid.period();
   const double inv_gamma = 1.0 / p_.gamma;
 
   // Geometry: T, T_s, kappa^2, the projected N1, N2 and the twist omega = N1_s . N2.
   tangent(grid, f, u);
   derivative(grid, t_, 1, s_alpha, ts_);
   kappa_sq_ = ts_.square().rowwise().sum();
-  for (int d = 0; d < 3; ++d) n1_.col(d) = f.field(u, normal[static_cast<std::size_t>(d)]);
+  for (int d = 0; d < 3; ++d) n1_.col(d) = f.field(u, normal_[static_cast<std::size_t>(d)]);
   tmp_ = dot(n1_, t_);
   n1_ -= t_.colwise() * tmp_;
   tmp_ = n1_.square().rowwise().sum().sqrt();
@@ -203,7 +209,7 @@ void CartesianRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
   derivative(grid, fp_, 2, s_alpha, fpss_);
 
   // Velocity, T . V_s (the extension rate / s_alpha) and T_t = V_alpha,perp / |X_alpha|.
-  for (int d = 0; d < 3; ++d) v_.col(d) = f.field(u, velocity[static_cast<std::size_t>(d)]);
+  for (int d = 0; d < 3; ++d) v_.col(d) = f.field(u, velocity_[static_cast<std::size_t>(d)]);
   derivative(grid, v_, 1, s_alpha, vs_);
   tmp_ = dot(t_, vs_);
   tt_ = vs_ - t_.colwise() * tmp_;
@@ -235,33 +241,33 @@ void CartesianRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
   derivative(grid, f_, 1, s_alpha, fs_);
   for (std::size_t d = 0; d < 3; ++d) {
     const auto i = static_cast<Eigen::Index>(d);
-    f.field(dudt, position[d]) = v_.col(i);
-    f.field(dudt, velocity[d]) = fs_.col(i) - p_.eta1 * v_.col(i) + g_.col(i);
+    dudt[f.point_id(static_cast<int>(d))] = v_.col(i);
+    f.field(dudt, velocity_[static_cast<std::size_t>(d)]) = fs_.col(i) - p_.eta1 * v_.col(i) + g_.col(i);
   }
 
   // Frame: N1_t = Lambda x N1, Lambda = lambda3 T + T x T_t; spin: lambda3_t = omega_s - eta2 lambda3.
-  const auto spin = f.field(u, "spin");
+  const auto spin = f.field(u, spin_);
   cross(t_, tt_, lambda_);
   lambda_ += t_.colwise() * spin;
-  f.field(dudt, "n1x") = lambda_.col(1) * n1_.col(2) - lambda_.col(2) * n1_.col(1);
-  f.field(dudt, "n1y") = lambda_.col(2) * n1_.col(0) - lambda_.col(0) * n1_.col(2);
-  f.field(dudt, "n1z") = lambda_.col(0) * n1_.col(1) - lambda_.col(1) * n1_.col(0);
+  f.field(dudt, normal_[0]) = lambda_.col(1) * n1_.col(2) - lambda_.col(2) * n1_.col(1);
+  f.field(dudt, normal_[1]) = lambda_.col(2) * n1_.col(0) - lambda_.col(0) * n1_.col(2);
+  f.field(dudt, normal_[2]) = lambda_.col(0) * n1_.col(1) - lambda_.col(1) * n1_.col(0);
   derivative(grid, omega_, 1, s_alpha, omegas_);
-  f.field(dudt, "spin") = omegas_ - p_.eta2 * spin;
-  f.scalar(dudt, "L") = 0.0;
+  f.field(dudt, spin_) = omegas_ - p_.eta2 * spin;
+  f.scalar(dudt, length_) = 0.0;
 }
 
 Rod CartesianRod::rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const {
   const int n = grid.size();
-  const double s_alpha = f.scalar(u, "L") / grid.period();
+  const double s_alpha = f.scalar(u, length_) / grid.period();
   Rod r;
   r.points = f.points(grid, u);
   tangent(grid, f, u);
   Vectors ts(n, 3), n1(n, 3), n2(n, 3), n1s(n, 3), v(n, 3);
   derivative(grid, t_, 1, s_alpha, ts);
   for (int d = 0; d < 3; ++d) {
-    n1.col(d) = f.field(u, normal[static_cast<std::size_t>(d)]);
-    v.col(d) = f.field(u, velocity[static_cast<std::size_t>(d)]);
+    n1.col(d) = f.field(u, normal_[static_cast<std::size_t>(d)]);
+    v.col(d) = f.field(u, velocity_[static_cast<std::size_t>(d)]);
   }
   const Field along = dot(n1, t_);
   n1 -= t_.colwise() * along;
@@ -276,7 +282,7 @@ Rod CartesianRod::rod(const SpectralGrid& grid, const space::Filament& f, const 
   r.kappa2 = -dot(ts, n2);
   r.omega = dot(n1s, n2);
   r.velocity = v.matrix().transpose();
-  r.lambda3 = f.field(u, "spin");
+  r.lambda3 = f.field(u, spin_);
   r.length = speed_.mean() * grid.period();  // spectral (trapezoidal) quadrature of |X_alpha|
   r.closure = 0.0;
   return r;
@@ -285,11 +291,12 @@ Rod CartesianRod::rod(const SpectralGrid& grid, const space::Filament& f, const 
 void CartesianRod::project(const SpectralGrid& grid, const space::Filament& f, State& u) const {
   tangent(grid, f, u);
   // xa_ and speed_ are free once T is known (every user recomputes them): N1 and its norms here.
-  for (int d = 0; d < 3; ++d) xa_.col(d) = f.field(u, normal[static_cast<std::size_t>(d)]);
+  for (int d = 0; d < 3; ++d) xa_.col(d) = f.field(u, normal_[static_cast<std::size_t>(d)]);
   speed_ = dot(xa_, t_);
   xa_ -= t_.colwise() * speed_;
   speed_ = xa_.square().rowwise().sum().sqrt();
-  for (std::size_t d = 0; d < 3; ++d) f.field(u, normal[d]) = xa_.col(static_cast<Eigen::Index>(d)) / speed_;
+  for (std::size_t d = 0; d < 3; ++d)
+    f.field(u, normal_[static_cast<std::size_t>(d)]) = xa_.col(static_cast<Eigen::Index>(d)) / speed_;
 }
 
 }  // namespace strand::kirchhoff

@@ -29,6 +29,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,12 @@ class CartesianRod final : public Formulation {
                double constraint_rate = default_constraint_rate);
 
   space::FilamentFields fields() const override;
+  void bind(const space::FilamentSet& set) override;
+  // The velocity X_t, the stored normal N1 (x, y, z components), the spin lambda3 and L.
+  const std::array<space::FilamentField, 3>& velocity() const { return velocity_; }
+  const std::array<space::FilamentField, 3>& normal() const { return normal_; }
+  space::FilamentField spin() const { return spin_; }
+  space::FilamentScalar length() const { return length_; }
   void initialise(const SpectralGrid& grid, const space::Filament& f, const space::Intrinsic& in,
                   const Eigen::Matrix3Xd& points, State& u) const override;
   void rhs(const SpectralGrid& grid, const space::Filament& f, const State& u, const ExternalForce* force,
@@ -75,6 +82,9 @@ class CartesianRod final : public Formulation {
 
   Parameters p_;
   double beta_;
+  std::array<space::FilamentField, 3> velocity_, normal_;
+  space::FilamentField spin_;
+  space::FilamentScalar length_;
   PeriodicSolver solver_;
   std::vector<Field> tension_;  // per filament: the last F_T (the solver's warm start)
 

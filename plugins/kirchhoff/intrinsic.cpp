@@ -20,6 +20,13 @@ space::FilamentFields IntrinsicRod::fields() const {
   return f;
 }
 
+void IntrinsicRod::bind(const space::FilamentSet& set) {
+  u_ = set.field("U");
+  v_ = set.field("V");
+  lambda3_ = set.field("lambda3");
+  wbar_ = set.scalar("Wbar");
+}
+
 void IntrinsicRod::initialise(const SpectralGrid&, const space::Filament& f, const space::Intrinsic& in,
                               const Eigen::Matrix3Xd&, State& u) const {
   f.write(in, u);  // at rest: U = V = lambda3 = 0, W-bar = 0 (the set's zeros)
@@ -29,9 +36,9 @@ void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
                        State& dudt) {
   const int n = grid.size();
   const Field k1 = f.kappa1(u), k2 = f.kappa2(u), w = f.omega(u);
-  const auto uu = f.field(u, "U"), vv = f.field(u, "V"), l3 = f.field(u, "lambda3");  // views, not copies
+  const auto uu = f.field(u, u_), vv = f.field(u, v_), l3 = f.field(u, lambda3_);  // views, not copies
   const double length = f.length(u), s_alpha = length / grid.period();
-  const double wbar = f.scalar(u, "Wbar");
+  const double wbar = f.scalar(u, wbar_);
   auto d_s = [&](const FieldRef& x) {
     Field d = grid.derivative(x);
     d /= s_alpha;  // in place: one field allocated, not two
@@ -84,10 +91,10 @@ void IntrinsicRod::rhs(const SpectralGrid& grid, const space::Filament& f, const
   const Field c = k1.square() + k2.square();
   tension_ = solver_.solve(c, rhs_t, s_alpha, tension_.size() == n ? &tension_ : nullptr);
   const Field& ft = tension_;
-  f.field(dudt, "U") = f1s - w * f2 + k1 * ft + vv * l3 - wt * l2 - p_.eta1 * uu + g1;
-  f.field(dudt, "V") = f2s + w * f1 - k2 * ft - uu * l3 + wt * l1 - p_.eta1 * vv + g2;
-  f.field(dudt, "lambda3") = w_s - p_.eta2 * l3;
-  f.scalar(dudt, "Wbar") = (-k1 * f1 + k2 * f2 + uu * l2 - vv * l1 + gt).mean() - p_.eta1 * wbar;
+  f.field(dudt, u_) = f1s - w * f2 + k1 * ft + vv * l3 - wt * l2 - p_.eta1 * uu + g1;
+  f.field(dudt, v_) = f2s + w * f1 - k2 * ft - uu * l3 + wt * l1 - p_.eta1 * vv + g2;
+  f.field(dudt, lambda3_) = w_s - p_.eta2 * l3;
+  f.scalar(dudt, wbar_) = (-k1 * f1 + k2 * f2 + uu * l2 - vv * l1 + gt).mean() - p_.eta1 * wbar;
 }
 
 Rod IntrinsicRod::rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const {
@@ -98,14 +105,14 @@ Rod IntrinsicRod::rod(const SpectralGrid& grid, const space::Filament& f, const 
   rod.kappa1 = f.kappa1(u);
   rod.kappa2 = f.kappa2(u);
   rod.omega = f.omega(u);
-  rod.lambda3 = f.field(u, "lambda3");
+  rod.lambda3 = f.field(u, lambda3_);
   rod.length = f.length(u);
   rod.closure = rec.closure;
-  const Field uu = f.field(u, "U"), vv = f.field(u, "V");
+  const Field uu = f.field(u, u_), vv = f.field(u, v_);
   const double s_alpha = rod.length / grid.period();
   // W = W-bar + int (U k1 - V k2) ds with mean W-bar, as the kinematics use it.
   const Field a = s_alpha * grid.antiderivative(uu * rod.kappa1 - vv * rod.kappa2);
-  const Field wt = f.scalar(u, "Wbar") + a - a.mean();
+  const Field wt = f.scalar(u, wbar_) + a - a.mean();
   rod.velocity.resize(3, grid.size());
   for (int j = 0; j < grid.size(); ++j)
     rod.velocity.col(j) = uu[j] * rec.frame.n1.col(j) + vv[j] * rec.frame.n2.col(j) + wt[j] * rec.frame.t.col(j);
@@ -113,8 +120,7 @@ Rod IntrinsicRod::rod(const SpectralGrid& grid, const space::Filament& f, const 
 }
 
 std::vector<StiffBlock> IntrinsicRod::stiff_blocks(const space::Filament& f) const {
-  return {{{f.field_slot("kappa1"), f.field_slot("kappa2"), f.field_slot("U"), f.field_slot("V")}},
-          {{f.field_slot("omega"), f.field_slot("lambda3")}}};
+  return {{{f.kappa1_id(), f.kappa2_id(), f.id(u_), f.id(v_)}}, {{f.omega_id(), f.id(lambda3_)}}};
 }
 
 void IntrinsicRod::stiff_symbol(std::size_t block, double q, double mean_twist, StiffMatrix& a) const {
@@ -144,8 +150,8 @@ void IntrinsicRod::project(const SpectralGrid& grid, const space::Filament& f, S
   // controls it, so remove it (as the stiff symbols, zero there, assume). Its coefficient is
   // the alternating mean, so this needs no transform.
   const int n = grid.size();
-  for (const char* name : {"kappa1", "kappa2", "omega", "U", "V", "lambda3"}) {
-    auto field = f.field(u, name);
+  for (const FieldId id : {f.kappa1_id(), f.kappa2_id(), f.omega_id(), f.id(u_), f.id(v_), f.id(lambda3_)}) {
+    auto field = u[id];
     double alternating = 0.0;
     for (int j = 0; j < n; ++j) alternating += j % 2 == 0 ? field[j] : -field[j];
     alternating /= n;

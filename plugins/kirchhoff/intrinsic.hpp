@@ -43,6 +43,7 @@ class IntrinsicRod final : public Formulation {
  public:
   IntrinsicRod(const SpectralGrid& grid, const Parameters& p);
   space::FilamentFields fields() const override;
+  void bind(const space::FilamentSet& set) override;
   void initialise(const SpectralGrid& grid, const space::Filament& f, const space::Intrinsic& in,
                   const Eigen::Matrix3Xd& points, State& u) const override;
   void rhs(const SpectralGrid& grid, const space::Filament& f, const State& u, const ExternalForce* force,
@@ -62,6 +63,8 @@ class IntrinsicRod final : public Formulation {
   Parameters p_;
   PeriodicSolver solver_;
   Field tension_;
+  space::FilamentField u_, v_, lambda3_;  // the normal velocities U, V and the spin
+  space::FilamentScalar wbar_;            // the mean tangential velocity
 };
 
 }  // namespace strand::kirchhoff

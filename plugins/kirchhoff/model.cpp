@@ -102,6 +102,7 @@ class Kirchhoff final : public Model {
     else
       formulation_ = std::make_unique<IntrinsicRod>(grid, p_);
     set_ = std::make_unique<space::FilamentSet>(config, grid, formulation_->fields());
+    formulation_->bind(*set_);
     initial_length_ = equal_arclength((*set_)[0].formula(), grid.size()).length;
     if (set_->size() != 1)
       config.fail("filament.2.x", fmt::format("kirchhoff evolves one rod; {} [[filament]] tables given", set_->size()));
@@ -193,18 +194,14 @@ class Kirchhoff final : public Model {
   }
 
   std::vector<StiffBlock> stiff_blocks() const override { return formulation_->stiff_blocks((*set_)[0]); }
-  bool prepare_stiff(const State& predicted) override {
-    // The kernel asks for the symbols again only when this reports a change: of the length (never,
-    // for the inextensible intrinsic rod) or of the twist the blocks are linearised about.
-    const double length = length_of(predicted);
-    const bool changed = length != stiff_length_ || stiff_twist_ != symbol_twist_;
-    stiff_length_ = length;
-    symbol_twist_ = stiff_twist_;
-    return changed;
+  // The length (never changing, for the inextensible intrinsic rod) and the twist the blocks are
+  // linearised about (refresh_stiff_twist).
+  void stiff_parameters(const State& predicted, std::vector<double>& parameters) const override {
+    parameters.insert(parameters.end(), {length_of(predicted), stiff_twist_});
   }
-  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
-    if (k == grid_->size() / 2) return;  // odd derivatives applied twice drop the Nyquist mode
-    formulation_->stiff_symbol(block, (*set_)[0].wavenumber(*grid_, k, stiff_length_), symbol_twist_, a);
+  // Odd derivatives applied twice drop the Nyquist mode (the kernel leaves it out of the symbol).
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& p, StiffMatrix& a) const override {
+    formulation_->stiff_symbol(block, (*set_)[0].wavenumber(*grid_, k, p[0]), p[1], a);
   }
   void project(State& u) override {
     formulation_->project(*grid_, (*set_)[0], u);
@@ -220,8 +217,6 @@ class Kirchhoff final : public Model {
     if (std::abs(mean - stiff_twist_) > 1e-2 * (1.0 + std::abs(stiff_twist_))) stiff_twist_ = mean;
   }
 
-  std::optional<std::string> breakdown(const State&) const override { return crossing_; }
-
   std::string save_state() const override {
     std::string out(reinterpret_cast<const char*>(&initial_link_), sizeof initial_link_);
     out.append(reinterpret_cast<const char*>(&stiff_twist_), sizeof stiff_twist_);
@@ -235,66 +230,70 @@ class Kirchhoff final : public Model {
     formulation_->load_state(bytes.substr(head));
   }
 
-  std::vector<Diagnostic> diagnostic_columns() const override {
+  void declare_diagnostics(DiagnosticTable& table) override {
     // Without damping, body force or contact the energy is conserved: an invariant.
     const bool conservative = p_.eta1 == 0.0 && p_.eta2 == 0.0 && p_.body_force.squaredNorm() == 0.0 && !contact_;
-    std::vector<Diagnostic> c{{"L", Role::accuracy},
-                              {"kappa_max", Role::accuracy, "kappa"},
-                              {"kappa_min", Role::info, "kappa"},
-                              {"twist"},
-                              {"writhe"},
-                              {"link", Role::invariant},
-                              {"energy", conservative ? Role::invariant : Role::info},
-                              {"kinetic"},
-                              {"bending"},
-                              {"twisting"},
-                              {"dissipation"}};
-    if (contact_) c.insert(c.end(), {{"contact_energy"}, {"contact_distance"}});
-    if (!cartesian_) c.emplace_back("closure", Role::closure);
-    return c;
+    Columns& c = columns_;
+    c.length = table.add(Diagnostic("L", Role::accuracy).means("length of the rod", "length"));
+    c.kappa_max = table.add(Diagnostic("kappa_max", Role::accuracy, "kappa").means("largest curvature", "1/length"));
+    c.kappa_min = table.add(Diagnostic("kappa_min", Role::info, "kappa").means("least curvature", "1/length"));
+    c.twist = table.add(Diagnostic("twist").means("Tw, the total twist (1/2 pi) int omega ds"));
+    c.writhe = table.add(Diagnostic("writhe").means("Wr, the writhe of the centre line"));
+    // A self-crossing changes Tw + Wr by an integer: watched every step, so the run stops at the
+    // same step whatever the output cadence.
+    c.link = table.add(Diagnostic("link", Role::invariant)
+                           .means("Tw + Wr, the link number (an integer, conserved until the rod crosses itself)")
+                           .watched(1)
+                           .must_not_jump(link_jump_,
+                                          "the rod passed through itself; strengthen the contact ([contact]) or "
+                                          "reduce time.dt (run.link_jump sets the limit)"));
+    c.energy = table.add(Diagnostic("energy", conservative ? Role::invariant : Role::info)
+                             .means("kinetic + bending + twisting + contact energy"));
+    c.kinetic = table.add(Diagnostic("kinetic").means("(1/2) int |X_t|^2 + lambda3^2 ds"));
+    c.bending = table.add(Diagnostic("bending").means("(1/2 Gamma) int kappa^2 ds"));
+    c.twisting = table.add(Diagnostic("twisting").means("(1/2) int omega^2 ds"));
+    c.dissipation = table.add(
+        Diagnostic("dissipation").means("the damping's rate of energy loss, int eta1 |X_t|^2 + eta2 lambda3^2 ds"));
+    if (contact_) {
+      c.contact_energy = table.add(Diagnostic("contact_energy").means("potential energy of the self-contact force"));
+      c.contact_distance = table.add(
+          Diagnostic("contact_distance").means("closest approach of points far apart along the rod", "grid spacings"));
+    }
+    if (!cartesian_)
+      c.closure = table.add(Diagnostic("closure", Role::closure).means("how far the frame fails to close the rod"));
   }
 
-  std::vector<double> diagnostics(double t, const State& u) override {
+  void measure(double, const State& u, Measurement& m) override {
+    const Columns& c = columns_;
     const Rod rod = formulation_->rod(*grid_, (*set_)[0], u);
+    if (!cartesian_) m.set(c.closure, rod.closure);
+    const double tw = twist(rod), wr = space::writhe(*grid_, rod.points);
+    m.set(c.link, tw + wr);
+    if (!m.wanted(c.length)) return;  // a watched step: closure and link only
     const Field kappa = (rod.kappa1.square() + rod.kappa2.square()).sqrt();
     const double ds = rod.length / grid_->size();
-    const double tw = twist(rod), wr = space::writhe(*grid_, rod.points);
     const double kinetic = 0.5 * ds * (rod.velocity.colwise().squaredNorm().sum() + rod.lambda3.square().sum());
     const double bending = 0.5 * ds * kappa.square().sum() / p_.gamma;
     const double twisting = 0.5 * ds * rod.omega.square().sum();
-    double distance = NAN, contact_energy = 0.0;
+    double contact_energy = 0.0;
     if (contact_) {
       contact_->force(rod.points, ds);
-      distance = contact_->stats().min_distance;
       contact_energy = contact_->stats().energy;
+      m.set(c.contact_energy, contact_energy);
+      m.set(c.contact_distance, contact_->stats().min_distance);
     }
+    m.set(c.length, rod.length);
+    m.set(c.kappa_max, kappa.maxCoeff());
+    m.set(c.kappa_min, kappa.minCoeff());
+    m.set(c.twist, tw);
+    m.set(c.writhe, wr);
+    m.set(c.energy, kinetic + bending + twisting + contact_energy);
+    m.set(c.kinetic, kinetic);
+    m.set(c.bending, bending);
+    m.set(c.twisting, twisting);
     // The rate at which the damping takes energy: dE/dt = -dissipation + int g . X_t ds.
-    const double dissipation =
-        ds * (p_.eta1 * rod.velocity.colwise().squaredNorm().sum() + p_.eta2 * rod.lambda3.square().sum());
-    std::vector<double> d{rod.length,
-                          kappa.maxCoeff(),
-                          kappa.minCoeff(),
-                          tw,
-                          wr,
-                          tw + wr,
-                          kinetic + bending + twisting + contact_energy,
-                          kinetic,
-                          bending,
-                          twisting,
-                          dissipation};
-    if (contact_) d.insert(d.end(), {contact_energy, distance});
-    if (!cartesian_) d.push_back(rod.closure);
-    if (std::abs(tw + wr - initial_link_) > link_jump_) {
-      std::string where;
-      if (contact_)
-        where = fmt::format(" near s = {:.4g} and s = {:.4g} (closest pair, {:.3g} grid spacings apart)",
-                            contact_->stats().closest_i * ds, contact_->stats().closest_j * ds, distance);
-      crossing_ = fmt::format(
-          "the rod passed through itself by t = {:.6g}: Tw + Wr jumped from {:.6g} to {:.6g}{}; strengthen the "
-          "contact ([contact]) or reduce time.dt",
-          t, initial_link_, tw + wr, where);
-    }
-    return d;
+    m.set(c.dissipation,
+          ds * (p_.eta1 * rod.velocity.colwise().squaredNorm().sum() + p_.eta2 * rod.lambda3.square().sum()));
   }
 
   std::vector<CurveGeometry> geometry(const State& u) override {
@@ -315,7 +314,7 @@ class Kirchhoff final : public Model {
   // L: the frame's scalar (intrinsic) or the measured material length (Cartesian state "L").
   double length_of(const State& u) const {
     const space::Filament& f = (*set_)[0];
-    return cartesian_ ? f.scalar(u, "L") : f.length(u);
+    return cartesian_ ? f.scalar(u, static_cast<const CartesianRod&>(*formulation_).length()) : f.length(u);
   }
 
   // The material frame with twist density omega(a): the constant-twist frame of the centreline
@@ -366,12 +365,14 @@ class Kirchhoff final : public Model {
   std::optional<double> link_target_;
   std::string config_source_;
   std::unique_ptr<SelfContact> contact_;
-  double stiff_length_ = 1.0, initial_link_ = 0.0, link_jump_ = 0.5;
-  // The twist the stiff blocks are linearised about (refreshed by project), and the one the last
-  // prepare_stiff saw, which the symbol uses.
-  double stiff_twist_ = 0.0, symbol_twist_ = 0.0;
+  double initial_link_ = 0.0, link_jump_ = 0.5;
+  double stiff_twist_ = 0.0;     // the twist the stiff blocks are linearised about (refreshed by project)
   double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
-  std::optional<std::string> crossing_;
+  struct Columns {
+    DiagnosticId length, kappa_max, kappa_min, twist, writhe, link, energy, kinetic, bending, twisting, dissipation;
+    DiagnosticId contact_energy, contact_distance, closure;
+  };
+  Columns columns_;
 };
 
 }  // namespace strand::kirchhoff

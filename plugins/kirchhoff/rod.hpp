@@ -51,6 +51,8 @@ class Formulation {
   virtual ~Formulation() = default;
   // What each filament carries in the state.
   virtual space::FilamentFields fields() const = 0;
+  // Takes the handles of its fields from the set made of fields().
+  virtual void bind(const space::FilamentSet& set) = 0;
   // Writes the rod at rest with the material frame `in` (kappa1, kappa2, omega on the nodes,
   // its frame and anchor; in.frame's columns at the nodes) and points X at the nodes.
   virtual void initialise(const SpectralGrid& grid, const space::Filament& f, const space::Intrinsic& in,
@@ -60,8 +62,8 @@ class Formulation {
                    State& dudt) = 0;
   virtual Rod rod(const SpectralGrid& grid, const space::Filament& f, const State& u) const = 0;
   // The stiff part (none for an explicit formulation): blocks of this filament's fields and
-  // the symbol per block and mode at the length prepare_stiff saw, linearised about the mean
-  // twist density mean_twist (the model's, refreshed between steps).
+  // the symbol per block at arclength wavenumber q, linearised about the mean twist density
+  // mean_twist (the model's, refreshed between steps).
   virtual std::vector<StiffBlock> stiff_blocks(const space::Filament&) const { return {}; }
   virtual void stiff_symbol(std::size_t /*block_of_filament*/, double /*q*/, double /*mean_twist*/,
                             StiffMatrix& /*a*/) const {}

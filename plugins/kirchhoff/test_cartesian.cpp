@@ -47,6 +47,7 @@ struct Setup {
     config.validate(spec);
     rod = std::make_unique<CartesianRod>(grid, p);
     set = std::make_unique<space::FilamentSet>(config, grid, rod->fields());
+    rod->bind(*set);
     u = set->initial_state(grid);
   }
   const space::Filament& f() const { return (*set)[0]; }
@@ -75,7 +76,7 @@ struct Setup {
 // E = 1/2 int (|X_t|^2 + lambda3^2 + kappa^2 / Gamma + omega^2) ds, ds = (L / N) per node.
 double energy(const Setup& s, double gamma) {
   const kirchhoff::Rod r = s.rod->rod(s.grid, s.f(), s.u);
-  const double ds = s.f().scalar(s.u, "L") / s.grid.size();
+  const double ds = s.f().scalar(s.u, s.rod->length()) / s.grid.size();
   const double sum = r.velocity.colwise().squaredNorm().sum() + r.lambda3.square().sum() +
                      (r.kappa1.square() + r.kappa2.square()).sum() / gamma + r.omega.square().sum();
   return 0.5 * sum * ds;
@@ -83,9 +84,9 @@ double energy(const Setup& s, double gamma) {
 
 // The damping's power eta1 int |X_t|^2 + eta2 int lambda3^2 of a state.
 double dissipation(const Setup& s, const State& v, const Parameters& p) {
-  const double ds = s.f().scalar(v, "L") / s.grid.size();
-  double sum = p.eta2 * s.f().field(v, "spin").square().sum();
-  for (const char* c : {"vx", "vy", "vz"}) sum += p.eta1 * s.f().field(v, c).square().sum();
+  const double ds = s.f().scalar(v, s.rod->length()) / s.grid.size();
+  double sum = p.eta2 * s.f().field(v, s.rod->spin()).square().sum();
+  for (const auto c : s.rod->velocity()) sum += p.eta1 * s.f().field(v, c).square().sum();
   return sum * ds;
 }
 
@@ -121,7 +122,7 @@ struct Stepper {
 double extension(const Setup& s) {
   const Eigen::Matrix3Xd x = s.f().points(s.grid, s.u);
   const Eigen::MatrixXd xa = curve_derivative(s.grid, x, s.f().shift(), 1);
-  const double s_alpha = s.f().scalar(s.u, "L") / s.grid.period();
+  const double s_alpha = s.f().scalar(s.u, s.rod->length()) / s.grid.period();
   return (xa.colwise().norm().array() / s_alpha - 1.0).abs().maxCoeff();
 }
 
@@ -303,7 +304,7 @@ TEST_SUITE("kirchhoff") {
       const space::Filament& f = s.f();
       const SpectralGrid& grid = s.grid;
       const Field alpha = grid.nodes();
-      const double s_alpha = f.scalar(s.u, "L") / grid.period();
+      const double s_alpha = f.scalar(s.u, s.rod->length()) / grid.period();
       auto d = [&](const Field& y) -> Field { return grid.derivative(y) / s_alpha; };
 
       // A generic inextensible motion: U, V given, mean(U k1 - V k2) removed along k1, W from
@@ -315,9 +316,9 @@ TEST_SUITE("kirchhoff") {
       const Field ww = 0.15 + s_alpha * grid.antiderivative(uu * r.kappa1 - vv * r.kappa2);
       for (int j = 0; j < n; ++j) {
         const Eigen::Vector3d x_t = uu[j] * r.frame.n1.col(j) + vv[j] * r.frame.n2.col(j) + ww[j] * r.frame.t.col(j);
-        for (int c = 0; c < 3; ++c) f.field(s.u, std::string("v") + "xyz"[c])[j] = x_t[c];
+        for (std::size_t c = 0; c < 3; ++c) f.field(s.u, s.rod->velocity()[c])[j] = x_t[static_cast<Eigen::Index>(c)];
       }
-      f.field(s.u, "spin") = 0.2 * alpha.cos() + 0.1;
+      f.field(s.u, s.rod->spin()) = 0.2 * alpha.cos() + 0.1;
       Eigen::Matrix3Xd g(3, n);
       g.row(0) = (0.3 * alpha.sin()).matrix().transpose();
       g.row(1) = (0.2 * (2.0 * alpha).cos()).matrix().transpose();
@@ -365,8 +366,10 @@ TEST_SUITE("kirchhoff") {
       const Field at = d(ft) - k1 * f1 + k2 * f2 - p.eta1 * w + gt;
       double accel_error = 0.0, accel_scale = 0.0, frame_error = 0.0;
       for (int j = 0; j < n; ++j) {
-        const Eigen::Vector3d acc(f.field(dudt, "vx")[j], f.field(dudt, "vy")[j], f.field(dudt, "vz")[j]);
-        const Eigen::Vector3d n1t(f.field(dudt, "n1x")[j], f.field(dudt, "n1y")[j], f.field(dudt, "n1z")[j]);
+        const auto& v = s.rod->velocity();
+        const auto& n1 = s.rod->normal();
+        const Eigen::Vector3d acc(f.field(dudt, v[0])[j], f.field(dudt, v[1])[j], f.field(dudt, v[2])[j]);
+        const Eigen::Vector3d n1t(f.field(dudt, n1[0])[j], f.field(dudt, n1[1])[j], f.field(dudt, n1[2])[j]);
         const Eigen::Vector3d expected =
             a1[j] * r.frame.n1.col(j) + a2[j] * r.frame.n2.col(j) + at[j] * r.frame.t.col(j);
         accel_error = std::max(accel_error, (acc - expected).cwiseAbs().maxCoeff());
@@ -375,7 +378,7 @@ TEST_SUITE("kirchhoff") {
             std::max({frame_error, std::abs(n1t.dot(r.frame.t.col(j)) + lambda2[j]),
                       std::abs(n1t.dot(r.frame.n2.col(j)) - r.lambda3[j]), std::abs(n1t.dot(r.frame.n1.col(j)))});
       }
-      const double spin_error = (f.field(dudt, "spin") - (d(om) - p.eta2 * r.lambda3)).abs().maxCoeff();
+      const double spin_error = (f.field(dudt, s.rod->spin()) - (d(om) - p.eta2 * r.lambda3)).abs().maxCoeff();
       MESSAGE("generic state, N = ", n, ": max |F_T| = ", scale, ", relative F_T difference = ", tension_error,
               "; acceleration ", accel_error / accel_scale, " (of ", accel_scale, "); frame rate ", frame_error,
               "; spin rate ", spin_error, "; extension ", extension(s), "; solver iterations ",

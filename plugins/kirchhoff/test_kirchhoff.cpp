@@ -47,6 +47,32 @@ y = "sin(a) - 0.03*sin(3*a)"
 z = "0.04*sin(2*a)"
 )toml";
 
+// Fig. 15's rod (share/configs/rod.toml) at N = 128 without contact: it writhes and passes
+// through itself.
+const char* crossing_rod = R"toml(
+[grid]
+N = 128
+period = 6.283185307179586
+[time]
+dt = 0.0025
+t_end = 6.0
+scheme = "ars222"
+[output]
+every = 0.5
+[model]
+gamma = 1.0
+eta1 = 0.5
+eta2 = 0.5
+omega = "1 + 0.02/cosh((a - pi)/0.3)^2"
+link = 5.0
+[run]
+closure_limit = 0.05
+[curve]
+x = "cos(a)"
+y = "sin(a)"
+z = "0"
+)toml";
+
 double energy_drift(const Record& r) {
   const std::vector<double> e = r.column("energy");
   double worst = 0.0;
@@ -57,6 +83,19 @@ double energy_drift(const Record& r) {
 }  // namespace
 
 TEST_SUITE("kirchhoff") {
+  TEST_CASE("a rod passing through itself stops at the same step whatever the output cadence") {
+    // The link number is watched every step (a declared diagnostic), not read off the rows.
+    const Record a = run(crossing_rod, {"output.every=0.01"});
+    REQUIRE(a.result.blew_up);
+    CHECK(a.result.message.find("the rod passed through itself") != std::string::npos);
+    for (const char* every : {"output.every=0.5", "output.every=6"}) {
+      CAPTURE(every);
+      const Record b = run(crossing_rod, {every});
+      CHECK(b.result.steps == a.result.steps);
+      CHECK(b.result.message == a.result.message);
+    }
+  }
+
   TEST_CASE("a uniformly twisted ring below the Michell threshold is a steady state") {
     const char* ring = R"toml(
 [grid]
@@ -104,27 +143,26 @@ z = "0"
       Simulation sim(*model, config);
       const SpectralGrid& grid = sim.grid();
       const State u = model->initial_state();
-      model->prepare_stiff(u);
+      const auto symbols = stiff_symbols(*model, grid, u);
       const auto blocks = model->stiff_blocks();
       REQUIRE(blocks.size() == 2);
-      const std::vector<int>& fields = blocks[0].fields;  // kappa1, kappa2, U, V
+      const std::vector<FieldId>& fields = blocks[0].fields;  // kappa1, kappa2, U, V
       REQUIRE(fields.size() == 4);
       const double w0 = 20.0, eps = 1e-7;
       for (int k : {40, 80}) {
         CAPTURE(k);
         const double q = k;  // 2 pi k / L with L = 2 pi
-        StiffMatrix a = StiffMatrix::Zero();
-        model->stiff_symbol(0, k, a);
+        const StiffMatrix& a = symbols[0][static_cast<std::size_t>(k)];
         for (int j = 0; j < 4; ++j) {
           State plus = u, minus = u, fp = u, fm = u;
           const Field wave = eps * (k * grid.nodes()).cos();
-          plus.field(fields[j]) += wave;
-          minus.field(fields[j]) -= wave;
+          plus[fields[j]] += wave;
+          minus[fields[j]] -= wave;
           model->rhs(0.0, plus, fp);
           model->rhs(0.0, minus, fm);
           const std::complex<double> input = grid.forward(wave)[k];
           for (int i = 0; i < 4; ++i) {
-            const Field response = (fp.field(fields[i]) - fm.field(fields[i])) / 2.0;
+            const Field response = (fp[fields[i]] - fm[fields[i]]) / 2.0;
             const std::complex<double> j_ij = grid.forward(response)[k] / input;
             CAPTURE(i);
             CAPTURE(j);

@@ -93,7 +93,7 @@ void CartesianFilaments::rates(const SpectralGrid& grid, const space::Filament& 
   // W_alpha = g |X_alpha| - mean (the equal-arclength gauge of frame3d.hpp, W(0) = 0).
   const Field w = grid.antiderivative(g);
   for (int j = 0; j < n; ++j) v.col(j) += w[j] * tangent.col(j);
-  for (int d = 0; d < 3; ++d) f.field(dudt, std::string(1, static_cast<char>('x' + d))) = row(v, d);
+  for (int d = 0; d < 3; ++d) dudt[f.point_id(d)] = row(v, d);
 }
 
 }  // namespace strand::klein_majda

@@ -112,7 +112,6 @@ class KleinMajda final : public Model {
                     "(0, 0, P)); these are closed: use partner = \"alpha\"");
     }
     exact_ = set_->size() == 1 || law_.partner == Partner::z;
-    stiff_coefficient_.assign(set_->size(), 0.0);
 
     // Where each filament is written, for initial_state's check that no two touch.
     for (const space::Filament& f : *set_)
@@ -180,27 +179,22 @@ class KleinMajda final : public Model {
   std::vector<StiffBlock> stiff_blocks() const override {
     std::vector<StiffBlock> blocks;
     if (formulation_->intrinsic())
-      for (const space::Filament& f : *set_) blocks.push_back({{f.field_slot("kappa1"), f.field_slot("kappa2")}});
+      for (const space::Filament& f : *set_) blocks.push_back({{f.kappa1_id(), f.kappa2_id()}});
     return blocks;
   }
-  bool prepare_stiff(const State& predicted) override {
-    bool changed = stiff_length_.size() != set_->size();
-    stiff_length_.resize(set_->size());
+  // Per filament: its L (in q) and the frozen coefficient of its (kappa1, kappa2) block (model.hpp).
+  void stiff_parameters(const State& predicted, std::vector<double>& parameters) const override {
     for (const space::Filament& f : *set_) {
       const auto i = static_cast<std::size_t>(f.index());
       const double length = f.length(predicted);
-      // The frozen coefficient of the (kappa1, kappa2) block (model.hpp); the length enters q.
-      const double coefficient = self_ == Self::kappa_b ? gamma_[i] : gamma_[i] * length / std::abs(f.shift().z());
-      changed |= coefficient != stiff_coefficient_[i] || length != stiff_length_[i];
-      stiff_coefficient_[i] = coefficient;
-      stiff_length_[i] = length;
+      parameters.push_back(length);
+      parameters.push_back(self_ == Self::kappa_b ? gamma_[i] : gamma_[i] * length / std::abs(f.shift().z()));
     }
-    return changed;
   }
-  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override {
-    if (k == grid_->size() / 2) return;  // the first derivatives applied twice drop the Nyquist mode
-    const double q = (*set_)[block].wavenumber(*grid_, k, stiff_length_[block]);
-    const double c = stiff_coefficient_[block] * q * q;
+  // The first derivatives applied twice drop the Nyquist mode (the kernel leaves it out).
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& p, StiffMatrix& a) const override {
+    const double q = (*set_)[block].wavenumber(*grid_, k, p[2 * block]);
+    const double c = p[2 * block + 1] * q * q;
     a(0, 1) = -c;  // kappa1_t ~ Gamma kappa2_ss
     a(1, 0) = c;   // kappa2_t ~ -Gamma kappa1_ss
   }
@@ -230,41 +224,59 @@ class KleinMajda final : public Model {
     return std::nullopt;
   }
 
-  std::vector<Diagnostic> diagnostic_columns() const override {
-    std::vector<Diagnostic> c;
+  void declare_diagnostics(DiagnosticTable& table) override {
+    filament_columns_.clear();
     for (const space::Filament& f : *set_) {
-      c.push_back(f.column({"L", Role::accuracy}));
-      c.push_back(f.column({"kappa_max", Role::accuracy, "kappa"}));
-      if (formulation_->intrinsic()) c.push_back(f.column({"closure", Role::closure}));
+      FilamentColumns c;
+      c.length = table.add(f.column(Diagnostic("L", Role::accuracy).means("length of the filament", "length")));
+      c.kappa_max =
+          table.add(f.column(Diagnostic("kappa_max", Role::accuracy, "kappa").means("largest curvature", "1/length")));
+      if (formulation_->intrinsic())
+        c.closure = table.add(f.column(
+            Diagnostic("closure", Role::closure).means("how far the intrinsic variables fail to close the filament")));
+      filament_columns_.push_back(c);
     }
-    if (set_->size() > 1)
-      c.insert(c.end(), {{"min_distance", Role::accuracy}, {"min_distance_z"}, {"min_distance_i"}, {"min_distance_j"}});
+    Columns& c = columns_;
+    if (set_->size() > 1) {
+      c.min_distance = table.add(
+          Diagnostic("min_distance", Role::accuracy).means("closest distance between two filaments", "length"));
+      c.min_distance_z = table.add(Diagnostic("min_distance_z").means("height z of the closest pair", "length"));
+      c.min_distance_i = table.add(Diagnostic("min_distance_i").means("first filament of the closest pair"));
+      c.min_distance_j = table.add(Diagnostic("min_distance_j").means("second filament of the closest pair"));
+    }
     // The impulse's components drift relative to the largest of them (one may start at 0).
     const Role role = exact_ ? Role::invariant : Role::info;
+    c.impulse_x = table.add(Diagnostic("impulse_x", role, "impulse").means("x component of the impulse"));
+    c.impulse_y = table.add(Diagnostic("impulse_y", role, "impulse").means("y component of the impulse"));
     if ((*set_)[0].closed()) {
-      c.insert(c.end(),
-               {{"impulse_x", role, "impulse"}, {"impulse_y", role, "impulse"}, {"impulse_z", role, "impulse"}});
-      if (set_->size() == 1) c.emplace_back("hamiltonian", role);
+      c.impulse_z = table.add(Diagnostic("impulse_z", role, "impulse").means("z component of the impulse"));
+      if (set_->size() == 1) c.hamiltonian = table.add(Diagnostic("hamiltonian", role).means("the Hamiltonian"));
     } else {
-      c.insert(c.end(), {{"impulse_x", role, "impulse"},
-                         {"impulse_y", role, "impulse"},
-                         {"angular_impulse", role, "impulse"},
-                         {"hamiltonian", role}});
+      c.angular_impulse =
+          table.add(Diagnostic("angular_impulse", role, "impulse").means("sum Gamma int (x^2 + y^2) dz"));
+      c.hamiltonian = table.add(Diagnostic("hamiltonian", role).means("the Hamiltonian"));
     }
-    return c;
   }
 
-  std::vector<double> diagnostics(double, const State& u) override {
+  void measure(double, const State& u, Measurement& m) override {
     const Evaluation& e = evaluate(u);
-    std::vector<double> d;
     for (const space::Filament& f : *set_) {
-      const Shape& s = e.shapes[static_cast<std::size_t>(f.index())];
-      d.insert(d.end(), {s.length, s.kappa.maxCoeff()});
-      if (formulation_->intrinsic()) d.push_back(s.closure);
+      const auto i = static_cast<std::size_t>(f.index());
+      if (formulation_->intrinsic()) m.set(filament_columns_[i].closure, e.shapes[i].closure);
     }
+    if (!m.wanted(filament_columns_[0].length)) return;  // a watched step: only the closures
+    for (const space::Filament& f : *set_) {
+      const auto i = static_cast<std::size_t>(f.index());
+      m.set(filament_columns_[i].length, e.shapes[i].length);
+      m.set(filament_columns_[i].kappa_max, e.shapes[i].kappa.maxCoeff());
+    }
+    const Columns& c = columns_;
     if (set_->size() > 1) {
       const Separation& s = e.induced.closest;
-      d.insert(d.end(), {s.distance, s.z, s.i + 1.0, s.j + 1.0});
+      m.set(c.min_distance, s.distance);
+      m.set(c.min_distance_z, s.z);
+      m.set(c.min_distance_i, s.i + 1.0);
+      m.set(c.min_distance_j, s.j + 1.0);
     }
     const double h = grid_->spacing();
     Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
@@ -295,13 +307,15 @@ class KleinMajda final : public Model {
         }
       }
     }
+    m.set(c.impulse_x, impulse.x());
+    m.set(c.impulse_y, impulse.y());
     if ((*set_)[0].closed()) {
-      d.insert(d.end(), {impulse.x(), impulse.y(), impulse.z()});
-      if (set_->size() == 1) d.push_back(hamiltonian);
+      m.set(c.impulse_z, impulse.z());
+      if (set_->size() == 1) m.set(c.hamiltonian, hamiltonian);
     } else {
-      d.insert(d.end(), {impulse.x(), impulse.y(), angular, hamiltonian});
+      m.set(c.angular_impulse, angular);
+      m.set(c.hamiltonian, hamiltonian);
     }
-    return d;
   }
 
   std::vector<CurveGeometry> geometry(const State& u) override {
@@ -361,7 +375,16 @@ class KleinMajda final : public Model {
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<Formulation> formulation_;
   std::unique_ptr<space::FilamentSet> set_;
-  std::vector<double> gamma_, stiff_coefficient_, stiff_length_;
+  std::vector<double> gamma_;
+  struct FilamentColumns {
+    DiagnosticId length, kappa_max, closure;
+  };
+  struct Columns {
+    DiagnosticId min_distance, min_distance_z, min_distance_i, min_distance_j;
+    DiagnosticId impulse_x, impulse_y, impulse_z, angular_impulse, hamiltonian;
+  };
+  std::vector<FilamentColumns> filament_columns_;
+  Columns columns_;
   Self self_ = Self::kappa_b;
   Interaction law_;
   double meet_fraction_ = 0.5;

@@ -270,12 +270,26 @@ TEST_SUITE("klein_majda") {
     }
   }
 
+  TEST_CASE("the paper's pair stops at the same step whatever the output cadence") {
+    // Closures and the filaments' meeting are checked every step, not on the rows only.
+    ModelPtr model = make_model(strand_plugin_entry());
+    const std::string pair = paper_pair(256, 0.0025, 0.85);
+    const Record a = record(*model, pair, {"output.every=0.0025"});
+    REQUIRE(a.result.blew_up);
+    for (const char* every : {"output.every=0.05", "output.every=0.85"}) {
+      CAPTURE(every);
+      const Record b = record(*model, pair, {every});
+      CHECK(b.result.steps == a.result.steps);
+      CHECK(b.result.message == a.result.message);
+    }
+  }
+
   TEST_CASE("the invariants' roles: invariant for partner z and info for partner alpha") {
     ModelPtr model = make_model(strand_plugin_entry());
     for (const auto& [partner, role] : {std::pair{"z", Role::invariant}, std::pair{"alpha", Role::info}}) {
       const Record r = record(*model, paper_pair(32, 0.01, 0.01), {std::string("model.partner=") + partner});
       CAPTURE(std::string(partner));
-      const auto columns = model->diagnostic_columns();
+      const auto columns = declared_diagnostics(*model);
       for (const char* name : {"impulse_x", "angular_impulse", "hamiltonian"}) {
         const auto it =
             std::find_if(columns.begin(), columns.end(), [&](const Diagnostic& d) { return d.name == name; });

@@ -73,18 +73,19 @@ void VortexSheet::configure(const Config& config, const SpectralGrid& grid) {
   br_ = std::make_unique<BirkhoffRott>(grid.size());
   if (formulation_ == Formulation::kappa_l) {
     StateLayout layout{plane::frame_field_names(), plane::frame_scalar_names()};
-    layout.fields.emplace_back("gamma");
-    layout_ = std::make_shared<StateLayout>(std::move(layout));
-    frame_ = plane::frame_slots(*layout_);
+    gamma_field_ = layout.add_field("gamma");
+    frame_ = plane::frame_slots(layout);
     shape_field_ = frame_.kappa;
+    layout_ = std::make_shared<StateLayout>(std::move(layout));
   } else {
-    layout_ = std::make_shared<StateLayout>(StateLayout{{"theta", "gamma"}, {"L", "x0", "y0"}});
-    shape_field_ = layout_->field("theta");
-    frame_.length = layout_->scalar("L");
-    frame_.x0 = layout_->scalar("x0");
-    frame_.y0 = layout_->scalar("y0");
+    StateLayout layout;
+    shape_field_ = layout.add_field("theta");
+    gamma_field_ = layout.add_field("gamma");
+    frame_.length = layout.add_scalar("L");
+    frame_.x0 = layout.add_scalar("x0");
+    frame_.y0 = layout.add_scalar("y0");
+    layout_ = std::make_shared<StateLayout>(std::move(layout));
   }
-  gamma_field_ = layout_->field("gamma");
 }
 
 State VortexSheet::initial_state() {
@@ -93,7 +94,7 @@ State VortexSheet::initial_state() {
   State u(layout_, grid_->size());
   // gamma is a density per d alpha: gamma_new(alpha) = gamma_old(a(alpha)) da/dalpha keeps the
   // circulation of every piece of the sheet.
-  u.field(gamma_field_) = (*gamma0_)(c.parameter) * c.dparameter;
+  u[gamma_field_] = (*gamma0_)(c.parameter) * c.dparameter;
   if (formulation_ == Formulation::kappa_l) {
     plane::write(in, frame_, u);
   } else {
@@ -103,31 +104,36 @@ State VortexSheet::initial_state() {
     for (int j = 0; j < n; ++j) theta[j] = std::atan2(c.derivatives[0](1, j), c.derivatives[0](0, j));
     for (int j = 1; j < n; ++j) theta[j] -= two_pi * std::round((theta[j] - theta[j - 1]) / two_pi);
     winding_ = std::round(in.length * in.kappa.mean() / two_pi);
-    u.field(shape_field_) = theta - two_pi * winding_ * grid_->nodes() / grid_->period();
-    u.scalar(frame_.length) = in.length;
-    u.scalar(frame_.x0) = in.anchor[0];
-    u.scalar(frame_.y0) = in.anchor[1];
+    u[shape_field_] = theta - two_pi * winding_ * grid_->nodes() / grid_->period();
+    u[frame_.length] = in.length;
+    u[frame_.x0] = in.anchor[0];
+    u[frame_.y0] = in.anchor[1];
   }
   return u;
 }
 
-Kinematics VortexSheet::kinematics(const State& u) {
-  const double length = u.scalar(frame_.length);
+Kinematics VortexSheet::shape(const State& u) const {
+  const double length = u[frame_.length];
   const double s_alpha = length / grid_->period();
   Kinematics k;
   plane::Curve c;
   if (formulation_ == Formulation::kappa_l) {
-    k.kappa = u.field(frame_.kappa);
+    k.kappa = u[frame_.kappa];
     c = plane::reconstruct(*grid_, u, frame_, shift_);
   } else {
-    const Field theta = u.field(shape_field_);
+    const Field theta = u[shape_field_];
     k.kappa = (grid_->derivative(theta) + two_pi * winding_ / grid_->period()) / s_alpha;
-    c = plane::reconstruct(*grid_, k.kappa, length, theta[0], {u.scalar(frame_.x0), u.scalar(frame_.y0)}, shift_);
+    c = plane::reconstruct(*grid_, k.kappa, length, theta[0], {u[frame_.x0], u[frame_.y0]}, shift_);
   }
   k.points = std::move(c.points);
   k.theta = std::move(c.theta);
   k.closure = c.closure;
-  const Field gamma = u.field(gamma_field_);
+  return k;
+}
+
+Kinematics VortexSheet::kinematics(const State& u) {
+  Kinematics k = shape(u);
+  const Field gamma = u[gamma_field_];
   br_->evaluate(k.points.row(0).transpose().array(), k.points.row(1).transpose().array(), gamma, grid_->period(), k.u,
                 k.v);
   const Field ct = k.theta.cos(), st = k.theta.sin();
@@ -137,41 +143,39 @@ Kinematics VortexSheet::kinematics(const State& u) {
 }
 
 void VortexSheet::rhs(double, const State& u, State& dudt) {
-  const double length = u.scalar(frame_.length);
+  const double length = u[frame_.length];
   const double s_alpha = length / grid_->period();
   const Kinematics k = kinematics(u);
-  const Field gamma = u.field(gamma_field_);
+  const Field gamma = u[gamma_field_];
   Field tangential;
   if (formulation_ == Formulation::kappa_l) {
-    const plane::Rates r = plane::kappa_l_rates(*grid_, k.kappa, length, k.normal, u.scalar(frame_.theta0));
+    const plane::Rates r = plane::kappa_l_rates(*grid_, k.kappa, length, k.normal, u[frame_.theta0]);
     plane::store_rates(r, frame_, dudt);
     tangential = r.tangential;
   } else {
     const Field theta_a = s_alpha * k.kappa;
     const Field u_theta = theta_a * k.normal;
-    tangential = grid_->antiderivative(u_theta);                                                // eq. (98)
-    dudt.field(shape_field_) = (grid_->derivative(k.normal) + tangential * theta_a) / s_alpha;  // eq. (96)
-    dudt.scalar(frame_.length) = -grid_->period() * u_theta.mean();                             // eq. (95)
-    const Eigen::Vector2d n0(-std::sin(k.theta[0]), std::cos(k.theta[0]));                      // T(0) = 0
-    dudt.scalar(frame_.x0) = k.normal[0] * n0[0];
-    dudt.scalar(frame_.y0) = k.normal[0] * n0[1];
+    tangential = grid_->antiderivative(u_theta);                                          // eq. (98)
+    dudt[shape_field_] = (grid_->derivative(k.normal) + tangential * theta_a) / s_alpha;  // eq. (96)
+    dudt[frame_.length] = -grid_->period() * u_theta.mean();                              // eq. (95)
+    const Eigen::Vector2d n0(-std::sin(k.theta[0]), std::cos(k.theta[0]));                // T(0) = 0
+    dudt[frame_.x0] = k.normal[0] * n0[0];
+    dudt[frame_.y0] = k.normal[0] * n0[1];
   }
   // eq. (21) with A = 0, written as one spectral derivative so that int gamma is conserved.
   const Field flux = (tangential - k.tangential_w) * gamma / s_alpha + s_ * k.kappa;
-  dudt.field(gamma_field_) = grid_->derivative(flux);
+  dudt[gamma_field_] = grid_->derivative(flux);
 }
 
+// The Hilbert transform and odd derivatives drop the Nyquist mode (the kernel leaves it out).
 std::vector<StiffBlock> VortexSheet::stiff_blocks() const { return {{{shape_field_, gamma_field_}}}; }
 
-bool VortexSheet::prepare_stiff(const State& predicted) {
-  const bool changed = predicted.scalar(frame_.length) != stiff_length_;
-  stiff_length_ = predicted.scalar(frame_.length);
-  return changed;
+void VortexSheet::stiff_parameters(const State& predicted, std::vector<double>& parameters) const {
+  parameters.push_back(predicted[frame_.length]);
 }
 
-void VortexSheet::stiff_symbol(std::size_t, int k, StiffMatrix& a) const {
-  if (k == grid_->size() / 2) return;  // the Nyquist mode: H and odd derivatives drop it
-  const double s_alpha = stiff_length_ / grid_->period();
+void VortexSheet::stiff_symbol(std::size_t, int k, const std::vector<double>& parameters, StiffMatrix& a) const {
+  const double s_alpha = parameters[0] / grid_->period();
   const double q = grid_->wavenumber(k);  // >= 0 for stored modes
   const std::complex<double> i(0.0, 1.0);
   if (formulation_ == Formulation::kappa_l) {
@@ -213,16 +217,18 @@ void VortexSheet::project(State& u) {
   }
 }
 
-std::vector<Diagnostic> VortexSheet::diagnostic_columns() const {
+void VortexSheet::declare_diagnostics(DiagnosticTable& table) {
   // Circulation is conserved to round-off (gamma_t is a derivative); the energy only to the
   // scheme's error, so it is information, not a checked invariant.
-  return {{"L", Role::accuracy},
-          {"kappa_max", Role::accuracy},
-          {"circulation", Role::invariant},
-          {"y_amplitude"},
-          {"min_neck"},
-          {"closure", Role::closure},
-          {"energy"}};
+  Columns& c = columns_;
+  c.length = table.add(Diagnostic("L", Role::accuracy).means("length of one period of the sheet", "length"));
+  c.kappa_max = table.add(Diagnostic("kappa_max", Role::accuracy).means("largest |curvature|", "1/length"));
+  c.circulation = table.add(Diagnostic("circulation", Role::invariant).means("int gamma d alpha over a period"));
+  c.y_amplitude = table.add(Diagnostic("y_amplitude").means("half the sheet's height, (y_max - y_min) / 2", "length"));
+  c.min_neck = table.add(Diagnostic("min_neck").means("narrowest gap between non-neighbouring parts", "length"));
+  c.closure =
+      table.add(Diagnostic("closure", Role::closure).means("how far the intrinsic variables fail to close one period"));
+  c.energy = table.add(Diagnostic("energy").means("kinetic energy (far field removed) + S L"));
 }
 
 std::string VortexSheet::save_state() const {
@@ -235,17 +241,18 @@ void VortexSheet::load_state(const std::string& bytes) {
   std::memcpy(&winding_, bytes.data(), sizeof winding_);
 }
 
-std::vector<double> VortexSheet::diagnostics(double, const State& u) {
-  const Kinematics k = kinematics(u);
-  const double circulation = u.field(gamma_field_).mean() * grid_->period();
+void VortexSheet::measure(double, const State& u, Measurement& m) {
+  const Columns& c = columns_;
+  const Kinematics k = shape(u);
+  m.set(c.closure, k.closure);
+  if (!m.wanted(c.length)) return;  // a watched step: only the closure
   const auto y = k.points.row(1);
-  return {u.scalar(frame_.length),
-          k.kappa.abs().maxCoeff(),
-          circulation,
-          0.5 * (y.maxCoeff() - y.minCoeff()),
-          min_neck(k.points, shift_),
-          k.closure,
-          energy(u)};
+  m.set(c.length, u[frame_.length]);
+  m.set(c.kappa_max, k.kappa.abs().maxCoeff());
+  m.set(c.circulation, u[gamma_field_].mean() * grid_->period());
+  m.set(c.y_amplitude, 0.5 * (y.maxCoeff() - y.minCoeff()));
+  m.set(c.min_neck, min_neck(k.points, shift_));
+  m.set(c.energy, energy(u));
 }
 
 double VortexSheet::energy(const State& u) {
@@ -255,9 +262,9 @@ double VortexSheet::energy(const State& u) {
   // (int_0^P log|2 sin pi (a - a')/P| e^{2 pi i k a'/P} da' = -P/(2|k|) e^{2 pi i k a/P}), the second
   // is smooth (diagonal value log L) and the trapezoidal rule is spectrally accurate on it.
   const Kinematics k = kinematics(u);
-  const Field gamma = u.field(gamma_field_);
+  const Field gamma = u[gamma_field_];
   const int n = grid_->size();
-  const double p = grid_->period(), h = grid_->spacing(), length = u.scalar(frame_.length);
+  const double p = grid_->period(), h = grid_->spacing(), length = u[frame_.length];
   const double circ = gamma.sum() * h;
   const Spectrum ghat = grid_->forward(gamma);
   double spectral = 0.0;
@@ -305,7 +312,7 @@ std::vector<CurveGeometry> VortexSheet::geometry(const State& u) {
   g.closed = false;
   g.point_data = {{"alpha", grid_->nodes()},
                   {"kappa", k.kappa},
-                  {"gamma", u.field(gamma_field_)},
+                  {"gamma", u[gamma_field_]},
                   {"theta", k.theta},
                   {"normal_velocity", k.normal}};
   return {g};

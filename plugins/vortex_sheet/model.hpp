@@ -34,19 +34,21 @@ class VortexSheet final : public Model {
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
-  bool prepare_stiff(const State& predicted) override;
-  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
+  void stiff_parameters(const State& predicted, std::vector<double>& parameters) const override;
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& parameters, StiffMatrix& a) const override;
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
                                            const SpectralGrid& grid) const override;
   void project(State& u) override;
   std::string save_state() const override;
   void load_state(const std::string& bytes) override;
-  std::vector<Diagnostic> diagnostic_columns() const override;
-  std::vector<double> diagnostics(double t, const State& u) override;
+  void declare_diagnostics(DiagnosticTable& table) override;
+  void measure(double t, const State& u, Measurement& m) override;
   std::vector<CurveGeometry> geometry(const State& u) override;
 
   Formulation formulation() const { return formulation_; }
   double surface_tension() const { return s_; }
+  // The curve (points, theta, kappa, closure) and, with kinematics, its Birkhoff-Rott velocity.
+  Kinematics shape(const State& u) const;
   Kinematics kinematics(const State& u);
   // Kinetic energy (relative to the flat sheet's infinite far-field part) plus S L.
   double energy(const State& u);
@@ -54,11 +56,14 @@ class VortexSheet final : public Model {
  private:
   Formulation formulation_ = Formulation::kappa_l;
   double s_ = 0.0;
-  double winding_ = 0.0;                   // theta-L: theta = field + 2 pi winding alpha / P
-  double initial_length_ = 1.0;            // of the initial curve (refuse_scheme's estimate of s_alpha)
-  double stiff_length_ = 1.0;              // L of the state prepare_stiff saw
-  plane::FrameSlots frame_;                // kappa-L: all of it; theta-L: length, x0, y0
-  int shape_field_ = 0, gamma_field_ = 1;  // kappa (or theta) and gamma
+  double winding_ = 0.0;               // theta-L: theta = field + 2 pi winding alpha / P
+  double initial_length_ = 1.0;        // of the initial curve (refuse_scheme's estimate of s_alpha)
+  plane::FrameSlots frame_;            // kappa-L: all of it; theta-L: length, x0, y0
+  FieldId shape_field_, gamma_field_;  // kappa (or theta) and gamma
+  struct Columns {
+    DiagnosticId length, kappa_max, circulation, y_amplitude, min_neck, closure, energy;
+  };
+  Columns columns_;
   std::shared_ptr<const StateLayout> layout_;
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;

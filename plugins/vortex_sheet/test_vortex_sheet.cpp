@@ -19,6 +19,7 @@
 #include "strand/error.hpp"
 #include "strand/simulation.hpp"
 #include "strand/spectral.hpp"
+#include "strand/stepper.hpp"
 
 using strand::vortex_sheet::BirkhoffRott;
 using strand::vortex_sheet::VortexSheet;
@@ -60,8 +61,8 @@ Recorded run(VortexSheet& model, const std::string& toml) {
   return r;
 }
 
-std::size_t diag_index(const VortexSheet& model, const std::string& name) {
-  const auto names = strand::names_of(model.diagnostic_columns());
+std::size_t diag_index(VortexSheet& model, const std::string& name) {
+  const auto names = strand::names_of(strand::declared_diagnostics(model));
   return static_cast<std::size_t>(std::find(names.begin(), names.end(), name) - names.begin());
 }
 
@@ -156,10 +157,7 @@ TEST_SUITE("vortex_sheet") {
           model.rhs(0.0, u1, f1);
           const int dst = 1 - src;
           const cplx measured = grid.forward(f1.field(dst) - f0.field(dst))[kk] / (0.5 * eps);
-          strand::StiffMatrix a = strand::StiffMatrix::Zero();
-          model.prepare_stiff(u0);
-          model.stiff_symbol(0, kk, a);
-          const cplx symbol = a(dst, src);
+          const cplx symbol = strand::stiff_symbols(model, grid, u0)[0][static_cast<std::size_t>(kk)](dst, src);
           rel.push_back(std::abs(measured - symbol) / std::abs(symbol));
         }
       }

@@ -377,7 +377,7 @@ class PySimulation {
     const int modes = static_cast<int>(state_.size() / 2 + 1);
     strand::State projected = state_;  // a symbol may follow the last projected state (model.hpp)
     (*model)->project(projected);
-    (*model)->prepare_stiff(projected);
+    const auto symbols = strand::stiff_symbols(**model, sim.grid(), projected);
     py::list out;
     const auto blocks = (*model)->stiff_blocks();
     for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -385,8 +385,7 @@ class PySimulation {
       py::array_t<std::complex<double>> eig({static_cast<py::ssize_t>(modes), static_cast<py::ssize_t>(m)});
       auto e = eig.mutable_unchecked<2>();
       for (int k = 0; k < modes; ++k) {
-        strand::StiffMatrix a = strand::StiffMatrix::Zero();
-        (*model)->stiff_symbol(b, k, a);
+        const strand::StiffMatrix& a = symbols[b][static_cast<std::size_t>(k)];
         const Eigen::VectorXcd values =
             Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(a.topLeftCorner(m, m)).eigenvalues();
         for (Eigen::Index i = 0; i < m; ++i) e(k, i) = values[i];

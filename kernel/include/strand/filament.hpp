@@ -4,9 +4,10 @@
 // its physics and never an offset:
 //
 //   space::FilamentSet set(config, grid, {.fields = {"U", "V"}});   // kappa1, kappa2, omega + U, V
+//   const space::FilamentField U = set.field("U"), V = set.field("V");  // once, at configure
 //   for (const space::Filament& f : set) {
 //     const space::Rates r = space::kinematics(grid, f.kappa1(u), f.kappa2(u), f.omega(u), f.length(u),
-//                                              f.field(u, "U"), f.field(u, "V"), lambda3, f.anchor(u));
+//                                              f.field(u, U), f.field(u, V), lambda3, f.anchor(u));
 //     f.store(r, dudt);   // kappa1_t, kappa2_t, omega_t, L_t and the anchor's motion
 //   }
 //
@@ -52,6 +53,15 @@ struct FilamentFields {
   std::vector<std::string> scalars;  // the model's own per-filament scalars (W-bar)
 };
 
+// One of the model's own per-filament fields or scalars (FilamentFields::fields / scalars), the
+// same handle for every filament: FilamentSet::field("U"), at configure time.
+struct FilamentField {
+  int index = -1;
+};
+struct FilamentScalar {
+  int index = -1;
+};
+
 class STRAND_API Filament {
  public:
   int index() const { return index_; }                   // 0-based
@@ -65,13 +75,19 @@ class STRAND_API Filament {
   const Eigen::Vector3d& shift() const { return shift_; }
   bool closed() const { return shift_.norm() == 0.0; }
 
-  // Slots of this filament's fields and scalars, by their declared (unsuffixed) names.
-  int field_slot(std::string_view name) const;
-  int scalar_slot(std::string_view name) const;
-  auto field(const State& u, std::string_view name) const { return u.field(field_slot(name)); }
-  auto field(State& u, std::string_view name) const { return u.field(field_slot(name)); }
-  double scalar(const State& u, std::string_view name) const { return u.scalar(scalar_slot(name)); }
-  double& scalar(State& u, std::string_view name) const { return u.scalar(scalar_slot(name)); }
+  // Where this filament's slots live. Frame kind: kappa1, kappa2 (invalid when held at zero),
+  // omega and L; Cartesian kind: the points' axis d (0, 1, 2).
+  FieldId kappa1_id() const { return kappa1_; }
+  FieldId kappa2_id() const { return kappa2_; }
+  FieldId omega_id() const { return omega_; }
+  ScalarId length_id() const { return length_; }
+  FieldId point_id(int axis) const { return {x_.slot + axis}; }
+  FieldId id(FilamentField h) const { return fields_.at(static_cast<std::size_t>(h.index)); }
+  ScalarId id(FilamentScalar h) const { return scalars_.at(static_cast<std::size_t>(h.index)); }
+  auto field(const State& u, FilamentField h) const { return u[id(h)]; }
+  auto field(State& u, FilamentField h) const { return u[id(h)]; }
+  double scalar(const State& u, FilamentScalar h) const { return u[id(h)]; }
+  double& scalar(State& u, FilamentScalar h) const { return u[id(h)]; }
 
   // Frame kind: the intrinsic variables (a copy; zero for a kappa2 held at zero), L, anchor.
   Field kappa1(const State& u) const;
@@ -103,8 +119,10 @@ class STRAND_API Filament {
   std::shared_ptr<const CurveFormula> formula_;
   Eigen::Vector3d shift_ = Eigen::Vector3d::Zero();
   FilamentFields::Kind kind_ = FilamentFields::Kind::frame;
-  int kappa1_ = -1, kappa2_ = -1, omega_ = -1, length_ = -1, anchor_ = -1, x_ = -1;
-  std::vector<std::pair<std::string, int>> fields_, scalars_;
+  FieldId kappa1_, kappa2_, omega_, x_;
+  ScalarId length_, anchor_;
+  std::vector<FieldId> fields_;  // the model's own, in FilamentFields::fields order
+  std::vector<ScalarId> scalars_;
 };
 
 class STRAND_API FilamentSet {
@@ -129,8 +147,13 @@ class STRAND_API FilamentSet {
   auto begin() const { return filaments_.begin(); }
   auto end() const { return filaments_.end(); }
   std::shared_ptr<const StateLayout> layout() const { return layout_; }
-  int global_field(std::string_view name) const { return layout_->field(name); }
-  int global_scalar(std::string_view name) const { return layout_->scalar(name); }
+  // Handles of the model's own per-filament slots, by their declared names; throws
+  // std::logic_error for a name the FilamentFields did not declare.
+  FilamentField field(std::string_view name) const;
+  FilamentScalar scalar(std::string_view name) const;
+  // The model's slots that belong to no filament.
+  FieldId global_field(std::string_view name) const { return layout_->field(name); }
+  ScalarId global_scalar(std::string_view name) const { return layout_->scalar(name); }
 
   // The initial state: each filament's curve reparametrised to equal arclength at the grid's
   // N points, and its intrinsic variables (frame kind, space::intrinsic: constant twist that
@@ -138,9 +161,6 @@ class STRAND_API FilamentSet {
   State initial_state(const SpectralGrid& grid) const;
   // Re-orthonormalises every filament's anchor (frame kind); the Cartesian kind has none.
   void project(State& u) const;
-
-  // Per-filament diagnostic columns, filament-major: each column with the filament's suffix.
-  std::vector<Diagnostic> columns(const std::vector<Diagnostic>& per_filament) const;
 
  private:
   FilamentFields fields_;

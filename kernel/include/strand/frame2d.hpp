@@ -63,7 +63,8 @@ STRAND_API Intrinsic intrinsic(const EqualArclengthCurve& curve);
 // Where one plane curve's kappa-L variables live in a State: the field kappa and the scalars L,
 // theta0, x0, y0 (named as below, with an optional suffix); models ask, never count.
 struct STRAND_API FrameSlots {
-  int kappa = -1, length = -1, theta0 = -1, x0 = -1, y0 = -1;
+  FieldId kappa;
+  ScalarId length, theta0, x0, y0;
 };
 STRAND_API std::vector<std::string> frame_field_names(const std::string& suffix = "");   // kappa
 STRAND_API std::vector<std::string> frame_scalar_names(const std::string& suffix = "");  // L, theta0, x0, y0

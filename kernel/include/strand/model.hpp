@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <complex>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -21,7 +22,12 @@ namespace strand {
 
 // Up to four fields coupled by the stiff part, e.g. (kappa, gamma) for the vortex sheet.
 struct StiffBlock {
-  std::vector<int> fields;  // state field indices, 1 to 4 of them
+  std::vector<FieldId> fields;  // 1 to 4 of them
+  // Whether the model's right-hand side keeps the Nyquist mode of these fields' stiff term (a
+  // second derivative taken at once, as the plane flows' U_aa). Most take first derivatives
+  // twice, which drop it: the kernel then leaves the Nyquist mode out of the symbol (a -q^2
+  // there would leave +q^2 in the explicit part, which SBDF4 amplifies whatever dt).
+  bool keeps_nyquist = false;
 };
 using StiffMatrix = Eigen::Matrix4cd;  // the top-left m x m corner is used for an m-field block
 
@@ -45,13 +51,80 @@ struct CurveGeometry {
 //              run.json and the run stops when it exceeds run.invariant_limit (if set)
 //   info       everything else
 enum class Role { info, closure, accuracy, invariant };
+// One diagnostic column, declared once by the model (DiagnosticTable::add) with everything the
+// kernel, the output and the reports need to know about it.
 struct Diagnostic {
   Diagnostic(std::string name_, Role role_ = Role::info, std::string scale_ = {})
       : name(std::move(name_)), role(role_), scale(std::move(scale_)) {}
   std::string name;
   Role role = Role::info;
-  std::string scale;  // accuracy, invariant: a group sharing one reference magnitude (kappa_max with kappa_min)
+  std::string scale;    // accuracy, invariant: a group sharing one reference magnitude (kappa_max with kappa_min)
+  std::string meaning;  // one line, for run.json, HDF5 attributes and --print-config
+  std::string unit;     // "length", "1/length", ..., empty when dimensionless
+  // Watched columns are measured every `watch_every` steps (0: on diagnostics rows only), so
+  // a run stops at the same step whatever the output cadence. Closure columns default to every
+  // step (DiagnosticTable::add).
+  int watch_every = 0;
+  // An invariant that must not jump: the run stops when |value - initial| exceeds this (a link
+  // number, say), with `violation` saying what that means and what to do.
+  std::optional<double> jump_limit;
+  std::string violation;
+
+  Diagnostic& means(std::string m, std::string u = {}) {
+    meaning = std::move(m);
+    unit = std::move(u);
+    return *this;
+  }
+  Diagnostic& watched(int every_steps) {
+    watch_every = every_steps;
+    return *this;
+  }
+  Diagnostic& must_not_jump(double limit, std::string what) {
+    jump_limit = limit;
+    violation = std::move(what);
+    return *this;
+  }
 };
+
+// The handle of a declared diagnostic, for Measurement::set.
+struct DiagnosticId {
+  int index = -1;
+};
+
+// The model's diagnostics, declared once (Model::declare_diagnostics), in column order.
+class STRAND_API DiagnosticTable {
+ public:
+  DiagnosticId add(Diagnostic d);
+  const std::vector<Diagnostic>& columns() const { return columns_; }
+
+ private:
+  std::vector<Diagnostic> columns_;
+};
+
+// What Model::measure fills: the values of the wanted columns (all on a diagnostics row, the
+// watched ones between rows). A model may skip the work behind a column nobody wants; the
+// kernel checks that every wanted column was set.
+class STRAND_API Measurement {
+ public:
+  explicit Measurement(std::size_t columns = 0);
+  bool wanted(DiagnosticId d) const { return wanted_[static_cast<std::size_t>(d.index)]; }
+  // True if any of the columns is wanted.
+  bool any_wanted(std::initializer_list<DiagnosticId> ds) const;
+  void set(DiagnosticId d, double value);
+
+  // The kernel's side.
+  void want(std::size_t column, bool wanted);
+  void want_all();
+  bool anything_wanted() const;
+  const std::vector<double>& values() const { return values_; }
+  // The name of a wanted column left unset, or nothing.
+  std::optional<std::size_t> first_unset() const;
+
+ private:
+  std::vector<double> values_;
+  std::vector<bool> wanted_, set_;
+};
+
 STRAND_API std::vector<std::string> names_of(const std::vector<Diagnostic>& columns);
 // The error of a run against a reference run, as scan-dt and the work-precision benchmark
 // measure it: the largest |q - q_ref| / S over the accuracy columns q of the two rows at the
@@ -79,20 +152,20 @@ class STRAND_API Model {
 
   // The stiff part, a linear operator block-diagonal in Fourier space. The kernel treats the
   // blocks implicitly and every other field explicitly; blocks must not share a field (checked
-  // when the simulation is set up). Before it needs the symbol the kernel calls
-  // prepare_stiff(predicted), with the state whose scalars are the new ones and whose fields are
-  // the last level's (for a multistep scheme: u^n's fields, u^{n+1}'s scalars; for a stage of an
-  // additive Runge-Kutta pair: the stage's scalars, the previous stage's fields), and asks
-  // stiff_symbol for every block and mode again only when prepare_stiff returns true (the
-  // symbol may have changed; the first call's answer is not needed). The symbol is a pure
-  // function of what prepare_stiff saw, so a frozen coefficient taken from the fields (a mean
-  // tension, say) is well defined, or of the last state project() saw (then it is fixed within
-  // a step). A linear damping term -eta u belongs on a block's diagonal: treated explicitly it
-  // is unstable with CNLF, whose explicit leapfrog part amplifies any real negative eigenvalue.
+  // when the simulation is set up). The symbol is a pure function of the stiff parameters (each
+  // curve's L, a frozen coefficient): before it needs the symbol the kernel asks for them from
+  // the predicted state, whose scalars are the new ones and whose fields are the last level's
+  // (for a multistep scheme: u^n's fields, u^{n+1}'s scalars; for a stage of an additive
+  // Runge-Kutta pair: the stage's scalars, the previous stage's fields), compares them with the
+  // last ones and tabulates the symbols again only when one changed. A linear damping term
+  // -eta u belongs on a block's diagonal: treated explicitly it is unstable with CNLF, whose
+  // explicit leapfrog part amplifies any real negative eigenvalue.
   virtual std::vector<StiffBlock> stiff_blocks() const { return {}; }
-  virtual bool prepare_stiff(const State& /*predicted*/) { return false; }
-  // The symbol A_k of block b at stored mode k (0..N/2), into the top-left m x m corner.
-  virtual void stiff_symbol(std::size_t /*block*/, int /*k*/, StiffMatrix& /*a*/) const {}
+  virtual void stiff_parameters(const State& /*predicted*/, std::vector<double>& /*parameters*/) const {}
+  // The symbol A_k of block b at stored mode k, into the top-left m x m corner (zeroed before);
+  // not asked at the Nyquist mode unless the block keeps it.
+  virtual void stiff_symbol(std::size_t /*block*/, int /*k*/, const std::vector<double>& /*parameters*/,
+                            StiffMatrix& /*a*/) const {}
   // Asked after configure: whether a scheme suits this model's stiff part at this dt and grid
   // (a dispersive block refuses SBDF3/4, which amplify on the imaginary axis). Returns the
   // reason for a refusal; the caller reports it (a query logs nothing).
@@ -111,10 +184,15 @@ class STRAND_API Model {
   virtual std::string save_state() const { return {}; }
   virtual void load_state(const std::string& /*bytes*/) {}
 
-  virtual std::vector<Diagnostic> diagnostic_columns() const = 0;
-  virtual std::vector<double> diagnostics(double t, const State& u) = 0;
+  // Declares every diagnostic column once, after configure (default: none).
+  virtual void declare_diagnostics(DiagnosticTable& /*table*/) {}
+  // Sets the wanted columns of the state u at time t.
+  virtual void measure(double /*t*/, const State& /*u*/, Measurement& /*m*/) {}
   virtual std::vector<CurveGeometry> geometry(const State& u) = 0;
 };
+
+// The diagnostic columns a configured model declares (a fresh table each call).
+STRAND_API std::vector<Diagnostic> declared_diagnostics(Model& model);
 
 // For a model with an explicit reference formulation (cartesian-rk4) beside IMEX ones: the
 // explicit one runs with time.scheme = "rk4" only, an IMEX one with an IMEX scheme only (rk4

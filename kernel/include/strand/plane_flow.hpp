@@ -46,6 +46,7 @@
 #include <string>
 
 #include "strand/curve.hpp"
+#include "strand/frame2d.hpp"
 #include "strand/model.hpp"
 
 namespace strand::plane {
@@ -65,10 +66,10 @@ class STRAND_API FlowModel : public Model {
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
-  bool prepare_stiff(const State& predicted) override;
-  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
-  std::vector<Diagnostic> diagnostic_columns() const override;
-  std::vector<double> diagnostics(double t, const State& u) override;
+  void stiff_parameters(const State& predicted, std::vector<double>& parameters) const override;
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& parameters, StiffMatrix& a) const override;
+  void declare_diagnostics(DiagnosticTable& table) override;
+  void measure(double t, const State& u, Measurement& m) override;
   std::vector<CurveGeometry> geometry(const State& u) override;
 
   Formulation formulation() const { return formulation_; }
@@ -95,21 +96,27 @@ class STRAND_API FlowModel : public Model {
   Cartesian cartesian(const State& u) const;
   Field velocity(const Field& kappa, double length, const Field* speed) const;
 
-  std::shared_ptr<const StateLayout> layout_ =
-      std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
+  std::shared_ptr<const StateLayout> layout_;
+  FieldId kappa_, x_, y_;  // kappa (kappa-L); x, y (the points, when in the state)
+  ScalarId length_;        // L (kappa-L)
+  FrameSlots slots_;       // kappa-L with reconstruction = "frenet": kappa, L and the anchor
   Formulation formulation_ = Formulation::kappa_l;
   Reconstruction reconstruction_ = Reconstruction::frenet;
   // Fields x, y hold the points (cartesian-rk4, or kappa-L with reconstruction = "evolve").
   bool points_in_state() const {
     return formulation_ == Formulation::cartesian_rk4 || reconstruction_ == Reconstruction::evolve;
   }
-  int x_field() const { return formulation_ == Formulation::cartesian_rk4 ? 0 : 1; }
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
   bool equal_arclength_ = true;
   mutable const Field* weights_ = nullptr;  // s_alpha of the curve being evaluated (Cartesian)
-  double stiff_length_ = 1.0;               // L of the state prepare_stiff saw
+  struct Columns {
+    DiagnosticId length, kappa_max, kappa_min, closure;
+    DiagnosticId area, isoperimetric;  // closed curves
+    DiagnosticId y_max, y_min;         // periodic curves
+  };
+  Columns diagnostics_;
 };
 
 }  // namespace strand::plane

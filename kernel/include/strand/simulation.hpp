@@ -130,7 +130,11 @@ class STRAND_API Simulation {
   void check_restart(const Checkpoint& checkpoint) const;
 
  private:
-  std::optional<std::string> check(const State& u, const std::vector<double>& diagnostics, double tail);
+  // Measures the model's diagnostics at step `step`: every column on a row, else the columns
+  // watched at this step (none, often). The values of columns not wanted are NaN.
+  const std::vector<double>& measure(double t, const State& u, long step, bool row);
+  // The blow-up checks of u at time t, on what the last measure() measured.
+  std::optional<std::string> check(const State& u, double t, double tail);
   void set_baselines(const State& u, const std::vector<double>& diagnostics);
   RunResult advance(State u, double t0, const Checkpoint* resumed, Stepper& stepper, const Observer& observer,
                     std::chrono::steady_clock::time_point start);
@@ -140,6 +144,7 @@ class STRAND_API Simulation {
   std::unique_ptr<SpectralGrid> grid_;
   std::vector<Diagnostic> columns_;
   std::vector<std::size_t> closures_, invariants_;  // column indices by role
+  Measurement measurement_;
   std::vector<double> closure_baseline_, invariant_baseline_, invariant_drift_;
   double initial_tail_ = 0.0;
 };

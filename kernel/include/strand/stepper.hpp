@@ -44,6 +44,11 @@ STRAND_API void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const 
 // numerical frame) is not all tail.
 STRAND_API double largest_tail_fraction(const SpectralGrid& grid, const State& u);
 
+// The model's stiff symbols at a predicted state, as the stepper uses them: [block][mode k],
+// zero at the Nyquist mode unless the block keeps it (for tests, checks and the Python module).
+STRAND_API std::vector<std::vector<StiffMatrix>> stiff_symbols(const Model& model, const SpectralGrid& grid,
+                                                               const State& predicted);
+
 class STRAND_API Stepper {
  public:
   Stepper(Model& model, const SpectralGrid& grid, const ImexScheme& scheme, double dt, Filter filter = {});
@@ -92,7 +97,7 @@ class STRAND_API Stepper {
   void runge_kutta(State& u, double t);
   void spectra(const State& u, Eigen::ArrayXcd& out) const;
   void apply_stiff(const State& u, const Eigen::ArrayXcd& uhat, Eigen::ArrayXcd& out) const;
-  // The model's symbols, asked again only when prepare_stiff(u) reports a change.
+  // The model's symbols, asked again only when its stiff parameters at u changed.
   void refresh_symbols(const State& u) const;
   // The per-mode solvers for (a0, c0dt) and the current symbols.
   void factorise(double a0, double c0dt) const;
@@ -112,9 +117,10 @@ class STRAND_API Stepper {
   // every step of a fixed-step multistep scheme.
   struct ModeCoupling;  // one entry of a block's per-mode matrices (stepper.cpp)
   // Entry (i, j) of block b, whose fields are `fields`, with m modes per field (values unset).
-  static ModeCoupling entry(std::size_t b, const std::vector<int>& fields, Eigen::Index i, Eigen::Index j, int m);
-  mutable std::vector<ModeCoupling> couplings_;  // the symbols' entries (i, j) not 0 at some k
-  mutable std::vector<ModeCoupling> solvers_;    // every entry of every block's inverse
+  static ModeCoupling entry(std::size_t b, const std::vector<FieldId>& fields, Eigen::Index i, Eigen::Index j, int m);
+  mutable std::vector<ModeCoupling> couplings_;                  // the symbols' entries (i, j) not 0 at some k
+  mutable std::vector<ModeCoupling> solvers_;                    // every entry of every block's inverse
+  mutable std::vector<double> parameters_, parameters_scratch_;  // the stiff parameters tabulated, and the last asked
   mutable bool symbols_valid_ = false, solvers_valid_ = false;
   mutable double solver_a0_ = 0.0, solver_c0dt_ = 0.0;
   std::deque<Level> history_;  // newest first
