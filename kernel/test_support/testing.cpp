@@ -20,28 +20,27 @@ std::vector<SymbolMisfit> stiff_symbol_misfits(Model& model, std::string_view to
   const State u0 = model.initial_state();
   State f0 = u0, f1 = u0;
   model.rhs(0.0, u0, f0);
-  model.prepare_stiff(u0);
+  const auto symbols = stiff_symbols(model, grid, u0);
   const std::vector<StiffBlock> blocks = model.stiff_blocks();
   if (blocks.empty()) throw std::invalid_argument("stiff_symbol_misfits: the model has no stiff block");
   std::vector<SymbolMisfit> out;
   for (std::size_t b = 0; b < blocks.size(); ++b) {
-    const std::vector<int>& fields = blocks[b].fields;
+    const std::vector<FieldId>& fields = blocks[b].fields;
     for (int k : modes) {
       if (k <= 0 || 2 * k >= grid.size())
         throw std::invalid_argument("stiff_symbol_misfits: modes must lie in 1 .. N/2 - 1");
-      StiffMatrix a = StiffMatrix::Zero();
-      model.stiff_symbol(b, k, a);
+      const StiffMatrix& a = symbols[b][static_cast<std::size_t>(k)];
       for (std::size_t src = 0; src < fields.size(); ++src) {
-        const double eps = 1e-7 * std::max(1.0, u0.field(fields[src]).abs().maxCoeff());
+        const double eps = 1e-7 * std::max(1.0, u0[fields[src]].abs().maxCoeff());
         State u1 = u0;
-        u1.field(fields[src]) += eps * (grid.wavenumber(k) * grid.nodes()).cos();
+        u1[fields[src]] += eps * (grid.wavenumber(k) * grid.nodes()).cos();
         model.rhs(0.0, u1, f1);
-        SymbolMisfit m{b, k, fields[src], 0.0, 0.0};
+        SymbolMisfit m{b, k, fields[src].slot, 0.0, 0.0};
         double scale = 0.0;
         for (std::size_t dst = 0; dst < fields.size(); ++dst) {
           // Normalised coefficients: cos has 1/2 at mode k.
           const std::complex<double> response =
-              grid.forward(f1.field(fields[dst]) - f0.field(fields[dst]))[k] / (0.5 * eps);
+              grid.forward(f1[fields[dst]] - f0[fields[dst]])[k] / (0.5 * eps);
           const auto r = static_cast<Eigen::Index>(dst), c = static_cast<Eigen::Index>(src);
           m.measured = std::max(m.measured, std::abs(response - a(r, c)));
           scale = std::max(scale, std::abs(a(r, c)));

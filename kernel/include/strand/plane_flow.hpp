@@ -84,6 +84,7 @@
 #include <string>
 
 #include "strand/curve.hpp"
+#include "strand/frame2d.hpp"
 #include "strand/model.hpp"
 
 namespace strand::plane {
@@ -135,18 +136,18 @@ class STRAND_API FlowModel : public Model {
   State initial_state() override;
   void rhs(double t, const State& u, State& dudt) override;
   std::vector<StiffBlock> stiff_blocks() const override;
-  bool prepare_stiff(const State& predicted) override;
+  void stiff_parameters(const State& predicted, std::vector<double>& parameters) const override;
+  void stiff_symbol(std::size_t block, int k, const std::vector<double>& parameters, StiffMatrix& a) const override;
   std::optional<std::string> refuse_scheme(const ImexScheme& scheme, double dt,
                                            const SpectralGrid& grid) const override;
   std::optional<std::string> breakdown(const State& u) const override;
-  void stiff_symbol(std::size_t block, int k, StiffMatrix& a) const override;
   // kappa-L allows rk4 knowingly (the same system fully explicitly); cartesian-rk4 is explicit.
   SchemeRequirement scheme_requirement() const override {
     return formulation_ == Formulation::cartesian_rk4 ? SchemeRequirement::explicit_only
                                                       : SchemeRequirement::imex_or_explicit;
   }
-  std::vector<Diagnostic> diagnostic_columns() const override;
-  std::vector<double> diagnostics(double t, const State& u) override;
+  void declare_diagnostics(DiagnosticTable& table) override;
+  void measure(double t, const State& u, Measurement& m) override;
   std::vector<CurveGeometry> geometry(const State& u) override;
 
   Formulation formulation() const { return formulation_; }
@@ -171,24 +172,27 @@ class STRAND_API FlowModel : public Model {
   std::optional<std::string> unsuitable(const LeadingOrder& lead) const;
   LeadingOrder leading_order(const State& u) const;
 
-  std::shared_ptr<const StateLayout> layout_ =
-      std::make_shared<StateLayout>(StateLayout{{"kappa"}, {"L", "theta0", "x0", "y0"}});
+  std::shared_ptr<const StateLayout> layout_;
+  FieldId kappa_, x_, y_;  // kappa (kappa-L); x, y (the points, when in the state)
+  ScalarId length_;        // L (kappa-L)
+  FrameSlots slots_;       // kappa-L with reconstruction = "frenet": kappa, L and the anchor
   Formulation formulation_ = Formulation::kappa_l;
   Reconstruction reconstruction_ = Reconstruction::frenet;
   // Fields x, y hold the points (cartesian-rk4, or kappa-L with reconstruction = "evolve").
   bool points_in_state() const {
     return formulation_ == Formulation::cartesian_rk4 || reconstruction_ == Reconstruction::evolve;
   }
-  int x_field() const { return formulation_ == Formulation::cartesian_rk4 ? 0 : 1; }
   std::unique_ptr<SpectralGrid> grid_;
   std::unique_ptr<CurveFormula> curve_;
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
   bool equal_arclength_ = true;
-  // What prepare_stiff saw: L, and the leading order's power and frozen coefficient c.
-  double stiff_length_ = 1.0;
-  int stiff_power_ = 2;
-  double stiff_coefficient_ = 1.0;
   double initial_spread_ = 1.0;  // min a / max a of the initial state (refuse_scheme)
+  struct Columns {
+    DiagnosticId length, kappa_max, kappa_min, closure;
+    DiagnosticId area, isoperimetric;  // closed curves
+    DiagnosticId y_max, y_min;         // periodic curves
+  };
+  Columns diagnostics_;
 };
 
 }  // namespace strand::plane

@@ -14,8 +14,8 @@ namespace strand::testing {
 // How far a model's declared stiff symbol is from its linearised full right-hand side at one
 // mode: the initial state of `toml` (with `sets`) is perturbed by eps cos(2 pi K alpha / P) in
 // each field of each stiff block in turn, and the mode-K response of every field of that block
-// in rhs() (a difference quotient) is compared with the symbol stiff_symbol(block, K) that
-// prepare_stiff(initial state) gives.
+// in rhs() (a difference quotient) is compared with the symbol the stepper would use there
+// (strand::stiff_symbols at the initial state).
 struct SymbolMisfit {
   std::size_t block = 0;
   int mode = 0, field = 0;  // the perturbed field (state index)
