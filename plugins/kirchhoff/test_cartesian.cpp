@@ -153,7 +153,7 @@ bool bounded(int n, double dt, double t_end, const Parameters& p) {
   const double e0 = energy(s, p.gamma);
   auto tail = [&] {
     double t = 0.0;
-    for (const char* c : {"x", "y", "z"}) t = std::max(t, tail_fraction(s.grid.forward(s.f().field(s.u, c))));
+    for (int d = 0; d < 3; ++d) t = std::max(t, tail_fraction(s.grid.forward(s.u[s.f().point_id(d)])));
     return t;
   };
   const double tail_limit = std::max(1e-8, 2.0 * tail());
@@ -267,7 +267,9 @@ TEST_SUITE("kirchhoff") {
       {
         const kirchhoff::Rod r = s.rod->rod(s.grid, s.f(), s.u);
         for (int j = 0; j < s.grid.size(); ++j) {
-          const Eigen::Vector3d n1(s.f().field(s.u, "n1x")[j], s.f().field(s.u, "n1y")[j], s.f().field(s.u, "n1z")[j]);
+          const auto& n1_field = s.rod->normal();
+          const Eigen::Vector3d n1(s.f().field(s.u, n1_field[0])[j], s.f().field(s.u, n1_field[1])[j],
+                                   s.f().field(s.u, n1_field[2])[j]);
           normal = std::max({normal, std::abs(n1.dot(r.frame.t.col(j))), std::abs(n1.norm() - 1.0)});
         }
       }

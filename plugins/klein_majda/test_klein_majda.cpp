@@ -302,7 +302,9 @@ TEST_SUITE("klein_majda") {
   TEST_CASE("filaments that meet stop the run naming the filaments and t and z") {
     // The paper's pair collapses: the default variant (kappaB, alpha, 3d) meets at t = 0.78875 at
     // N = 256, 512 and 1024 alike (share/report/klein_majda/README.md), near the paper's 0.79.
-    const Run r = run(paper_pair(256, 0.00125, 1.0));
+    // The closures, checked every step, grow past run.closure_limit = 1e-3 a few steps before
+    // (t = 0.78375 at N = 256): a limit of 1 leaves the meeting to stop the run.
+    const Run r = run(paper_pair(256, 0.00125, 1.0), {"run.closure_limit=1"});
     REQUIRE(r.record.result.blew_up);
     CAPTURE(r.record.result.message);
     CHECK(r.record.result.message.find("filaments 1 and 2 met at z = ") != std::string::npos);
