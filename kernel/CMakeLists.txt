@@ -23,7 +23,7 @@ target_include_directories(strand_kernel PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(strand_kernel
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog
-  PRIVATE tomlplusplus::tomlplusplus muparser::muparser PkgConfig::FFTW3 ${CMAKE_DL_LIBS})
+  PRIVATE tomlplusplus::tomlplusplus muparser::muparser nlohmann_json::nlohmann_json PkgConfig::FFTW3 ${CMAKE_DL_LIBS})
 target_compile_definitions(strand_kernel PRIVATE
   STRAND_PLUGIN_SUBDIR="${STRAND_PLUGIN_SUBDIR}"
   STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}")

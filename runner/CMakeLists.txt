@@ -1,5 +1,6 @@
-add_executable(runner main.cpp progress.cpp scan_dt.cpp sweep.cpp)
-target_link_libraries(runner PRIVATE strand::kernel CLI11::CLI11)
+add_executable(runner main.cpp progress.cpp scan_dt.cpp sweep.cpp sweep_children.cpp sweep_grid.cpp sweep_ranks.cpp
+                      sweep_results.cpp sweep_resume.cpp)
+target_link_libraries(runner PRIVATE strand::kernel CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_dependencies(runner strand_kernel)
 install(TARGETS runner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(STRAND_WITH_MPI)

@@ -32,6 +32,7 @@
 #include "strand/error.hpp"
 #include "strand/output.hpp"
 #include "strand/plugin.hpp"
+#include "strand/run_request.hpp"
 #include "strand/simulation.hpp"
 #include "sweep.hpp"
 
@@ -46,21 +47,6 @@ volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int sig) {
   if (stop_signal != 0) ::_exit(interrupted);
   stop_signal = sig;
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\')
-      out += '\\', out += c;
-    else if (c == '\n')
-      out += "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20)
-      out += fmt::format("\\u{:04x}", static_cast<int>(c));
-    else
-      out += c;
-  }
-  return out + "\"";
 }
 
 std::string timestamp() {
@@ -121,20 +107,16 @@ int run(Options opt) {
   const strand::PluginInfo info = loader.info(opt.model);
   strand::LoadedModel model = loader.create(opt.model);
 
+  strand::RunRequest request(info);
   if (opt.print_config) {
-    strand::Config defaults = strand::Config::from_string(info.default_toml, opt.model + " default.toml");
-    const strand::ConfigSpec spec = strand::validated_spec(*model, defaults);
+    const strand::ResolvedConfig defaults = request.resolve(*model);
     std::cout << fmt::format("# {}: {}\n# The default configuration; every key with its meaning.\n\n", opt.model,
                              info.summary)
-              << defaults.to_toml(&spec);
+              << defaults.config.to_toml(&defaults.spec);
     return ok;
   }
 
-  strand::Config config = opt.config.empty()
-                              ? strand::Config::from_string(info.default_toml, opt.model + " default.toml")
-                              : strand::Config::from_file(opt.config);
-  for (const auto& s : opt.sets) config.set(s);
-  const strand::ConfigSpec spec = strand::validated_spec(*model, config);
+  const auto [config, spec] = request.file(opt.config).set(opt.sets).resolve(*model);
   strand::Simulation sim(*model, config);
   const strand::RunSettings& rs = sim.settings();
   if (checkpoint) sim.check_restart(*checkpoint);  // before the folder is touched
@@ -166,23 +148,7 @@ int run(Options opt) {
   const strand::RunResult result = checkpoint ? sim.resume(*checkpoint, obs) : sim.run(obs);
   progress.finish();
 
-  std::string drift;
-  for (const auto& [name, value] : result.invariant_drift)
-    drift += fmt::format("{}{}: {:.6g}", drift.empty() ? "" : ", ", json_string(name), value);
-  folder.write_run_json(
-      fmt::format("{{\n  \"strand_version\": {},\n  \"commit\": {},\n  \"model\": {},\n  \"config\": {},\n  "
-                  "\"status\": {},\n  \"message\": {},\n"
-                  "  \"t_reached\": {:.17g},\n  \"steps\": {},\n  \"rejected_steps\": {},\n  \"rhs_evaluations\": {},\n"
-                  "  \"N\": {},\n  \"dt\": {:.17g},\n  \"adaptive\": {},\n  \"scheme\": {},\n"
-                  "  \"invariant_drift\": {{{}}},\n  \"wall_seconds\": {:.6f}\n}}\n",
-                  json_string(strand::version), json_string(strand::commit()), json_string(opt.model),
-                  json_string(opt.config.empty() ? "(default)" : opt.config),
-                  json_string(result.blew_up       ? "blew_up"
-                              : result.failed      ? "failed"
-                              : result.interrupted ? "interrupted"
-                                                   : "completed"),
-                  json_string(result.message), result.t, result.steps, result.rejected_steps, result.rhs_evaluations,
-                  rs.n, rs.dt, rs.adaptive, json_string(rs.scheme), drift, result.wall_seconds));
+  folder.write_run_json(request.source(), result);
   if (result.interrupted) {
     std::cerr << "error: " << result.message << "; the output holds the state reached\n";
     return interrupted;

@@ -36,10 +36,12 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "strand/config.hpp"
 #include "strand/error.hpp"
 #include "strand/plugin.hpp"
+#include "strand/run_request.hpp"
 #include "strand/simulation.hpp"
 
 namespace strand::runner {
@@ -94,29 +96,17 @@ double radius(const Eigen::Matrix3Xd& x) {
   return (x.colwise() - c).colwise().norm().maxCoeff();
 }
 
-std::string json_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '"' || c == '\\')
-      out += '\\', out += c;
-    else if (c == '\n')
-      out += "\\n";
-    else if (static_cast<unsigned char>(c) >= 0x20)
-      out += c;
-  }
-  return out;
+// Ten significant digits, as scan-dt has always written them: a tool that reads a dt back
+// (share/repro) gets the numbers it always got. Not finite: null.
+nlohmann::ordered_json num(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::stod(fmt::format("{:.10g}", v));
 }
-
-std::string num(double v) { return std::isfinite(v) ? fmt::format("{:.10g}", v) : "null"; }
 
 class Scanner {
  public:
-  Scanner(const ScanOptions& opt) : opt_(opt), model_(loader_.create(opt.model)) {
-    const PluginInfo info = loader_.info(opt.model);
-    base_ = opt.config.empty() ? Config::from_string(info.default_toml, opt.model + " default.toml")
-                               : Config::from_file(opt.config);
-    for (const auto& s : opt.sets) base_.set(s);
-    validated_spec(*model_, base_);
+  Scanner(const ScanOptions& opt) : opt_(opt), model_(loader_.create(opt.model)), info_(loader_.info(opt.model)) {
+    base_ = RunRequest(info_).file(opt.config).set(opt.sets).resolve(*model_).config;
     t_end_ = base_.real("time.t_end");
     dt0_ = base_.real("time.dt");
     if (opt.t0) {
@@ -128,10 +118,12 @@ class Scanner {
 
   void prepare_start() {
     if (t0_ <= 0.0) return;
-    Config c = base_;
-    c.set(fmt::format("time.t_end={:.17g}", t0_));
-    c.set(fmt::format("output.every={:.17g}", t0_));
-    validated_spec(*model_, c);
+    const Config c = RunRequest(info_)
+                         .config(base_)
+                         .set(fmt::format("time.t_end={:.17g}", t0_))
+                         .set(fmt::format("output.every={:.17g}", t0_))
+                         .resolve(*model_)
+                         .config;
     Simulation sim(*model_, c);
     const RunResult r = sim.run();
     if (r.blew_up)
@@ -143,11 +135,10 @@ class Scanner {
 
   // A run at dt; with `reference`, a row (and, within a memory budget, the curves) at every step.
   Outcome trial(double dt, const std::vector<std::string>& extra = {}, bool reference = false) {
-    Config c = base_;
-    for (const auto& e : extra) c.set(e);
-    c.set(fmt::format("time.dt={:.17g}", dt));
-    if (reference) c.set(fmt::format("output.diagnostics_every={:.17g}", dt));
-    validated_spec(*model_, c);
+    RunRequest request(info_);
+    request.config(base_).set(extra).set(fmt::format("time.dt={:.17g}", dt));
+    if (reference) request.set(fmt::format("output.diagnostics_every={:.17g}", dt));
+    const Config c = request.resolve(*model_).config;
     Simulation sim(*model_, c);
     columns_ = sim.diagnostic_columns();
     Outcome o;
@@ -351,43 +342,51 @@ class Scanner {
   }
   void write_json(double dt_max, double dt_unstable) const {
     if (opt_.json.empty()) return;
-    std::string trials;
+    nlohmann::ordered_json trials = nlohmann::ordered_json::array();
     for (const auto& o : trials_)
-      trials += fmt::format(
-          "{}    {{\"dt\": {}, \"stable\": {}, \"bounded\": {}, \"t_reached\": {}, \"steps\": {}, \"L\": {}, "
-          "\"kappa_max\": {}, \"difference\": {}, \"difference_at\": {}, \"difference_in\": \"{}\", "
-          "\"message\": \"{}\"}}",
-          trials.empty() ? "" : ",\n", num(o.dt), o.stable(), o.bounded, num(o.t_reached), o.steps,
-          num(o.value(columns_, "L")), num(o.value(columns_, "kappa_max")), num(o.error), num(o.error_t),
-          json_escape(o.error_in), json_escape(o.message));
-    const std::string ref =
-        reference_
-            ? fmt::format("{{\"dt\": {}, \"sets\": [{}], \"L\": {}, \"kappa_max\": {}, \"kappa_min\": {}}}",
-                          num(reference_->dt), quoted(opt_.reference_sets), num(reference_->value(columns_, "L")),
-                          num(reference_->value(columns_, "kappa_max")), num(reference_->value(columns_, "kappa_min")))
-            : "null";
+      trials.push_back({{"dt", num(o.dt)},
+                        {"stable", o.stable()},
+                        {"bounded", o.bounded},
+                        {"t_reached", num(o.t_reached)},
+                        {"steps", o.steps},
+                        {"L", num(o.value(columns_, "L"))},
+                        {"kappa_max", num(o.value(columns_, "kappa_max"))},
+                        {"difference", num(o.error)},
+                        {"difference_at", num(o.error_t)},
+                        {"difference_in", o.error_in},
+                        {"message", o.message}});
+    nlohmann::ordered_json ref = nullptr;
+    if (reference_)
+      ref = {{"dt", num(reference_->dt)},
+             {"sets", opt_.reference_sets},
+             {"L", num(reference_->value(columns_, "L"))},
+             {"kappa_max", num(reference_->value(columns_, "kappa_max"))},
+             {"kappa_min", num(reference_->value(columns_, "kappa_min"))}};
+    const nlohmann::ordered_json scan = {
+        {"model", opt_.model},
+        {"config", opt_.config},
+        {"sets", opt_.sets},
+        {"N", base_.integer("grid.N")},
+        {"scheme", base_.string("time.scheme")},
+        {"formulation", base_.has("model.formulation") ? base_.string("model.formulation") : ""},
+        {"t0", num(t_start_)},
+        {"t_end", num(t_end_)},
+        {"compare", opt_.end_only ? "end" : "every row"},
+        {"tolerance", num(opt_.tolerance)},
+        {"resolution", num(opt_.resolution)},
+        {"dt_max", num(dt_max)},
+        {"dt_unstable", dt_unstable > 0 ? num(dt_unstable) : nullptr},
+        {"reference", ref},
+        {"trials", trials}};
     std::ofstream f(opt_.json);
     if (!f) throw InputError(fmt::format("cannot write --json {}", opt_.json));
-    f << fmt::format(
-        "{{\n  \"model\": \"{}\",\n  \"config\": \"{}\",\n  \"sets\": [{}],\n  \"N\": {},\n  \"scheme\": \"{}\",\n"
-        "  \"formulation\": \"{}\",\n  \"t0\": {},\n  \"t_end\": {},\n  \"compare\": \"{}\",\n  \"tolerance\": {},\n"
-        "  \"resolution\": {},\n"
-        "  \"dt_max\": {},\n  \"dt_unstable\": {},\n  \"reference\": {},\n  \"trials\": [\n{}\n  ]\n}}\n",
-        json_escape(opt_.model), json_escape(opt_.config), quoted(opt_.sets), base_.integer("grid.N"),
-        json_escape(base_.string("time.scheme")),
-        base_.has("model.formulation") ? json_escape(base_.string("model.formulation")) : "", num(t_start_),
-        num(t_end_), opt_.end_only ? "end" : "every row", num(opt_.tolerance), num(opt_.resolution), num(dt_max),
-        dt_unstable > 0 ? num(dt_unstable) : "null", ref, trials);
-  }
-  static std::string quoted(const std::vector<std::string>& sets) {
-    std::string out;
-    for (const auto& s : sets) out += (out.empty() ? "\"" : ", \"") + json_escape(s) + "\"";
-    return out;
+    f << scan.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) << "\n";
   }
 
   const ScanOptions& opt_;
   PluginLoader loader_;
   LoadedModel model_;
+  PluginInfo info_;
   Config base_;
   double t_end_ = 0.0, dt0_ = 0.0, t0_ = 0.0, t_start_ = 0.0;
   State start_;

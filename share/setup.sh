@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libfftw3-dev libfmt-dev libspdlog-dev
-          libtomlplusplus-dev doctest-dev libcli11-dev libmuparser-dev libopenmpi-dev openmpi-bin python3-matplotlib
+          libtomlplusplus-dev doctest-dev libcli11-dev libmuparser-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin python3-matplotlib
           python3-numpy pybind11-dev python3-pybind11 python3-pytest python3-pyflakes clang libclang-rt-14-dev
           libhdf5-dev python3-h5py)
 missing=()

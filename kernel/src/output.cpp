@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -244,8 +245,8 @@ std::string snapshot_vtp(double t, const RunInfo& info, const std::vector<CurveG
 }
 
 std::string snapshot_csv(double t, const RunInfo& info, const std::vector<CurveGeometry>& curves) {
-  std::string csv = fmt::format("# strand {} commit {} model={} N={} scheme={} dt={} adaptive={} t={}\n",
-                                version, commit(), info.model, info.n, info.scheme, info.dt, info.adaptive, t);
+  std::string csv = fmt::format("# strand {} commit {} model={} N={} scheme={} dt={} adaptive={} t={}\n", version,
+                                commit(), info.model, info.n, info.scheme, info.dt, info.adaptive, t);
   for (std::size_t c = 0; c < curves.size(); ++c)
     csv += fmt::format("# curve {} {} name={}\n", c, curves[c].closed ? "closed" : "open", curves[c].name);
   csv += "curve,x,y,z";
@@ -406,7 +407,33 @@ RunFile& OutputFolder::run_file() {
 }
 
 void OutputFolder::write_config(const std::string& toml) { write_atomically(dir_ / "config.toml", toml); }
-void OutputFolder::write_run_json(const std::string& json) { write_atomically(dir_ / "run.json", json); }
+
+void OutputFolder::write_run_json(const std::string& config_source, const RunResult& result) {
+  if (!info_set_) throw std::logic_error("OutputFolder::write_run_json before set_run_info");
+  nlohmann::ordered_json drift = nlohmann::ordered_json::object();
+  for (const auto& [name, value] : result.invariant_drift) drift[name] = value;
+  const nlohmann::ordered_json run = {{"strand_version", version},
+                                      {"commit", commit()},
+                                      {"model", info_.model},
+                                      {"config", config_source},
+                                      {"status", result.blew_up       ? "blew_up"
+                                                 : result.failed      ? "failed"
+                                                 : result.interrupted ? "interrupted"
+                                                                      : "completed"},
+                                      {"message", result.message},
+                                      {"t_reached", result.t},
+                                      {"steps", result.steps},
+                                      {"rejected_steps", result.rejected_steps},
+                                      {"rhs_evaluations", result.rhs_evaluations},
+                                      {"N", info_.n},
+                                      {"dt", info_.dt},
+                                      {"adaptive", info_.adaptive},
+                                      {"scheme", info_.scheme},
+                                      {"invariant_drift", drift},
+                                      {"wall_seconds", result.wall_seconds}};
+  // A message may quote a config's bytes: invalid UTF-8 is replaced rather than refused.
+  write_atomically(dir_ / "run.json", run.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
+}
 
 void OutputFolder::start_diagnostics(const std::string& content) {
   const fs::path path = dir_ / "diagnostics.csv";

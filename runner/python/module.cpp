@@ -22,6 +22,7 @@
 #include <complex>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,7 @@
 #include "strand/error.hpp"
 #include "strand/output.hpp"
 #include "strand/plugin.hpp"
+#include "strand/run_request.hpp"
 #include "strand/scheme.hpp"
 #include "strand/simulation.hpp"
 
@@ -128,17 +130,11 @@ std::string toml_text(const std::string& key, py::handle v) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
   if (is_integer(v)) return fmt::format("{}", v.cast<std::int64_t>());
   if (py::isinstance<py::float_>(v)) return real(v.cast<double>());
-  if (py::isinstance<py::str>(v)) {
-    std::string out = "\"";
-    for (char c : v.cast<std::string>()) {
-      if (c == '"' || c == '\\')
-        out += '\\', out += c;
-      else if (static_cast<unsigned char>(c) < 0x20)
-        out += fmt::format("\\u{:04x}", static_cast<int>(c));
-      else
-        out += c;
-    }
-    return out + "\"";
+  if (py::isinstance<py::str>(v)) {  // a basic string on one line, escaped by toml++
+    std::ostringstream out;
+    out << toml::toml_formatter{toml::value<std::string>(v.cast<std::string>()),
+                                toml::format_flags::allow_unicode_strings};
+    return out.str();
   }
   if (is_sequence(v)) {
     std::string out = "[";
@@ -149,20 +145,18 @@ std::string toml_text(const std::string& key, py::handle v) {
 }
 
 // config: None (the model's default experiment), a path, or a dict; then the set overrides.
-strand::Config make_config(const strand::PluginInfo& info, const py::object& config, const py::object& set) {
-  strand::Config c;
-  if (config.is_none())
-    c = strand::Config::from_string(info.default_toml, info.name + " default.toml");
-  else if (py::isinstance<py::dict>(config))
-    c = strand::Config::from_table(table_of(config.cast<py::dict>(), "config dict", ""), "config dict");
-  else
-    c = strand::Config::from_file(py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>());
+strand::RunRequest make_request(const strand::PluginInfo& info, const py::object& config, const py::object& set) {
+  strand::RunRequest request(info);
+  if (py::isinstance<py::dict>(config))
+    request.config(strand::Config::from_table(table_of(config.cast<py::dict>(), "config dict", ""), "config dict"));
+  else if (!config.is_none())
+    request.file(py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>());
   if (!set.is_none())
     for (auto [k, v] : set.cast<py::dict>()) {
       const auto key = py::str(k).cast<std::string>();
-      c.set(key + "=" + toml_text(key, v));
+      request.set(key + "=" + toml_text(key, v));
     }
-  return c;
+  return request;
 }
 
 // ---- arrays out ---------------------------------------------------------------------------
@@ -206,8 +200,11 @@ class PySimulation {
       : model_name_(std::move(model)),
         info_(loader_.info(model_name_)),
         model_(std::make_unique<strand::LoadedModel>(loader_.create(model_name_))) {
-    config_ = make_config(info_, config, set);
-    spec_ = strand::validated_spec(**model_, config_);
+    const strand::RunRequest request = make_request(info_, config, set);
+    source_ = request.source();
+    strand::ResolvedConfig resolved = request.resolve(**model_);
+    config_ = std::move(resolved.config);
+    spec_ = std::move(resolved.spec);
     strand::Simulation sim(**model_, config_);  // configures the model: its errors surface here
     names_ = sim.diagnostic_names();
     state_ = (*model_)->initial_state();
@@ -223,6 +220,10 @@ class PySimulation {
     strand::Simulation(**sim->model_, sim->config_).check_restart(c);  // refuses another computation
     sim->t_ = c.t;
     sim->steps_ = c.step;
+    sim->last_run_.t = c.t;  // what a checkpoint() before the next run() reports
+    sim->last_run_.steps = c.step;
+    sim->last_run_.rejected_steps = c.rejected_steps;
+    sim->last_run_.rhs_evaluations = c.rhs_evaluations;
     sim->state_.data = c.state;
     sim->checkpoint_ = std::move(c);
     return sim;
@@ -239,18 +240,18 @@ class PySimulation {
       ~Done() { flag = false; }
     } done{running_};
 
-    strand::Config config = config_;
-    const double t_end = until.value_or(config.real("time.t_end"));
+    const double t_end = until.value_or(config_.real("time.t_end"));
     if (until && !(*until > t_)) {
       if (*until == t_) return;
       throw strand::InputError(fmt::format("run(until = {}): the simulation is already at t = {}", *until, t_));
     }
     if (!until && t_end <= t_) return;
-    config.set(fmt::format("time.t_end={}", toml_real(t_end)));
-    if (every) config.set(fmt::format("output.diagnostics_every={}", toml_real(*every)));
+    strand::RunRequest request(info_);
+    request.config(config_).set(fmt::format("time.t_end={}", toml_real(t_end)));
+    if (every) request.set(fmt::format("output.diagnostics_every={}", toml_real(*every)));
     // A fresh instance, configured once as in the runner.
     auto model = std::make_unique<strand::LoadedModel>(loader_.create(model_name_));
-    strand::validated_spec(**model, config);
+    strand::Config config = request.resolve(**model).config;
     strand::Simulation sim(**model, config);
 
     std::optional<py::error_already_set> raised;  // by the callback, or KeyboardInterrupt
@@ -299,6 +300,7 @@ class PySimulation {
     t_ = result.t;
     steps_ = result.steps;
     state_ = std::move(result.last_good);
+    last_run_ = std::move(result);
     if (raised) throw std::move(*raised);
     if (result.blew_up || result.failed) {
       stopped_ = true;
@@ -314,9 +316,9 @@ class PySimulation {
     }
   }
 
-  // Writes dir/checkpoint.bin, dir/config.toml and dir/diagnostics.csv (and run.h5 with the
-  // config's output.format hdf5 or both; the rows of this object): a folder that restart() and
-  // `runner --restart` continue.
+  // Writes dir/checkpoint.bin, dir/config.toml, dir/run.json (the last run()'s) and
+  // dir/diagnostics.csv (and run.h5 with the config's output.format hdf5 or both; the rows of
+  // this object): a folder that restart() and `runner --restart` continue.
   void checkpoint(const py::object& path) const {
     if (!checkpoint_)
       throw strand::InputError(
@@ -334,6 +336,7 @@ class PySimulation {
     folder.write_config(config_text());
     folder.set_diagnostic_names(names_);
     for (std::size_t i = 0; i < rows_.size(); ++i) folder.add_diagnostics(rows_t_[i], rows_[i]);
+    folder.write_run_json(source_, last_run_);
     strand::write_checkpoint(dir / "checkpoint.bin", model_name_, *checkpoint_);
   }
 
@@ -403,6 +406,7 @@ class PySimulation {
   strand::PluginLoader loader_;
   std::string model_name_;
   strand::PluginInfo info_;
+  std::string source_;                          // what run.json names as the config (RunRequest::source)
   std::unique_ptr<strand::LoadedModel> model_;  // the last run's (the geometry of the state)
   strand::Config config_;                       // validated; time.t_end and output.diagnostics_every of the last run
   strand::ConfigSpec spec_;
@@ -411,6 +415,7 @@ class PySimulation {
   double t_ = 0.0;
   long steps_ = 0;
   std::optional<strand::Checkpoint> checkpoint_;
+  strand::RunResult last_run_;  // of the last run(): what checkpoint()'s run.json reports
   std::vector<double> rows_t_;
   std::vector<std::vector<double>> rows_;
   bool stopped_ = false;
@@ -496,7 +501,7 @@ PYBIND11_MODULE(strand, m) {
            "KeyboardInterrupt stops the run after the current step (the state reached is kept: run() continues "
            "it) and propagates.")
       .def("checkpoint", &PySimulation::checkpoint, py::arg("path"),
-           "Writes checkpoint.bin, config.toml and diagnostics.csv into the folder `path`.")
+           "Writes checkpoint.bin, config.toml, run.json and diagnostics.csv into the folder `path`.")
       .def_property_readonly("model", &PySimulation::model)
       .def_property_readonly("t", &PySimulation::t, "time reached")
       .def_property_readonly("steps", &PySimulation::steps, "steps taken from t = 0")

@@ -55,7 +55,8 @@ struct RunInfo {
   bool adaptive = false;
 };
 
-class RunFile;  // run.h5 (kernel/src/run_file.hpp)
+struct RunResult;  // strand/simulation.hpp
+class RunFile;     // run.h5 (kernel/src/run_file.hpp)
 
 // Writes a hidden temporary file beside path (".<name>.tmp<pid>") and renames it to path.
 STRAND_API void write_atomically(const std::filesystem::path& path, const std::string& content);
@@ -96,7 +97,11 @@ class STRAND_API OutputFolder {
   // The run's metadata, written into every snapshot (and run.h5): before the first snapshot.
   void set_run_info(RunInfo info);
   void write_config(const std::string& toml);
-  void write_run_json(const std::string& json);
+  // run.json, a JSON object: strand_version, commit, model, config (config_source: the file,
+  // "(default)", ...; RunRequest::source), status (completed, blew_up, failed or interrupted),
+  // message, t_reached, steps, rejected_steps, rhs_evaluations, N, dt, adaptive and scheme
+  // (set_run_info's), invariant_drift (name -> largest drift) and wall_seconds.
+  void write_run_json(const std::string& config_source, const RunResult& result);
   // The diagnostics columns after t. Writes diagnostics.csv with the header only, truncating
   // an old one; when an old diagnostics.csv exists it is kept until the first row (or resume(),
   // which may follow, and then keeps its rows up to the restart time).

@@ -1,0 +1,46 @@
+#include "strand/run_request.hpp"
+
+#include "strand/simulation.hpp"
+
+namespace strand {
+
+RunRequest::RunRequest(const PluginInfo& model) : model_(model.name), default_toml_(model.default_toml) {}
+
+RunRequest& RunRequest::file(std::string path) {
+  file_ = std::move(path);
+  config_.reset();
+  return *this;
+}
+
+RunRequest& RunRequest::config(Config config) {
+  config_ = std::move(config);
+  file_.clear();
+  return *this;
+}
+
+RunRequest& RunRequest::set(std::string assignment, std::string origin) {
+  sets_.emplace_back(std::move(assignment), std::move(origin));
+  return *this;
+}
+
+RunRequest& RunRequest::set(const std::vector<std::string>& assignments) {
+  for (const auto& a : assignments) set(a);
+  return *this;
+}
+
+std::string RunRequest::source() const {
+  if (config_) return config_->source();
+  return file_.empty() ? "(default)" : file_;
+}
+
+ResolvedConfig RunRequest::resolve(const Model& model) const {
+  ResolvedConfig out;
+  out.config = config_         ? *config_
+               : file_.empty() ? Config::from_string(default_toml_, model_ + " default.toml")
+                               : Config::from_file(file_);
+  for (const auto& [assignment, origin] : sets_) out.config.set(assignment, origin);
+  out.spec = validated_spec(model, out.config);
+  return out;
+}
+
+}  // namespace strand
