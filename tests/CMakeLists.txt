@@ -13,8 +13,9 @@ function(strand_add_test name)
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_controller.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
+target_link_libraries(test_kernel PRIVATE nlohmann_json::nlohmann_json)  # test_output reads run.json back
 strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp
-  test_scan_dt.cpp)
+  test_scan_dt.cpp test_run_request.cpp)
 target_compile_definitions(test_runner PRIVATE
   STRAND_RUNNER="$<TARGET_FILE:runner>" STRAND_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   STRAND_PLUGIN_DIR="${STRAND_PLUGIN_OUTPUT_DIR}")

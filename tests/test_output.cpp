@@ -5,12 +5,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "strand/output.hpp"
+#include "strand/simulation.hpp"
 
 using namespace strand;
 namespace fs = std::filesystem;
@@ -284,6 +286,52 @@ TEST_SUITE("output_folder") {
     CHECK(read(dir / "diagnostics.csv") == "t,L\n0,3\n");
     folder.write_snapshot(0.0, {curve("c", 3, true)});
     CHECK(pvd_entries(read(dir / "snapshots.pvd")).size() == 1);
+  }
+
+  TEST_CASE("run.json is a JSON object of the run's metadata, counts and end; any message survives") {
+    const fs::path dir = fresh("run_json");
+    OutputFolder folder(dir);
+    RunResult result;
+    CHECK_THROWS_AS(folder.write_run_json("(default)", result), std::logic_error);  // before set_run_info
+    folder.set_run_info(test_run);
+    result.blew_up = true;
+    result.message = "curve \"a\\b\"\tat\nline 2\x01, byte \xff";
+    result.t = 0.125;
+    result.steps = 125;
+    result.rhs_evaluations = 500;
+    result.invariant_drift = {{"area", 2.5e-9}, {"length", 0.0}};
+    folder.write_run_json("share/configs/fig06.toml", result);
+    const std::string text = read(dir / "run.json");
+    CHECK(text.ends_with("}\n"));
+    const auto run = nlohmann::ordered_json::parse(text);
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : run.items()) keys.push_back(k);
+    CHECK(keys == std::vector<std::string>{"strand_version", "commit", "model", "config", "status", "message",
+                                           "t_reached", "steps", "rejected_steps", "rhs_evaluations", "N", "dt",
+                                           "adaptive", "scheme", "invariant_drift", "wall_seconds"});
+    CHECK(run["model"] == test_run.model);
+    CHECK(run["N"] == test_run.n);
+    CHECK(run["dt"] == test_run.dt);
+    CHECK(run["scheme"] == test_run.scheme);
+    CHECK(run["adaptive"] == test_run.adaptive);
+    CHECK(run["config"] == "share/configs/fig06.toml");
+    CHECK(run["status"] == "blew_up");
+    // Every character but the byte that is not UTF-8, which becomes U+FFFD.
+    CHECK(run["message"] == "curve \"a\\b\"\tat\nline 2\x01, byte \xef\xbf\xbd");
+    CHECK(run["t_reached"] == result.t);
+    CHECK(run["steps"] == result.steps);
+    CHECK(run["rhs_evaluations"] == result.rhs_evaluations);
+    CHECK(run["invariant_drift"]["area"] == 2.5e-9);
+    CHECK(run["invariant_drift"]["length"] == 0.0);
+    for (const auto& [flag, status] :
+         {std::pair{&RunResult::failed, "failed"}, {&RunResult::interrupted, "interrupted"}}) {
+      RunResult r;
+      r.*flag = true;
+      folder.write_run_json("(default)", r);
+      CHECK(nlohmann::json::parse(read(dir / "run.json"))["status"] == status);
+    }
+    folder.write_run_json("(default)", RunResult{});
+    CHECK(nlohmann::json::parse(read(dir / "run.json"))["status"] == "completed");
   }
 
   TEST_CASE("mismatched point data throws std::logic_error naming the curve and the array") {

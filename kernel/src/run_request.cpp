@@ -35,9 +35,14 @@ std::string RunRequest::source() const {
 
 ResolvedConfig RunRequest::resolve(const Model& model) const {
   ResolvedConfig out;
-  out.config = config_         ? *config_
-               : file_.empty() ? Config::from_string(default_toml_, model_ + " default.toml")
-                               : Config::from_file(file_);
+  // Branch by branch: a copy of a Config loses its source lines (config.hpp), so a parsed
+  // one is moved in, never copied through a conditional expression.
+  if (config_)
+    out.config = *config_;
+  else if (file_.empty())
+    out.config = Config::from_string(default_toml_, model_ + " default.toml");
+  else
+    out.config = Config::from_file(file_);
   for (const auto& [assignment, origin] : sets_) out.config.set(assignment, origin);
   out.spec = validated_spec(model, out.config);
   return out;

@@ -300,7 +300,7 @@ class PySimulation {
     t_ = result.t;
     steps_ = result.steps;
     state_ = std::move(result.last_good);
-    last_run_ = std::move(result);
+    last_run_ = result;  // its state moved out above
     if (raised) throw std::move(*raised);
     if (result.blew_up || result.failed) {
       stopped_ = true;

@@ -4,6 +4,7 @@ Environment (set by CTest): PYTHONPATH names the module's folder, STRAND_RUNNER 
 STRAND_SOURCE_DIR the repository, STRAND_FIXTURE_DIR the test plugins of tests/fixtures.
 """
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -86,6 +87,22 @@ def test_a_run_continued_by_run_calls_and_a_restart_is_the_uninterrupted_run(tmp
     with open(tmp_path / "saved" / "diagnostics.csv") as f:
         last = [float(x) for x in list(csv.reader(f))[-1]]
     assert np.array_equal(last, whole.diagnostics[-1])
+
+
+def test_a_checkpoint_folder_has_the_run_json_the_runner_writes(tmp_path):
+    sim = strand.Simulation("curvature2d", set={"time.t_end": 0.01})
+    sim.run(until=0.004)
+    sim.checkpoint(tmp_path / "saved")
+    code, message = runner("--model", "curvature2d", "--set", "time.t_end=0.004", "--output", str(tmp_path / "cli"))
+    assert code == 0, message
+    with open(tmp_path / "saved" / "run.json") as f:
+        saved = json.load(f)
+    with open(tmp_path / "cli" / "run.json") as f:
+        cli = json.load(f)
+    assert list(saved) == list(cli)
+    for key in ("model", "config", "status", "t_reached", "steps", "rhs_evaluations", "N", "dt", "scheme"):
+        assert saved[key] == cli[key], key
+    assert saved["steps"] == sim.steps and saved["t_reached"] == sim.t
 
 
 def test_a_config_dict_is_the_same_run_as_its_toml():
