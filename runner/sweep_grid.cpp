@@ -55,21 +55,21 @@ std::vector<std::string> split_items(const std::string& list) {
   return items;
 }
 
-std::vector<std::string> split_colons(const std::string& s) {
-  std::vector<std::string> out(1);
-  for (char c : s)
-    if (c == ':')
-      out.emplace_back();
-    else
-      out.back().push_back(c);
-  return out;
-}
-
 // 15 significant digits: a range's values as a user would write them (0.3, not
 // 0.30000000000000004), and the same text on every machine.
 std::string range_value(double v) { return fmt::format("{:.15g}", v == 0.0 ? 0.0 : v); }
 
 }  // namespace
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> out(1);
+  for (char c : text)
+    if (c == separator)
+      out.emplace_back();
+    else
+      out.back().push_back(c);
+  return out;
+}
 
 Vary parse_vary(const std::string& option) {
   const auto eq = option.find('=');
@@ -85,7 +85,7 @@ Vary parse_vary(const std::string& option) {
   if (v.key.find('.') == std::string::npos || v.key.front() == '.' || v.key.back() == '.')
     throw InputError(fmt::format("--vary {}: the key must be section.key, e.g. time.dt", option));
   if (list.empty()) throw InputError(fmt::format("--vary {}: empty list of values", option));
-  const std::vector<std::string> parts = split_colons(list);
+  const std::vector<std::string> parts = split(list, ':');
   const bool log = parts.size() == 4 && trim(parts[0]) == "log";
   const std::size_t first = log ? 1 : 0;
   // A range when the fields are start:stop:count with numbers for start and stop (a formula

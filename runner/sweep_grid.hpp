@@ -6,6 +6,9 @@
 
 namespace strand::runner {
 
+// The fields of text between separators, empty ones included ("a::b" -> a, "", b).
+std::vector<std::string> split(const std::string& text, char separator);
+
 // One --vary option: the key and its values as TOML text. Throws InputError for a malformed
 // LIST (empty, count 0, a log range through zero, ...).
 struct Vary {

@@ -13,16 +13,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out(1);
-  for (char c : line)
-    if (c == ',')
-      out.emplace_back();
-    else
-      out.back().push_back(c);
-  return out;
-}
-
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -71,7 +61,7 @@ PointFolder read_point_folder(const fs::path& dir) {
     for (std::size_t e; (e = csv->find('\n', b)) != std::string::npos; b = e + 1)
       lines.push_back(csv->substr(b, e - b));
     if (lines.size() >= 2) {
-      const auto names = split_csv_line(lines.front()), values = split_csv_line(lines.back());
+      const auto names = split(lines.front(), ','), values = split(lines.back(), ',');
       for (std::size_t i = 0; i < names.size() && i < values.size(); ++i)
         if (names[i] != "t") f.final_row.emplace_back(names[i], values[i]);
     }

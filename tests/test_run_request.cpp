@@ -58,7 +58,7 @@ TEST_SUITE("run_request") {
     CHECK(RunRequest(info).file("").source() == "(default)");
   }
 
-  TEST_CASE("a bad override is an InputError naming its origin; a missing file names the file") {
+  TEST_CASE("a bad override is an InputError naming its origin, a file's error its line, a missing file the file") {
     const PluginLoader loader({STRAND_PLUGIN_DIR});
     const PluginInfo info = loader.info("curvature2d");
     LoadedModel model = loader.create("curvature2d");
@@ -66,6 +66,9 @@ TEST_SUITE("run_request") {
                          "--set time.dt=-1: time.dt = -1: value must be > 0", InputError);
     CHECK_THROWS_WITH_AS(RunRequest(info).set("time.dt=-1", "--vary time.dt=-1,1").resolve(*model),
                          doctest::Contains("--vary time.dt=-1,1"), InputError);
+    // A file's error names its line: the parsed config keeps its source lines.
+    CHECK_THROWS_WITH_AS(RunRequest(info).file(STRAND_TEST_DIR "/bad_inputs/typo_key.toml").resolve(*model),
+                         doctest::Contains("typo_key.toml:5: unknown key 'time.dtt'"), InputError);
     CHECK_THROWS_WITH_AS(RunRequest(info).file("no/such/config.toml").resolve(*model),
                          doctest::Contains("no/such/config.toml"), InputError);
   }
