@@ -288,7 +288,7 @@ TEST_SUITE("output_folder") {
     CHECK(pvd_entries(read(dir / "snapshots.pvd")).size() == 1);
   }
 
-  TEST_CASE("run.json is a JSON object of the run's metadata, counts and end; any message survives") {
+  TEST_CASE("run.json is a JSON object of the run's metadata, counts and end, and keeps any message") {
     const fs::path dir = fresh("run_json");
     OutputFolder folder(dir);
     RunResult result;

@@ -46,7 +46,7 @@ TEST_SUITE("run_request") {
     fs::remove(file);
   }
 
-  TEST_CASE("a built config is its own source; an empty file name keeps the default experiment") {
+  TEST_CASE("a built config is its own source, and an empty file name keeps the default experiment") {
     const PluginLoader loader({STRAND_PLUGIN_DIR});
     const PluginInfo info = loader.info("curvature2d");
     LoadedModel model = loader.create("curvature2d");
