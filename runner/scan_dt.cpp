@@ -48,6 +48,13 @@ namespace strand::runner {
 
 namespace {
 
+// Ten significant digits, as scan-dt has always written them: a tool that reads a dt back
+// (share/repro) gets the numbers it always got. Not finite: null.
+nlohmann::ordered_json num(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::stod(fmt::format("{:.10g}", v));
+}
+
 // One diagnostics row of a run and the curves' nodes at that time.
 struct Record {
   double t = 0.0;
@@ -65,10 +72,18 @@ struct Outcome {
   double error = NAN;           // the largest relative difference from the reference over the rows
   double error_t = NAN;         // where it occurs
   std::string error_in;         // and in what (a diagnostic's name, or "shape of <curve>")
-  double value(const std::vector<Diagnostic>& columns, std::string_view name) const {
-    for (std::size_t i = 0; i < columns.size() && i < row.size(); ++i)
-      if (columns[i].name == name) return row[i];
-    return NAN;
+  // The accuracy columns' values at the end time, by name (with `groups`, also the columns
+  // that share a scale group with one: kappa_min beside kappa_max), in column order.
+  nlohmann::ordered_json accuracy_values(const std::vector<Diagnostic>& columns, bool groups) const {
+    nlohmann::ordered_json out = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const bool in_group = groups && !columns[i].scale.empty() &&
+                            std::any_of(columns.begin(), columns.end(), [&](const Diagnostic& d) {
+                              return d.role == Role::accuracy && d.scale == columns[i].scale;
+                            });
+      if (columns[i].role == Role::accuracy || in_group) out[columns[i].name] = num(i < row.size() ? row[i] : NAN);
+    }
+    return out;
   }
   std::string message;
   bool stable() const { return bounded && accurate; }
@@ -96,12 +111,6 @@ double radius(const Eigen::Matrix3Xd& x) {
   return (x.colwise() - c).colwise().norm().maxCoeff();
 }
 
-// Ten significant digits, as scan-dt has always written them: a tool that reads a dt back
-// (share/repro) gets the numbers it always got. Not finite: null.
-nlohmann::ordered_json num(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  return std::stod(fmt::format("{:.10g}", v));
-}
 
 class Scanner {
  public:
@@ -343,25 +352,23 @@ class Scanner {
   void write_json(double dt_max, double dt_unstable) const {
     if (opt_.json.empty()) return;
     nlohmann::ordered_json trials = nlohmann::ordered_json::array();
-    for (const auto& o : trials_)
-      trials.push_back({{"dt", num(o.dt)},
-                        {"stable", o.stable()},
-                        {"bounded", o.bounded},
-                        {"t_reached", num(o.t_reached)},
-                        {"steps", o.steps},
-                        {"L", num(o.value(columns_, "L"))},
-                        {"kappa_max", num(o.value(columns_, "kappa_max"))},
-                        {"difference", num(o.error)},
-                        {"difference_at", num(o.error_t)},
-                        {"difference_in", o.error_in},
-                        {"message", o.message}});
+    // Each trial and the reference carry the accuracy columns (by role) under their own names.
+    for (const auto& o : trials_) {
+      nlohmann::ordered_json t = {{"dt", num(o.dt)},          {"stable", o.stable()},
+                                  {"bounded", o.bounded},     {"t_reached", num(o.t_reached)},
+                                  {"steps", o.steps}};
+      t.update(o.accuracy_values(columns_, false));
+      t.update(nlohmann::ordered_json{{"difference", num(o.error)},
+                                      {"difference_at", num(o.error_t)},
+                                      {"difference_in", o.error_in},
+                                      {"message", o.message}});
+      trials.push_back(std::move(t));
+    }
     nlohmann::ordered_json ref = nullptr;
-    if (reference_)
-      ref = {{"dt", num(reference_->dt)},
-             {"sets", opt_.reference_sets},
-             {"L", num(reference_->value(columns_, "L"))},
-             {"kappa_max", num(reference_->value(columns_, "kappa_max"))},
-             {"kappa_min", num(reference_->value(columns_, "kappa_min"))}};
+    if (reference_) {
+      ref = {{"dt", num(reference_->dt)}, {"sets", opt_.reference_sets}};
+      ref.update(reference_->accuracy_values(columns_, true));
+    }
     const nlohmann::ordered_json scan = {
         {"model", opt_.model},
         {"config", opt_.config},

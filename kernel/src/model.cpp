@@ -1,5 +1,7 @@
 #include "strand/model.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -34,7 +36,7 @@ double accuracy_error(const std::vector<Diagnostic>& columns, const std::vector<
 DiagnosticId DiagnosticTable::add(Diagnostic d) {
   for (const Diagnostic& c : columns_)
     if (c.name == d.name) throw std::logic_error(fmt::format("diagnostics: a second column named '{}'", d.name));
-  if (d.role == Role::closure && d.watch_every == 0) d.watch_every = 1;
+  if (d.role == Role::closure && d.watch_every == 0) d.watch_every = default_closure_watch;
   if (d.jump_limit && d.watch_every == 0)
     throw std::logic_error(fmt::format("diagnostics: '{}' must not jump, so it must be watched", d.name));
   columns_.push_back(std::move(d));

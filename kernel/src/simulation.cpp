@@ -153,7 +153,12 @@ const std::vector<double>& Simulation::measure(double t, const State& u, long st
   return m.values();
 }
 
-std::optional<std::string> Simulation::check(const State& u, double t, double tail) {
+bool Simulation::checked(std::size_t column, long step) const {
+  const int every = columns_[column].watch_every;
+  return measurement_.wanted({static_cast<int>(column)}) && (every == 0 || step % every == 0);
+}
+
+std::optional<std::string> Simulation::check(const State& u, double t, long step, double tail) {
   if (!u.all_finite()) {
     for (int f = 0; f < u.field_count(); ++f)
       if (!u.field(f).allFinite()) return fmt::format("field '{}' is no longer finite", u.layout().fields[f]);
@@ -172,7 +177,7 @@ std::optional<std::string> Simulation::check(const State& u, double t, double ta
   // Growth counts, not the initial value: an under-resolved initial curve (fig01 at N = 128)
   // starts with a residual that is the sampling's, not the integration's.
   for (std::size_t c = 0; c < closures_.size(); ++c) {
-    if (!m.wanted({static_cast<int>(closures_[c])})) continue;
+    if (!checked(closures_[c], step)) continue;
     const double closure = values[closures_[c]];
     if (!(closure <= closure_baseline_[c] + settings_.closure_limit))
       return fmt::format("{} grew from {:.3g} to {:.3g}, more than run.closure_limit = {:g}",
@@ -183,7 +188,7 @@ std::optional<std::string> Simulation::check(const State& u, double t, double ta
     if (!m.wanted({static_cast<int>(invariants_[c])})) continue;
     const Diagnostic& column = columns_[invariants_[c]];
     const double x0 = invariant_baseline_[c], x = values[invariants_[c]];
-    if (column.jump_limit && !(std::abs(x - x0) <= *column.jump_limit))
+    if (column.jump_limit && checked(invariants_[c], step) && !(std::abs(x - x0) <= *column.jump_limit))
       return fmt::format("{} jumped from {:.6g} to {:.6g} by t = {:.6g} (more than {:g}): {}", column.name, x0, x, t,
                          *column.jump_limit, column.violation);
     // Relative to the largest initial magnitude in the column's scale group (an invariant
@@ -194,7 +199,7 @@ std::optional<std::string> Simulation::check(const State& u, double t, double ta
         reference = std::max(reference, std::abs(invariant_baseline_[o]));
     const double drift = reference != 0.0 ? std::abs(x - x0) / reference : std::abs(x);
     invariant_drift_[c] = std::max(invariant_drift_[c], drift);
-    if (settings_.invariant_limit && !(drift <= *settings_.invariant_limit))
+    if (settings_.invariant_limit && checked(invariants_[c], step) && !(drift <= *settings_.invariant_limit))
       return fmt::format("invariant {} drifted by {:.3g} from {:.10g}, more than run.invariant_limit = {:g}",
                          column.name, drift, x0, *settings_.invariant_limit);
   }
@@ -217,7 +222,7 @@ RunResult Simulation::run(const State& initial, double t0, const Observer& obser
   const std::vector<double> diag = measure(t0, u, 0, true);
   set_baselines(u, diag);
   invariant_drift_.assign(invariants_.size(), 0.0);
-  if (auto why = check(u, t0, 0.0)) {
+  if (auto why = check(u, t0, 0, 0.0)) {
     result.blew_up = true;
     result.message = fmt::format("the initial state is not valid: {}", *why);
     result.last_good = u;
@@ -420,7 +425,7 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
       try {
         const std::vector<double>& values = measure(t, u, n, row_now);
         if (row_now) diag = values;
-        numerical = check(u, t, stepper.last_tail_fraction());
+        numerical = check(u, t, n, stepper.last_tail_fraction());
       } catch (const InputError&) {
         throw;
       } catch (const std::exception& e) {

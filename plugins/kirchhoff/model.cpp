@@ -239,11 +239,12 @@ class Kirchhoff final : public Model {
     c.kappa_min = table.add(Diagnostic("kappa_min", Role::info, "kappa").means("least curvature", "1/length"));
     c.twist = table.add(Diagnostic("twist").means("Tw, the total twist (1/2 pi) int omega ds"));
     c.writhe = table.add(Diagnostic("writhe").means("Wr, the writhe of the centre line"));
-    // A self-crossing changes Tw + Wr by an integer: watched every step, so the run stops at the
-    // same step whatever the output cadence.
+    // A self-crossing changes Tw + Wr by an integer: watched every 50 steps (0.0625 at Fig. 15's
+    // dt; one measurement costs about three steps, a reconstruction and the O(N^2) writhe), so the
+    // run stops at the same step whatever the output cadence.
     c.link = table.add(Diagnostic("link", Role::invariant)
                            .means("Tw + Wr, the link number (an integer, conserved until the rod crosses itself)")
-                           .watched(1)
+                           .watched(rod_watch)
                            .must_not_jump(link_jump_,
                                           "the rod passed through itself; strengthen the contact ([contact]) or "
                                           "reduce time.dt (run.link_jump sets the limit)"));
@@ -260,7 +261,9 @@ class Kirchhoff final : public Model {
           Diagnostic("contact_distance").means("closest approach of points far apart along the rod", "grid spacings"));
     }
     if (!cartesian_)
-      c.closure = table.add(Diagnostic("closure", Role::closure).means("how far the frame fails to close the rod"));
+      c.closure = table.add(Diagnostic("closure", Role::closure)
+                                .means("how far the frame fails to close the rod")
+                                .watched(rod_watch));
   }
 
   void measure(double, const State& u, Measurement& m) override {
@@ -366,6 +369,7 @@ class Kirchhoff final : public Model {
   std::string config_source_;
   std::unique_ptr<SelfContact> contact_;
   double link_jump_ = 0.5;
+  static constexpr int rod_watch = 50;  // steps between measurements of the link and the closure
   double stiff_twist_ = 0.0;     // the twist the stiff blocks are linearised about (refreshed by project)
   double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   struct Columns {

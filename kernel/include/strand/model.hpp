@@ -64,7 +64,9 @@ struct Diagnostic {
   std::string unit;     // "length", "1/length", ..., empty when dimensionless
   // Watched columns are measured every `watch_every` steps (0: on diagnostics rows only), so
   // a run stops at the same step whatever the output cadence. Closure columns default to every
-  // step (DiagnosticTable::add).
+  // 10 steps (DiagnosticTable::default_closure_watch): a reconstruction costs about a right-hand
+  // side, and a closure grows over many steps; a model whose measurement is free between steps
+  // (a cached evaluation) watches every step.
   int watch_every = 0;
   // An invariant that must not jump: the run stops when |value - initial| exceeds this (a link
   // number, say), with `violation` saying what that means and what to do.
@@ -95,6 +97,7 @@ struct DiagnosticId {
 // The model's diagnostics, declared once (Model::declare_diagnostics), in column order.
 class STRAND_API DiagnosticTable {
  public:
+  static constexpr int default_closure_watch = 10;
   DiagnosticId add(Diagnostic d);
   const std::vector<Diagnostic>& columns() const { return columns_; }
 

@@ -105,8 +105,11 @@ class STRAND_API Simulation {
   // Measures the model's diagnostics at step `step`: every column on a row, else the columns
   // watched at this step (none, often). The values of columns not wanted are NaN.
   const std::vector<double>& measure(double t, const State& u, long step, bool row);
-  // The blow-up checks of u at time t, on what the last measure() measured.
-  std::optional<std::string> check(const State& u, double t, double tail);
+  // Whether a limit on a column is checked at this step: a watched column only on its own
+  // cadence (so where a run stops does not depend on the rows), any other when measured.
+  bool checked(std::size_t column, long step) const;
+  // The blow-up checks of u at time t (step `step`), on what the last measure() measured.
+  std::optional<std::string> check(const State& u, double t, long step, double tail);
   void set_baselines(const State& u, const std::vector<double>& diagnostics);
   RunResult advance(State u, double t0, const Checkpoint* resumed, Stepper& stepper, const Observer& observer,
                     std::chrono::steady_clock::time_point start);
