@@ -56,13 +56,15 @@ add_dependencies(test_runner strand_slow_steps)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
 
-# The README's example plugin built against the installed kernel (find_package(strand)), its
-# suite run, and run by the installed runner: what a plugin author outside this repository does.
-set(STRAND_INSTALL_TEST "power_flow builds against the installed strand, passes its suite, runs and has dt_max independent of N")
-add_test(NAME "${STRAND_INSTALL_TEST}"
-         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}"
-                 "${CMAKE_SOURCE_DIR}/share/examples/plugins/power_flow")
-set_tests_properties("${STRAND_INSTALL_TEST}" PROPERTIES LABELS install)
+# The README's example plugins built against the installed kernel (find_package(strand)), each
+# one's suite run, and run by the installed runner: what a plugin author outside this repository does.
+foreach(example power_flow binormal_flow)
+  set(STRAND_INSTALL_TEST "${example} builds against the installed strand, passes its suite, runs and has dt_max independent of N")
+  add_test(NAME "${STRAND_INSTALL_TEST}"
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}"
+                   "${CMAKE_SOURCE_DIR}/share/examples/plugins/${example}")
+  set_tests_properties("${STRAND_INSTALL_TEST}" PROPERTIES LABELS install)
+endforeach()
 
 # The Python tools (share/, plugins/): product code, so under test like the rest.
 find_program(STRAND_PYTHON3 /usr/bin/python3 REQUIRED)
