@@ -58,13 +58,16 @@ strand_add_test(test_frame3d test_frame3d.cpp)
 
 # The README's example plugins built against the installed kernel (find_package(strand)), each
 # one's suite run, and run by the installed runner: what a plugin author outside this repository does.
-foreach(example power_flow binormal_flow)
-  set(STRAND_INSTALL_TEST "${example} builds against the installed strand, passes its suite, runs and has dt_max independent of N")
-  add_test(NAME "${STRAND_INSTALL_TEST}"
-           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}"
-                   "${CMAKE_SOURCE_DIR}/share/examples/plugins/${example}")
-  set_tests_properties("${STRAND_INSTALL_TEST}" PROPERTIES LABELS install)
-endforeach()
+set(STRAND_EXAMPLES "${CMAKE_SOURCE_DIR}/share/examples/plugins")
+function(strand_add_install_test example)  # [a config for its scan-dt]
+  set(name "${example} builds against the installed strand, passes its suite, runs and has dt_max independent of N")
+  add_test(NAME "${name}" COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/out_of_tree/check.sh" "${CMAKE_BINARY_DIR}"
+                                  "${STRAND_EXAMPLES}/${example}" ${ARGN})
+  set_tests_properties("${name}" PROPERTIES LABELS install)
+endfunction()
+strand_add_install_test(power_flow)
+# The helix keeps its fields constant: binormal_flow's scan-dt runs on a curve whose every mode moves.
+strand_add_install_test(binormal_flow "${STRAND_EXAMPLES}/binormal_flow/saddle.toml")
 
 # The Python tools (share/, plugins/): product code, so under test like the rest.
 find_program(STRAND_PYTHON3 /usr/bin/python3 REQUIRED)

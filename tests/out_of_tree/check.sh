@@ -4,10 +4,12 @@
 # binormal_flow): configure and build it against the install (find_package(strand)), run its
 # doctest suite, run it with the installed runner (STRAND_PLUGIN_PATH) at N = 64 and 256 with
 # dt = 1e-3, compare the runs with the example's exact solution, and check that scan-dt's dt_max
-# does not depend on N (64, 128, 256 within 20 %: the stiffness is removed).
+# does not depend on N (64, 128, 256 within 20 %: the stiffness is removed), on the example's
+# default experiment or on the config given as the third argument.
 set -euo pipefail
 build="$1"
 example="$2"
+scan_config="${3:-}"
 model="$(basename "$example")"
 scratch="$(mktemp -d)"
 trap 'rm -rf "$scratch"' EXIT
@@ -21,7 +23,7 @@ for n in 64 256; do
   "$runner" -q --model "$model" --set grid.N=$n --set time.dt=1e-3 --output "$scratch/run$n"
 done
 for n in 64 128 256; do
-  "$runner" scan-dt -q --model "$model" --set grid.N=$n --json "$scratch/scan$n.json" >/dev/null
+  "$runner" scan-dt -q --model "$model" ${scan_config:+--config "$scan_config"} --set grid.N=$n --json "$scratch/scan$n.json" >/dev/null
 done
 /usr/bin/python3 - "$scratch" "$model" <<'PY'
 import csv, json, math, sys

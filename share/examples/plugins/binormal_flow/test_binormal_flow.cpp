@@ -152,7 +152,7 @@ TEST_SUITE("binormal_flow") {
     }
   }
 
-  TEST_CASE("a closed non-planar curve keeps its length and impulse (1/2) oint X x dX; the drift is O(dt^2)") {
+  TEST_CASE("a closed non-planar curve keeps its length and impulse (1/2) oint X x dX, with an O(dt^2) drift") {
     double previous = 0.0;
     for (double dt : {0.002, 0.001}) {
       CAPTURE(dt);
