@@ -34,9 +34,11 @@ for n in (64, 256):
     if model == "power_flow":  # R^4 = 1 - 4t: L(0.2) = 2 pi 0.2^(1/4)
         exact = {"L": 2 * math.pi * 0.2 ** 0.25}
         tol = 1e-6  # SBDF4 at dt = 1e-3: 1.8e-7
-    else:  # binormal_flow's helix R = 1, h = 0.5 moves rigidly: L = 2 pi s, kappa = R / s^2, s^2 = 1.25
+    elif model == "binormal_flow":  # the helix R = 1, h = 0.5 moves rigidly: L = 2 pi s, kappa = R / s^2, s^2 = 1.25
         exact = {"L": 2 * math.pi * math.sqrt(1.25), "kappa_max": 1 / 1.25}
         tol = 1e-10
+    else:
+        sys.exit(f"check.sh: no exact solution known for {model}")
     for name, value in exact.items():
         got = float(last[name])
         print(f"N = {n}, dt = 1e-3: {name}(t_end) = {got:.12g}, exact {value:.12g}")
