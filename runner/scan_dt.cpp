@@ -77,10 +77,10 @@ struct Outcome {
   nlohmann::ordered_json accuracy_values(const std::vector<Diagnostic>& columns, bool groups) const {
     nlohmann::ordered_json out = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < columns.size(); ++i) {
-      const bool in_group = groups && !columns[i].scale.empty() &&
-                            std::any_of(columns.begin(), columns.end(), [&](const Diagnostic& d) {
-                              return d.role == Role::accuracy && d.scale == columns[i].scale;
-                            });
+      const bool in_group =
+          groups && !columns[i].scale.empty() && std::any_of(columns.begin(), columns.end(), [&](const Diagnostic& d) {
+            return d.role == Role::accuracy && d.scale == columns[i].scale;
+          });
       if (columns[i].role == Role::accuracy || in_group) out[columns[i].name] = num(i < row.size() ? row[i] : NAN);
     }
     return out;
@@ -110,7 +110,6 @@ double radius(const Eigen::Matrix3Xd& x) {
   const Eigen::Vector3d c = x.rowwise().mean();
   return (x.colwise() - c).colwise().norm().maxCoeff();
 }
-
 
 class Scanner {
  public:
@@ -354,8 +353,10 @@ class Scanner {
     nlohmann::ordered_json trials = nlohmann::ordered_json::array();
     // Each trial and the reference carry the accuracy columns (by role) under their own names.
     for (const auto& o : trials_) {
-      nlohmann::ordered_json t = {{"dt", num(o.dt)},          {"stable", o.stable()},
-                                  {"bounded", o.bounded},     {"t_reached", num(o.t_reached)},
+      nlohmann::ordered_json t = {{"dt", num(o.dt)},
+                                  {"stable", o.stable()},
+                                  {"bounded", o.bounded},
+                                  {"t_reached", num(o.t_reached)},
                                   {"steps", o.steps}};
       t.update(o.accuracy_values(columns_, false));
       t.update(nlohmann::ordered_json{{"difference", num(o.error)},

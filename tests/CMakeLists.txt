@@ -108,9 +108,15 @@ add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, e
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
                  "${CMAKE_CURRENT_BINARY_DIR}/demo")
+add_test(NAME "compare_builds.py finds no change between a runner and itself"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/compare_builds.py" --old "$<TARGET_FILE:runner>"
+                 --new "$<TARGET_FILE:runner>" --only "^(circle|two_circles)$" --quick)
+set_tests_properties("compare_builds.py finds no change between a runner and itself"
+  PROPERTIES PASS_REGULAR_EXPRESSION "\\| two_circles \\| 0/0 .*largest change over all runs: 0\\.00e\\+00")
 set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
   "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
   "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
   "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
-  "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6" PROPERTIES LABELS python)
+  "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
+  "compare_builds.py finds no change between a runner and itself" PROPERTIES LABELS python)

@@ -262,7 +262,8 @@ void FlowModel::project(State& u) {
 // L, and the leading order's power and coefficient frozen at its largest value over the curve.
 void FlowModel::stiff_parameters(const State& predicted, std::vector<double>& parameters) const {
   const LeadingOrder lead = leading_order(predicted);
-  parameters.insert(parameters.end(), {predicted[length_], static_cast<double>(lead.power), lead.coefficient.maxCoeff()});
+  parameters.insert(parameters.end(),
+                    {predicted[length_], static_cast<double>(lead.power), lead.coefficient.maxCoeff()});
 }
 
 void FlowModel::stiff_symbol(std::size_t, int k, const std::vector<double>& p, StiffMatrix& a) const {

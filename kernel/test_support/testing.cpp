@@ -39,8 +39,7 @@ std::vector<SymbolMisfit> stiff_symbol_misfits(Model& model, std::string_view to
         double scale = 0.0;
         for (std::size_t dst = 0; dst < fields.size(); ++dst) {
           // Normalised coefficients: cos has 1/2 at mode k.
-          const std::complex<double> response =
-              grid.forward(f1[fields[dst]] - f0[fields[dst]])[k] / (0.5 * eps);
+          const std::complex<double> response = grid.forward(f1[fields[dst]] - f0[fields[dst]])[k] / (0.5 * eps);
           const auto r = static_cast<Eigen::Index>(dst), c = static_cast<Eigen::Index>(src);
           m.measured = std::max(m.measured, std::abs(response - a(r, c)));
           scale = std::max(scale, std::abs(a(r, c)));

@@ -326,8 +326,11 @@ class Curvature3d final : public Model {
       c.kappa_min =
           table.add(f.column(Diagnostic("kappa_min", Role::info, "kappa").means("least curvature", "1/length")));
       if (formulation_->has_closure())
-        c.closure = table.add(f.column(
-            Diagnostic("closure", Role::closure).means("how far the intrinsic variables fail to close the curve")));
+        // Watched every 10 steps: the reconstruction (Magnus sub-cells) costs more than a
+        // right-hand side; every step made table74's runs 40 % slower.
+        c.closure = table.add(f.column(Diagnostic("closure", Role::closure)
+                                           .means("how far the intrinsic variables fail to close the curve")
+                                           .watched(10)));
       if (f.closed()) c.writhe = table.add(f.column(Diagnostic("writhe").means("writhe of the closed curve")));
       columns_.push_back(c);
     }

@@ -261,9 +261,8 @@ class Kirchhoff final : public Model {
           Diagnostic("contact_distance").means("closest approach of points far apart along the rod", "grid spacings"));
     }
     if (!cartesian_)
-      c.closure = table.add(Diagnostic("closure", Role::closure)
-                                .means("how far the frame fails to close the rod")
-                                .watched(rod_watch));
+      c.closure = table.add(
+          Diagnostic("closure", Role::closure).means("how far the frame fails to close the rod").watched(rod_watch));
   }
 
   void measure(double, const State& u, Measurement& m) override {
@@ -370,8 +369,8 @@ class Kirchhoff final : public Model {
   std::unique_ptr<SelfContact> contact_;
   double link_jump_ = 0.5;
   static constexpr int rod_watch = 50;  // steps between measurements of the link and the closure
-  double stiff_twist_ = 0.0;     // the twist the stiff blocks are linearised about (refreshed by project)
-  double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of the wavenumbers)
+  double stiff_twist_ = 0.0;            // the twist the stiff blocks are linearised about (refreshed by project)
+  double initial_length_ = 1.0;         // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   struct Columns {
     DiagnosticId length, kappa_max, kappa_min, twist, writhe, link, energy, kinetic, bending, twisting, dissipation;
     DiagnosticId contact_energy, contact_distance, closure;

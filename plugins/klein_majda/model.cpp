@@ -234,10 +234,10 @@ class KleinMajda final : public Model {
       c.kappa_max =
           table.add(f.column(Diagnostic("kappa_max", Role::accuracy, "kappa").means("largest curvature", "1/length")));
       if (formulation_->intrinsic())
-        // Watched every step: the shapes are the right-hand side's (evaluate() keeps them).
-        c.closure = table.add(f.column(Diagnostic("closure", Role::closure)
-                                           .means("how far the intrinsic variables fail to close the filament")
-                                           .watched(1)));
+        // Watched every step (the default), at no cost: the shapes are the next right-hand side's
+        // (evaluate() keeps them).
+        c.closure = table.add(f.column(
+            Diagnostic("closure", Role::closure).means("how far the intrinsic variables fail to close the filament")));
       filament_columns_.push_back(c);
     }
     Columns& c = columns_;

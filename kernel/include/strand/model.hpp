@@ -62,11 +62,10 @@ struct Diagnostic {
   std::string scale;    // accuracy, invariant: a group sharing one reference magnitude (kappa_max with kappa_min)
   std::string meaning;  // one line, for run.json, HDF5 attributes and --print-config
   std::string unit;     // "length", "1/length", ..., empty when dimensionless
-  // Watched columns are measured every `watch_every` steps (0: on diagnostics rows only), so
-  // a run stops at the same step whatever the output cadence. Closure columns default to every
-  // 10 steps (DiagnosticTable::default_closure_watch): a reconstruction costs about a right-hand
-  // side, and a closure grows over many steps; a model whose measurement is free between steps
-  // (a cached evaluation) watches every step.
+  // Watched columns are measured every `watch_every` steps (0: on diagnostics rows only), and
+  // their limits checked on that cadence only, so a run stops at the same step whatever the
+  // output cadence. Closure columns default to every step; a model whose reconstruction is
+  // costly watches it less often (curvature3d every 10 steps, the rod every 50).
   int watch_every = 0;
   // An invariant that must not jump: the run stops when |value - initial| exceeds this (a link
   // number, say), with `violation` saying what that means and what to do.
@@ -97,7 +96,7 @@ struct DiagnosticId {
 // The model's diagnostics, declared once (Model::declare_diagnostics), in column order.
 class STRAND_API DiagnosticTable {
  public:
-  static constexpr int default_closure_watch = 10;
+  static constexpr int default_closure_watch = 1;
   DiagnosticId add(Diagnostic d);
   const std::vector<Diagnostic>& columns() const { return columns_; }
 
