@@ -62,7 +62,8 @@ def run(runner, model, config, sets, out):
 
 
 def largest_change(old, new):
-    """(relative change, column, t) over the rows both have; NaN-equal counts as equal."""
+    """(relative change, column, t) over the rows both have; equal values (NaN or infinite too) count as no
+    change."""
     worst = (0.0, "", 0.0)
     if not old:
         return worst
@@ -71,7 +72,7 @@ def largest_change(old, new):
     for a, b in zip(old, new):
         for c in columns:
             x, y = float(a[c]), float(b.get(c, "nan"))
-            if math.isnan(x) and math.isnan(y):
+            if x == y or (math.isnan(x) and math.isnan(y)):  # equal, infinities included
                 continue
             change = abs(x - y) / scale[c] if scale[c] > 0 else abs(x - y)
             if not change <= worst[0]:
@@ -98,7 +99,8 @@ def main():
             c1, r1, w1, m1 = run(a.new, model, config, sets, os.path.join(tmp, "new"))
             change, column, t = largest_change(r0, r1)
             worst_overall = max(worst_overall, change)
-            stop = "" if (c0, len(r0)) == (c1, len(r1)) else f" (old: {m0!r}; new: {m1!r})"
+            same_end = (c0, len(r0), r0[-1]["t"] if r0 else "") == (c1, len(r1), r1[-1]["t"] if r1 else "")
+            stop = "" if same_end else f" (old: {m0!r}; new: {m1!r})"
             print(f"| {label} | {c0}/{c1} | {len(r0)}/{len(r1)}{stop} | {change:.2e} ({column}, t = {t:g}) | "
                   f"{w1 / w0 if w0 > 0 else float('nan'):.2f} |", flush=True)
     print(f"\nlargest change over all runs: {worst_overall:.2e}")
