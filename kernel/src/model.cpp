@@ -45,10 +45,6 @@ DiagnosticId DiagnosticTable::add(Diagnostic d) {
 
 Measurement::Measurement(std::size_t columns) : values_(columns, NAN), wanted_(columns, false), set_(columns, false) {}
 
-bool Measurement::any_wanted(std::initializer_list<DiagnosticId> ds) const {
-  return std::any_of(ds.begin(), ds.end(), [&](DiagnosticId d) { return wanted(d); });
-}
-
 void Measurement::set(DiagnosticId d, double value) {
   const auto i = static_cast<std::size_t>(d.index);
   values_.at(i) = value;
@@ -59,10 +55,6 @@ void Measurement::want(std::size_t column, bool wanted) {
   wanted_.at(column) = wanted;
   set_[column] = false;
   values_[column] = NAN;
-}
-
-void Measurement::want_all() {
-  for (std::size_t i = 0; i < wanted_.size(); ++i) want(i, true);
 }
 
 bool Measurement::anything_wanted() const { return std::find(wanted_.begin(), wanted_.end(), true) != wanted_.end(); }

@@ -5,7 +5,6 @@
 
 #include <Eigen/Core>
 #include <complex>
-#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -111,13 +110,10 @@ class STRAND_API Measurement {
  public:
   explicit Measurement(std::size_t columns = 0);
   bool wanted(DiagnosticId d) const { return wanted_[static_cast<std::size_t>(d.index)]; }
-  // True if any of the columns is wanted.
-  bool any_wanted(std::initializer_list<DiagnosticId> ds) const;
   void set(DiagnosticId d, double value);
 
   // The kernel's side.
   void want(std::size_t column, bool wanted);
-  void want_all();
   bool anything_wanted() const;
   const std::vector<double>& values() const { return values_; }
   // The name of a wanted column left unset, or nothing.
