@@ -94,7 +94,8 @@ TEST_SUITE("checkpoint") {
     w.put("state", state);
     w.put("scheme", "sbdf4");
     w.put_section("level", level.records());
-    CheckpointReader r = CheckpointReader::from_file(w.file(), "c.bin");
+    const std::string file = w.file();  // the reader views it: it must outlive the reader
+    CheckpointReader r = CheckpointReader::from_file(file, "c.bin");
     CHECK(r.get_real("t") == 0.25);
     CHECK(r.get_integer("step") == -7);
     CHECK((r.get_reals("baseline") == Eigen::ArrayXd::LinSpaced(2, 1.0, 2.0)).all());

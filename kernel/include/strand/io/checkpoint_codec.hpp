@@ -47,7 +47,8 @@ class STRAND_API CheckpointReader {
  public:
   // Records as CheckpointWriter::records() made them, their framing checked at once (tags,
   // lengths, nested sections); `origin` (the file) starts every error message, which names
-  // keys within `section` (a section's name, as "history").
+  // keys within `section` (a section's name, as "history"). The reader views the bytes, which
+  // must outlive it (and every section it hands out).
   CheckpointReader(std::string_view records, std::string origin, std::string_view section = {});
   // A whole file: "<origin>: not a strand checkpoint" unless it starts with the magic, then the
   // format version, the payload length and the checksum are checked.
