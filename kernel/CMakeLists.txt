@@ -1,6 +1,6 @@
-# Every src/*.cpp and src/io/*.cpp is part of the kernel.
+# Every src/*.cpp and src/<group>/*.cpp is part of the kernel (run.h5's two sources are chosen below).
 file(GLOB STRAND_KERNEL_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp"
-     "${CMAKE_CURRENT_SOURCE_DIR}/src/io/*.cpp")
+     "${CMAKE_CURRENT_SOURCE_DIR}/src/*/*.cpp")
 # strand::commit(): the source tree's git commit, stamped at every build (StrandCommit.cmake).
 set(STRAND_COMMIT_SOURCE "${CMAKE_CURRENT_BINARY_DIR}/generated/commit.cpp")
 add_custom_target(strand_commit
@@ -9,7 +9,7 @@ add_custom_target(strand_commit
   BYPRODUCTS ${STRAND_COMMIT_SOURCE}
   COMMENT "stamping the git commit")
 # STRAND_INTERFACE_HASH: the public headers' hash (share/cmake/StrandInterface.cmake), compiled
-# into the kernel and, through strand/plugin.hpp, into every plugin; regenerated when a header
+# into the kernel and, through strand/plugin/plugin.hpp, into every plugin; regenerated when a header
 # changes. kernel/interface.lock holds the version and hash of the last deliberate change.
 file(GLOB_RECURSE STRAND_INTERFACE_HEADERS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/include/strand/*")
 set(STRAND_INTERFACE_SCRIPT "${CMAKE_SOURCE_DIR}/share/cmake/StrandInterface.cmake")
@@ -25,9 +25,9 @@ add_custom_target(strand_update_interface_lock
   COMMENT "writing kernel/interface.lock")
 # run.h5 through HDF5 when the build has it (STRAND_HDF5), else a stub that is never reached.
 if(STRAND_WITH_HDF5)
-  set(STRAND_RUN_FILE_SOURCE src/hdf5/run_file.cpp)
+  set(STRAND_RUN_FILE_SOURCE src/run/hdf5/run_file.cpp)
 else()
-  set(STRAND_RUN_FILE_SOURCE src/hdf5/no_run_file.cpp)
+  set(STRAND_RUN_FILE_SOURCE src/run/hdf5/no_run_file.cpp)
 endif()
 add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES} ${STRAND_COMMIT_SOURCE} ${STRAND_RUN_FILE_SOURCE}
   ${STRAND_INTERFACE_HEADER})
@@ -56,7 +56,7 @@ set_target_properties(strand_kernel PROPERTIES EXPORT_NAME kernel)
 install(TARGETS strand_kernel EXPORT strandTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(EXPORT strandTargets NAMESPACE strand:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/strand)
 install(DIRECTORY include/strand DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-# Out-of-tree plugins include strand/plugin.hpp from the install: the same hash as this kernel's.
+# Out-of-tree plugins include strand/plugin/plugin.hpp from the install: the same hash as this kernel's.
 install(FILES ${STRAND_INTERFACE_HEADER} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/strand)
 
 if(STRAND_BUILD_TESTS)
@@ -70,6 +70,11 @@ if(STRAND_BUILD_TESTS)
   set_tests_properties("the interface headers are those of kernel/interface.lock, or STRAND_ABI_VERSION was bumped"
     "the interface lock check fails for a changed header with the same version, and for a stale lock"
     PROPERTIES LABELS abi)
+  add_test(NAME "no kernel file includes a header of a higher group (core io spectral plugin time geometry forces run)"
+           COMMAND ${CMAKE_COMMAND} -DKERNEL=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
+  add_test(NAME "the layering check refuses a lower group including a higher one, naming both"
+           COMMAND ${CMAKE_COMMAND} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/layering_test -P ${CMAKE_CURRENT_SOURCE_DIR}/test_layering.cmake)
 endif()
 
 # strand::test_support: doctest's main and strand/testing.hpp (the stiff-symbol check), what a

@@ -25,14 +25,14 @@ execute_process(COMMAND ${CMAKE_COMMAND} -DMODE=update -DINCLUDE_DIR=${WORK}/str
                 COMMAND_ERROR_IS_FATAL ANY OUTPUT_QUIET)
 check(TRUE "matches")
 
-file(APPEND "${WORK}/strand/model.hpp" "// an interface change\n")
-check(FALSE "bump STRAND_ABI_VERSION in kernel/include/strand/plugin.hpp, then update .*strand_update_interface_lock")
+file(APPEND "${WORK}/strand/plugin/model.hpp" "// an interface change\n")
+check(FALSE "bump STRAND_ABI_VERSION in kernel/include/strand/plugin/plugin.hpp, then update .*strand_update_interface_lock")
 
-file(READ "${WORK}/strand/plugin.hpp" plugin)
+file(READ "${WORK}/strand/plugin/plugin.hpp" plugin)
 string(REGEX MATCH "#define STRAND_ABI_VERSION ([0-9]+)" line "${plugin}")
 math(EXPR bumped "${CMAKE_MATCH_1} + 1")
 string(REPLACE "${line}" "#define STRAND_ABI_VERSION ${bumped}" plugin "${plugin}")
-file(WRITE "${WORK}/strand/plugin.hpp" "${plugin}")
+file(WRITE "${WORK}/strand/plugin/plugin.hpp" "${plugin}")
 check(FALSE "the headers are version ${bumped} .*update the lock with")
 
 execute_process(COMMAND ${CMAKE_COMMAND} -DMODE=update -DINCLUDE_DIR=${WORK}/strand -DLOCK=${lock} -P ${SCRIPT}

@@ -28,12 +28,12 @@
 
 #include "progress.hpp"
 #include "scan_dt.hpp"
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/output.hpp"
-#include "strand/plugin.hpp"
-#include "strand/run_request.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/output.hpp"
+#include "strand/run/run_request.hpp"
+#include "strand/run/simulation.hpp"
 #include "sweep.hpp"
 
 namespace {

@@ -38,11 +38,11 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/plugin.hpp"
-#include "strand/run_request.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/run_request.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace strand::runner {
 

@@ -46,12 +46,12 @@
 #include <map>
 #include <thread>
 
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/output.hpp"
-#include "strand/plugin.hpp"
-#include "strand/run_request.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/output.hpp"
+#include "strand/run/run_request.hpp"
+#include "strand/run/simulation.hpp"
 #include "sweep_children.hpp"
 #include "sweep_grid.hpp"
 #include "sweep_ranks.hpp"

@@ -5,8 +5,8 @@
 #include <cstdint>
 
 #include "strand/error.hpp"
-#include "strand/output.hpp"
-#include "strand/simulation.hpp"
+#include "strand/run/output.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace strand::runner {
 

@@ -12,7 +12,7 @@ function(strand_add_test name)
   doctest_discover_tests(${name} ADD_LABELS 1 PROPERTIES ENVIRONMENT "TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp")
 endfunction()
 
-strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_controller.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp)
+strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_controller.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp test_forces.cpp)
 target_link_libraries(test_kernel PRIVATE nlohmann_json::nlohmann_json)  # test_output reads run.json back
 strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp
   test_scan_dt.cpp test_checkpoint.cpp test_run_request.cpp)

@@ -8,8 +8,8 @@
 
 #include "strand/error.hpp"
 #include "strand/io/checkpoint_codec.hpp"
-#include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/simulation.hpp"
 
 using namespace strand;
 

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "strand/config.hpp"
+#include "strand/io/config.hpp"
+#include "strand/io/curve_keys.hpp"
+#include "strand/run/simulation.hpp"
 
 using namespace strand;
 

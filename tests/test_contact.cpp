@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "strand/contact.hpp"
+#include "strand/forces/contact.hpp"
 
 using namespace strand;
 constexpr double pi = std::numbers::pi;

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include "strand/controller.hpp"
+#include "strand/time/controller.hpp"
 
 using namespace strand;
 

@@ -7,9 +7,9 @@
 #include <numbers>
 #include <vector>
 
-#include "strand/config.hpp"
-#include "strand/curve.hpp"
-#include "strand/frame2d.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/frame2d.hpp"
+#include "strand/io/config.hpp"
 
 using namespace strand;
 constexpr double pi = std::numbers::pi;

@@ -10,8 +10,8 @@
 #include <memory>
 #include <numbers>
 
-#include "strand/filament.hpp"
-#include "strand/simulation.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "rk4.hpp"
-#include "strand/curve.hpp"
-#include "strand/frame2d.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/frame2d.hpp"
 
 using namespace strand;
 constexpr double pi = std::numbers::pi;

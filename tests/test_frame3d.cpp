@@ -18,8 +18,8 @@
 #include <string>
 
 #include "rk4.hpp"
-#include "strand/curve.hpp"
-#include "strand/frame3d.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/frame3d.hpp"
 
 using namespace strand;
 constexpr double pi = std::numbers::pi;

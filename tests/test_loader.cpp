@@ -4,8 +4,8 @@
 #include <fmt/format.h>
 
 #include "strand/error.hpp"
-#include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/simulation.hpp"
 
 using namespace strand;
 

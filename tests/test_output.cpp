@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "strand/output.hpp"
-#include "strand/simulation.hpp"
+#include "strand/run/output.hpp"
+#include "strand/run/simulation.hpp"
 
 using namespace strand;
 namespace fs = std::filesystem;

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "strand/error.hpp"
-#include "strand/periodic_solver.hpp"
+#include "strand/spectral/periodic_solver.hpp"
 
 using strand::Field;
 using strand::PeriodicSolver;

@@ -19,8 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include "strand/config.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace fs = std::filesystem;
 

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "strand/error.hpp"
-#include "strand/plugin.hpp"
-#include "strand/run_request.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/run_request.hpp"
 
 using namespace strand;
 namespace fs = std::filesystem;

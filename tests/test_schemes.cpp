@@ -12,8 +12,8 @@
 #include <numbers>
 #include <string>
 
-#include "strand/scheme.hpp"
-#include "strand/stepper.hpp"
+#include "strand/time/scheme.hpp"
+#include "strand/time/stepper.hpp"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "strand/simulation.hpp"
+#include "strand/run/simulation.hpp"
 
 using namespace strand;
 

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "strand/spectral.hpp"
+#include "strand/spectral/grid.hpp"
 
 using strand::Field;
 using strand::SpectralGrid;

@@ -5,8 +5,8 @@
 #include <complex>
 #include <stdexcept>
 
-#include "strand/config.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace strand::testing {
 

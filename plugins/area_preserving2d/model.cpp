@@ -12,8 +12,8 @@
 // eqs. (30)-(32), or the points evolved directly), the reconstruction and the diagnostics; this
 // model states only U and its leading order: U differs from kappa by a constant, so dU/dkappa = 1
 // and the stiff symbol is -(2 pi k / L)^2 as for curvature2d.
-#include "strand/plane_flow.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/plane_flow.hpp"
+#include "strand/plugin/plugin.hpp"
 
 namespace strand::area_preserving2d {
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/plugin.hpp"
-#include "strand/record.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/record.hpp"
 
 extern const char strand_area_preserving2d_default_toml[];
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;

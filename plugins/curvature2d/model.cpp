@@ -4,10 +4,10 @@
 //   runner --model curvature2d                                    # fig01, the default
 //   runner --model curvature2d --config share/configs/fig06.toml  # the star
 //
-// The kernel's kappa-L frame (strand/frame2d.hpp) supplies the kinematics, the tangential
+// The kernel's kappa-L frame (strand/geometry/frame2d.hpp) supplies the kinematics, the tangential
 // velocity, the reconstruction and the diagnostics; this model states only U = kappa.
-#include "strand/plane_flow.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/plane_flow.hpp"
+#include "strand/plugin/plugin.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <string>
 
-#include "strand/record.hpp"
+#include "strand/run/record.hpp"
 
 extern const char strand_curvature2d_default_toml[];
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;

@@ -9,7 +9,7 @@
 //
 // kappa-omega (default): the kappa1-kappa2-omega-L formulation, eqs. (56)-(61) as corrected in
 //   NOTES.md, with U = kappa1, V = -kappa2, lambda3 = 0. The kernel's 3-D frame
-//   (strand/frame3d.hpp) supplies W, L_t, the full rates, the anchor motion and the
+//   (strand/geometry/frame3d.hpp) supplies W, L_t, the full rates, the anchor motion and the
 //   reconstruction. Stiff part: the diffusion kappa_i,ss of kappa1 and kappa2, symbol
 //   -(2 pi k / L)^2 per mode below Nyquist (1 x 1 blocks); omega and L are explicit.
 // frenet: the kappa-tau-L formulation, eqs. (41)-(43) re-derived from the same kernel
@@ -27,7 +27,7 @@
 // Every formulation evolves one or more curves: [curve] or one [[filament]] table per curve
 // (they do not interact; a test case for the kernel's filament sets). Each formulation is its
 // own class below; the kernel's space::FilamentSet owns the slots of every curve.
-#include "strand/model.hpp"
+#include "strand/plugin/model.hpp"
 
 #include <fmt/format.h>
 
@@ -36,10 +36,10 @@
 #include <cstring>
 #include <memory>
 
-#include "strand/curve.hpp"
-#include "strand/filament.hpp"
-#include "strand/frame3d.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/geometry/frame3d.hpp"
+#include "strand/plugin/plugin.hpp"
 
 namespace {
 

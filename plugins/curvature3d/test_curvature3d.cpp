@@ -7,7 +7,7 @@
 #include <numbers>
 #include <string>
 
-#include "strand/record.hpp"
+#include "strand/run/record.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 

@@ -34,7 +34,7 @@
 #include <vector>
 
 #include "rod.hpp"
-#include "strand/periodic_solver.hpp"
+#include "strand/spectral/periodic_solver.hpp"
 
 namespace strand::kirchhoff {
 

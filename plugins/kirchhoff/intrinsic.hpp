@@ -35,7 +35,7 @@
 #include <memory>
 
 #include "rod.hpp"
-#include "strand/periodic_solver.hpp"
+#include "strand/spectral/periodic_solver.hpp"
 
 namespace strand::kirchhoff {
 

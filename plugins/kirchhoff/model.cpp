@@ -14,7 +14,7 @@
 // Initial state: the centreline from [curve] (or one [[filament]]), at rest, with the material
 // frame whose twist density is [model] omega (a formula in a); with [model] link, omega is
 // scaled so that Tw + Wr = link; without, Tw + Wr must be an integer (the frame must close).
-#include "strand/model.hpp"
+#include "strand/plugin/model.hpp"
 
 #include <fmt/format.h>
 
@@ -26,11 +26,14 @@
 
 #include "cartesian.hpp"
 #include "intrinsic.hpp"
-#include "strand/contact.hpp"
-#include "strand/curve.hpp"
-#include "strand/filament.hpp"
-#include "strand/formula.hpp"
-#include "strand/plugin.hpp"
+#include "strand/forces/body_force.hpp"
+#include "strand/forces/contact.hpp"
+#include "strand/forces/damping.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/io/formula.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/time/scheme.hpp"
 
 namespace strand::kirchhoff {
 
@@ -52,40 +55,13 @@ class Kirchhoff final : public Model {
     spec.add("model.gamma", ValueType::real, 1.0,
              "twist-to-bend ratio Gamma of M = kappa B / Gamma + omega T (bending stiffness 1/Gamma, twist 1)")
         .greater_than(0.0);
-    spec.add("model.eta1", ValueType::real, 0.0, "translational damping eta1 (X_tt = F_s - eta1 X_t + g)")
-        .at_least(0.0);
-    spec.add("model.eta2", ValueType::real, 0.0, "spin damping eta2 (lambda3_t = omega_s - eta2 lambda3)")
-        .at_least(0.0);
     spec.add("model.omega", ValueType::string, std::string("0"),
              "initial twist density omega(a) of the material frame, a formula in the curve's parameter a");
     spec.add("model.link", ValueType::real, std::nullopt,
              "if given, omega is scaled so that Tw + Wr equals this link number, an integer (otherwise Tw + Wr of "
              "omega must be one, or the material frame does not close)")
         .may_be_absent();
-    spec.add("model.body_force", ValueType::real_array, std::vector<double>{0.0, 0.0, 0.0},
-             "uniform body force g per unit length (world components)")
-        .at_least(3)
-        .at_most(3);
-    spec.add("contact.kind", ValueType::string, std::string("none"),
-             "self-contact: none, or paper (Sec. 6.3: a d^-10 repulsion between points far apart in arclength, with "
-             "a step mollifier in two distance bands)")
-        .one_of({"none", "paper"});
-    spec.add("contact.inner", ValueType::real, 8.0,
-             "paper: inner band radius, in units of the grid spacing L/N (strength inner_strength below it)")
-        .greater_than(0.0);
-    spec.add("contact.outer", ValueType::real, 12.0,
-             "paper: outer band radius in units of L/N (outer_strength between inner and outer, 0 beyond)")
-        .greater_than(0.0);
-    spec.add("contact.inner_strength", ValueType::real, 0.1, "paper: mollifier M inside the inner band").at_least(0.0);
-    spec.add("contact.outer_strength", ValueType::real, 0.005, "paper: mollifier M in the outer band").at_least(0.0);
-    spec.add("contact.diameter", ValueType::real, 6.0,
-             "paper: the rod's diameter d0 in units of L/N (the paper: 6): the force per unit partner length is "
-             "stiffness M(d) (d0/d)^10, repulsive")
-        .greater_than(0.0);
-    spec.add("contact.stiffness", ValueType::real, 10000.0,
-             "paper: the force scale at d = d0 per unit of M (the paper's M alone gives no usable force in either "
-             "unit of d; strand/contact.hpp)")
-        .greater_than(0.0);
+    forces_.declare(spec);
     spec.add("run.link_jump", ValueType::real, 0.5,
              "stop (the rod passed through itself) when Tw + Wr moves this far from its initial value")
         .greater_than(0.0);
@@ -94,10 +70,10 @@ class Kirchhoff final : public Model {
   void configure(const Config& config, const SpectralGrid& grid) override {
     grid_ = std::make_unique<SpectralGrid>(grid);
     p_.gamma = config.real("model.gamma");
-    p_.eta1 = config.real("model.eta1");
-    p_.eta2 = config.real("model.eta2");
-    const auto g = config.reals("model.body_force");
-    p_.body_force = Eigen::Vector3d(g[0], g[1], g[2]);
+    forces_.configure(config);
+    p_.eta1 = damping_.translational();
+    p_.eta2 = damping_.rotational();
+    p_.body_force = body_force_.force();
     cartesian_ = config.string("model.formulation") == "cartesian-rk4";
     if (cartesian_)
       formulation_ = std::make_unique<CartesianRod>(grid, p_);
@@ -120,16 +96,6 @@ class Kirchhoff final : public Model {
     }
     config_source_ = config.where("model.omega");
     link_jump_ = config.real("run.link_jump");
-    if (config.string("contact.kind") == "paper") {
-      const double inner = config.real("contact.inner"), outer = config.real("contact.outer");
-      if (!(inner < outer))
-        config.fail("contact.outer",
-                    fmt::format("the outer band must lie beyond the inner one (contact.inner = {})", inner));
-      ContactLaw law;
-      law.bands = {{inner, config.real("contact.inner_strength")}, {outer, config.real("contact.outer_strength")}};
-      law.strength = config.real("contact.stiffness") * std::pow(config.real("contact.diameter"), law.power);
-      contact_ = std::make_unique<SelfContact>(law);
-    }
   }
 
   SchemeRequirement scheme_requirement() const override {
@@ -182,16 +148,15 @@ class Kirchhoff final : public Model {
 
   void rhs(double, const State& u, State& dudt) override {
     const space::Filament& f = (*set_)[0];
-    const bool body = p_.body_force.squaredNorm() > 0.0;
-    if (!contact_ && !body) {
+    if (!body_force_.active() && !contact_.active()) {
       formulation_->rhs(*grid_, f, u, nullptr, dudt);
       return;
     }
     const double ds = length_of(u) / grid_->size();
     const ExternalForce force = [&](const Eigen::Matrix3Xd& points) {
       Eigen::Matrix3Xd g = Eigen::Matrix3Xd::Zero(3, points.cols());
-      if (body) g.colwise() += p_.body_force;
-      if (contact_) g += contact_->force(points, ds);
+      body_force_.add(g);
+      if (contact_.active()) g += contact_.force(points, ds);
       return g;
     };
     formulation_->rhs(*grid_, f, u, &force, dudt);
@@ -224,15 +189,17 @@ class Kirchhoff final : public Model {
   void save_state(CheckpointWriter& out) const override {
     out.put("stiff_twist", stiff_twist_);
     formulation_->save_state(out);
+    forces_.save_state(out);
   }
   void load_state(CheckpointReader& in) override {
     stiff_twist_ = in.get_real("stiff_twist");
     formulation_->load_state(in);
+    forces_.load_state(in);
   }
 
   void declare_diagnostics(DiagnosticTable& table) override {
     // Without damping, body force or contact the energy is conserved: an invariant.
-    const bool conservative = p_.eta1 == 0.0 && p_.eta2 == 0.0 && p_.body_force.squaredNorm() == 0.0 && !contact_;
+    const bool conservative = !forces_.any_active();
     Columns& c = columns_;
     c.length = table.add(Diagnostic("L", Role::accuracy).means("length of the rod", "length"));
     c.kappa_max = table.add(Diagnostic("kappa_max", Role::accuracy, "kappa").means("largest curvature", "1/length"));
@@ -253,13 +220,7 @@ class Kirchhoff final : public Model {
     c.kinetic = table.add(Diagnostic("kinetic").means("(1/2) int |X_t|^2 + lambda3^2 ds"));
     c.bending = table.add(Diagnostic("bending").means("(1/2 Gamma) int kappa^2 ds"));
     c.twisting = table.add(Diagnostic("twisting").means("(1/2) int omega^2 ds"));
-    c.dissipation = table.add(
-        Diagnostic("dissipation").means("the damping's rate of energy loss, int eta1 |X_t|^2 + eta2 lambda3^2 ds"));
-    if (contact_) {
-      c.contact_energy = table.add(Diagnostic("contact_energy").means("potential energy of the self-contact force"));
-      c.contact_distance = table.add(
-          Diagnostic("contact_distance").means("closest approach of points far apart along the rod", "grid spacings"));
-    }
+    forces_.declare_diagnostics(table);  // dissipation; contact_energy, contact_distance
     if (!cartesian_)
       c.closure = table.add(
           Diagnostic("closure", Role::closure).means("how far the frame fails to close the rod").watched(rod_watch));
@@ -277,13 +238,7 @@ class Kirchhoff final : public Model {
     const double kinetic = 0.5 * ds * (rod.velocity.colwise().squaredNorm().sum() + rod.lambda3.square().sum());
     const double bending = 0.5 * ds * kappa.square().sum() / p_.gamma;
     const double twisting = 0.5 * ds * rod.omega.square().sum();
-    double contact_energy = 0.0;
-    if (contact_) {
-      contact_->force(rod.points, ds);
-      contact_energy = contact_->stats().energy;
-      m.set(c.contact_energy, contact_energy);
-      m.set(c.contact_distance, contact_->stats().min_distance);
-    }
+    const double contact_energy = contact_.measure(rod.points, ds, m);
     m.set(c.length, rod.length);
     m.set(c.kappa_max, kappa.maxCoeff());
     m.set(c.kappa_min, kappa.minCoeff());
@@ -294,8 +249,7 @@ class Kirchhoff final : public Model {
     m.set(c.bending, bending);
     m.set(c.twisting, twisting);
     // The rate at which the damping takes energy: dE/dt = -dissipation + int g . X_t ds.
-    m.set(c.dissipation,
-          ds * (p_.eta1 * rod.velocity.colwise().squaredNorm().sum() + p_.eta2 * rod.lambda3.square().sum()));
+    damping_.measure(rod.velocity, rod.lambda3, ds, m);
   }
 
   std::vector<CurveGeometry> geometry(const State& u) override {
@@ -366,14 +320,18 @@ class Kirchhoff final : public Model {
   std::unique_ptr<Formula> omega_;
   std::optional<double> link_target_;
   std::string config_source_;
-  std::unique_ptr<SelfContact> contact_;
+  // The shared terms the rod uses (strand/forces): their keys, columns and checkpoint sections.
+  Forces forces_;
+  Damping& damping_ = forces_.use<Damping>();
+  BodyForce& body_force_ = forces_.use<BodyForce>();
+  ContactTerm& contact_ = forces_.use<ContactTerm>();
   double link_jump_ = 0.5;
   static constexpr int rod_watch = 50;  // steps between measurements of the link and the closure
   double stiff_twist_ = 0.0;            // the twist the stiff blocks are linearised about (refreshed by project)
   double initial_length_ = 1.0;         // of the initial curve (refuse_scheme's estimate of the wavenumbers)
   struct Columns {
-    DiagnosticId length, kappa_max, kappa_min, twist, writhe, link, energy, kinetic, bending, twisting, dissipation;
-    DiagnosticId contact_energy, contact_distance, closure;
+    DiagnosticId length, kappa_max, kappa_min, twist, writhe, link, energy, kinetic, bending, twisting;
+    DiagnosticId closure;
   };
   Columns columns_;
 };

@@ -14,10 +14,10 @@
 #include <string>
 #include <vector>
 
-#include "strand/filament.hpp"
-#include "strand/frame3d.hpp"
-#include "strand/model.hpp"
-#include "strand/spectral.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/geometry/frame3d.hpp"
+#include "strand/plugin/model.hpp"
+#include "strand/spectral/grid.hpp"
 #include "strand/state.hpp"
 
 namespace strand::kirchhoff {

@@ -17,9 +17,10 @@
 #include <string>
 
 #include "cartesian.hpp"
-#include "strand/config.hpp"
-#include "strand/filament.hpp"
-#include "strand/periodic_solver.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
+#include "strand/spectral/periodic_solver.hpp"
 
 namespace {
 
@@ -93,8 +94,8 @@ double dissipation(const Setup& s, const State& v, const Parameters& p) {
 // One classical RK4 step as the kernel's Stepper::runge_kutta takes it, then project(). The
 // dissipated energy Q (Q_t = dissipation) is integrated with the same weights, so E + Q - E0 is
 // RK4's error.
-struct Stepper {
-  Stepper(Setup& s_, const Parameters& p_) : s(s_), p(p_), k1(s.u), k2(s.u), k3(s.u), k4(s.u), v(s.u) {}
+struct Rk4Stepper {
+  Rk4Stepper(Setup& s_, const Parameters& p_) : s(s_), p(p_), k1(s.u), k2(s.u), k3(s.u), k4(s.u), v(s.u) {}
   void step(double dt, const kirchhoff::ExternalForce* force = nullptr) {
     const space::Filament& f = s.f();
     s.rod->rhs(s.grid, f, s.u, force, k1);
@@ -135,7 +136,7 @@ struct Run {
 Run perturbed_ring(int n, double dt, double t_end, const Parameters& p) {
   Setup s(n, perturbed_x, perturbed_y, perturbed_z, p);
   s.initialise(1.0, [](double a) { return 0.1 * std::sin(a); });
-  Stepper rk(s, p);
+  Rk4Stepper rk(s, p);
   const double e0 = energy(s, p.gamma);
   const int steps = static_cast<int>(std::lround(t_end / dt));
   for (int i = 0; i < steps; ++i) rk.step(dt);
@@ -149,7 +150,7 @@ Run perturbed_ring(int n, double dt, double t_end, const Parameters& p) {
 bool bounded(int n, double dt, double t_end, const Parameters& p) {
   Setup s(n, perturbed_x, perturbed_y, perturbed_z, p);
   s.initialise(1.0, [](double a) { return 0.1 * std::sin(a); });
-  Stepper rk(s, p);
+  Rk4Stepper rk(s, p);
   const double e0 = energy(s, p.gamma);
   auto tail = [&] {
     double t = 0.0;
@@ -204,7 +205,7 @@ TEST_SUITE("kirchhoff") {
         if (n != 64) continue;
         // ... and it stays put under RK4 (no mode grows out of the round-off): t = 2 at dt = 1e-3.
         const Eigen::Matrix3Xd x0 = s.f().points(s.grid, s.u);
-        Stepper rk(s, p);
+        Rk4Stepper rk(s, p);
         for (int i = 0; i < 2000; ++i) rk.step(1e-3);
         const double moved = (s.f().points(s.grid, s.u) - x0).cwiseAbs().maxCoeff();
         const double speed = s.rod->rod(s.grid, s.f(), s.u).velocity.cwiseAbs().maxCoeff();
@@ -258,7 +259,7 @@ TEST_SUITE("kirchhoff") {
       p.eta2 = damped ? 0.5 : 0.0;
       Setup s(64, perturbed_x, perturbed_y, perturbed_z, p);
       s.initialise(1.0, [](double a) { return 0.1 * std::sin(a); });
-      Stepper rk(s, p);
+      Rk4Stepper rk(s, p);
       const double e0 = energy(s, p.gamma);
       for (int i = 0; i < 10000; ++i) rk.step(1e-3);
       const double e = energy(s, p.gamma);

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <string>
 
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/record.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/record.hpp"
+#include "strand/run/simulation.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 

@@ -1,7 +1,7 @@
 #include <cmath>
 
 #include "model.hpp"
-#include "strand/curve.hpp"
+#include "strand/geometry/curve.hpp"
 
 namespace strand::klein_majda {
 

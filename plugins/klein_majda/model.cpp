@@ -1,5 +1,5 @@
 // klein_majda: interacting nearly parallel vortex filaments (paper Sec. 5, 7.6); the equations,
-// their variants and the formulations are in model.hpp and interaction.hpp.
+// their variants and the formulations are in model.hpp, the interaction in strand/forces/interaction.hpp.
 //
 //   runner --model klein_majda                                     # the paper's pair (fig17.toml)
 //   runner --model klein_majda --config share/configs/bundle.toml   # three co-rotating filaments
@@ -24,9 +24,10 @@
 #include <memory>
 #include <numbers>
 
-#include "strand/curve.hpp"
-#include "strand/model.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/plugin/model.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/time/scheme.hpp"
 
 namespace strand::klein_majda {
 
@@ -54,14 +55,7 @@ class KleinMajda final : public Model {
              "self-induction: kappaB (Gamma kappa B, local induction, eq. (81)) or asymptotic (Gamma t0 x X_zz, the "
              "Klein-Majda-Damodaran form psi_t = i Gamma psi_zz; z-periodic filaments only)")
         .one_of({"kappaB", "asymptotic"});
-    spec.add("model.partner", ValueType::string, std::string("alpha"),
-             "partner point of the interaction on the other filament: alpha (same label alpha) or z (same height z; "
-             "z-periodic filaments that are graphs over z)")
-        .one_of({"alpha", "z"});
-    spec.add("model.distance", ValueType::string, std::string("3d"),
-             "distance D in the interaction 2 Gamma_j t0 x (X_i - X_j*) / D^2: planar (in the plane normal to t0) "
-             "or 3d (|X_i - X_j*|; the same as planar for partner = \"z\")")
-        .one_of({"planar", "3d"});
+    forces_.declare(spec);  // model.partner, model.distance
     spec.add("run.meet_fraction", ValueType::real, 1.0,
              "the filaments meet (the run stops, exit 3) when the partner distance falls below this many grid "
              "spacings L/N (the smallest filament's)")
@@ -77,8 +71,7 @@ class KleinMajda final : public Model {
     else
       formulation_ = std::make_unique<IntrinsicFilaments>();
     self_ = config.string("model.self") == "asymptotic" ? Self::asymptotic : Self::kappa_b;
-    law_.partner = config.string("model.partner") == "z" ? Partner::z : Partner::alpha;
-    law_.distance = config.string("model.distance") == "3d" ? Distance::three_d : Distance::planar;
+    forces_.configure(config);
     meet_fraction_ = config.real("run.meet_fraction");
     set_ = std::make_unique<space::FilamentSet>(config, grid, formulation_->fields());
 
@@ -104,12 +97,12 @@ class KleinMajda final : public Model {
         config.fail("model.self",
                     "the asymptotic self-induction needs filaments that are graphs over z (z-periodic, "
                     "shift (0, 0, P)); these are closed: use self = \"kappaB\"");
-      if (law_.partner == Partner::z && set_->size() > 1)
+      if (interaction_.law().partner == interaction::Partner::z && set_->size() > 1)
         config.fail("model.partner",
                     "partner = \"z\" needs filaments that are graphs over z (z-periodic, shift "
                     "(0, 0, P)); these are closed: use partner = \"alpha\"");
     }
-    exact_ = set_->size() == 1 || law_.partner == Partner::z;
+    exact_ = set_->size() == 1 || interaction_.law().partner == interaction::Partner::z;
 
     // Where each filament is written, for initial_state's check that no two touch.
     for (const space::Filament& f : *set_)
@@ -159,7 +152,7 @@ class KleinMajda final : public Model {
     State u = set_->initial_state(*grid_);
     if (set_->size() > 1) {
       const Evaluation& e = evaluate(u);
-      const Separation& s = e.induced.closest;
+      const interaction::Separation& s = e.induced.closest;
       if (!(s.distance >= meet_fraction_ * e.spacing))
         throw InputError(fmt::format(
             "{}: filaments {} and {} touch at t = 0: distance {:.3g} at z = {:.6g}, below run.meet_fraction = {:g} "
@@ -202,11 +195,13 @@ class KleinMajda final : public Model {
   }
 
   void project(State& u) override { set_->project(u); }
+  void save_state(CheckpointWriter& out) const override { forces_.save_state(out); }
+  void load_state(CheckpointReader& in) override { forces_.load_state(in); }
 
   std::optional<std::string> breakdown(const State& u) const override {
     if (set_->size() < 2) return std::nullopt;
     const Evaluation& e = evaluate(u);
-    if (law_.partner == Partner::z)
+    if (interaction_.law().partner == interaction::Partner::z)
       for (const space::Filament& f : *set_) {
         const Eigen::Matrix3Xd& xa = e.shapes[static_cast<std::size_t>(f.index())].xa;
         Eigen::Index j = 0;
@@ -217,7 +212,7 @@ class KleinMajda final : public Model {
               "at equal height (model.partner = \"z\") is undefined",
               f.index() + 1, grid_->nodes()[j], e.shapes[static_cast<std::size_t>(f.index())].points(2, j));
       }
-    const Separation& s = e.induced.closest;
+    const interaction::Separation& s = e.induced.closest;
     if (!(s.distance >= meet_fraction_ * e.spacing))
       return fmt::format(
           "filaments {} and {} met at z = {:.6g} (distance {:.3g}, below run.meet_fraction = {:g} grid "
@@ -241,13 +236,7 @@ class KleinMajda final : public Model {
       filament_columns_.push_back(c);
     }
     Columns& c = columns_;
-    if (set_->size() > 1) {
-      c.min_distance = table.add(
-          Diagnostic("min_distance", Role::accuracy).means("closest distance between two filaments", "length"));
-      c.min_distance_z = table.add(Diagnostic("min_distance_z").means("height z of the closest pair", "length"));
-      c.min_distance_i = table.add(Diagnostic("min_distance_i").means("first filament of the closest pair"));
-      c.min_distance_j = table.add(Diagnostic("min_distance_j").means("second filament of the closest pair"));
-    }
+    forces_.declare_diagnostics(table);  // min_distance and its pair, with more than one filament
     // The impulse's components drift relative to the largest of them (one may start at 0).
     const Role role = exact_ ? Role::invariant : Role::info;
     c.impulse_x = table.add(Diagnostic("impulse_x", role, "impulse").means("x component of the impulse"));
@@ -275,13 +264,7 @@ class KleinMajda final : public Model {
       m.set(filament_columns_[i].kappa_max, e.shapes[i].kappa.maxCoeff());
     }
     const Columns& c = columns_;
-    if (set_->size() > 1) {
-      const Separation& s = e.induced.closest;
-      m.set(c.min_distance, s.distance);
-      m.set(c.min_distance_z, s.z);
-      m.set(c.min_distance_i, s.i + 1.0);
-      m.set(c.min_distance_j, s.j + 1.0);
-    }
+    interaction_.measure(e.induced.closest, m);
     const double h = grid_->spacing();
     Eigen::Vector3d impulse = Eigen::Vector3d::Zero();
     double angular = 0.0, hamiltonian = 0.0;
@@ -372,7 +355,7 @@ class KleinMajda final : public Model {
       points.push_back(cache_.shapes.back().points);
       cache_.spacing = std::min(cache_.spacing, cache_.shapes.back().length / grid_->size());
     }
-    cache_.induced = induced_velocity(inputs(points), law_);
+    cache_.induced = interaction_.induced(inputs(points));
     return cache_;
   }
 
@@ -385,17 +368,17 @@ class KleinMajda final : public Model {
     DiagnosticId length, kappa_max, closure;
   };
   struct Columns {
-    DiagnosticId min_distance, min_distance_z, min_distance_i, min_distance_j;
     DiagnosticId impulse_x, impulse_y, impulse_z, angular_impulse, hamiltonian;
   };
   std::vector<FilamentColumns> filament_columns_;
   Columns columns_;
   Self self_ = Self::kappa_b;
-  Interaction law_;
+  // The shared term the filaments use (strand/forces): its keys, columns and checkpoint section.
+  Forces forces_;
+  FilamentInteraction& interaction_ = forces_.use<FilamentInteraction>();
   double meet_fraction_ = 0.5;
-  bool exact_ = false;
-  std::vector<std::string> located_;  // "file:line: filament[i].x = ..." per filament  // whether impulse, angular
-                                      // impulse and Hamiltonian are exact invariants
+  bool exact_ = false;                // whether impulse, angular impulse and Hamiltonian are exact invariants
+  std::vector<std::string> located_;  // "file:line: filament[i].x = ..." per filament
   mutable Evaluation cache_;
 };
 

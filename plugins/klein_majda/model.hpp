@@ -10,7 +10,7 @@
 //
 // Formulations ([model] formulation):
 //   intrinsic (default): kappa1, kappa2, omega, L and the anchor per filament, the kernel's
-//     equal-arclength kinematics (strand/frame3d.hpp) with U = v . N1, V = v . N2, lambda3 = 0,
+//     equal-arclength kinematics (strand/geometry/frame3d.hpp) with U = v . N1, V = v . N2, lambda3 = 0,
 //     v the velocity above (its tangential part is the gauge's). The stiff part per filament
 //     is the Schroedinger-like 2 x 2 block of the self-induction: with kappaB, U ~ Gamma kappa2,
 //     V ~ Gamma kappa1 and (frame3d.hpp) kappa1_t ~ U_ss, kappa2_t ~ -V_ss, so
@@ -26,13 +26,17 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "interaction.hpp"
-#include "strand/filament.hpp"
-#include "strand/frame3d.hpp"
-#include "strand/spectral.hpp"
+#include "strand/forces/interaction.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/geometry/frame3d.hpp"
+#include "strand/spectral/grid.hpp"
 #include "strand/state.hpp"
 
 namespace strand::klein_majda {
+
+using interaction::FilamentPoints;
+using interaction::Induced;
+using interaction::partner_at_height;
 
 enum class Self { kappa_b, asymptotic };
 

@@ -9,8 +9,8 @@
 #include <numbers>
 #include <string>
 
-#include "interaction.hpp"
-#include "strand/record.hpp"
+#include "strand/forces/interaction.hpp"
+#include "strand/run/record.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 
@@ -129,7 +129,7 @@ std::string joined(const std::vector<std::string>& v) {
 // Mode-1 cosine amplitude of the x separation x2 - x1 at equal height: (1/pi) int (x2 - x1) cos z dz.
 double separation_mode(const Run& r) {
   const Eigen::Matrix3Xd& a = r.curves[0].points;
-  const Eigen::Matrix3Xd p = klein_majda::partner_at_height(a, r.curves[1].points, Eigen::Vector3d(0, 0, 2 * pi));
+  const Eigen::Matrix3Xd p = interaction::partner_at_height(a, r.curves[1].points, Eigen::Vector3d(0, 0, 2 * pi));
   const int n = static_cast<int>(a.cols());
   double sum = 0.0;
   for (int j = 0; j < n; ++j) {

@@ -31,8 +31,9 @@
 #include <limits>
 #include <numbers>
 
-#include "strand/frame2d.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/frame2d.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/time/scheme.hpp"
 
 namespace strand::vortex_sheet {
 

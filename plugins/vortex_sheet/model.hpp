@@ -8,10 +8,10 @@
 #include <string>
 
 #include "birkhoff_rott.hpp"
-#include "strand/curve.hpp"
-#include "strand/formula.hpp"
-#include "strand/frame2d.hpp"
-#include "strand/model.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/frame2d.hpp"
+#include "strand/io/formula.hpp"
+#include "strand/plugin/model.hpp"
 
 namespace strand::vortex_sheet {
 

@@ -15,11 +15,11 @@
 
 #include "birkhoff_rott.hpp"
 #include "model.hpp"
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/simulation.hpp"
-#include "strand/spectral.hpp"
-#include "strand/stepper.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
+#include "strand/spectral/grid.hpp"
+#include "strand/time/stepper.hpp"
 
 using strand::vortex_sheet::BirkhoffRott;
 using strand::vortex_sheet::VortexSheet;

@@ -26,13 +26,13 @@
 #include <string>
 #include <vector>
 
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/output.hpp"
-#include "strand/plugin.hpp"
-#include "strand/run_request.hpp"
-#include "strand/scheme.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/output.hpp"
+#include "strand/run/run_request.hpp"
+#include "strand/run/simulation.hpp"
+#include "strand/time/scheme.hpp"
 
 namespace py = pybind11;
 
@@ -553,7 +553,7 @@ PYBIND11_MODULE(strand, m) {
         }
         return out;
       },
-      "The kernel's time-stepping schemes (kernel/include/strand/scheme.hpp) as dicts: name, order, source, kind "
+      "The kernel's time-stepping schemes (kernel/include/strand/time/scheme.hpp) as dicts: name, order, source, kind "
       "('multistep': a, b, c of sum a_j u^{n+1-j} = dt sum b_j f^{n+1-j} + dt sum c_j A u^{n+1-j}; "
       "'additive_rk': the explicit and implicit tables ae, ai, weights b (implicit) and be (explicit), nodes c; "
       "'explicit_rk': classical rk4).");

@@ -5,11 +5,11 @@ foreach(model curvature2d curvature3d vortex_sheet kirchhoff klein_majda)
     target_link_libraries(bench_${model} PRIVATE strand_${model}_obj)
   endif()
 endforeach()
-# The kernel's self-contact force (strand/contact.hpp): cell list against the direct O(N^2) loop.
+# The kernel's self-contact force (strand/forces/contact.hpp): cell list against the direct O(N^2) loop.
 add_executable(bench_contact bench_contact.cpp)
 target_link_libraries(bench_contact PRIVATE strand::kernel)
 # The spectral grid's FFTW plans: the heuristic's against the compiled wisdom's; --wisdom makes
-# kernel/src/fft_wisdom.inc.
+# kernel/src/spectral/fft_wisdom.inc.
 add_executable(bench_fft bench_fft.cpp)
 target_link_libraries(bench_fft PRIVATE strand::kernel PkgConfig::FFTW3)
 # Work-precision of the schemes on fig06, fig12 and fig09 (loads the plugins by name).

@@ -1,4 +1,4 @@
-// bench_contact: one self-contact force evaluation (strand/contact.hpp, the Fig. 15 law) with
+// bench_contact: one self-contact force evaluation (strand/forces/contact.hpp, the Fig. 15 law) with
 // the block search (the default), the cell list and the O(N^2) direct loop, at N = 256 .. 16384, on a tightly coiled
 // closed curve: a ring wound q = N/32 times around a torus of tube radius 5.1 ds, neighbouring turns 6 ds apart along
 // the centre circle (2 .. 5.75 ds on the inner equator, 10 .. 6.25 ds on the outer as q grows), so every node has
@@ -11,7 +11,7 @@
 #include <numbers>
 
 #include "least_time.hpp"
-#include "strand/contact.hpp"
+#include "strand/forces/contact.hpp"
 
 namespace {
 

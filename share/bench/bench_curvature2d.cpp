@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
-#include "strand/stepper.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/simulation.hpp"
+#include "strand/time/stepper.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 

@@ -1,9 +1,9 @@
-// bench_fft: the FFTW plans a SpectralGrid uses (strand/spectral.hpp), timed per size: a real
+// bench_fft: the FFTW plans a SpectralGrid uses (strand/spectral/grid.hpp), timed per size: a real
 // transform pair (r2c then c2r, as forward + inverse and apply_symbol) and a complex pair (as
 // derivatives()), with FFTW_ESTIMATE's heuristic plans against the plans from the wisdom compiled
-// into the kernel (kernel/src/fft_wisdom.inc), in one run.
+// into the kernel (kernel/src/spectral/fft_wisdom.inc), in one run.
 //   cmake --build build --target bench_fft && build/bin/bench_fft
-//   build/bin/bench_fft --wisdom 16 32 ... > kernel/src/fft_wisdom.inc   (on an idle machine)
+//   build/bin/bench_fft --wisdom 16 32 ... > kernel/src/spectral/fft_wisdom.inc   (on an idle machine)
 // --wisdom plans the grids' transforms with FFTW_PATIENT, which times candidate plans, and
 // prints the wisdom as the source file the kernel compiles in.
 #include <fftw3.h>
@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "least_time.hpp"
-#include "strand/spectral.hpp"
+#include "strand/spectral/grid.hpp"
 
 namespace {
 

@@ -13,11 +13,11 @@
 #include <ctime>
 #include <string>
 
-#include "strand/config.hpp"
-#include "strand/plugin.hpp"
-#include "strand/record.hpp"
-#include "strand/simulation.hpp"
-#include "strand/stepper.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/record.hpp"
+#include "strand/run/simulation.hpp"
+#include "strand/time/stepper.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 

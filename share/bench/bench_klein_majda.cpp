@@ -12,11 +12,11 @@
 #include <numbers>
 #include <string>
 
-#include "../../plugins/klein_majda/interaction.hpp"
-#include "strand/plugin.hpp"
-#include "strand/record.hpp"
-#include "strand/simulation.hpp"
-#include "strand/stepper.hpp"
+#include "strand/forces/interaction.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/record.hpp"
+#include "strand/run/simulation.hpp"
+#include "strand/time/stepper.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
 
@@ -72,16 +72,16 @@ int main() {
       const double step = cpu_since(c0) / steps;
       std::vector<Eigen::Matrix3Xd> points;
       for (const CurveGeometry& g : model->geometry(u)) points.push_back(g.points);
-      std::vector<klein_majda::FilamentPoints> in;
+      std::vector<interaction::FilamentPoints> in;
       for (int i = 0; i < n; ++i)
         in.push_back({&points[static_cast<std::size_t>(i)], {0, 0, 2 * std::numbers::pi}, 1.0});
-      klein_majda::Interaction law;
-      law.partner = std::string(partner) == "z" ? klein_majda::Partner::z : klein_majda::Partner::alpha;
-      law.distance = klein_majda::Distance::planar;
+      interaction::Interaction law;
+      law.partner = std::string(partner) == "z" ? interaction::Partner::z : interaction::Partner::alpha;
+      law.distance = interaction::Distance::planar;
       const int reps = 100;
       c0 = std::clock();
       double sink = 0.0;
-      for (int i = 0; i < reps; ++i) sink += klein_majda::induced_velocity(in, law).closest.distance;
+      for (int i = 0; i < reps; ++i) sink += interaction::induced_velocity(in, law).closest.distance;
       const double interaction = cpu_since(c0) / reps;
       std::printf(
           "partner %-5s n = %d: cnlf step %7.1f us (%6.1f us per filament), interaction %7.1f us (%5.1f us "

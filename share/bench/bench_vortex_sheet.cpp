@@ -13,8 +13,8 @@
 
 #include "birkhoff_rott.hpp"
 #include "model.hpp"
-#include "strand/config.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
 
 extern const char strand_vortex_sheet_default_toml[];
 

@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "strand/config.hpp"
-#include "strand/plugin.hpp"
-#include "strand/simulation.hpp"
+#include "strand/io/config.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace {
 

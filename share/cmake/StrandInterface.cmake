@@ -1,4 +1,4 @@
-# The strand plugin interface's identity: STRAND_ABI_VERSION (kernel/include/strand/plugin.hpp)
+# The strand plugin interface's identity: STRAND_ABI_VERSION (kernel/include/strand/plugin/plugin.hpp)
 # and a hash of every public header (each file under INCLUDE_DIR, sorted by path: its path and
 # its SHA-256, hashed again; the first 16 hex digits). The kernel and every plugin compile the
 # hash in; the loader refuses a plugin whose hash differs. kernel/interface.lock holds
@@ -28,10 +28,10 @@ endforeach()
 string(SHA256 digest "${listing}")
 string(SUBSTRING "${digest}" 0 16 hash)
 
-file(STRINGS "${INCLUDE_DIR}/plugin.hpp" version_line REGEX "^#define STRAND_ABI_VERSION [0-9]+$")
+file(STRINGS "${INCLUDE_DIR}/plugin/plugin.hpp" version_line REGEX "^#define STRAND_ABI_VERSION [0-9]+$")
 string(REGEX REPLACE "^#define STRAND_ABI_VERSION " "" version "${version_line}")
 if(NOT version)
-  message(FATAL_ERROR "${INCLUDE_DIR}/plugin.hpp has no line '#define STRAND_ABI_VERSION <n>'")
+  message(FATAL_ERROR "${INCLUDE_DIR}/plugin/plugin.hpp has no line '#define STRAND_ABI_VERSION <n>'")
 endif()
 
 set(update_command "cmake --build <build> --target strand_update_interface_lock")
@@ -50,7 +50,7 @@ elseif(MODE STREQUAL "check")
   if(NOT hash STREQUAL locked_hash AND version STREQUAL locked_version)
     message(FATAL_ERROR "the strand interface headers changed (hash ${locked_hash} -> ${hash}) but "
                         "STRAND_ABI_VERSION is still ${version}: bump STRAND_ABI_VERSION in "
-                        "kernel/include/strand/plugin.hpp, then update ${LOCK} with ${update_command}")
+                        "kernel/include/strand/plugin/plugin.hpp, then update ${LOCK} with ${update_command}")
   endif()
   if(NOT hash STREQUAL locked_hash OR NOT version STREQUAL locked_version)
     message(FATAL_ERROR "${LOCK} holds version ${locked_version} and hash ${locked_hash}, the headers are "

@@ -7,7 +7,7 @@ spectra (dt x the eigenvalues of each model's stiff symbol at t = 0) overlaid.
 
 MODEL[:CONFIG][=LABEL] (label: the config's name, else the model's). Needs the strand Python
 module (PYTHONPATH=build/python, or share/setup.sh's .pth): its schemes() gives the tables of
-kernel/include/strand/scheme.hpp and Simulation.stiff_spectrum() the plugin's own stiff symbol.
+kernel/include/strand/time/scheme.hpp and Simulation.stiff_spectrum() the plugin's own stiff symbol.
 
 For u' = lambda u treated by the implicit part alone (explicit part 0), z = lambda dt:
   multistep   sum_j (a_j - z c_j) zeta^(s-j) = 0, amplification R = max |zeta|;

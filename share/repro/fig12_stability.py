@@ -1,6 +1,6 @@
 """Why unfiltered SBDF4 grew grid-scale modes on fig12, and why it no longer does.
 
-The curvature3d kappa1-kappa2-omega-L rates (kernel/src/frame3d.cpp, space::kinematics with
+The curvature3d kappa1-kappa2-omega-L rates (kernel/src/geometry/frame3d.cpp, space::kinematics with
 U = kappa1, V = -kappa2, lambda3 = 0) are re-implemented here in numpy and checked against a step
 of the runner's own SBDF2 to rounding. Their Jacobian J about the actual fig12 state (an
 unfiltered SBDF2 run of share/configs/fig12.toml, through the strand Python module) is taken
@@ -115,7 +115,7 @@ def jacobian(fun, y):
 
 
 def step(levels, dt, scheme, n, symbol):
-    """One IMEX multistep step of the nonlinear system, as kernel/src/stepper.cpp: explicit
+    """One IMEX multistep step of the nonlinear system, as kernel/src/time/stepper.cpp: explicit
     f = F(u) - A(L_j) u at every level, the scalars first, then the stiff solve with L^{n+1}."""
     a, b, c = SCHEMES[scheme]
     rhs = np.zeros_like(levels[0])

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "strand/error.hpp"
-#include "strand/simulation.hpp"
+#include "strand/run/simulation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);

@@ -6,11 +6,11 @@
 #include <cstdint>
 #include <string_view>
 
-#include "strand/config.hpp"
-#include "strand/curve.hpp"
 #include "strand/error.hpp"
-#include "strand/filament.hpp"
-#include "strand/simulation.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "strand/error.hpp"
-#include "strand/formula.hpp"
+#include "strand/io/formula.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

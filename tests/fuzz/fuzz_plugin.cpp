@@ -9,7 +9,7 @@
 #include <string>
 
 #include "strand/error.hpp"
-#include "strand/plugin.hpp"
+#include "strand/plugin/plugin.hpp"
 
 namespace {
 strand::Model* no_model() { return nullptr; }

@@ -6,10 +6,10 @@
 #include <sstream>
 #include <string>
 
-#include "strand/config.hpp"
 #include "strand/error.hpp"
-#include "strand/filament.hpp"
-#include "strand/simulation.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/io/config.hpp"
+#include "strand/run/simulation.hpp"
 
 namespace {
 constexpr const char* base = R"toml([grid]

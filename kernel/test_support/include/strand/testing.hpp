@@ -1,13 +1,13 @@
 // strand::test_support: what a plugin's doctest suite links (in tree and out of tree, where
 // find_package(strand) exports it as strand::test_support): doctest's main, strand::record
-// (strand/record.hpp) to run a model as the runner does, and the checks below.
+// (strand/run/record.hpp) to run a model as the runner does, and the checks below.
 #pragma once
 
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "strand/record.hpp"
+#include "strand/run/record.hpp"
 
 namespace strand::testing {
 

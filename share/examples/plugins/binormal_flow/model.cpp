@@ -4,8 +4,9 @@
 // of tree.
 #include <string>
 
-#include "strand/filament.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/time/scheme.hpp"
 
 namespace {
 
@@ -26,7 +27,7 @@ class BinormalFlow final : public Model {
   std::shared_ptr<const StateLayout> layout() const override { return set_->layout(); }
   State initial_state() override { return set_->initial_state(*grid_); }
 
-  // In the frame of strand/frame3d.hpp, T_s = kappa1 N1 - kappa2 N2 = kappa N, so
+  // In the frame of strand/geometry/frame3d.hpp, T_s = kappa1 N1 - kappa2 N2 = kappa N, so
   // kappa B = T x kappa N = kappa2 N1 + kappa1 N2: U = c kappa2, V = c kappa1, no spin. Then
   // g = U kappa1 - V kappa2 = 0: no tangential velocity, and L is constant.
   void rhs(double, const State& u, State& dudt) override {

@@ -1,7 +1,7 @@
 // power_flow: a plane curve moving by X_t = c kappa^p n, for closed curves and curves periodic
 // with a shift. The example plugin of README.md's "Writing a model plugin", built out of tree.
-#include "strand/plane_flow.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/plane_flow.hpp"
+#include "strand/plugin/plugin.hpp"
 
 namespace {
 

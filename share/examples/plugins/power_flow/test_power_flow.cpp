@@ -7,7 +7,7 @@
 #include <string>
 
 #include "strand/error.hpp"
-#include "strand/plane_flow.hpp"
+#include "strand/geometry/plane_flow.hpp"
 #include "strand/testing.hpp"
 
 extern const char strand_power_flow_default_toml[];

@@ -1,0 +1,47 @@
+# The kernel's groups, lowest first; a file may include only headers of its own group or of
+# groups before it (the README's "Design": the layering, and why it is this order). The core
+# headers (strand/api.hpp, error.hpp, state.hpp, checked in at the top of include/strand) come
+# before every group. Run as: cmake -DKERNEL=<kernel dir> -P check_layering.cmake
+set(groups core io spectral plugin time geometry forces run)
+
+function(group_of path out)
+  # include/strand/<group>/x.hpp or src/<group>/x.cpp (src/run/hdf5/x.cpp is in run); anything
+  # directly under include/strand or src is core.
+  if(path MATCHES "(include/strand|src)/([a-z_]+)/")
+    set(${out} "${CMAKE_MATCH_2}" PARENT_SCOPE)
+  else()
+    set(${out} core PARENT_SCOPE)
+  endif()
+endfunction()
+
+file(GLOB_RECURSE files "${KERNEL}/include/strand/*.hpp" "${KERNEL}/src/*.cpp" "${KERNEL}/src/*.hpp")
+set(violations 0)
+foreach(file IN LISTS files)
+  file(RELATIVE_PATH rel "${KERNEL}" "${file}")
+  group_of("${rel}" own)
+  list(FIND groups "${own}" own_rank)
+  if(own_rank LESS 0)
+    message(SEND_ERROR "${rel}: in no group of the layering (${groups})")
+    math(EXPR violations "${violations} + 1")
+    continue()
+  endif()
+  file(STRINGS "${file}" includes REGEX "^#include \"strand/")
+  foreach(line IN LISTS includes)
+    string(REGEX REPLACE "^#include \"(strand/[^\"]+)\".*" "\\1" header "${line}")
+    if(header MATCHES "^strand/([a-z_]+)/")
+      set(theirs "${CMAKE_MATCH_1}")
+    else()
+      set(theirs core)
+    endif()
+    list(FIND groups "${theirs}" their_rank)
+    if(their_rank GREATER own_rank)
+      message(SEND_ERROR "${rel} (${own}) includes ${header} (${theirs}), a higher group")
+      math(EXPR violations "${violations} + 1")
+    endif()
+  endforeach()
+endforeach()
+list(LENGTH files count)
+if(violations GREATER 0)
+  message(FATAL_ERROR "${violations} include(s) against the layering ${groups}")
+endif()
+message(STATUS "${count} kernel files follow the layering ${groups}")
