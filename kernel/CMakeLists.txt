@@ -44,7 +44,9 @@ target_link_libraries(strand_kernel
   PRIVATE tomlplusplus::tomlplusplus muparser::muparser nlohmann_json::nlohmann_json PkgConfig::FFTW3 ZLIB::ZLIB ${CMAKE_DL_LIBS})
 target_compile_definitions(strand_kernel PRIVATE
   STRAND_PLUGIN_SUBDIR="${STRAND_PLUGIN_SUBDIR}"
-  STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}")
+  STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}"
+  STRAND_SOURCE_CONFIG_DIR="${CMAKE_SOURCE_DIR}/share/configs"
+  STRAND_INSTALL_CONFIG_DIR="${CMAKE_INSTALL_FULL_DATADIR}/strand/configs")
 set_target_properties(strand_kernel PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 if(STRAND_SANITIZE)
   # Code that links the kernel (an out-of-tree plugin) must use the same sanitizers: Eigen's

@@ -10,8 +10,9 @@
 //   runner sweep --model kirchhoff --config F --vary model.link=0:6:7 --output runs/s [-j N]
 //                                                      # one run per point of a grid (sweep.cpp)
 //
-// Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up (a numerical
-// failure), 4 a plugin could not be loaded, 5 the run failed for a reason that is not numerical
+// Exit codes: 0 success (t_end reached, or a physical stop event of the model), 2 bad input
+// (command line or config), 3 the run blew up (a numerical failure), 4 a plugin could not be
+// loaded, 5 the run failed for a reason that is not numerical
 // (an error in a model, a solver that did not converge), 130 interrupted, 1 any other failure (an
 // output file that could not be written).
 #include <fmt/format.h>
@@ -23,6 +24,7 @@
 #include <csignal>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -133,8 +135,14 @@ int run(Options opt) {
   if (!checkpoint) strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
   strand::OutputFolder folder(out_dir, rs.output_format);
   folder.set_run_info({opt.model, rs.n, rs.scheme, rs.dt, rs.adaptive});
-  folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
-                      config.to_toml(&spec));
+  // The first line names the file the run started from; a restart keeps it (its source is the
+  // folder's own config.toml).
+  std::string header = strand::config_header(opt.model, request.source());
+  if (checkpoint) {
+    std::ifstream old(out_dir / "config.toml");
+    if (std::string line; std::getline(old, line) && line.starts_with("# resolved configuration")) header = line + "\n";
+  }
+  folder.write_config(header + config.to_toml(&spec));
   folder.set_diagnostic_names(sim.diagnostic_names());
   if (checkpoint) folder.resume(checkpoint->t);
   if (!opt.quiet)
@@ -167,6 +175,11 @@ int run(Options opt) {
   if (result.failed) {
     std::cerr << "error: " << result.message << "\n";
     return failed;
+  }
+  if (result.event) {
+    // A physical end, not a failure: said even with --quiet, as the run's answer.
+    std::cout << "done: " << result.message << "\n";
+    return ok;
   }
   if (!opt.quiet)
     spdlog::info("done: t = {:g} in {} steps ({} rejected, {} right-hand sides), {:.3f} s; output in {}", result.t,

@@ -123,7 +123,7 @@ class Sweep {
       r.folder = read_point_folder(dir_ / points_[i].name);
       if (finished_status(r.folder.status)) {
         r.status = *r.folder.status;
-        r.exit_code = r.status == "completed" ? 0 : 3;
+        r.exit_code = r.status == "blew_up" ? 3 : 0;
         r.message = r.folder.message.value_or("");
         ++skipped_;
       } else {
@@ -169,6 +169,7 @@ class Sweep {
       r.message = fmt::format("killed by signal {} ({})", d.signal, strsignal(d.signal));
     } else {
       r.status = status_of_exit(d.exit_code);
+      if (d.exit_code == 0 && r.folder.status == "event") r.status = "event";  // a physical end, exit 0
       if (d.exit_code == 2 || d.exit_code == 4 || d.exit_code == 127)
         r.message = fmt::format("see {}", (dir_ / "logs" / (points_[d.point].name + ".log")).string());
     }
@@ -192,7 +193,8 @@ class Sweep {
     for (const auto& r : rows_) ++by_status[r.status];
     std::string counts;
     for (const auto& [s, n] : by_status) counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", n, s);
-    const int unfinished = static_cast<int>(points_.size()) - by_status["completed"] - by_status["blew_up"];
+    const int unfinished =
+        static_cast<int>(points_.size()) - by_status["completed"] - by_status["event"] - by_status["blew_up"];
     if (!opt_.quiet || interrupted || unfinished > 0)
       (interrupted || unfinished > 0 ? std::cerr : std::cout)
           << fmt::format("{}sweep: {} points ({}; {} finished earlier); {}{}\n",

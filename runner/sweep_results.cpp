@@ -69,7 +69,7 @@ PointFolder read_point_folder(const fs::path& dir) {
   return f;
 }
 
-bool finished_status(const std::optional<std::string>& s) { return s && (*s == "completed" || *s == "blew_up"); }
+bool finished_status(const std::optional<std::string>& s) { return s && (*s == "completed" || *s == "event" || *s == "blew_up"); }
 
 std::string status_of_exit(int code) {
   switch (code) {

@@ -82,6 +82,17 @@ add_test(NAME "every plot script writes its figures of tiny runs, labelled axes,
                  $<$<BOOL:${STRAND_WITH_HDF5}>:--hdf5>)
 set_tests_properties("every plot script writes its figures of tiny runs, labelled axes, titled by run name, with --help"
   PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+# ParaView renders the rod from its snapshots.pvd (share/plot/paraview_rod.py under pvbatch,
+# off-screen in xvfb): run where Debian's paraview and xvfb are installed (CI installs them).
+find_program(STRAND_PVBATCH pvbatch)
+find_program(STRAND_XVFB_RUN xvfb-run)
+if(STRAND_PVBATCH AND STRAND_XVFB_RUN)
+  add_test(NAME "ParaView opens the rod's snapshots.pvd and renders a tube coloured by twist with a stripe along N1"
+           COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/plot/test_paraview_rod.py" "$<TARGET_FILE:runner>"
+                   "${CMAKE_CURRENT_BINARY_DIR}/paraview")
+  set_tests_properties("ParaView opens the rod's snapshots.pvd and renders a tube coloured by twist with a stripe along N1"
+    PROPERTIES LABELS "paraview;python")
+endif()
 add_test(NAME "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/reproduce.py" --quick --only sec73 --runner
                  "$<TARGET_FILE:runner>" --report "${CMAKE_CURRENT_BINARY_DIR}/reproduce/report"

@@ -173,6 +173,41 @@ TEST_SUITE("runner") {
     CHECK(json.find("keeping the last good state") != std::string::npos);
   }
 
+  TEST_CASE("the paper's pair, klein_majda's default experiment, ends as the event filaments_met: exit 0, one line") {
+    const fs::path out = fs::temp_directory_path() / "strand-e2e-event";
+    fs::remove_all(out);
+    const std::string cmd = std::string(STRAND_RUNNER) + " -q -m klein_majda -o " + out.string() + " 2>/dev/null";
+    FILE* p = popen(cmd.c_str(), "r");
+    std::string said;
+    std::array<char, 512> buf{};
+    while (fgets(buf.data(), buf.size(), p)) said += buf.data();
+    const int status = pclose(p);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);
+    CHECK(said.starts_with("done: filaments 1 and 2 met at t = 0.78875 (z = "));
+    CHECK(count(said, "\n") == 1);
+    const std::string json = read(out / "run.json");
+    CHECK(json.find("\"status\": \"event\"") != std::string::npos);
+    CHECK(json.find("\"event\": \"filaments_met\"") != std::string::npos);
+    CHECK(json.find("\"t_reached\": 0.78875") != std::string::npos);
+    const auto diag = lines(out / "diagnostics.csv");
+    CHECK(diag.back().starts_with("0.78875"));  // the event's state is the last row
+  }
+
+  TEST_CASE("a config name not found in the working folder is a shipped config, and config.toml names the file") {
+    const fs::path here = fs::temp_directory_path() / "strand-e2e-elsewhere";
+    fs::remove_all(here);
+    fs::create_directories(here);
+    const std::string cd = "cd " + here.string() + " && ";
+    CHECK(run_err("-m kirchhoff -c rod.toml --set time.t_end=0.00125 -o out", cd).code == 0);
+    const std::string shipped = fs::canonical(fs::path(STRAND_TEST_DIR) / ".." / "share" / "configs").string();
+    CHECK(lines(here / "out" / "config.toml").front() ==
+          "# resolved configuration of a kirchhoff run from " + shipped + "/rod.toml (defaults filled in)");
+    const Outcome miss = run_err("-m kirchhoff -c no_such_rod.toml", cd);
+    CHECK(miss.code == 2);
+    CHECK(miss.err == "error: no_such_rod.toml: config file not found (looked in ., " + shipped + ")\n");
+  }
+
   TEST_CASE("STRAND_PLUGIN_PATH is searched first, and --list-models lists what it finds") {
     const fs::path dir = fs::temp_directory_path() / "strand-e2e-plugins";
     fs::remove_all(dir);

@@ -306,7 +306,7 @@ TEST_SUITE("output_folder") {
     const auto run = nlohmann::ordered_json::parse(text);
     std::vector<std::string> keys;
     for (const auto& [k, v] : run.items()) keys.push_back(k);
-    CHECK(keys == std::vector<std::string>{"strand_version", "commit", "model", "config", "status", "message",
+    CHECK(keys == std::vector<std::string>{"strand_version", "commit", "model", "config", "status", "event", "message",
                                            "t_reached", "steps", "rejected_steps", "rhs_evaluations", "N", "dt",
                                            "adaptive", "scheme", "invariant_drift", "wall_seconds"});
     CHECK(run["model"] == test_run.model);
@@ -316,6 +316,7 @@ TEST_SUITE("output_folder") {
     CHECK(run["adaptive"] == test_run.adaptive);
     CHECK(run["config"] == "share/configs/fig06.toml");
     CHECK(run["status"] == "blew_up");
+    CHECK(run["event"].is_null());  // only a model's stop event names one
     // Every character but the byte that is not UTF-8, which becomes U+FFFD.
     CHECK(run["message"] == "curve \"a\\b\"\tat\nline 2\x01, byte \xef\xbf\xbd");
     CHECK(run["t_reached"] == result.t);

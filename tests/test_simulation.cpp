@@ -4,6 +4,7 @@
 // diagnostics rows and snapshots follow their own cadences, and adaptive steps follow a rate
 // that jumps without a rejection at every step.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -17,7 +18,7 @@ namespace {
 // One field u with u_t = 0; diagnostics are scripted functions of t.
 class Scripted final : public Model {
  public:
-  enum class Mode { closures, invariant, throws, overlap };
+  enum class Mode { closures, invariant, throws, overlap, event };
   explicit Scripted(Mode mode) : mode_(mode) {}
   void declare(ConfigSpec&) const override {}
   void configure(const Config&, const SpectralGrid& grid) override { n_ = grid.size(); }
@@ -36,8 +37,13 @@ class Scripted final : public Model {
     if (mode_ == Mode::overlap) return {{{u, v}}, {{v}}};
     return {};
   }
+  // Mode::event: the scripted physical end at t = 0.035 (reached by the step to 0.04).
+  std::optional<StopEvent> event(double t, const State&) const override {
+    if (mode_ != Mode::event || t < 0.035) return std::nullopt;
+    return StopEvent{"scripted_end", fmt::format("the scripted end at t = {:g}", t)};
+  }
   void declare_diagnostics(DiagnosticTable& table) override {
-    if (mode_ == Mode::invariant) {
+    if (mode_ == Mode::invariant || mode_ == Mode::event) {
       first_ = table.add({"mass", Role::invariant});
       second_ = table.add({"energy"});
     } else {
@@ -46,7 +52,7 @@ class Scripted final : public Model {
     }
   }
   void measure(double t, const State&, Measurement& m) override {
-    if (mode_ == Mode::invariant) {
+    if (mode_ == Mode::invariant || mode_ == Mode::event) {
       m.set(first_, 2.0 * (1.0 + 1e-3 * t));
       m.set(second_, t);
       return;
@@ -101,6 +107,7 @@ Config config(const std::string& extra = "") {
 struct Rows {
   std::vector<double> t;
   int snapshots = 0;
+  std::vector<double> checkpoints;
 };
 
 RunResult run(Model& model, Config c, Rows* rows = nullptr) {
@@ -110,6 +117,7 @@ RunResult run(Model& model, Config c, Rows* rows = nullptr) {
   if (rows) {
     obs.diagnostics = [rows](double t, const State&, const std::vector<double>&) { rows->t.push_back(t); };
     obs.snapshot = [rows](double, const State&) { ++rows->snapshots; };
+    obs.checkpoint = [rows](const Checkpoint& c) { rows->checkpoints.push_back(c.t); };
   }
   return sim.run(obs);
 }
@@ -163,6 +171,24 @@ TEST_SUITE("simulation") {
     REQUIRE(rows.t.size() == 11);  // 0, 0.01, ..., 0.1
     for (std::size_t i = 0; i < rows.t.size(); ++i) CHECK(rows.t[i] == doctest::Approx(0.01 * i));
     CHECK(rows.snapshots == 3);  // 0, 0.05, 0.1
+  }
+
+  TEST_CASE("a model's stop event ends the run with the state that reached it: a row, a snapshot, a checkpoint") {
+    Scripted model(Scripted::Mode::event);
+    Rows rows;
+    const RunResult r = run(model, config(), &rows);
+    REQUIRE(r.event);
+    CHECK_FALSE(r.blew_up);
+    CHECK_FALSE(r.failed);
+    CHECK(r.event->name == "scripted_end");
+    CHECK(r.message == "the scripted end at t = 0.04");
+    CHECK(r.t == doctest::Approx(0.04));
+    CHECK(r.steps == 4);
+    REQUIRE(rows.t.size() == 5);  // 0, 0.01, ..., 0.04: the event's state is the last row
+    CHECK(rows.t.back() == doctest::Approx(0.04));
+    CHECK(rows.snapshots == 2);  // 0 and the event
+    REQUIRE_FALSE(rows.checkpoints.empty());
+    CHECK(rows.checkpoints.back() == doctest::Approx(0.04));
   }
 
   TEST_CASE("the accuracy error is the largest relative difference of the accuracy columns, by scale group") {

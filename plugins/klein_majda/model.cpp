@@ -14,7 +14,8 @@
 // filaments), angular_impulse sum Gamma_i int (x_i^2 + y_i^2) dz_i and the Hamiltonian. They are
 // exact invariants (role invariant) when the interaction pairs points at equal height (partner =
 // "z") or there is one filament; otherwise they are reported as info. Filaments that meet (D
-// below run.meet_fraction grid spacings) stop the run (exit 3) naming the filaments, t and z.
+// below run.meet_fraction grid spacings) end the run as the event filaments_met (exit 0, status
+// "event"), naming the filaments, t and z.
 #include "model.hpp"
 
 #include <fmt/format.h>
@@ -57,7 +58,8 @@ class KleinMajda final : public Model {
         .one_of({"kappaB", "asymptotic"});
     forces_.declare(spec);  // model.partner, model.distance
     spec.add("run.meet_fraction", ValueType::real, 1.0,
-             "the filaments meet (the run stops, exit 3) when the partner distance falls below this many grid "
+             "the filaments meet (the run ends: the event filaments_met, exit 0) when the partner distance falls below "
+             "this many grid "
              "spacings L/N (the smallest filament's)")
         .greater_than(0.0);
   }
@@ -212,13 +214,19 @@ class KleinMajda final : public Model {
               "at equal height (model.partner = \"z\") is undefined",
               f.index() + 1, grid_->nodes()[j], e.shapes[static_cast<std::size_t>(f.index())].points(2, j));
       }
-    const interaction::Separation& s = e.induced.closest;
-    if (!(s.distance >= meet_fraction_ * e.spacing))
-      return fmt::format(
-          "filaments {} and {} met at z = {:.6g} (distance {:.3g}, below run.meet_fraction = {:g} grid "
-          "spacings, {:.3g})",
-          s.i + 1, s.j + 1, s.z, s.distance, meet_fraction_, meet_fraction_ * e.spacing);
     return std::nullopt;
+  }
+
+  // The collapse the paper's pair is meant to reach (Sec. 7.6): a physical end, not a blow-up.
+  std::optional<StopEvent> event(double t, const State& u) const override {
+    if (set_->size() < 2) return std::nullopt;
+    const Evaluation& e = evaluate(u);
+    const interaction::Separation& s = e.induced.closest;
+    if (s.distance >= meet_fraction_ * e.spacing) return std::nullopt;
+    return StopEvent{"filaments_met",
+                     fmt::format("filaments {} and {} met at t = {:.6g} (z = {:.6g}; distance {:.3g}, below "
+                                 "run.meet_fraction = {:g} grid spacings, {:.3g})",
+                                 s.i + 1, s.j + 1, t, s.z, s.distance, meet_fraction_, meet_fraction_ * e.spacing)};
   }
 
   void declare_diagnostics(DiagnosticTable& table) override {

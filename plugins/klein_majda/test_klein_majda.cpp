@@ -299,15 +299,17 @@ TEST_SUITE("klein_majda") {
     }
   }
 
-  TEST_CASE("filaments that meet stop the run naming the filaments and t and z") {
+  TEST_CASE("filaments that meet end the run as an event naming the filaments and t and z") {
     // The paper's pair collapses: the default variant (kappaB, alpha, 3d) meets at t = 0.78875 at
     // N = 256, 512 and 1024 alike (share/report/klein_majda/README.md), near the paper's 0.79.
     // The closures, checked every step, grow past run.closure_limit = 1e-3 a few steps before
-    // (t = 0.78375 at N = 256): a limit of 1 leaves the meeting to stop the run.
-    const Run r = run(paper_pair(256, 0.00125, 1.0), {"run.closure_limit=1"});
-    REQUIRE(r.record.result.blew_up);
+    // (t = 0.78375 at N = 256): the default experiment's limit of 0.1 leaves the meeting to end it.
+    const Run r = run(paper_pair(256, 0.00125, 1.0), {"run.closure_limit=0.1"});
     CAPTURE(r.record.result.message);
-    CHECK(r.record.result.message.find("filaments 1 and 2 met at z = ") != std::string::npos);
-    CHECK(r.record.result.message.find("blew up at t = 0.78") != std::string::npos);
+    REQUIRE(r.record.result.event);
+    CHECK_FALSE(r.record.result.blew_up);
+    CHECK(r.record.result.event->name == "filaments_met");
+    CHECK(r.record.result.message.find("filaments 1 and 2 met at t = 0.78875 (z = ") != std::string::npos);
+    CHECK(r.record.result.t == doctest::Approx(0.78875));
   }
 }

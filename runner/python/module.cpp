@@ -234,6 +234,10 @@ class PySimulation {
       PyErr_SetString(exceptions.error, fmt::format("the run stopped: {}", stop_message_).c_str());
       throw py::error_already_set();
     }
+    if (event_) {
+      PyErr_SetString(exceptions.error, fmt::format("the run ended: {}", event_->message).c_str());
+      throw py::error_already_set();
+    }
     if (running_.exchange(true)) throw std::runtime_error("this Simulation is already running");
     struct Done {
       std::atomic<bool>& flag;
@@ -302,6 +306,7 @@ class PySimulation {
     state_ = std::move(result.last_good);
     last_run_ = result;  // its state moved out above
     if (raised) throw std::move(*raised);
+    event_ = result.event;  // a physical end: run() returns normally, sim.event says which
     if (result.blew_up || result.failed) {
       stopped_ = true;
       stop_message_ = result.message;
@@ -368,10 +373,7 @@ class PySimulation {
     out.insert(out.end(), names_.begin(), names_.end());
     return out;
   }
-  std::string config_text() const {
-    return fmt::format("# resolved configuration of a {} run (defaults filled in)\n", model_name_) +
-           config_.to_toml(&spec_);
-  }
+  std::string config_text() const { return strand::config_header(model_name_, source_) + config_.to_toml(&spec_); }
   // The eigenvalues of the model's stiff symbol (model.hpp) at the current state, per block and
   // Fourier mode k = 0 .. N/2: what the IMEX scheme's implicit part sees, times dt.
   py::list stiff_spectrum() const {
@@ -399,6 +401,14 @@ class PySimulation {
   }
   const std::string& model() const { return model_name_; }
   double t() const { return t_; }
+  py::object event() const {
+    if (!event_) return py::none();
+    py::dict d;
+    d["name"] = event_->name;
+    d["message"] = event_->message;
+    d["t"] = t_;
+    return d;
+  }
   long steps() const { return steps_; }
 
  private:
@@ -419,6 +429,7 @@ class PySimulation {
   std::vector<std::vector<double>> rows_;
   bool stopped_ = false;
   std::string stop_message_;
+  std::optional<strand::StopEvent> event_;
   std::atomic<bool> running_ = false;
 };
 
@@ -503,6 +514,9 @@ PYBIND11_MODULE(strand, m) {
            "Writes checkpoint.bin, config.toml, run.json and diagnostics.csv into the folder `path`.")
       .def_property_readonly("model", &PySimulation::model)
       .def_property_readonly("t", &PySimulation::t, "time reached")
+      .def_property_readonly("event", &PySimulation::event,
+                             "None, or the model's physical stop event that ended the last run(): {'name', 'message', "
+                             "'t'} (the pair's filaments meeting); run() then returns normally and cannot continue")
       .def_property_readonly("steps", &PySimulation::steps, "steps taken from t = 0")
       .def_property_readonly("state", &PySimulation::state,
                              "the state vector: every field (N values each), then the scalars")

@@ -54,7 +54,7 @@ int main() {
     std::printf(
         "fig17 whole run (N = 1024, dt = 0.00125, cnlf): stopped at t = %g after %ld steps (%s), wall %.3f s, "
         "cpu %.3f s\n",
-        r.result.t, r.result.steps, r.result.blew_up ? "the filaments met" : "completed", seconds_since(t0),
+        r.result.t, r.result.steps, r.result.event ? "the filaments met" : r.result.blew_up ? "blew up" : "completed", seconds_since(t0),
         cpu_since(c0));
   }
   for (const char* partner : {"alpha", "z"}) {

@@ -61,7 +61,7 @@ def reason(info):
 
 def collapse(info):
     """The time of the step at which the run stopped (None if it completed)."""
-    m = re.search(r"blew up at t = ([0-9.e+-]+)", info["message"])
+    m = re.search(r"(?:blew up|met) at t = ([0-9.e+-]+)", info["message"])
     return float(m.group(1)) if m else None
 
 

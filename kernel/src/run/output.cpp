@@ -412,25 +412,28 @@ void OutputFolder::write_run_json(const std::string& config_source, const RunRes
   if (!info_set_) throw std::logic_error("OutputFolder::write_run_json before set_run_info");
   nlohmann::ordered_json drift = nlohmann::ordered_json::object();
   for (const auto& [name, value] : result.invariant_drift) drift[name] = value;
-  const nlohmann::ordered_json run = {{"strand_version", version},
-                                      {"commit", commit()},
-                                      {"model", info_.model},
-                                      {"config", config_source},
-                                      {"status", result.blew_up       ? "blew_up"
-                                                 : result.failed      ? "failed"
-                                                 : result.interrupted ? "interrupted"
-                                                                      : "completed"},
-                                      {"message", result.message},
-                                      {"t_reached", result.t},
-                                      {"steps", result.steps},
-                                      {"rejected_steps", result.rejected_steps},
-                                      {"rhs_evaluations", result.rhs_evaluations},
-                                      {"N", info_.n},
-                                      {"dt", info_.dt},
-                                      {"adaptive", info_.adaptive},
-                                      {"scheme", info_.scheme},
-                                      {"invariant_drift", drift},
-                                      {"wall_seconds", result.wall_seconds}};
+  const nlohmann::ordered_json run = {
+      {"strand_version", version},
+      {"commit", commit()},
+      {"model", info_.model},
+      {"config", config_source},
+      {"status", result.blew_up       ? "blew_up"
+                 : result.failed      ? "failed"
+                 : result.interrupted ? "interrupted"
+                 : result.event       ? "event"
+                                      : "completed"},
+      {"event", result.event ? nlohmann::ordered_json(result.event->name) : nlohmann::ordered_json(nullptr)},
+      {"message", result.message},
+      {"t_reached", result.t},
+      {"steps", result.steps},
+      {"rejected_steps", result.rejected_steps},
+      {"rhs_evaluations", result.rhs_evaluations},
+      {"N", info_.n},
+      {"dt", info_.dt},
+      {"adaptive", info_.adaptive},
+      {"scheme", info_.scheme},
+      {"invariant_drift", drift},
+      {"wall_seconds", result.wall_seconds}};
   // A message may quote a config's bytes: invalid UTF-8 is replaced rather than refused.
   write_atomically(dir_ / "run.json", run.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n");
 }

@@ -448,6 +448,16 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
       result.last_good = std::move(good);
       return finish(result);
     }
+    if (std::optional<StopEvent> event = model_.event(t, u)) {
+      result.message = event->message;
+      result.event = std::move(event);
+      h_good = h;
+      emit_final(n, t, u, true);
+      result.t = t;
+      result.steps = n;
+      result.last_good = std::move(u);
+      return finish(result);
+    }
     if (row_now) {
       if (observer.diagnostics) observer.diagnostics(t, u, with_step(diag, h));
       t_row = t;

@@ -30,7 +30,14 @@ struct StiffBlock {
   // there would leave +q^2 in the explicit part, which SBDF4 amplifies whatever dt).
   bool keeps_nyquist = false;
 };
-using StiffMatrix = Eigen::Matrix4cd;  // the top-left m x m corner is used for an m-field block
+using StiffMatrix = Eigen::Matrix4cd;
+
+// A physical end of a run that the model declares (the pair's filaments meeting): not a
+// failure. The run stops with the state that reached it, status "event", exit 0.
+struct StopEvent {
+  std::string name;     // a word for run.json and scripts: "filaments_met"
+  std::string message;  // one line for people, with the time: "filaments 1 and 2 met at t = 0.78875 (z = 3.14)"
+};                      // the top-left m x m corner is used for an m-field block
 
 // One curve of a snapshot: its name ("curve", or "filament_1", "filament_2", ...), points
 // (3 x N; z = 0 in 2-D), named scalar point data and named vector point data (3 x N each,
@@ -194,6 +201,8 @@ class STRAND_API Model {
   virtual void project(State& /*u*/) {}
   // Model-specific breakdown (e.g. a torsion singularity); a message stops the run.
   virtual std::optional<std::string> breakdown(const State& /*u*/) const { return std::nullopt; }
+  // A physical stop event, asked after every step that passed the blow-up checks (and breakdown).
+  virtual std::optional<StopEvent> event(double /*t*/, const State& /*u*/) const { return std::nullopt; }
 
   // The model's own state beyond the State vector (caches, baselines, winding numbers), saved
   // in every checkpoint (its section "model") and restored before a restarted run continues;

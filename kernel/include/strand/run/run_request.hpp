@@ -25,12 +25,22 @@ struct ResolvedConfig {
   ConfigSpec spec;  // the kernel's and the model's keys (config.to_toml(&spec) documents them)
 };
 
+// Where the shipped experiments are: the source tree's share/configs (a build tree's runner) and
+// the install prefix's share/strand/configs, those that exist.
+STRAND_API std::vector<std::string> shipped_config_folders();
+// The first line of a run folder's config.toml: "# resolved configuration of a <model> run from
+// <source> (defaults filled in)", source as RunRequest::source() names it.
+STRAND_API std::string config_header(const std::string& model, const std::string& source);
+
 class STRAND_API RunRequest {
  public:
   // The model's default experiment until file() or config() names another source.
   explicit RunRequest(const PluginInfo& model);
 
-  // A TOML file; an empty path keeps the default experiment (the runner without --config).
+  // A TOML file; an empty path keeps the default experiment (the runner without --config). A
+  // relative path that names no file here is looked up among the shipped configs
+  // (shipped_config_folders()), so `--config rod.toml` works from any folder; source() is then
+  // the file found. A miss is an InputError listing where it looked.
   RunRequest& file(std::string path);
   // A config a program built (the Python module's dict), or an earlier run's resolved config.
   RunRequest& config(Config config);

@@ -52,13 +52,14 @@ struct STRAND_API RunSettings {
 };
 
 struct RunResult {
-  bool blew_up = false;      // a numerical failure: non-finite values, tail growth, closure, breakdown
-  bool failed = false;       // not numerical: a model's logic error or a solver that did not converge
-  bool interrupted = false;  // stopped by Observer::stop_requested; the state reached is emitted
-  std::string message;       // why the run stopped early
-  double t = 0.0;            // time of the last good state
-  long steps = 0;            // accepted steps
-  long rejected_steps = 0;   // adaptive: steps retried with a smaller dt
+  bool blew_up = false;            // a numerical failure: non-finite values, tail growth, closure, breakdown
+  bool failed = false;             // not numerical: a model's logic error or a solver that did not converge
+  bool interrupted = false;        // stopped by Observer::stop_requested; the state reached is emitted
+  std::optional<StopEvent> event;  // the model's physical end (Model::event); the state reached is emitted
+  std::string message;             // why the run stopped early
+  double t = 0.0;                  // time of the last good state
+  long steps = 0;                  // accepted steps
+  long rejected_steps = 0;         // adaptive: steps retried with a smaller dt
   long rhs_evaluations = 0;
   State last_good;
   double wall_seconds = 0.0;
