@@ -10,10 +10,11 @@
 //   runner sweep --model kirchhoff --config F --vary model.link=0:6:7 --output runs/s [-j N]
 //                                                      # one run per point of a grid (sweep.cpp)
 //
-// Exit codes: 0 success, 2 bad input (command line or config), 3 the run blew up (a numerical
-// failure), 4 a plugin could not be loaded, 5 the run failed for a reason that is not numerical
-// (an error in a model, a solver that did not converge), 130 interrupted, 1 any other failure (an
-// output file that could not be written).
+// Exit codes: 0 success, 2 bad input (command line or config, an output folder another run holds,
+// a configuration that needs more memory than the machine has), 3 the run blew up (a numerical
+// failure, non-finite values anywhere), 4 a plugin could not be loaded, 5 the run failed for a reason that is not
+// numerical (an error in a model, a solver that did not converge), 130 interrupted, 1 any other failure (an output file
+// that could not be written).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -24,6 +25,7 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <new>
 #include <optional>
 
 #include "progress.hpp"
@@ -40,9 +42,11 @@ namespace {
 
 enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4, failed = 5, interrupted = 130 };
 
-// SIGINT/SIGTERM ask the run to stop after the current step; the output then holds the state
-// reached. A second signal ends the process at once (exit 130): every output file is written
-// to a temporary name and renamed, so the folder keeps the last complete checkpoint and outputs.
+// SIGINT/SIGTERM (and SIGHUP: a closed terminal) ask the run to stop after the current step; the
+// checkpoint then holds the state reached. A second signal ends the process at once (exit 130):
+// every output file is written to a temporary name and renamed, so the folder keeps the last
+// complete checkpoint and outputs. SIGPIPE is ignored: a closed stdout (`runner | head`) must not
+// end a run; the progress written there is lost, nothing else.
 volatile std::sig_atomic_t stop_signal = 0;
 extern "C" void request_stop(int sig) {
   if (stop_signal != 0) ::_exit(interrupted);
@@ -81,16 +85,25 @@ int list_models(const strand::PluginLoader& loader) {
   return ok;
 }
 
+void install_signal_handlers() {
+  std::signal(SIGINT, request_stop);
+  std::signal(SIGTERM, request_stop);
+  std::signal(SIGHUP, request_stop);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
 int run(Options opt) {
   const strand::PluginLoader loader;
   if (opt.list) return list_models(loader);
   std::optional<strand::Checkpoint> checkpoint;
+  std::optional<strand::FolderLock> lock;  // taken before the folder is read for a restart or written
   if (!opt.restart.empty()) {
     // A restart continues the folder's run with its own resolved config; only the end time
     // may change (anything else would not continue the same computation).
     if (!opt.config.empty()) throw strand::InputError("--restart uses the run's own config.toml; drop --config");
     if (opt.overwrite) throw strand::InputError("--restart continues the run in its folder; drop --overwrite");
     std::string saved_model;
+    if (std::error_code ec; std::filesystem::is_directory(opt.restart, ec)) lock.emplace(opt.restart);
     checkpoint = strand::read_checkpoint(std::filesystem::path(opt.restart) / "checkpoint.bin", saved_model);
     if (!opt.model.empty() && opt.model != saved_model)
       throw strand::InputError(
@@ -127,10 +140,19 @@ int run(Options opt) {
   strand::Simulation sim(*model, config);
   const strand::RunSettings& rs = sim.settings();
   if (checkpoint) sim.check_restart(*checkpoint);  // before the folder is touched
+  if (stop_signal != 0) {                          // during the set-up: nothing is written, the folder is as it was
+    std::cerr << "error: interrupted during the set-up; nothing was written\n";
+    return interrupted;
+  }
 
   const std::filesystem::path out_dir =
       opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;
-  if (!checkpoint) strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
+  if (!lock) lock.emplace(out_dir);
+  // A fresh run sets the folder's old run aside; it is gone once the first checkpoint is written,
+  // and comes back if the run fails before that.
+  strand::PreviousRun previous =
+      checkpoint ? strand::PreviousRun()
+                 : strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
   strand::OutputFolder folder(out_dir, rs.output_format);
   folder.set_run_info({opt.model, rs.n, rs.scheme, rs.dt, rs.adaptive});
   folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
@@ -149,9 +171,10 @@ int run(Options opt) {
   obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
   obs.progress = [&](double t, long step, long total, double dt) { progress.update(t, step, total, dt); };
   obs.stop_requested = [] { return stop_signal != 0; };
-  obs.checkpoint = [&](const strand::Checkpoint& c) { write_checkpoint(out_dir / "checkpoint.bin", opt.model, c); };
-  std::signal(SIGINT, request_stop);
-  std::signal(SIGTERM, request_stop);
+  obs.checkpoint = [&](const strand::Checkpoint& c) {
+    write_checkpoint(out_dir / "checkpoint.bin", opt.model, c);
+    previous.discard();
+  };
   const strand::RunResult result = checkpoint ? sim.resume(*checkpoint, obs) : sim.run(obs);
   progress.finish();
 
@@ -282,6 +305,7 @@ int main(int argc, char** argv) {
       }
     }
     if (sweep_cmd->parsed()) return strand::runner::sweep(sweep);
+    install_signal_handlers();
     return run(opt);
   } catch (const strand::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -295,6 +319,14 @@ int main(int argc, char** argv) {
   } catch (const strand::SolverError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return failed;
+  } catch (const strand::NonFiniteError& e) {
+    std::cerr << "error: blew up: " << e.what() << "\n";
+    return blew_up;
+  } catch (const std::bad_alloc&) {
+    // The size comes from the input (grid.N, a model parameter): bad input, with the reason.
+    std::cerr << "error: out of memory: this configuration needs more memory than the machine has (grid.N, or a "
+                 "model parameter that sets a size)\n";
+    return bad_input;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "strand/contact.hpp"
+#include "strand/error.hpp"
 
 using namespace strand;
 constexpr double pi = std::numbers::pi;
@@ -430,7 +431,7 @@ TEST_SUITE("contact") {
     CHECK_THROWS_AS(contact.force(ring(16, 1.0), 0.0), std::invalid_argument);
     Eigen::Matrix3Xd bad = ring(16, 1.0);
     bad(1, 3) = std::nan("");
-    CHECK_THROWS_AS(contact.force(bad, 0.1), std::invalid_argument);
+    CHECK_THROWS_AS(contact.force(bad, 0.1), NonFiniteError);  // a blow-up (exit 3), not a bug
   }
 
   TEST_CASE("two coinciding non-excluded nodes are a domain_error naming them") {

@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include "strand/error.hpp"
 #include "strand/plugin.hpp"
 #include "strand/simulation.hpp"
@@ -68,5 +70,40 @@ TEST_SUITE("loader") {
     const PluginLoader loader({STRAND_PLUGIN_DIR});
     CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_PLUGIN_DIR "/strand_curvature2d.so", "kirchhoff"),
                          doctest::Contains("says it is the model 'curvature2d', not 'kirchhoff'"), PluginError);
+  }
+
+  TEST_CASE("a model name outside [a-z0-9_]+ is bad input before any path is formed") {
+    const PluginLoader loader({STRAND_PLUGIN_DIR});
+    for (const std::string name : {"a/../../evil", "../strand_curvature2d", "Curvature2d", "", "a.b"}) {
+      CAPTURE(name);
+      CHECK_THROWS_WITH_AS(loader.create(name), doctest::Contains("is not a model name"), InputError);
+    }
+    // A 5000-character name is cut in the message and never reaches the file system.
+    try {
+      loader.info(std::string(5000, 'a'));
+      FAIL("a 5000-character name was accepted");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).size() < 200);
+      CHECK(std::string(e.what()).find("(5000 characters)") != std::string::npos);
+    }
+  }
+
+  TEST_CASE("a truncated plugin is refused with one line before dlopen (no SIGBUS), and the others still list") {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / "strand-loader-truncated";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path good = STRAND_PLUGIN_DIR "/strand_kirchhoff.so";
+    fs::copy_file(STRAND_PLUGIN_DIR "/strand_curvature2d.so", dir / "strand_curvature2d.so");
+    const auto size = fs::file_size(good);
+    for (const double fraction : {0.0, 0.01, 0.1, 0.25, 0.5, 0.9, 0.999}) {
+      CAPTURE(fraction);
+      fs::copy_file(good, dir / "strand_kirchhoff.so", fs::copy_options::overwrite_existing);
+      fs::resize_file(dir / "strand_kirchhoff.so", static_cast<std::uintmax_t>(fraction * static_cast<double>(size)));
+      const PluginLoader loader({dir});
+      CHECK_THROWS_WITH_AS(loader.info("kirchhoff"), doctest::Contains("is not a loadable plugin"), PluginError);
+      CHECK(loader.info("curvature2d").name == "curvature2d");
+    }
+    fs::remove_all(dir);
   }
 }

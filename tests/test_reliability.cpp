@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <set>
 #include <sstream>
@@ -252,5 +253,203 @@ TEST_SUITE("reliability") {
     }
     CHECK(read(outs[0] / "diagnostics.csv") == read(outs[1] / "diagnostics.csv"));
     CHECK(read(outs[0] / "snapshots" / "snap_000002.csv") == read(outs[1] / "snapshots" / "snap_000002.csv"));
+  }
+}
+
+// Issue 25 (reliability, round 2): one output folder per run, an --overwrite that can fail, the
+// restart's end time, interrupted runs whose files are those of a run never stopped, the drift
+// of an invariant over restarts, SIGPIPE and SIGHUP, and inputs of any size.
+namespace {
+
+// A runner started in the background (stdout and stderr dropped), for signals and a second run.
+pid_t start(const std::string& args, const std::string& env = "") {
+  const std::string cmd = "exec env " + env + " " + STRAND_RUNNER + " -q " + args + " >/dev/null 2>&1";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+int exit_code(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+// Waits (up to a minute) for path to exist.
+bool appears(const fs::path& path) {
+  for (int i = 0; i < 1200 && !fs::exists(path); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return fs::exists(path);
+}
+std::string json_line(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\"");
+  return at == std::string::npos ? std::string() : json.substr(at, json.find('\n', at) - at);
+}
+const std::string fixtures = "STRAND_PLUGIN_PATH=" STRAND_FIXTURE_DIR;
+
+}  // namespace
+
+TEST_SUITE("reliability") {
+  TEST_CASE("an output folder is held by one run: a second runner exits 2 naming the holder, a dead one's is taken") {
+    const fs::path out = fresh("locked");
+    const pid_t holder = start("-m slow_steps -o " + out.string(), fixtures);
+    REQUIRE(appears(out / "checkpoint.bin"));
+    for (const std::string& args : {"-m slow_steps -o " + out.string(), "-m slow_steps --overwrite -o " + out.string(),
+                                    "--restart " + out.string()}) {
+      CAPTURE(args);
+      const Outcome o = runner(args, fixtures + " ");
+      CAPTURE(o.err);
+      CHECK(o.code == 2);
+      CHECK(o.err.find("is in use by another run (process " + std::to_string(holder) + ")") != std::string::npos);
+      CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+    }
+    kill(holder, SIGKILL);  // the lock dies with its holder
+    CHECK(exit_code(holder) == 128 + SIGKILL);
+    const Outcome o = runner("--restart " + out.string() + " --set time.t_end=0.002", fixtures + " ");
+    CAPTURE(o.err);
+    CHECK(o.code == 0);
+  }
+
+  TEST_CASE("an --overwrite that fails before its first checkpoint leaves the old run, which --restart continues") {
+    const fs::path out = fresh("overwrite-fails"), aside = fresh("overwrite-fails-snapshots");
+    REQUIRE(runner("-m curvature2d --set grid.N=32 --set time.t_end=0.02 -o " + out.string()).code == 0);
+    std::map<std::string, std::string> before;
+    for (const char* f : {"checkpoint.bin", "config.toml", "run.json", "diagnostics.csv", "snapshots.pvd"})
+      before[f] = read(out / f);
+    // snapshots/ replaced by a file: the new run cannot create its snapshots folder.
+    fs::rename(out / "snapshots", aside);
+    std::ofstream(out / "snapshots") << "in the way\n";
+    const Outcome o = runner("-m curvature2d --set grid.N=64 --set time.t_end=0.02 --overwrite -o " + out.string());
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    for (const auto& [f, bytes] : before) CHECK(read(out / f) == bytes);
+    CHECK(!fs::exists(out / ".strand-previous"));
+    fs::remove(out / "snapshots");
+    fs::rename(aside, out / "snapshots");
+    CHECK(runner("--restart " + out.string() + " --set time.t_end=0.03").code == 0);
+  }
+
+  TEST_CASE("--restart with a time.t_end before the time reached is bad input and changes nothing") {
+    const fs::path out = fresh("restart-earlier");
+    REQUIRE(runner("-m curvature2d --set grid.N=32 --set time.t_end=0.2 --set time.dt=0.01 -o " + out.string()).code ==
+            0);
+    const std::string json = read(out / "run.json");
+    const Outcome o = runner("--restart " + out.string() + " --set time.t_end=0.05");
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    CHECK(o.err.find("time.t_end = 0.05 is before the time the run reached, t = 0.2") != std::string::npos);
+    CHECK(read(out / "run.json") == json);
+  }
+
+  TEST_CASE("a rod interrupted three times and restarted writes the files of the run never stopped, byte for byte") {
+    const std::string config = "-m kirchhoff -c " STRAND_TEST_DIR
+                               "/bad_inputs/rod_ok.toml --set grid.N=128 --set time.dt=1e-4 --set time.t_end=5 "
+                               "--set output.every=0.05 --set output.diagnostics_every=0.01";  // ~4 s
+    const fs::path whole = fresh("rod-whole"), parts = fresh("rod-parts");
+    REQUIRE(runner(config + " -o " + whole.string()).code == 0);
+    int interrupted = 0;
+    for (int i = 0; i < 3; ++i) {
+      const pid_t pid = start(i == 0 ? config + " -o " + parts.string() : "--restart " + parts.string());
+      REQUIRE(appears(parts / "checkpoint.bin"));
+      std::this_thread::sleep_for(std::chrono::milliseconds(700));
+      kill(pid, SIGINT);
+      const int code = exit_code(pid);
+      CHECK((code == 130 || code == 0));
+      interrupted += code == 130;
+    }
+    CHECK(interrupted >= 2);  // the test is void unless the runs were cut
+    const Outcome o = runner("--restart " + parts.string());
+    CAPTURE(o.err);
+    REQUIRE(o.code == 0);
+    CHECK(read(whole / "diagnostics.csv") == read(parts / "diagnostics.csv"));
+    CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
+    CHECK(snapshot_files(whole) == snapshot_files(parts));
+    for (const auto& f : snapshot_files(whole)) CHECK(read(whole / "snapshots" / f) == read(parts / "snapshots" / f));
+    // The drift is measured from the first state over the whole run, not from the last restart.
+    const std::string drift = json_line(read(whole / "run.json"), "link");
+    CHECK(!drift.empty());
+    CHECK(json_line(read(parts / "run.json"), "link") == drift);
+  }
+
+  TEST_CASE("an invariant that starts at zero (a rod of link 0) reports its absolute drift") {
+    const fs::path out = fresh("link-zero");
+    const Outcome o = runner("-m kirchhoff -c " STRAND_TEST_DIR
+                             "/bad_inputs/rod_ok.toml --set model.link=0 --set time.t_end=0.01 -o " +
+                             out.string());
+    CAPTURE(o.err);
+    REQUIRE(o.code == 0);
+    const std::string line = json_line(read(out / "run.json"), "link");
+    REQUIRE(line.find(':') != std::string::npos);
+    CAPTURE(line);
+    CHECK(std::stod(line.substr(line.find(':') + 1)) < 1e-10);  // before: 2.95, relative to -6.9e-16
+  }
+
+  TEST_CASE("a closed stdout does not end the run (SIGPIPE ignored), and SIGHUP stops it as SIGTERM does") {
+    const fs::path out = fresh("sigpipe");
+    const std::string cmd = std::string(STRAND_RUNNER) + " -m curvature2d --set grid.N=64 --set time.t_end=0.05 -o " +
+                            out.string() + " 2>/dev/null | head -c1 >/dev/null; exit ${PIPESTATUS[0]}";
+    const int status = std::system(("timeout -s KILL 120 bash -c '" + cmd + "'").c_str());
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);  // before: 141, killed by SIGPIPE with no run.json
+    CHECK(read(out / "run.json").find("\"status\": \"completed\"") != std::string::npos);
+
+    const fs::path hup = fresh("sighup");
+    const pid_t pid = start("-m slow_steps -o " + hup.string(), fixtures);
+    REQUIRE(appears(hup / "checkpoint.bin"));
+    kill(pid, SIGHUP);
+    CHECK(exit_code(pid) == 130);
+    CHECK(read(hup / "run.json").find("\"status\": \"interrupted\"") != std::string::npos);
+  }
+
+  TEST_CASE("inputs of any size: a 10 MB formula is cut in its error, large or endless files are refused unread") {
+    const fs::path dir = fresh("big-inputs");
+    fs::create_directories(dir);
+    const std::string formula = "cos(2*pi*a) + " + std::string(10'000'000, '(');
+    std::ofstream(dir / "long.toml") << "[curve]\nx = \"" << formula << "\"\ny = \"sin(2*pi*a)\"\n";
+    Outcome o = runner("-m curvature2d -c " + (dir / "long.toml").string());
+    CAPTURE(o.err.substr(0, 1000));
+    CHECK(o.code == 2);
+    CHECK(o.err.size() < 1000);
+    CHECK(o.err.find("(" + std::to_string(formula.size()) + " characters)") != std::string::npos);
+
+    std::ofstream(dir / "huge.toml").close();
+    fs::resize_file(dir / "huge.toml", (64u << 20) + 1);  // sparse: no 64 MiB written
+    o = runner("-m curvature2d -c " + (dir / "huge.toml").string());
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    CHECK(o.err.find("is 67108865 bytes, more than the 64 MiB an input file may be") != std::string::npos);
+    std::ofstream(dir / "huge_points.toml") << "[curve]\nfile = \"huge.toml\"\n";
+    o = runner("-m curvature2d -c " + (dir / "huge_points.toml").string());
+    CHECK(o.code == 2);
+    CHECK(o.err.find("more than the 64 MiB") != std::string::npos);
+
+    fs::create_directory_symlink(dir / "nowhere", dir / "dangling");
+    o = runner("-m curvature2d -o " + (dir / "dangling").string());
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    CHECK(o.err.find("is a symbolic link to nothing") != std::string::npos);
+
+    o = runner("-m " + std::string(5000, 'a'));
+    CHECK(o.code == 2);
+    CHECK(o.err.size() < 300);
+    CHECK(o.err.find("(5000 characters) is not a model name") != std::string::npos);
+  }
+
+  TEST_CASE("klein_majda reads filaments given as points and as a file, as it reads formulas") {
+    const fs::path formulas = fresh("km-formulas"), points = fresh("km-points");
+    const std::string dir = STRAND_TEST_DIR "/bad_inputs/";
+    REQUIRE(runner("-m klein_majda -c " + dir + "pair_ok.toml -o " + formulas.string()).code == 0);
+    const Outcome o = runner("-m klein_majda -c " + dir + "pair_points.toml -o " + points.string());
+    CAPTURE(o.err);
+    REQUIRE(o.code == 0);  // before: "filament[1].x: must be a string"
+    // The straight filaments are interpolated exactly: the same rows to round-off.
+    const auto a = lines(read(formulas / "diagnostics.csv")), b = lines(read(points / "diagnostics.csv"));
+    REQUIRE(a.size() == b.size());
+    CHECK(a[0] == b[0]);
+    for (std::size_t r = 1; r < a.size(); ++r) {
+      std::stringstream sa(a[r]), sb(b[r]);
+      for (std::string x, y; std::getline(sa, x, ',') && std::getline(sb, y, ',');)
+        CHECK(std::abs(std::stod(x) - std::stod(y)) <= 1e-12 * std::max(1.0, std::abs(std::stod(x))));
+    }
   }
 }

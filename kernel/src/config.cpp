@@ -108,6 +108,12 @@ std::string nearest(std::string_view word, const std::vector<std::string>& optio
   return best_d <= std::max<std::size_t>(2, word.size() / 3) ? best : std::string();
 }
 
+std::string shortened(std::string_view text) {
+  constexpr std::size_t shown = 200;
+  if (text.size() <= shown) return std::string(text);
+  return fmt::format("{}... ({} characters)", text.substr(0, shown), text.size());
+}
+
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& options, std::string_view open,
                          std::string_view close) {
   const std::string n = nearest(word, options);
@@ -307,7 +313,7 @@ std::string format_node(const toml::node& n) {
 // its length, so that the message stays one readable line.
 std::string format_quoted(const toml::node& n) {
   const toml::array* a = n.as_array();
-  if (!a || a->size() <= 8) return format_node(n);
+  if (!a || a->size() <= 8) return shortened(format_node(n));
   std::string out = "[";
   for (std::size_t i = 0; i < 3; ++i) out += format_node(*a->get(i)) + ", ";
   return out + fmt::format("... ({} values)]", a->size());
@@ -351,8 +357,21 @@ Config& Config::operator=(const Config& o) {
 Config::Config(Config&&) noexcept = default;
 Config& Config::operator=(Config&&) noexcept = default;
 
+std::optional<std::string> not_an_input_file(const std::string& path) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) return std::nullopt;  // the reader says it is missing
+  if (std::filesystem::is_directory(status)) return "is a folder, not a file";
+  if (!std::filesystem::is_regular_file(status)) return "is not a regular file (a device or a pipe?)";
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > max_input_bytes)
+    return fmt::format("is {} bytes, more than the {} MiB an input file may be", size, max_input_bytes >> 20);
+  return std::nullopt;
+}
+
 Config Config::from_file(const std::string& path) {
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("{}: config file not found", path));
+  if (auto why = not_an_input_file(path)) throw InputError(fmt::format("{}: the config file {}", path, *why));
   std::ifstream in(path);
   if (!in) throw InputError(fmt::format("{}: cannot read config file", path));
   std::stringstream ss;

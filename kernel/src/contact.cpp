@@ -11,6 +11,8 @@
 #include <string>
 #include <utility>
 
+#include "strand/error.hpp"
+
 namespace strand {
 
 namespace {
@@ -203,7 +205,7 @@ void SelfContact::build_blocks(const Eigen::Matrix3Xd& points, double range) {
 const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, double ds) {
   if (!std::isfinite(ds) || ds <= 0.0)
     throw std::invalid_argument(fmt::format("self-contact: ds = {} must be positive and finite", ds));
-  if (!points.allFinite()) throw std::invalid_argument("self-contact: the points are not all finite");
+  if (!points.allFinite()) throw NonFiniteError("self-contact: the points are not all finite");
   const int n = static_cast<int>(points.cols());
   force_.setZero(3, n);
   stats_ = ContactStats{};

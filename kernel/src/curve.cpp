@@ -78,6 +78,7 @@ namespace {
 // InputError at the file's line.
 std::vector<double> read_points_file(const Config& config, const std::string& key, int dimension) {
   const std::string path = config.string(key);
+  if (auto why = not_an_input_file(path)) config.fail(key, fmt::format("{} {}", path, *why));
   std::ifstream in(path);
   if (!in) config.fail(key, fmt::format("cannot read {}", path));
   std::vector<double> out;
@@ -112,7 +113,7 @@ std::vector<double> read_points_file(const Config& config, const std::string& ke
 }
 
 // The points of key (x0, y0, (z0,) x1, ...), or of the text file key names, as a d x M matrix.
-Eigen::MatrixXd points_of(const Config& config, const std::string& key, int dimension) {
+Eigen::MatrixXd points_of(const Config& config, const std::string& key, int dimension, const Eigen::VectorXd& shift) {
   const std::vector<double> v = key.ends_with(".file") ? read_points_file(config, key, dimension) : config.reals(key);
   const auto d = static_cast<std::size_t>(dimension);
   if (v.size() < 4 * d) config.fail(key, fmt::format("{} points: a curve needs at least 4", v.size() / d));
@@ -120,7 +121,15 @@ Eigen::MatrixXd points_of(const Config& config, const std::string& key, int dime
     config.fail(key, fmt::format("{} values are not a whole number of {}-D points", v.size(), dimension));
   const auto m = static_cast<Eigen::Index>(v.size() / d);
   if (m % 2 != 0) config.fail(key, fmt::format("{} points: the number of points must be even", m));
-  return Eigen::Map<const Eigen::MatrixXd>(v.data(), dimension, m);
+  // The same checks as a formula's: a curve is bad input whatever its form.
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      config.fail(key, fmt::format("point {} has coordinate {}: every coordinate must be finite", i / d + 1, v[i]));
+  const Eigen::MatrixXd points = Eigen::Map<const Eigen::MatrixXd>(v.data(), dimension, m);
+  if ((points.colwise() - points.col(0)).cwiseAbs().maxCoeff() == 0.0 && shift.norm() == 0.0)
+    config.fail(key,
+                fmt::format("the curve has length 0: all {} points are ({:.6g})", m, fmt::join(points.col(0), ", ")));
+  return points;
 }
 }  // namespace
 
@@ -136,7 +145,8 @@ CurveFormula read_curve(const Config& config, int dimension, const std::string& 
   for (const char* form : {".points", ".file"}) {
     if (!config.has(table + form)) continue;
     // The interpolant repeats with the shift by construction: nothing to check.
-    c.samples = std::make_shared<const SampledCurve>(points_of(config, table + form, dimension), c.period, c.shift);
+    c.samples =
+        std::make_shared<const SampledCurve>(points_of(config, table + form, dimension, c.shift), c.period, c.shift);
     return c;
   }
   for (int d = 0; d < dimension; ++d) c.coordinates.emplace_back(config, fmt::format("{}.{}", table, axes[d]));

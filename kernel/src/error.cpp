@@ -6,5 +6,6 @@ namespace strand {
 InputError::~InputError() = default;
 PluginError::~PluginError() = default;
 SolverError::~SolverError() = default;
+NonFiniteError::~NonFiniteError() = default;
 
 }  // namespace strand

@@ -25,7 +25,7 @@ Formula::Formula(const std::string& text, const std::string& what) : impl_(std::
     impl_->parser.SetExpr(text);
     impl_->parser.Eval();  // muparser reports syntax errors on first evaluation
   } catch (const mu::Parser::exception_type& e) {
-    throw InputError(fmt::format("{}: malformed formula \"{}\": {}", what, text, e.GetMsg()));
+    throw InputError(fmt::format("{}: malformed formula \"{}\": {}", what, shortened(text), shortened(e.GetMsg())));
   }
 }
 
@@ -45,11 +45,13 @@ double Formula::operator()(double a) const {
   try {
     value = impl_->parser.Eval();
   } catch (const mu::Parser::exception_type& e) {
-    throw InputError(fmt::format("{}: formula \"{}\" fails at a = {:.17g}: {}", impl_->what, text_, a, e.GetMsg()));
+    throw InputError(fmt::format("{}: formula \"{}\" fails at a = {:.17g}: {}", impl_->what, shortened(text_), a,
+                                 shortened(e.GetMsg())));
   }
   // A curve or field from a formula that is not finite somewhere cannot start a run: say where.
   if (!std::isfinite(value))
-    throw InputError(fmt::format("{}: formula \"{}\" is not finite at a = {:.17g} (it gives {})", impl_->what, text_, a,
+    throw InputError(fmt::format("{}: formula \"{}\" is not finite at a = {:.17g} (it gives {})", impl_->what,
+                                 shortened(text_), a,
                                  std::isnan(value) ? "NaN"
                                  : value > 0       ? "+inf"
                                                    : "-inf"));

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -329,6 +330,9 @@ constexpr const char* run_files[] = {"checkpoint.bin",  "config.toml",   "run.js
 
 void require_folder(const fs::path& dir) {
   std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(dir, ec)) && !fs::exists(dir, ec))
+    throw InputError(fmt::format("output folder {}: is a symbolic link to nothing ({})", dir.string(),
+                                 fs::read_symlink(dir, ec).string()));
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError(fmt::format("output folder {}: exists and is not a folder", dir.string()));
 }
@@ -344,13 +348,93 @@ std::vector<fs::path> run_entries(const fs::path& dir) {
     if (is_snapshot_name(e.path().filename().string())) out.push_back(e.path());
   return out;
 }
+
+constexpr const char* previous_folder = ".strand-previous";
+
+// Moves the entries (paths under from) to the same relative paths under to; a failure moves back
+// the ones moved, so nothing is left half-moved, and throws.
+void move_entries(const fs::path& from, const fs::path& to, const std::vector<fs::path>& entries) {
+  std::vector<std::pair<fs::path, fs::path>> moved;
+  for (const auto& e : entries) {
+    const fs::path target = to / e.lexically_relative(from);
+    std::error_code ec;
+    fs::create_directories(target.parent_path(), ec);
+    if (!ec) fs::rename(e, target, ec);
+    if (ec) {
+      const std::string why = fmt::format("cannot move {} to {}: {}", e.string(), target.string(), ec.message());
+      for (auto it = moved.rbegin(); it != moved.rend(); ++it) fs::rename(it->second, it->first, ec);
+      throw std::runtime_error(why);
+    }
+    moved.emplace_back(e, target);
+  }
+}
+
+// Puts back the run set aside in dir/.strand-previous: the files a failed new run wrote go.
+void restore_previous(const fs::path& dir) {
+  const fs::path aside = dir / previous_folder;
+  std::error_code ec;
+  if (!fs::exists(aside, ec)) return;
+  for (const auto& e : run_entries(dir)) fs::remove_all(e, ec);
+  move_entries(aside, dir, run_entries(aside));
+  fs::remove_all(aside, ec);
+}
 }  // namespace
 
-void prepare_run_folder(const fs::path& dir, const std::string& model, std::uint64_t config_hash, bool overwrite) {
+FolderLock::FolderLock(const fs::path& dir) {
   require_folder(dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw InputError(fmt::format("cannot create output folder {}: {}", dir.string(), ec.message()));
+  const fs::path file = dir / ".strand.lock";
+  fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw InputError(fmt::format("cannot open {}: {}", file.string(), std::strerror(errno)));
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    char pid[32] = {};
+    const ssize_t n = ::pread(fd_, pid, sizeof pid - 1, 0);
+    ::close(fd_);
+    fd_ = -1;
+    if (error != EWOULDBLOCK) throw InputError(fmt::format("cannot lock {}: {}", file.string(), std::strerror(error)));
+    throw InputError(
+        fmt::format("output folder {} is in use by another run (process {}): wait for it to end, or "
+                    "choose another folder",
+                    dir.string(), n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : "unknown"));
+  }
+  const std::string mine = std::to_string(::getpid());
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, mine.data(), mine.size(), 0) != static_cast<ssize_t>(mine.size()))
+    throw InputError(fmt::format("cannot write {}: {}", file.string(), std::strerror(errno)));
+}
+
+FolderLock::~FolderLock() {
+  // The file stays: removing it would let a run that opened it lock a file no one else sees.
+  if (fd_ >= 0) ::close(fd_);
+}
+
+PreviousRun::~PreviousRun() {
+  if (dir_.empty()) return;
+  try {
+    restore_previous(dir_);
+  } catch (const std::exception&) {
+    // Left in dir/.strand-previous: the next prepare_run_folder puts it back.
+  }
+}
+
+void PreviousRun::discard() {
+  if (dir_.empty()) return;
+  std::error_code ec;
+  fs::remove_all(dir_ / previous_folder, ec);
+  dir_.clear();
+}
+
+PreviousRun prepare_run_folder(const fs::path& dir, const std::string& model, std::uint64_t config_hash,
+                               bool overwrite) {
+  require_folder(dir);
+  restore_previous(dir);
   const std::vector<fs::path> entries = run_entries(dir);
-  if (entries.empty()) return;
-  if (!overwrite) {
+  if (entries.empty()) return {};
+  // A folder whose run never wrote a checkpoint (killed or failed in its set-up) holds no run.
+  std::error_code ec;
+  if (!overwrite && fs::exists(dir / "checkpoint.bin", ec)) {
     std::string other, saved_model;
     try {
       const Checkpoint c = read_checkpoint(dir / "checkpoint.bin", saved_model);
@@ -359,7 +443,7 @@ void prepare_run_folder(const fs::path& dir, const std::string& model, std::uint
       else if (c.config_hash != config_hash)
         other = "a run of another configuration";
     } catch (const InputError&) {
-      other = "a run whose checkpoint.bin is missing or unreadable";
+      other = "a run whose checkpoint.bin is unreadable";
     }
     if (!other.empty())
       throw InputError(
@@ -367,13 +451,11 @@ void prepare_run_folder(const fs::path& dir, const std::string& model, std::uint
                       "another folder",
                       dir.string(), other, dir.string()));
   }
-  // The same computation again (or --overwrite): the earlier output goes, so no snapshot of it
-  // is left beside the new ones.
-  for (const auto& e : entries) {
-    std::error_code ec;
-    fs::remove_all(e, ec);
-    if (ec) throw std::runtime_error(fmt::format("cannot remove {}: {}", e.string(), ec.message()));
-  }
+  // The same computation again (or --overwrite): the earlier output goes aside, so no snapshot
+  // of it is left beside the new ones, and comes back if the new run fails before its first
+  // checkpoint.
+  move_entries(dir, dir / previous_folder, entries);
+  return PreviousRun(dir);
 }
 
 OutputFolder::OutputFolder(fs::path dir, OutputFormat format) : dir_(std::move(dir)), format_(format) {

@@ -1,11 +1,14 @@
 #include "strand/plugin.hpp"
 
 #include <dlfcn.h>
+#include <elf.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
+#include <fstream>
 #include <set>
 #include <string_view>
 
@@ -56,6 +59,49 @@ fs::path kernel_dir() {
   return fs::absolute(info.dli_fname).parent_path();
 }
 std::string file_name(const std::string& model) { return "strand_" + model + ".so"; }
+
+// A model name becomes part of a library's file name: only [a-z0-9_]+ (no '/', no "..") may, so
+// a name from the command line, Python or a checkpoint cannot reach a library outside the path.
+constexpr std::size_t max_name_length = 64;
+bool valid_name(std::string_view name) {
+  return !name.empty() && name.size() <= max_name_length && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+void check_name(const std::string& name) {
+  if (valid_name(name)) return;
+  const std::string shown = name.size() > max_name_length ? name.substr(0, max_name_length) + "..." : name;
+  throw InputError(fmt::format("'{}' ({} characters) is not a model name: a model name is 1 to {} of a-z, 0-9 and _",
+                               shown, name.size(), max_name_length));
+}
+
+// dlopen maps a truncated library and the loader's first touch past its end is a SIGBUS: check
+// that the ELF header, the program headers and every segment they describe lie in the file.
+void check_elf(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::error_code ec;
+  const auto size = fs::file_size(file, ec);
+  auto bad = [&](const std::string& why) {
+    throw PluginError(
+        fmt::format("{} is not a loadable plugin: {} (a damaged or truncated file?)", file.string(), why));
+  };
+  if (!in || ec) bad("it cannot be read");
+  Elf64_Ehdr h{};
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(h.e_ident, ELFMAG, SELFMAG) != 0)
+    bad("no ELF header");
+  if (h.e_ident[EI_CLASS] != ELFCLASS64 || h.e_phentsize != sizeof(Elf64_Phdr)) bad("not a 64-bit ELF file");
+  if (h.e_phoff > size || h.e_phnum * std::uint64_t{sizeof(Elf64_Phdr)} > size - h.e_phoff)
+    bad("its program headers lie beyond its end");
+  if (h.e_shoff > size || h.e_shnum * std::uint64_t{h.e_shentsize} > size - h.e_shoff)
+    bad("its section headers lie beyond its end");
+  in.seekg(static_cast<std::streamoff>(h.e_phoff));
+  for (int i = 0; i < h.e_phnum; ++i) {
+    Elf64_Phdr p{};
+    if (!in.read(reinterpret_cast<char*>(&p), sizeof p)) bad("its program headers cannot be read");
+    if (p.p_type != PT_NULL && (p.p_offset > size || p.p_filesz > size - p.p_offset))
+      bad(fmt::format("its segment {} ends at byte {}, the file has {}", i, p.p_offset + p.p_filesz, size));
+  }
+}
 }  // namespace
 
 PluginLoader::PluginLoader() {
@@ -83,7 +129,8 @@ std::vector<std::string> PluginLoader::available() const {
     std::error_code ec;
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
       const std::string f = entry.path().filename().string();
-      if (f.starts_with("strand_") && f.ends_with(".so")) names.insert(f.substr(7, f.size() - 10));
+      if (f.starts_with("strand_") && f.ends_with(".so") && valid_name(f.substr(7, f.size() - 10)))
+        names.insert(f.substr(7, f.size() - 10));
     }
   }
   return {names.begin(), names.end()};
@@ -110,6 +157,7 @@ void check_descriptor(const strand_plugin_descriptor* d, const fs::path& file, c
 }
 
 std::shared_ptr<PluginLibrary> PluginLoader::open(const fs::path& file, const std::string& expected_name) {
+  check_elf(file);
   dlerror();
   void* handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!handle) throw PluginError(fmt::format("cannot load plugin {}: {}", file.string(), dlerror()));
@@ -131,10 +179,11 @@ std::shared_ptr<PluginLibrary> PluginLoader::open(const fs::path& file, const st
 }
 
 std::shared_ptr<PluginLibrary> PluginLoader::find(const std::string& name) const {
+  check_name(name);
   std::vector<std::string> tried;
   for (const auto& dir : path_) {
     const fs::path file = dir / file_name(name);
-    if (fs::exists(file)) return open(file, name);
+    if (std::error_code ec; fs::is_regular_file(file, ec)) return open(file, name);
     tried.push_back(dir.string());
   }
   const auto names = available();

@@ -14,6 +14,11 @@
 
 namespace strand {
 
+namespace {
+// |I0| at or below this is round-off of an O(1) invariant that starts at zero.
+constexpr double absolute_drift_below = 1e-12;
+}  // namespace
+
 RunSettings RunSettings::from(const Config& config) {
   RunSettings s;
   s.n = static_cast<int>(config.integer("grid.N"));
@@ -197,7 +202,9 @@ std::optional<std::string> Simulation::check(const State& u, double t, long step
     for (std::size_t o = 0; o < invariants_.size() && !column.scale.empty(); ++o)
       if (columns_[invariants_[o]].scale == column.scale)
         reference = std::max(reference, std::abs(invariant_baseline_[o]));
-    const double drift = reference != 0.0 ? std::abs(x - x0) / reference : std::abs(x);
+    // An invariant that starts at round-off of zero (a link of 0 computed as -6.9e-16) has no
+    // magnitude to be relative to: its drift is absolute.
+    const double drift = reference > absolute_drift_below ? std::abs(x - x0) / reference : std::abs(x - x0);
     invariant_drift_[c] = std::max(invariant_drift_[c], drift);
     if (settings_.invariant_limit && checked(invariants_[c], step) && !(drift <= *settings_.invariant_limit))
       return fmt::format("invariant {} drifted by {:.3g} from {:.10g}, more than run.invariant_limit = {:g}",
@@ -253,13 +260,19 @@ void Simulation::check_restart(const Checkpoint& checkpoint) const {
                        checkpoint.dt, settings_.dt));
   if (checkpoint.config_hash != config_hash_)
     refuse("the configuration differs from the one the checkpoint was written with");
+  if (settings_.t_end < checkpoint.t)
+    throw InputError(
+        fmt::format("--restart: time.t_end = {:g} is before the time the run reached, t = {:.17g}; "
+                    "time.t_end can only be extended",
+                    settings_.t_end, checkpoint.t));
   const auto size = static_cast<Eigen::Index>(model_.layout()->fields.size()) * grid_->size() +
                     static_cast<Eigen::Index>(model_.layout()->scalars.size());
   if (checkpoint.state.size() != size)
     throw InputError(
         fmt::format("checkpoint holds {} values, but this model and grid need {}", checkpoint.state.size(), size));
   if (checkpoint.closure_baseline.size() != closures_.size() ||
-      checkpoint.invariant_baseline.size() != invariants_.size())
+      checkpoint.invariant_baseline.size() != invariants_.size() ||
+      checkpoint.invariant_drift.size() != invariants_.size())
     throw InputError("--restart: the checkpoint's diagnostics do not match this model's");
 }
 
@@ -273,7 +286,7 @@ RunResult Simulation::resume(const Checkpoint& checkpoint, const Observer& obser
   model_state.finish();
   closure_baseline_ = checkpoint.closure_baseline;
   invariant_baseline_ = checkpoint.invariant_baseline;
-  invariant_drift_.assign(invariants_.size(), 0.0);
+  invariant_drift_ = checkpoint.invariant_drift;  // drift since the run's first state, not this segment's
   initial_tail_ = checkpoint.initial_tail;
   Stepper stepper(model_, *grid_, scheme_by_name(settings_.scheme), settings_.dt, settings_.filter);
   CheckpointReader history(checkpoint.history, checkpoint.origin, "history");
@@ -333,6 +346,7 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
     c.initial_tail = initial_tail_;
     c.closure_baseline = closure_baseline_;
     c.invariant_baseline = invariant_baseline_;
+    c.invariant_drift = invariant_drift_;
     c.state = s.data;
     CheckpointWriter history, controller, model_state;
     stepper.save_history(history);
@@ -358,16 +372,15 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
   double t_row = t_first, t_snapshot = t_first;  // times of the last row and snapshot emitted
   State good = u;
   double t_good = t_first, h_good = 0.0;  // the last good state, its time and the step that reached it
-  // Emits what the state at t still lacks (a row, a snapshot and, unless the stepper's history
-  // has moved past it, a checkpoint) when a run ends.
-  auto emit_final = [&](long n, double t, const State& s, bool checkpoint) {
+  // Emits what the last good state, at t, still lacks (a row and a snapshot) when a run fails;
+  // no checkpoint, as the stepper's history has moved past it.
+  auto emit_final = [&](long n, double t, const State& s) {
     if (t_row != t) {
       if (observer.diagnostics) observer.diagnostics(t, s, with_step(measure(t, s, n, true), h_good));
       t_row = t;
     }
     if (t_snapshot != t) {
       if (observer.snapshot) observer.snapshot(t, s);
-      if (checkpoint) save(n, t, s);
       t_snapshot = t;
     }
   };
@@ -416,6 +429,8 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
       throw;
     } catch (const SolverError& e) {
       failure = fmt::format("a solver failed: {}", e.what());
+    } catch (const NonFiniteError& e) {
+      numerical = e.what();
     } catch (const std::exception& e) {
       failure = fmt::format("the model failed (an error in the model, not a numerical blow-up): {}", e.what());
     }
@@ -442,7 +457,7 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
       result.message =
           fmt::format("{} at t = {:.6g} ({}): {}; keeping the last good state, t = {:.6g}",
                       failure ? "failed" : "blew up", t, of_total(n), failure ? *failure : *numerical, t_good);
-      emit_final(n - 1, t_good, good, false);
+      emit_final(n - 1, t_good, good);
       result.t = t_good;
       result.steps = n - 1;
       result.last_good = std::move(good);
@@ -467,7 +482,9 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
     if (observer.stop_requested && observer.stop_requested()) {
       result.interrupted = true;
       result.message = fmt::format("interrupted at t = {:.6g} ({})", t, of_total(n));
-      emit_final(n, t, u, true);
+      // A checkpoint only: a row or snapshot off the cadence would make the restarted run's
+      // files differ from those of a run never stopped.
+      if (t_snapshot != t) save(n, t, u);
       result.t = t;
       result.last_good = std::move(good);
       return finish(result);

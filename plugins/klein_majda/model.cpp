@@ -112,9 +112,15 @@ class KleinMajda final : public Model {
     exact_ = set_->size() == 1 || law_.partner == Partner::z;
 
     // Where each filament is written, for initial_state's check that no two touch.
-    for (const space::Filament& f : *set_)
-      located_.push_back(fmt::format("{}: {} = \"{}\"", config.where(f.key("x")), Config::shown(f.key("x")),
-                                     config.string(f.key("x"))));
+    // Where each filament is written, for initial_state's check that no two touch: its formula,
+    // file or points, whichever form the kernel's reader took.
+    for (const space::Filament& f : *set_) {
+      const std::string form = config.has(f.key("x")) ? "x" : config.has(f.key("file")) ? "file" : "points";
+      const std::string key = f.key(form);
+      located_.push_back(form == "points" ? fmt::format("{}: {}", config.where(key), Config::shown(key))
+                                          : fmt::format("{}: {} = \"{}\"", config.where(key), Config::shown(key),
+                                                        shortened(config.string(key))));
+    }
   }
 
   SchemeRequirement scheme_requirement() const override {

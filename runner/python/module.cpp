@@ -61,6 +61,21 @@ bool is_sequence(py::handle v) {
   return py::isinstance<py::list>(v) || py::isinstance<py::tuple>(v) || py::isinstance<py::array>(v);
 }
 
+// Where a Python value comes from (what errors name) and the model's curve dimension, against
+// which arrays of points are checked.
+struct Input {
+  std::string source;
+  int dimension;
+};
+
+// The dimension of the model's curves: 3 when it declares curve.z.
+int curve_dimension(const strand::Model& model) {
+  strand::ConfigSpec spec;
+  strand::declare_kernel_keys(spec);
+  model.declare(spec);
+  return spec.find("curve.z") ? 3 : 2;
+}
+
 [[noreturn]] void unsupported(const std::string& source, const std::string& key, py::handle v) {
   throw strand::InputError(
       fmt::format("{}: {}: a {} cannot be a config value (numbers, strings, booleans, "
@@ -68,47 +83,86 @@ bool is_sequence(py::handle v) {
                   source, key, py::str(py::type::of(v).attr("__name__")).cast<std::string>()));
 }
 
-// A list or array of numbers, flattened (an M x d array of points becomes x0, y0, (z0,) x1, ...).
-std::vector<double> numbers(const std::string& source, const std::string& key, py::handle v) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(v);
-  if (!a) unsupported(source, key, v);
-  return {a.data(), a.data() + a.size()};
+// A list or array of real numbers, every one finite, flattened: a curve's points (a key
+// ending in "points") as an M x d array for the model's dimension d (or flat, d values a point),
+// becoming x0, y0, (z0,) x1, ...; any other array one-dimensional. Anything else is an
+// InputError naming the key and the shape expected, never a silent reading as another curve.
+std::vector<double> numbers(const Input& in, const std::string& key, py::handle v) {
+  const py::array given = py::array::ensure(v);
+  if (!given) unsupported(in.source, key, v);
+  const char kind = given.dtype().kind();
+  if (kind != 'f' && kind != 'i' && kind != 'u')
+    throw strand::InputError(fmt::format("{}: {}: an array of dtype {}: must be real numbers", in.source, key,
+                                         py::str(given.dtype()).cast<std::string>()));
+  const bool points = key.ends_with("points");
+  const int d = in.dimension;
+  std::vector<std::string> shape;
+  for (py::ssize_t i = 0; i < given.ndim(); ++i) shape.push_back(std::to_string(given.shape(i)));
+  const std::string shown = fmt::format("({}{})", fmt::join(shape, ", "), shape.size() == 1 ? "," : "");
+  if (points && (given.ndim() > 2 || (given.ndim() == 2 && given.shape(1) != d) ||
+                 (given.ndim() == 1 && given.shape(0) % d != 0)))
+    throw strand::InputError(
+        fmt::format("{}: {}: an array of shape {}: this model's curves are {}-D, give an M x {} "
+                    "array (one point {} a row) or {} values a point",
+                    in.source, key, shown, d, d, d == 3 ? "x, y, z" : "x, y", d));
+  if (!points && given.ndim() != 1)
+    throw strand::InputError(
+        fmt::format("{}: {}: an array of shape {}: must be one-dimensional", in.source, key, shown));
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(given);
+  if (!a) unsupported(in.source, key, v);
+  const std::vector<double> out(a.data(), a.data() + a.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!std::isfinite(out[i]))
+      throw strand::InputError(
+          fmt::format("{}: {}: value {} is {}: every value must be finite", in.source, key, i, out[i]));
+  return out;
 }
 
-void put(toml::table& table, const std::string& name, py::handle v, const std::string& source, const std::string& key);
+void put(toml::table& table, const std::string& name, py::handle v, const Input& in, const std::string& key);
 
-toml::table table_of(const py::dict& d, const std::string& source, const std::string& prefix) {
+toml::table table_of(const py::dict& d, const Input& in, const std::string& prefix) {
   toml::table t;
   for (auto [k, v] : d) {
     const auto name = py::str(k).cast<std::string>();
-    put(t, name, v, source, prefix.empty() ? name : prefix + "." + name);
+    put(t, name, v, in, prefix.empty() ? name : prefix + "." + name);
   }
   return t;
 }
 
-void put(toml::table& table, const std::string& name, py::handle v, const std::string& source, const std::string& key) {
+// An int as a 64-bit integer, or an InputError (N = 2**80 is bad input, not a RuntimeError).
+std::int64_t integer(const std::string& source, const std::string& key, py::handle v) {
+  try {
+    return py::int_(py::reinterpret_borrow<py::object>(v)).cast<std::int64_t>();
+  } catch (const py::cast_error&) {
+    throw strand::InputError(
+        fmt::format("{}: {} = {:.200}: an integer beyond 64 bits", source, key, py::str(v).cast<std::string>()));
+  }
+}
+
+void put(toml::table& table, const std::string& name, py::handle v, const Input& in, const std::string& key) {
+  const std::string& source = in.source;
   if (py::isinstance<py::bool_>(v)) {
     table.insert_or_assign(name, v.cast<bool>());
   } else if (is_integer(v)) {
-    table.insert_or_assign(name, v.cast<std::int64_t>());
+    table.insert_or_assign(name, integer(source, key, v));
   } else if (py::isinstance<py::float_>(v)) {
     table.insert_or_assign(name, v.cast<double>());
   } else if (py::isinstance<py::str>(v)) {
     table.insert_or_assign(name, v.cast<std::string>());
   } else if (py::isinstance<py::dict>(v)) {
-    table.insert_or_assign(name, table_of(v.cast<py::dict>(), source, key));
+    table.insert_or_assign(name, table_of(v.cast<py::dict>(), in, key));
   } else if (is_sequence(v) && py::len(v) > 0 && py::isinstance<py::dict>(v.cast<py::sequence>()[0])) {
     toml::array tables;  // [[name]] tables
     std::size_t i = 0;
     for (auto e : v.cast<py::sequence>()) {
       ++i;
       if (!py::isinstance<py::dict>(e)) unsupported(source, fmt::format("{}[{}]", key, i), e);
-      tables.push_back(table_of(e.cast<py::dict>(), source, fmt::format("{}[{}]", key, i)));
+      tables.push_back(table_of(e.cast<py::dict>(), in, fmt::format("{}[{}]", key, i)));
     }
     table.insert_or_assign(name, std::move(tables));
   } else if (is_sequence(v)) {
     toml::array arr;
-    for (double x : numbers(source, key, v)) arr.push_back(x);
+    for (double x : numbers(in, key, v)) arr.push_back(x);
     table.insert_or_assign(name, std::move(arr));
   } else {
     unsupported(source, key, v);
@@ -125,10 +179,10 @@ std::string toml_real(double x) {
 }
 
 // A value in TOML syntax, for Config::set (the runner's --set section.key=value).
-std::string toml_text(const std::string& key, py::handle v) {
+std::string toml_text(const std::string& key, py::handle v, int dimension) {
   const auto real = toml_real;
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
-  if (is_integer(v)) return fmt::format("{}", v.cast<std::int64_t>());
+  if (is_integer(v)) return fmt::format("{}", integer("set", key, v));
   if (py::isinstance<py::float_>(v)) return real(v.cast<double>());
   if (py::isinstance<py::str>(v)) {  // a basic string on one line, escaped by toml++
     std::ostringstream out;
@@ -138,23 +192,25 @@ std::string toml_text(const std::string& key, py::handle v) {
   }
   if (is_sequence(v)) {
     std::string out = "[";
-    for (double x : numbers("set", key, v)) out += (out.size() > 1 ? ", " : "") + real(x);
+    for (double x : numbers({"set", dimension}, key, v)) out += (out.size() > 1 ? ", " : "") + real(x);
     return out + "]";
   }
   unsupported("set", key, v);
 }
 
 // config: None (the model's default experiment), a path, or a dict; then the set overrides.
-strand::RunRequest make_request(const strand::PluginInfo& info, const py::object& config, const py::object& set) {
+strand::RunRequest make_request(const strand::PluginInfo& info, const py::object& config, const py::object& set,
+                                int dimension) {
   strand::RunRequest request(info);
   if (py::isinstance<py::dict>(config))
-    request.config(strand::Config::from_table(table_of(config.cast<py::dict>(), "config dict", ""), "config dict"));
+    request.config(
+        strand::Config::from_table(table_of(config.cast<py::dict>(), {"config dict", dimension}, ""), "config dict"));
   else if (!config.is_none())
     request.file(py::str(py::module_::import("os").attr("fspath")(config)).cast<std::string>());
   if (!set.is_none())
     for (auto [k, v] : set.cast<py::dict>()) {
       const auto key = py::str(k).cast<std::string>();
-      request.set(key + "=" + toml_text(key, v));
+      request.set(key + "=" + toml_text(key, v, dimension));
     }
   return request;
 }
@@ -200,7 +256,7 @@ class PySimulation {
       : model_name_(std::move(model)),
         info_(loader_.info(model_name_)),
         model_(std::make_unique<strand::LoadedModel>(loader_.create(model_name_))) {
-    const strand::RunRequest request = make_request(info_, config, set);
+    const strand::RunRequest request = make_request(info_, config, set, curve_dimension(**model_));
     source_ = request.source();
     strand::ResolvedConfig resolved = request.resolve(**model_);
     config_ = std::move(resolved.config);
@@ -234,12 +290,19 @@ class PySimulation {
       PyErr_SetString(exceptions.error, fmt::format("the run stopped: {}", stop_message_).c_str());
       throw py::error_already_set();
     }
-    if (running_.exchange(true)) throw std::runtime_error("this Simulation is already running");
+    if (running_.exchange(true)) {
+      PyErr_SetString(exceptions.error, "this Simulation is already running");
+      throw py::error_already_set();
+    }
     struct Done {
       std::atomic<bool>& flag;
       ~Done() { flag = false; }
     } done{running_};
 
+    if (until && !std::isfinite(*until))
+      throw strand::InputError(fmt::format("run(until = {}): must be a finite time", *until));
+    if (every && !(std::isfinite(*every) && *every > 0.0))
+      throw strand::InputError(fmt::format("run(every = {}): must be a finite time > 0", *every));
     const double t_end = until.value_or(config_.real("time.t_end"));
     if (until && !(*until > t_)) {
       if (*until == t_) return;
@@ -247,8 +310,11 @@ class PySimulation {
     }
     if (!until && t_end <= t_) return;
     strand::RunRequest request(info_);
-    request.config(config_).set(fmt::format("time.t_end={}", toml_real(t_end)));
-    if (every) request.set(fmt::format("output.diagnostics_every={}", toml_real(*every)));
+    request.config(config_).set(fmt::format("time.t_end={}", toml_real(t_end)),
+                                until ? fmt::format("run(until = {})", *until) : std::string());
+    if (every)
+      request.set(fmt::format("output.diagnostics_every={}", toml_real(*every)),
+                  fmt::format("run(every = {})", *every));
     // A fresh instance, configured once as in the runner.
     auto model = std::make_unique<strand::LoadedModel>(loader_.create(model_name_));
     strand::Config config = request.resolve(**model).config;
@@ -331,6 +397,7 @@ class PySimulation {
     const std::filesystem::path dir = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
     // In the config's output format, so that `runner --restart` continues run.h5 too.
     const strand::RunSettings rs = strand::RunSettings::from(config_);
+    const strand::FolderLock lock(dir);  // refused while a runner (or another checkpoint()) writes there
     strand::OutputFolder folder(dir, rs.output_format);
     folder.set_run_info({model_name_, rs.n, rs.scheme, rs.dt, rs.adaptive});
     folder.write_config(config_text());
@@ -456,6 +523,14 @@ PYBIND11_MODULE(strand, m) {
     } catch (const std::logic_error& e) {
       PyErr_SetString(exceptions.failed,
                       fmt::format("internal error (a bug in a model or the kernel): {}", e.what()).c_str());
+    } catch (const py::error_already_set&) {
+      throw;  // a Python exception already (the callback's, KeyboardInterrupt): passed on as it is
+    } catch (const py::builtin_exception&) {
+      throw;
+    } catch (const std::exception& e) {
+      // Anything else the kernel throws (an output file that cannot be written, bad_alloc) is
+      // still a strand.Error: the runner's exit code 1.
+      PyErr_SetString(exceptions.error, e.what());
     }
   });
 

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -185,6 +186,14 @@ STRAND_API std::string nearest(std::string_view word, const std::vector<std::str
 // " (did you mean <open>x<close>?)" or "".
 STRAND_API std::string did_you_mean(std::string_view word, const std::vector<std::string>& options,
                                     std::string_view open, std::string_view close);
+// A value as an error message shows it: cut to its first 200 characters, with its length, when
+// longer (a 10 MB formula is not echoed whole).
+STRAND_API std::string shortened(std::string_view text);
+// Input files (a config, a curve's points) are regular files of at most 64 MiB, checked before
+// reading (a folder, /dev/zero or a 10 GB file is refused at once): why `path` is not one, or
+// nothing.
+inline constexpr std::uintmax_t max_input_bytes = std::uintmax_t{64} << 20;
+STRAND_API std::optional<std::string> not_an_input_file(const std::string& path);
 
 // The kernel's own keys: [grid] N, period; [time] dt, t_end, scheme; [output] every,
 // diagnostics_every; [run] blow-up limits; [filter]. Models add theirs.

@@ -145,7 +145,8 @@ class STRAND_API SelfContact {
 
   // Force per unit length at each node (3 x N, world components) of the closed curve `points`
   // (3 x N, equal arclength spacing ds). The reference stays valid until the next call. Throws
-  // std::invalid_argument for ds not positive and finite or non-finite points, and
+  // std::invalid_argument for ds not positive and finite, NonFiniteError (strand/error.hpp: a
+  // blow-up) for non-finite points, and
   // std::domain_error when two non-excluded nodes coincide.
   const Eigen::Matrix3Xd& force(const Eigen::Matrix3Xd& points, double ds);
   // Of the last force() call.

@@ -33,4 +33,12 @@ class STRAND_API SolverError : public std::runtime_error {
   ~SolverError() override;
 };
 
+// Non-finite values met inside a right-hand side (a stage of a step that blew up, seen by a
+// force such as the self-contact before the state is checked): a numerical blow-up. Exit code 3.
+class STRAND_API NonFiniteError : public std::runtime_error {
+ public:
+  explicit NonFiniteError(const std::string& what) : std::runtime_error(what) {}
+  ~NonFiniteError() override;
+};
+
 }  // namespace strand

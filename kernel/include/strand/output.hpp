@@ -37,6 +37,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "strand/api.hpp"
@@ -61,14 +62,49 @@ class RunFile;     // run.h5 (kernel/src/run_file.hpp)
 // Writes a hidden temporary file beside path (".<name>.tmp<pid>") and renames it to path.
 STRAND_API void write_atomically(const std::filesystem::path& path, const std::string& content);
 
+// Holds an output folder for one run at a time: an flock on dir/.strand.lock (which holds the
+// holder's PID), taken before anything is written and released when this is destroyed or the
+// process ends, so the lock of a killed holder is simply taken over. Creates dir. A folder that
+// another run (a runner, a sweep point, a Python checkpoint()) holds is an InputError naming its
+// PID; so is a path that exists and is not a folder, or a symbolic link to nothing.
+class STRAND_API FolderLock {
+ public:
+  explicit FolderLock(const std::filesystem::path& dir);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+// The files of the run a folder held, moved aside (into dir/.strand-previous) by
+// prepare_run_folder: put back when this is destroyed, unless discard() was called first (once
+// the new run has written its first checkpoint). A run that fails before then, or is killed
+// (the next prepare_run_folder puts them back), leaves the old run as it was.
+class STRAND_API PreviousRun {
+ public:
+  PreviousRun() = default;
+  explicit PreviousRun(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  PreviousRun(PreviousRun&& o) noexcept : dir_(std::exchange(o.dir_, {})) {}
+  PreviousRun& operator=(PreviousRun&&) = delete;
+  ~PreviousRun();
+  void discard();
+
+ private:
+  std::filesystem::path dir_;  // empty: nothing set aside
+};
+
 // Makes dir ready for a new run of `model` whose resolved config has config_hash: an output
 // folder holds one run. When dir holds a run's files (config.toml, run.json, diagnostics.csv,
-// checkpoint.bin, snapshots.pvd, run.h5, snapshots/snap_*, figures/) they are removed if its checkpoint
-// names the same model and config hash (the computation re-done, e.g. to another t_end) or if
-// overwrite is set; otherwise (another model, another config, no readable checkpoint) it is an
-// InputError. Other files are left alone. A path that exists and is not a folder is an InputError.
-STRAND_API void prepare_run_folder(const std::filesystem::path& dir, const std::string& model,
-                                   std::uint64_t config_hash, bool overwrite);
+// checkpoint.bin, snapshots.pvd, run.h5, snapshots/snap_*, figures/) they are moved aside if its
+// checkpoint names the same model and config hash (the computation re-done, e.g. to another
+// t_end), if it has no checkpoint.bin (a run killed or failed before its first one holds no
+// run) or if overwrite is set; otherwise (another model, another config, an unreadable
+// checkpoint) it is an InputError. Other files are left alone. Files an earlier call set aside
+// and never discarded (that run was killed) are put back first. Call it holding the FolderLock.
+[[nodiscard]] STRAND_API PreviousRun prepare_run_folder(const std::filesystem::path& dir, const std::string& model,
+                                                        std::uint64_t config_hash, bool overwrite);
 
 // Checks a snapshot's curves: at least one point each, every curve with the same point-data
 // and vector-data names in the same order, as many values (columns) as the curve has points,

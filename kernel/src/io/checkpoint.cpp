@@ -26,6 +26,7 @@ std::string encode_checkpoint(const std::string& model, const Checkpoint& c) {
   out.put("initial_tail", c.initial_tail);
   out.put("closure_baseline", c.closure_baseline);
   out.put("invariant_baseline", c.invariant_baseline);
+  out.put("invariant_drift", c.invariant_drift);
   out.put("state", c.state);
   out.put_section("history", c.history);
   out.put_section("controller", c.controller);
@@ -63,6 +64,8 @@ Checkpoint decode_checkpoint(const std::string& bytes, const std::string& name, 
   c.initial_tail = in.get_real("initial_tail");
   c.closure_baseline = reals("closure_baseline");
   c.invariant_baseline = reals("invariant_baseline");
+  c.invariant_drift = reals("invariant_drift");
+  if (c.invariant_drift.size() != c.invariant_baseline.size()) in.corrupt("not as many invariant drifts as invariants");
   c.state = in.get_reals("state");
   c.history = in.section("history").records();
   c.controller = in.section("controller").records();

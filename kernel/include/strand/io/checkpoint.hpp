@@ -13,7 +13,8 @@
 namespace strand {
 
 // Everything a run needs to continue bit for bit: the step count from t = 0, the state, the
-// scheme's history, the blow-up baselines of the original start and the model's own state;
+// scheme's history, the blow-up baselines of the original start, the invariants' drift so far
+// and the model's own state;
 // plus what identifies the computation (N, dt, scheme, a hash of the resolved config apart
 // from time.t_end), so a restart under another configuration is refused.
 struct Checkpoint {
@@ -26,6 +27,7 @@ struct Checkpoint {
   std::uint64_t config_hash = 0;
   double initial_tail = 0.0;
   std::vector<double> closure_baseline, invariant_baseline;
+  std::vector<double> invariant_drift;  // the largest drift since the run's first state
   Eigen::ArrayXd state;
   // Sections: the records (CheckpointWriter::records()) of
   std::string history;      // Stepper::save_history
