@@ -84,8 +84,9 @@ int curve_dimension(const strand::Model& model) {
 }
 
 // A list or array of real numbers, every one finite, flattened: a curve's points (a key
-// ending in "points") as an M x d array for the model's dimension d (or flat, d values a point),
-// becoming x0, y0, (z0,) x1, ...; any other array one-dimensional. Anything else is an
+// ending in "points") as an M x d array for the model's dimension d (or flat, d values a point,
+// which the kernel's reader checks), becoming x0, y0, (z0,) x1, ...; any other array
+// one-dimensional. Anything else is an
 // InputError naming the key and the shape expected, never a silent reading as another curve.
 std::vector<double> numbers(const Input& in, const std::string& key, py::handle v) {
   const py::array given = py::array::ensure(v);
@@ -99,8 +100,7 @@ std::vector<double> numbers(const Input& in, const std::string& key, py::handle 
   std::vector<std::string> shape;
   for (py::ssize_t i = 0; i < given.ndim(); ++i) shape.push_back(std::to_string(given.shape(i)));
   const std::string shown = fmt::format("({}{})", fmt::join(shape, ", "), shape.size() == 1 ? "," : "");
-  if (points && (given.ndim() > 2 || (given.ndim() == 2 && given.shape(1) != d) ||
-                 (given.ndim() == 1 && given.shape(0) % d != 0)))
+  if (points && (given.ndim() > 2 || (given.ndim() == 2 && given.shape(1) != d)))
     throw strand::InputError(
         fmt::format("{}: {}: an array of shape {}: this model's curves are {}-D, give an M x {} "
                     "array (one point {} a row) or {} values a point",

@@ -281,6 +281,71 @@ def test_bad_points_are_config_errors():
         strand.Simulation("curvature2d", config=both)
 
 
+def test_points_of_the_wrong_shape_dtype_or_finiteness_are_config_errors_naming_key_and_shape():
+    # Issue 25: an M x 3 array for a 2-D model was flattened and read as another curve (L = 437).
+    a = 2 * np.pi * np.arange(64) / 64
+    helix = np.column_stack([np.cos(a), np.sin(a), a])
+    with pytest.raises(strand.ConfigError, match=r"^config dict: curve.points: an array of shape \(64, 3\): this "
+                                                  r"model's curves are 2-D, give an M x 2 array"):
+        strand.Simulation("curvature2d", config=circle_config(helix))
+    with pytest.raises(strand.ConfigError, match=r"curve.points: an array of shape \(64, 2\): this model's curves "
+                                                  r"are 3-D, give an M x 3 array"):
+        strand.Simulation("curvature3d", config=circle_config(helix[:, :2]))
+    with pytest.raises(strand.ConfigError, match=r"shape \(4, 4, 2\)"):
+        strand.Simulation("curvature2d", config=circle_config(np.ones((4, 4, 2))))
+    circle = np.column_stack([np.cos(a), np.sin(a)])
+    circle[3, 1] = np.nan
+    with pytest.raises(strand.ConfigError, match=r"curve.points: value 7 is nan: every value must be finite"):
+        strand.Simulation("curvature2d", config=circle_config(circle))
+    with pytest.raises(strand.ConfigError, match=r"curve.points: an array of dtype complex128: must be real numbers"):
+        strand.Simulation("curvature2d", config=circle_config(np.ones((8, 2)) * 1j))
+    with pytest.raises(strand.ConfigError, match=r"curve.points: an array of dtype <U1: must be real numbers"):
+        strand.Simulation("curvature2d", config=circle_config([["a", "b"]] * 8))
+    with pytest.raises(strand.ConfigError, match=r"set: curve.points: an array of shape \(64, 3\)"):
+        strand.Simulation("curvature2d", config=circle_config(helix[:, :2]), set={"curve.points": helix})
+
+
+def test_every_error_the_module_raises_is_a_strand_error(tmp_path):
+    with pytest.raises(strand.ConfigError, match=r"grid.N = 1208925819614629174706176: an integer beyond 64 bits"):
+        strand.Simulation("curvature2d", config={"grid": {"N": 2**80}})
+    with pytest.raises(strand.ConfigError, match=r"grid.N = 1208925819614629174706176: an integer beyond 64 bits"):
+        strand.Simulation("curvature2d", set={"grid.N": 2**80})
+    sim = strand.Simulation("curvature2d", set={"time.t_end": 0.002})
+    with pytest.raises(strand.ConfigError, match=r"^run\(until = nan\): must be a finite time$"):
+        sim.run(until=float("nan"))
+    with pytest.raises(strand.ConfigError, match=r"^run\(every = -1(\.0)?\): must be a finite time > 0$"):
+        sim.run(every=-1.0)
+    sim.run()
+    sim.checkpoint(tmp_path / "saved")
+    damaged = bytearray((tmp_path / "saved" / "checkpoint.bin").read_bytes())
+    damaged[len(damaged) // 2] ^= 0xFF
+    (tmp_path / "saved" / "checkpoint.bin").write_bytes(bytes(damaged))
+    with pytest.raises(strand.ConfigError, match="checkpoint.bin: "):  # before: MemoryError at some bytes
+        strand.Simulation.restart(tmp_path / "saved")
+    with pytest.raises(strand.ConfigError, match=r"is not a model name"):
+        strand.Simulation("a/../../evil")
+
+
+def test_a_checkpoint_into_a_folder_a_runner_holds_is_refused_naming_its_pid(tmp_path):
+    env = dict(os.environ, STRAND_PLUGIN_PATH=FIXTURES)
+    out = tmp_path / "held"
+    proc = subprocess.Popen([RUNNER, "-q", "-m", "slow_steps", "-o", str(out)], env=env,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        for _ in range(1200):
+            if (out / "checkpoint.bin").exists():
+                break
+            time.sleep(0.05)
+        sim = strand.Simulation("curvature2d", set={"time.t_end": 0.002})
+        sim.run()
+        with pytest.raises(strand.ConfigError, match=rf"is in use by another run \(process {proc.pid}\)"):
+            sim.checkpoint(out)
+    finally:
+        proc.kill()
+        proc.wait()
+    sim.checkpoint(out)  # the holder is gone: its lock went with it
+
+
 def test_two_simulations_in_two_threads_give_the_serial_results():
     def make():
         return strand.Simulation("kirchhoff", config=SOURCE / "share/configs/rod.toml", set={"time.t_end": 0.1})
