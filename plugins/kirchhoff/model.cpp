@@ -119,6 +119,9 @@ class Kirchhoff final : public Model {
                     "must be an integer: the material frame of a closed rod closes only when Tw + Wr is one");
     }
     config_source_ = config.where("model.omega");
+    twist_source_ = config.has("model.link")
+                        ? fmt::format("{}: model.link = {:g}", config.where("model.link"), *link_target_)
+                        : fmt::format("{}: model.omega", config_source_);
     link_jump_ = config.real("run.link_jump");
     if (config.string("contact.kind") == "paper") {
       const double inner = config.real("contact.inner"), outer = config.real("contact.outer");
@@ -337,6 +340,14 @@ class Kirchhoff final : public Model {
       else
         omega += want * two_pi / length;
     }
+    // The frame turns Tw times along the rod; N points resolve that only with at least 4 a turn
+    // (a link of 1e6 on 256 points was a 2.8 GB blow-up, not an answer).
+    const double twist = omega.mean() * length / two_pi;
+    if (!(std::abs(twist) <= grid_->size() / 4.0))
+      throw InputError(
+          fmt::format("{}: the material frame turns Tw = {:.6g} times along the rod, more than the "
+                      "grid.N / 4 = {} turns {} points resolve: raise grid.N or lower the twist",
+                      twist_source_, twist, grid_->size() / 4, grid_->size()));
     const double turns = (omega.mean() - w0) * length / two_pi;
     if (std::abs(turns - std::round(turns)) > 1e-6)
       throw InputError(
@@ -366,6 +377,7 @@ class Kirchhoff final : public Model {
   std::unique_ptr<Formula> omega_;
   std::optional<double> link_target_;
   std::string config_source_;
+  std::string twist_source_;  // "file:line: model.link = 5" (or model.omega): what sets the twist
   std::unique_ptr<SelfContact> contact_;
   double link_jump_ = 0.5;
   static constexpr int rod_watch = 50;  // steps between measurements of the link and the closure
