@@ -85,7 +85,10 @@ int list_models(const strand::PluginLoader& loader) {
   return ok;
 }
 
+bool stop_requested() { return stop_signal != 0; }
+
 void install_signal_handlers() {
+  strand::set_interrupt_check(stop_requested);  // the set-up (at N = 2^20, seconds) polls it
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   std::signal(SIGHUP, request_stop);
@@ -170,7 +173,7 @@ int run(Options opt) {
   obs.diagnostics = [&](double t, const strand::State&, const std::vector<double>& d) { folder.add_diagnostics(t, d); };
   obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
   obs.progress = [&](double t, long step, long total, double dt) { progress.update(t, step, total, dt); };
-  obs.stop_requested = [] { return stop_signal != 0; };
+  obs.stop_requested = stop_requested;
   obs.checkpoint = [&](const strand::Checkpoint& c) {
     write_checkpoint(out_dir / "checkpoint.bin", opt.model, c);
     previous.discard();
@@ -319,6 +322,9 @@ int main(int argc, char** argv) {
   } catch (const strand::SolverError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return failed;
+  } catch (const strand::Interrupted& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return interrupted;
   } catch (const strand::NonFiniteError& e) {
     std::cerr << "error: blew up: " << e.what() << "\n";
     return blew_up;

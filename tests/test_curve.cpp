@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -40,6 +41,45 @@ TEST_SUITE("curve") {
     CHECK((on - 1.0).abs().maxCoeff() < 1e-14);
     // Ellipse perimeter with semi-axes 2, 1 (complete elliptic integral): 9.688448220547675.
     CHECK(c.length == doctest::Approx(9.688448220547675).epsilon(1e-13));
+  }
+
+  TEST_CASE("above N = 4096 the local interpolation (O(N log N)) is as accurate as the series it replaces") {
+    // N = 8192 (local) against N = 4096 (the trigonometric series at each point): every other
+    // point of the first is a point of the second. An ellipse, and a wavy curve with a shift.
+    for (const CurveFormula& f : {formula("-2*sin(2*pi*a)", "cos(2*pi*a)", 1.0),
+                                  formula("a + 0.3*sin(a)", "0.8*cos(a) + 0.2*cos(5*a)", 2 * pi, {2 * pi, 0.0})}) {
+      const auto local = equal_arclength(f, 8192), series = equal_arclength(f, 4096);
+      CHECK(local.length == doctest::Approx(series.length).epsilon(1e-14));
+      double points = 0.0, parameter = 0.0;
+      for (Eigen::Index j = 0; j < 4096; ++j) {
+        points = std::max(points, (local.points.col(2 * j) - series.points.col(j)).cwiseAbs().maxCoeff());
+        parameter = std::max(parameter, std::abs(local.parameter[2 * j] - series.parameter[j]));
+      }
+      CHECK(points < 1e-14 * series.points.cwiseAbs().maxCoeff());
+      CHECK(parameter < 1e-14 * f.period);
+    }
+    // The derivatives carry the fine grid's round-off amplified by k^order (both ways alike):
+    // against the ellipse's closed form, the local error is at most the series' at half the N
+    // times the growth of that amplification, 2^order, doubled.
+    auto errors = [](int n) {
+      const auto c = equal_arclength(formula("-2*sin(2*pi*a)", "cos(2*pi*a)", 1.0), n);
+      std::array<double, 3> e{};
+      const double w = 2 * pi;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        const double a = c.parameter[j];
+        const Eigen::Vector2d exact[3] = {{-2 * w * std::cos(w * a), -w * std::sin(w * a)},
+                                          {2 * w * w * std::sin(w * a), -w * w * std::cos(w * a)},
+                                          {2 * w * w * w * std::cos(w * a), w * w * w * std::sin(w * a)}};
+        for (std::size_t o = 0; o < 3; ++o)
+          e[o] = std::max(e[o], (c.derivatives[o].col(j) - exact[o]).cwiseAbs().maxCoeff() / std::pow(w, o + 1));
+      }
+      return e;
+    };
+    const auto local = errors(8192), series = errors(4096);
+    for (std::size_t o = 0; o < 3; ++o) {
+      CAPTURE(o);
+      CHECK(local[o] <= 2.0 * std::pow(2.0, o + 1) * series[o]);
+    }
   }
 
   TEST_CASE("the reparametrised periodic curve keeps its shift; its speed is uniform and kappa exact") {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -192,24 +193,78 @@ Eigen::MatrixXd curve_derivative(const SpectralGrid& grid, const Eigen::MatrixXd
   return out;
 }
 
+namespace {
+// Values at any a of periodic functions known at the m nodes of a grid (one column each), by
+// barycentric Lagrange interpolation on the 16 nodes around a: O(1) a point, where summing the
+// trigonometric series is O(m). On equal_arclength's fine grid (m >= 4 N) a mode the N points
+// can hold (|k| <= m / 8: 8 nodes a wavelength or more) is reproduced to ~1e-15 of its amplitude.
+class LocalInterpolant {
+ public:
+  static constexpr int width = 16;
+  LocalInterpolant(Eigen::ArrayXXd values, double period)
+      : v_(std::move(values)), m_(static_cast<long>(v_.rows())), h_(period / static_cast<double>(m_)) {
+    double binomial = 1.0;  // C(width - 1, i), the equispaced barycentric weights (-1)^i C(15, i)
+    for (int i = 0; i < width; ++i) {
+      w_[static_cast<std::size_t>(i)] = (i % 2 == 0 ? 1.0 : -1.0) * binomial;
+      binomial = binomial * (width - 1 - i) / (i + 1);
+    }
+  }
+  Eigen::ArrayXd operator()(double a) const {
+    const double x = a / h_;
+    const long base = static_cast<long>(std::floor(x)) - width / 2 + 1;
+    const double t = x - static_cast<double>(base);  // in [7, 8): the middle of the stencil
+    auto row = [&](int i) { return static_cast<Eigen::Index>(((base + i) % m_ + m_) % m_); };
+    if (t == width / 2 - 1) return v_.row(row(width / 2 - 1)).transpose();
+    std::array<double, width> c{};
+    double sum = 0.0;
+    for (int i = 0; i < width; ++i) sum += c[static_cast<std::size_t>(i)] = w_[static_cast<std::size_t>(i)] / (t - i);
+    Eigen::ArrayXd out = Eigen::ArrayXd::Zero(v_.cols());
+    for (int i = 0; i < width; ++i) out += c[static_cast<std::size_t>(i)] * v_.row(row(i)).transpose();
+    return out / sum;
+  }
+
+ private:
+  Eigen::ArrayXXd v_;
+  long m_;
+  double h_;
+  std::array<double, width> w_{};
+};
+
+// Above this N the reparametrisation interpolates locally (O(N log N) in all); at and below it
+// sums the trigonometric series at each point (O(N^2), 0.4 s at N = 4096), as every result
+// computed before at these N was.
+constexpr int direct_evaluation_up_to = 4096;
+}  // namespace
+
 EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
   const int dim = curve.dimension();
   const double period = curve.period;
+  // A sampled curve's fine spectra are cut to its band below (the series, not the node values).
+  const bool local = n > direct_evaluation_up_to && !curve.samples;
   int m = 1024;
   while (m < 4 * n) m *= 2;
   const SpectralGrid fine(m, period);
   const Eigen::ArrayXd a = fine.nodes();
   Eigen::MatrixXd pts(dim, m);
-  for (int j = 0; j < m; ++j) pts.col(j) = curve(a[j]);
+  for (int j = 0; j < m; ++j) {
+    if (j % 65536 == 0) check_interrupt();
+    pts.col(j) = curve(a[j]);
+  }
   Eigen::MatrixXd xa = curve_derivative(fine, pts, curve.shift, 1);
-  // Spectra interpolated together: the arclength and the speed (Newton), then the speed and
-  // the derivatives of orders 1..3 (columns 1 + (order - 1) dim + c) at the point found.
-  Eigen::ArrayXXcd newton_hat(fine.modes(), 2), point_hat(fine.modes(), 1 + 3 * dim);
+  // Spectra (or, when local, node values) interpolated together: the arclength and the speed
+  // (Newton), then the speed and the derivatives of orders 1..3 (columns 1 + (order - 1) dim + c)
+  // at the point found.
+  Eigen::ArrayXXcd newton_hat(fine.modes(), 2), point_hat(local ? 0 : fine.modes(), 1 + 3 * dim);
+  Eigen::ArrayXXd point_values(local ? m : 0, 1 + 3 * dim);
   for (int order = 1; order <= 3; ++order) {
+    check_interrupt();
     const Eigen::MatrixXd d = order == 1 ? xa : curve_derivative(fine, pts, curve.shift, order);
     for (int c = 0; c < dim; ++c) {
       const Eigen::ArrayXd row = d.row(c).transpose().array();
-      point_hat.col(1 + (order - 1) * dim + c) = fine.forward(row);
+      if (local)
+        point_values.col(1 + (order - 1) * dim + c) = row;
+      else
+        point_hat.col(1 + (order - 1) * dim + c) = fine.forward(row);
     }
   }
   if (curve.samples) {
@@ -225,7 +280,16 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
   const Field anti = fine.antiderivative(speed);
   newton_hat.col(0) = fine.forward(anti);
   newton_hat.col(1) = fine.forward(speed);
-  point_hat.col(0) = newton_hat.col(1);
+  std::optional<LocalInterpolant> newton_local, point_local;
+  if (local) {
+    Eigen::ArrayXXd newton_values(m, 2);
+    newton_values << anti, speed;
+    newton_local.emplace(std::move(newton_values), period);
+    point_values.col(0) = speed;
+    point_local.emplace(std::move(point_values), period);
+  } else {
+    point_hat.col(0) = newton_hat.col(1);
+  }
   const double arc0 = fine.interpolate(newton_hat.col(0), 0.0);
 
   EqualArclengthCurve out;
@@ -242,12 +306,14 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
 
   int i = 0;
   for (int j = 0; j < n; ++j) {
+    if (j % 4096 == 0) check_interrupt();
     const double target = out.length * j / n;
     while (i < m - 1 && arc_nodes[i + 1] <= target) ++i;
     double lo = a[i], hi = (i + 1 < m) ? a[i + 1] : period;
     double aj = lo + (hi - lo) * (target - arc_nodes[i]) / (arc_nodes[i + 1] - arc_nodes[i]);
     for (int it = 0; it < 60; ++it) {
-      const Eigen::ArrayXd v = fine.interpolate_columns(newton_hat, aj);  // arclength - linear part, speed
+      // arclength - linear part, speed
+      const Eigen::ArrayXd v = local ? (*newton_local)(aj) : fine.interpolate_columns(newton_hat, aj);
       const double r = mean_speed * aj + v[0] - arc0 - target;
       if (r > 0)
         hi = aj;
@@ -265,7 +331,7 @@ EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
     }
     out.parameter[j] = aj;
     out.points.col(j) = curve(aj);
-    const Eigen::ArrayXd v = fine.interpolate_columns(point_hat, aj);
+    const Eigen::ArrayXd v = local ? (*point_local)(aj) : fine.interpolate_columns(point_hat, aj);
     out.dparameter[j] = (out.length / period) / v[0];
     for (int order = 0; order < 3; ++order)
       for (int c = 0; c < dim; ++c) out.derivatives[static_cast<std::size_t>(order)](c, j) = v[1 + order * dim + c];

@@ -427,6 +427,8 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
       }
     } catch (const InputError&) {
       throw;
+    } catch (const Interrupted&) {
+      throw;
     } catch (const SolverError& e) {
       failure = fmt::format("a solver failed: {}", e.what());
     } catch (const NonFiniteError& e) {

@@ -41,4 +41,18 @@ class STRAND_API NonFiniteError : public std::runtime_error {
   ~NonFiniteError() override;
 };
 
+// A stop requested (SIGINT, SIGTERM) during a long set-up, e.g. the equal-arclength
+// reparametrisation of a curve at large N: the run ends with exit 130 and nothing written.
+class STRAND_API Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(const std::string& what) : std::runtime_error(what) {}
+  ~Interrupted() override;
+};
+
+// The set-up's stop request: `check` (async-signal-safe state, e.g. a flag a signal handler
+// sets) is polled by check_interrupt(), which long set-up loops call; it throws Interrupted when
+// check() is true. No check (the default, or nullptr) never interrupts.
+STRAND_API void set_interrupt_check(bool (*check)());
+STRAND_API void check_interrupt();
+
 }  // namespace strand
