@@ -205,7 +205,7 @@ TEST_SUITE("runner") {
 }
 
 TEST_SUITE("runner") {
-  TEST_CASE("SIGINT stops a run after the current step: exit 130, status interrupted, the state reached written") {
+  TEST_CASE("SIGINT stops a run after the current step: exit 130, status interrupted, the state reached checkpointed") {
     const fs::path out = fs::temp_directory_path() / "strand-e2e-sigint";
     fs::remove_all(out);
     // A run far too long to finish; interrupted once its first diagnostics row exists.
@@ -216,7 +216,12 @@ TEST_SUITE("runner") {
     const int status = std::system(("bash -c '" + cmd + "'").c_str());
     CHECK(WEXITSTATUS(status) == 130);
     CHECK(read(out / "run.json").find("\"status\": \"interrupted\"") != std::string::npos);
-    CHECK(lines(out / "diagnostics.csv").size() >= 3);  // header, t = 0, the state reached
+    // The state reached is the checkpoint's (no extra row or snapshot: a restart then writes the
+    // files of a run never stopped).
+    CHECK(fs::exists(out / "checkpoint.bin"));
+    const std::string json = read(out / "run.json"), key = "\"t_reached\": ";
+    REQUIRE(json.find(key) != std::string::npos);
+    CHECK(std::stod(json.substr(json.find(key) + key.size())) > 0.0);
   }
 }
 
