@@ -61,9 +61,9 @@ TEST_SUITE("loader") {
     CHECK(hash.find_first_not_of("0123456789abcdef") == std::string::npos);
   }
 
-  TEST_CASE("dlopen's own message is passed on for a file that is not a shared library") {
+  TEST_CASE("a file that is not a shared library is refused before dlopen, with one line") {
     CHECK_THROWS_WITH_AS(PluginLoader::open(STRAND_TEST_DIR "/test_loader.cpp", "x"),
-                         doctest::Contains("cannot load plugin"), PluginError);
+                         doctest::Contains("test_loader.cpp is not a loadable plugin: no ELF header"), PluginError);
   }
 
   TEST_CASE("a plugin whose descriptor names another model is refused") {

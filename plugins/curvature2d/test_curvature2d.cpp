@@ -109,7 +109,7 @@ TEST_SUITE("curvature2d") {
 }
 
 TEST_SUITE("curvature2d") {
-  TEST_CASE("a stop request ends the run after the current step and emits the state reached") {
+  TEST_CASE("a stop request ends the run after the current step and checkpoints the state reached, no extra row") {
     ModelPtr model = make_model(strand_plugin_entry());
     Config config = Config::from_string(circle, "circle.toml");
     validated_spec(*model, config);
@@ -120,13 +120,17 @@ TEST_SUITE("curvature2d") {
     obs.diagnostics = [&](double t, const State&, const std::vector<double>&) { times.push_back(t); };
     obs.progress = [&](double, long step, long, double) { steps = step; };
     obs.stop_requested = [&] { return steps == 3; };
+    long checkpointed = -1;
+    obs.checkpoint = [&](const Checkpoint& c) { checkpointed = c.step; };
     const RunResult r = sim.run(obs);
     CHECK(r.interrupted);
     CHECK_FALSE(r.blew_up);
     CHECK(r.steps == 3);
     CHECK(r.t == doctest::Approx(0.003));
-    REQUIRE(times.size() == 2);
-    CHECK(times.back() == doctest::Approx(0.003));
+    CHECK(checkpointed == 3);
+    // Only the row at t = 0: a row at the stop would not be in the run never stopped (issue 25).
+    REQUIRE(times.size() == 1);
+    CHECK(times.back() == 0.0);
   }
 }
 
