@@ -22,7 +22,7 @@ target_compile_definitions(test_runner PRIVATE
 if(STRAND_WITH_MPI)  # the sweep test then runs on 3 MPI ranks too
   target_compile_definitions(test_runner PRIVATE STRAND_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
-add_dependencies(test_runner runner strand_curvature2d strand_curvature3d strand_vortex_sheet strand_kirchhoff strand_klein_majda)
+add_dependencies(test_runner runner strand_curvature2d strand_curvature3d strand_vortex_sheet strand_kirchhoff strand_klein_majda strand_vortex_filament)
 
 # Libraries that are deliberately broken plugins, for the loader's failure modes.
 add_library(broken_no_entry MODULE fixtures/no_entry.cpp)

@@ -29,8 +29,8 @@ Eigen::Vector3d kernel_dn(const Eigen::Vector3d& t, const Eigen::Vector3d& d, co
 //   int_-inf^{-M-1/2} = (1/l)[t x rho / (R1 (R1 + u1)) + t x e / R1],  u1 = (M + 1/2) l + r.e,
 // e = S / l, l = |S|, rho = r - (r.e) e, R = sqrt(rho^2 + u^2).
 // With primary = false the n = 0 term is left out (the target's own node).
-Eigen::Vector3d image_sum(const Eigen::Vector3d& t, const Eigen::Vector3d& r, const Eigen::Vector3d& shift,
-                          int images, bool primary = true) {
+Eigen::Vector3d image_sum(const Eigen::Vector3d& t, const Eigen::Vector3d& r, const Eigen::Vector3d& shift, int images,
+                          bool primary = true) {
   if (shift.squaredNorm() == 0.0) return kernel(t, r);
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int n = -images; n <= images; ++n)
@@ -204,8 +204,8 @@ double BiotSavart::energy(const std::vector<FilamentCurve>& filaments) const {
             const int m = ((j - i) % n + n) % n;
             inner += w_[m] * chord_[m] * ta.col(i).dot(tb.col(j)) / (speed * (xa.col(i) - xb.col(j)).norm());
           }
-          pair += speed * (2.0 * std::log(4.0 * period_ * speed / (pi * core_.radius)) - 2.0 * core_.parameter +
-                           2.0 - 4.0 * inner);
+          pair += speed * (2.0 * std::log(4.0 * period_ * speed / (pi * core_.radius)) - 2.0 * core_.parameter + 2.0 -
+                           4.0 * inner);
         } else {
           for (int j = 0; j < n; ++j) inner += ta.col(i).dot(tb.col(j)) / (xa.col(i) - xb.col(j)).norm();
           pair += 2.0 * dalpha * inner;

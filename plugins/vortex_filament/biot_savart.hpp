@@ -12,11 +12,10 @@
 // G_ii = kappaB_i / 2. On a z-periodic filament d times an image's smooth kernel would have
 // d's kink at j = i: there the product rule takes the primary point's kernel times a C-infinity
 // window chi (1 near j = i, 0 near the half-period) and the trapezoidal rule the rest, the images
-// and (1 - chi) times the primary (BS4), both smooth and periodic. The images (shift S, X(alpha + P) = X + S) are summed
-// for |n| <= images and the rest as the midpoint-rule integral of the image index n with its
-// first Euler-Maclaurin correction (BS5); the neglected remainder is O(images^-5).
-// The sum over source points has a fixed order for every target point: the result is the same to
-// the bit for any number of OpenMP threads.
+// and (1 - chi) times the primary (BS4), both smooth and periodic. The images (shift S, X(alpha + P) = X + S) are
+// summed for |n| <= images and the rest as the midpoint-rule integral of the image index n with its first
+// Euler-Maclaurin correction (BS5); the neglected remainder is O(images^-5). The sum over source points has a fixed
+// order for every target point: the result is the same to the bit for any number of OpenMP threads.
 #pragma once
 
 #include <Eigen/Core>
@@ -27,9 +26,9 @@ namespace strand::vortex_filament {
 
 // One filament as the sum sees it, at the nodes alpha_j = j P / N.
 struct FilamentCurve {
-  const Eigen::Matrix3Xd* points = nullptr;  // X
-  const Eigen::Matrix3Xd* xa = nullptr;      // dX / dalpha
-  const Eigen::Matrix3Xd* kb = nullptr;      // kappa B = X_s x X_ss
+  const Eigen::Matrix3Xd* points = nullptr;         // X
+  const Eigen::Matrix3Xd* xa = nullptr;             // dX / dalpha
+  const Eigen::Matrix3Xd* kb = nullptr;             // kappa B = X_s x X_ss
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // zero: closed
   double circulation = 0.0;
 };
@@ -43,7 +42,7 @@ struct Core {
 // their arclength apart: far along the filament, near in space).
 struct Closest {
   double distance = std::numeric_limits<double>::infinity();
-  int i = -1, j = -1;  // 0-based filaments
+  int i = -1, j = -1;                               // 0-based filaments
   Eigen::Vector3d where = Eigen::Vector3d::Zero();  // the midpoint of the pair
 };
 

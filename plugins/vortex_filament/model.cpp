@@ -23,6 +23,8 @@
 // of one: points whose chord is under half their arclength apart) stop the run naming the
 // filaments, the place and the time: the thin-core model ends where the cores touch and would
 // reconnect.
+#include "strand/model.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
@@ -34,7 +36,6 @@
 #include "biot_savart.hpp"
 #include "strand/curve.hpp"
 #include "strand/filament.hpp"
-#include "strand/model.hpp"
 #include "strand/plugin.hpp"
 
 namespace strand::vortex_filament {
@@ -128,7 +129,8 @@ class VortexFilament final : public Model {
     core_ = {config.real("model.core_radius"), config.real("model.core_parameter")};
     meet_fraction_ = config.real("run.meet_fraction");
     meet_cores_ = config.real("run.meet_cores");
-    sum_ = std::make_unique<BiotSavart>(grid.size(), grid.period(), core_, static_cast<int>(config.integer("model.images")));
+    sum_ = std::make_unique<BiotSavart>(grid.size(), grid.period(), core_,
+                                        static_cast<int>(config.integer("model.images")));
 
     // Every filament closed, or every one z-periodic with the same shift (0, 0, P): the images
     // of one filament are the images of all.
@@ -331,8 +333,8 @@ class VortexFilament final : public Model {
     const Closest& c = e.induced.closest;
     const double limit = std::max(meet_cores_ * core_.radius, meet_fraction_ * e.spacing);
     if (c.distance >= limit) return std::nullopt;
-    const std::string who =
-        c.i == c.j ? fmt::format("two parts of filament {}", c.i + 1) : fmt::format("filaments {} and {}", c.i + 1, c.j + 1);
+    const std::string who = c.i == c.j ? fmt::format("two parts of filament {}", c.i + 1)
+                                       : fmt::format("filaments {} and {}", c.i + 1, c.j + 1);
     return std::make_pair(
         fmt::format("reconnection: {} met at ({:.6g}, {:.6g}, {:.6g}), distance {:.3g} below max(run.meet_cores = "
                     "{:g} core radii, run.meet_fraction = {:g} grid spacings) = {:.3g}",
@@ -348,8 +350,8 @@ class VortexFilament final : public Model {
       big_u[j] = v.col(j).dot(s.frame.n1.col(j));
       big_v[j] = v.col(j).dot(s.frame.n2.col(j));
     }
-    f.store(space::kinematics(*grid_, f.kappa1(u), f.kappa2(u), f.omega(u), f.length(u), big_u, big_v,
-                              Field::Zero(n), f.anchor(u)),
+    f.store(space::kinematics(*grid_, f.kappa1(u), f.kappa2(u), f.omega(u), f.length(u), big_u, big_v, Field::Zero(n),
+                              f.anchor(u)),
             dudt);
   }
 

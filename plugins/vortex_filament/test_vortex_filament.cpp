@@ -48,18 +48,18 @@ const Curve ellipse{[](double t) { return Eigen::Vector3d(std::cos(t), 0.5 * std
                     [](double t) { return Eigen::Vector3d(-std::sin(t), 0.5 * std::cos(t), 0.0); },
                     [](double t) { return Eigen::Vector3d(-std::cos(t), -0.5 * std::sin(t), 0.0); }};
 // The trefoil knot (sin t + 2 sin 2t, cos t - 2 cos 2t, -sin 3t): no symmetry plane.
-const Curve trefoil{
-    [](double t) {
-      return Eigen::Vector3d(std::sin(t) + 2 * std::sin(2 * t), std::cos(t) - 2 * std::cos(2 * t), -std::sin(3 * t));
-    },
-    [](double t) {
-      return Eigen::Vector3d(std::cos(t) + 4 * std::cos(2 * t), -std::sin(t) + 4 * std::sin(2 * t),
-                             -3 * std::cos(3 * t));
-    },
-    [](double t) {
-      return Eigen::Vector3d(-std::sin(t) - 8 * std::sin(2 * t), -std::cos(t) + 8 * std::cos(2 * t),
-                             9 * std::sin(3 * t));
-    }};
+const Curve trefoil{[](double t) {
+                      return Eigen::Vector3d(std::sin(t) + 2 * std::sin(2 * t), std::cos(t) - 2 * std::cos(2 * t),
+                                             -std::sin(3 * t));
+                    },
+                    [](double t) {
+                      return Eigen::Vector3d(std::cos(t) + 4 * std::cos(2 * t), -std::sin(t) + 4 * std::sin(2 * t),
+                                             -3 * std::cos(3 * t));
+                    },
+                    [](double t) {
+                      return Eigen::Vector3d(-std::sin(t) - 8 * std::sin(2 * t), -std::cos(t) + 8 * std::cos(2 * t),
+                                             9 * std::sin(3 * t));
+                    }};
 
 Eigen::Vector3d kappa_b(const Curve& c, double t) {
   const Eigen::Vector3d a = c.xt(t), b = c.xtt(t);
@@ -157,11 +157,10 @@ double kelvin_ring_speed(double gamma, double r, Core core) {
 // The Kelvin wave X = (eps cos kz, eps sin kz, z), period 2 pi, sampled at z_j = 2 pi j / N (a
 // helix: equal arclength).
 Curve kelvin_wave(double eps, double k) {
-  return {[=](double z) { return Eigen::Vector3d(eps * std::cos(k * z), eps * std::sin(k * z), z); },
-          [=](double z) { return Eigen::Vector3d(-eps * k * std::sin(k * z), eps * k * std::cos(k * z), 1.0); },
-          [=](double z) {
-            return Eigen::Vector3d(-eps * k * k * std::cos(k * z), -eps * k * k * std::sin(k * z), 0.0);
-          }};
+  return {
+      [=](double z) { return Eigen::Vector3d(eps * std::cos(k * z), eps * std::sin(k * z), z); },
+      [=](double z) { return Eigen::Vector3d(-eps * k * std::sin(k * z), eps * k * std::cos(k * z), 1.0); },
+      [=](double z) { return Eigen::Vector3d(-eps * k * k * std::cos(k * z), -eps * k * k * std::sin(k * z), 0.0); }};
 }
 
 // The thin-core dispersion relation omega = (Gamma k^2 / 4 pi)[ln(2 / (k a)) - gamma_E + 1/2 - Delta].
@@ -332,9 +331,10 @@ TEST_SUITE("vortex_filament") {
         errors.push_back(std::abs(omega - expected) / expected);
       }
       const double order = std::log2(errors[1] / errors[2]);
-      MESSAGE(fmt::format("k = {}: relative frequency error {:.3e}, {:.3e}, {:.3e} at k eps = 1e-2, 5e-3, 2.5e-3 "
-                          "(order {:.3f}, {:.3f} in eps)",
-                          k, errors[0], errors[1], errors[2], std::log2(errors[0] / errors[1]), order));
+      MESSAGE(
+          fmt::format("k = {}: relative frequency error {:.3e}, {:.3e}, {:.3e} at k eps = 1e-2, 5e-3, 2.5e-3 "
+                      "(order {:.3f}, {:.3f} in eps)",
+                      k, errors[0], errors[1], errors[2], std::log2(errors[0] / errors[1]), order));
       CHECK(errors[0] < 1e-4);
       CHECK(std::abs(order - 2.0) < 0.01);
     }
@@ -351,8 +351,8 @@ TEST_SUITE("vortex_filament") {
     const double e8 = (v8 - v64).cwiseAbs().maxCoeff() / v64.cwiseAbs().maxCoeff();
     const double e2 = (v2 - v64).cwiseAbs().maxCoeff() / v64.cwiseAbs().maxCoeff();
     MESSAGE(fmt::format("images 2: {:.3g}, images 8: {:.3g} relative to images 64", e2, e8));
-    CHECK(e8 < 1e-8);          // at amplitude 0.4 (k eps = 0.4)
-    CHECK(e2 / e8 > 512.0);   // 4^4.5: at least order 4.5 in the images
+    CHECK(e8 < 1e-8);        // at amplitude 0.4 (k eps = 0.4)
+    CHECK(e2 / e8 > 512.0);  // 4^4.5: at least order 4.5 in the images
   }
 
 #ifdef _OPENMP
@@ -392,7 +392,8 @@ TEST_SUITE("vortex_filament") {
       REQUIRE(!in.result.blew_up);
       double d = 0.0;
       for (const char* q : {"L", "kappa_max", "impulse_x", "impulse_z", "energy"})
-        d = std::max(d, std::abs(in.column(q).back() - ca.column(q).back()) / std::max(1.0, std::abs(ca.column(q).back())));
+        d = std::max(
+            d, std::abs(in.column(q).back() - ca.column(q).back()) / std::max(1.0, std::abs(ca.column(q).back())));
       differences.push_back(d);
     }
     MESSAGE(fmt::format("largest relative difference {:.3g} at dt = 0.001, {:.3g} at 0.0005 (order {:.2f})",
