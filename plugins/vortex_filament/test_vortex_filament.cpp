@@ -262,7 +262,8 @@ TEST_SUITE("vortex_filament") {
     }
   }
 
-  TEST_CASE("the product rule converges spectrally on the trefoil: the N = 64, 128 errors against N = 512") {
+  TEST_CASE(
+      "the product rule converges spectrally on the trefoil: the errors at N = 32 and 64 and 128 against N = 512") {
     const Core core{0.01, 0.25};
     const Sampled fine(trefoil, 512);
     const Eigen::Matrix3Xd reference = BiotSavart(512, 2 * pi, core, 8).velocity({fine.curve(1.0)}).velocity[0];
@@ -281,7 +282,7 @@ TEST_SUITE("vortex_filament") {
     CHECK(errors[2] < 1e-8);
   }
 
-  TEST_CASE("a ring moves at Kelvin's speed Gamma / (4 pi R) [ln(8R/a) - Delta] at a/R = 1e-2, 1e-4, 1e-6") {
+  TEST_CASE("a ring moves at Kelvin's speed Gamma / (4 pi R) (ln(8R/a) - Delta) at a/R = 1e-2 and 1e-4 and 1e-6") {
     for (double a : {1e-2, 1e-4, 1e-6}) {
       CAPTURE(a);
       ModelPtr model = make_model(strand_plugin_entry());
@@ -367,7 +368,7 @@ TEST_SUITE("vortex_filament") {
   }
 #endif
 
-  TEST_CASE("the stiff symbol beta(q) q^2 matches the linearised full right-hand side, the misfit falling with K") {
+  TEST_CASE("the stiff symbol beta(q) q^2 matches the linearised full right-hand side with a misfit falling in K") {
     ModelPtr model = make_model(strand_plugin_entry());
     const std::string toml = std::string(wobbly);
     const std::vector<std::string> sets{"grid.N=256"};
@@ -382,7 +383,7 @@ TEST_SUITE("vortex_filament") {
     CHECK(m32 < m16);
   }
 
-  TEST_CASE("the intrinsic formulation converges (cnlf, dt^2) to the Cartesian RK4 reference on a wobbly ring") {
+  TEST_CASE("the intrinsic formulation converges like dt^2 (cnlf) to the Cartesian RK4 reference on a wobbly ring") {
     const Record ca = record(*make_model(strand_plugin_entry()), wobbly,
                              {"model.formulation=cartesian-rk4", "time.scheme=rk4", "time.dt=0.0001"});
     REQUIRE(!ca.result.blew_up);
@@ -432,7 +433,7 @@ TEST_SUITE("vortex_filament") {
     CHECK(!read(whole / "diagnostics.csv").empty());
   }
 
-  TEST_CASE("bad input (a <= 0, Delta out of range, closed and periodic filaments mixed) is exit 2 with one line") {
+  TEST_CASE("bad input (a <= 0 or Delta out of range or closed and periodic filaments mixed) is exit 2 with one line") {
     const fs::path mixed = fs::temp_directory_path() / "strand-vf-mixed.toml";
     std::ofstream(mixed) << R"toml(
 [grid]
