@@ -68,7 +68,7 @@ double window(int m, int n) {
 }  // namespace
 
 BiotSavart::BiotSavart(int n, double period, Core core, int images)
-    : n_(n), period_(period), core_(core), images_(images), w_(n), chord_(n), window_(n) {
+    : n_(n), period_(period), core_(core), images_(images), w_(n), chord_(n), window_(n), weighted_(n) {
   // H_k = sum_{l <= k} 1 / (2l - 1): the finite part of int cos(k theta) / |sin(theta / 2)| is
   // 4 ln(4 / eps) - 8 H_k (README.md, (BS2)).
   Eigen::ArrayXd h(n / 2 + 1);
@@ -81,6 +81,7 @@ BiotSavart::BiotSavart(int n, double period, Core core, int images)
     w_[m] = s / n;
     chord_[m] = (period / pi) * std::abs(std::sin(pi * m / n));
     window_[m] = window(m, n);
+    weighted_[m] = w_[m] * chord_[m];
   }
 }
 
@@ -122,22 +123,23 @@ Induced BiotSavart::velocity(const std::vector<FilamentCurve>& filaments) const 
           if (periodic) smooth += image_sum(tb.col(i), Eigen::Vector3d::Zero(), fb.shift, images_, false);
           for (int j = 0; j < n; ++j) {
             if (j == i) continue;
-            const int m = ((j - i) % n + n) % n;
+            const int m = j > i ? j - i : j - i + n;
             const int o = representative(i, j, n);
             const Eigen::Vector3d r = x - (xb.col(j) + o * fb.shift);
+            const double r2 = r.squaredNorm();
             if (periodic) {
               // (BS4): the primary point by the product rule within the window chi, the images and
               // the primary outside it by the trapezoidal rule (both smooth and periodic).
               const Eigen::Vector3d primary = kernel(tb.col(j), r);
-              sum += w_[m] * chord_[m] * window_[m] * primary;
+              sum += weighted_[m] * window_[m] * primary;
               smooth += image_sum(tb.col(j), r, fb.shift, images_) - window_[m] * primary;
             } else {
-              sum += w_[m] * chord_[m] * kernel(tb.col(j), r);
+              sum += (weighted_[m] / (r2 * std::sqrt(r2))) * tb.col(j).cross(r);
             }
-            const int apart = std::min(m, n - m);
-            const double chord = r.norm();
-            if (chord < 0.5 * speed * apart * dalpha && chord < bd[i]) {
-              bd[i] = chord;
+            // Squared distances: the square root only for a new closest pair.
+            const double near = 0.5 * speed * std::min(m, n - m) * dalpha;
+            if (r2 < near * near && r2 < bd[i] * bd[i]) {
+              bd[i] = std::sqrt(r2);
               bj[i] = b;
               bw.col(i) = x - 0.5 * r;
             }
@@ -146,17 +148,17 @@ Induced BiotSavart::velocity(const std::vector<FilamentCurve>& filaments) const 
                 (kb * (std::log(4.0 * period_ * speed / (pi * core_.radius)) - core_.parameter) - 4.0 * sum +
                  dalpha * smooth);
         } else {
+          const double ls = fb.shift.squaredNorm();
           for (int j = 0; j < n; ++j) {
             const Eigen::Vector3d r0 = x - xb.col(j);
             sum += image_sum(tb.col(j), r0, fb.shift, images_);
             // The nearest image in the shift's direction and its neighbours.
-            const double ls = fb.shift.squaredNorm();
             const int c = ls == 0.0 ? 0 : static_cast<int>(std::lround(r0.dot(fb.shift) / ls));
             for (int k = c - (ls == 0.0 ? 0 : 1); k <= c + (ls == 0.0 ? 0 : 1); ++k) {
               const Eigen::Vector3d r = r0 - k * fb.shift;
-              const double chord = r.norm();
-              if (chord < bd[i]) {
-                bd[i] = chord;
+              const double r2 = r.squaredNorm();
+              if (r2 < bd[i] * bd[i]) {
+                bd[i] = std::sqrt(r2);
                 bj[i] = b;
                 bw.col(i) = x - 0.5 * r;
               }

@@ -68,7 +68,7 @@ class BiotSavart {
   double period_;
   Core core_;
   int images_;
-  Eigen::ArrayXd w_, chord_, window_;  // w_m, d(m) and chi(m)
+  Eigen::ArrayXd w_, chord_, window_, weighted_;  // w_m, d(m), chi(m) and w_m d(m)
 };
 
 }  // namespace strand::vortex_filament
