@@ -10,7 +10,7 @@
 //
 // Formulations ([model] formulation):
 //   intrinsic (default): kappa1, kappa2, omega, L and the anchor per filament in the kernel's
-//     equal-arclength frame (strand/frame3d.hpp), U = v . N1, V = v . N2, lambda3 = 0. The stiff
+//     equal-arclength frame (strand/geometry/frame3d.hpp), U = v . N1, V = v . N2, lambda3 = 0. The stiff
 //     part per filament is the local term's (kappa1, kappa2) block with the wavenumber's
 //     logarithm (README.md, (BS7)):
 //       d/dt (kappa1, kappa2)^_k = beta(q) q^2 [[0, -1], [1, 0]] (kappa1, kappa2)^_k,
@@ -23,7 +23,7 @@
 // of one: points whose chord is under half their arclength apart) stop the run naming the
 // filaments, the place and the time: the thin-core model ends where the cores touch and would
 // reconnect.
-#include "strand/model.hpp"
+#include "strand/plugin/model.hpp"
 
 #include <fmt/format.h>
 
@@ -34,9 +34,10 @@
 #include <numbers>
 
 #include "biot_savart.hpp"
-#include "strand/curve.hpp"
-#include "strand/filament.hpp"
-#include "strand/plugin.hpp"
+#include "strand/geometry/curve.hpp"
+#include "strand/geometry/filament.hpp"
+#include "strand/plugin/plugin.hpp"
+#include "strand/time/scheme.hpp"
 
 namespace strand::vortex_filament {
 

@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "biot_savart.hpp"
-#include "strand/record.hpp"
+#include "strand/run/record.hpp"
 #include "strand/testing.hpp"
 
 #ifdef _OPENMP
