@@ -218,8 +218,11 @@ class VortexFilament final : public Model {
 
   void project(State& u) override { set_->project(u); }
 
-  std::optional<std::string> breakdown(const State& u) const override {
-    if (const auto met = meeting(evaluate(u))) return met->first;
+  // Filaments (or two parts of one) meeting: the thin-core model's end, a reconnection the
+  // model cannot follow; a physical event, not a blow-up.
+  std::optional<StopEvent> event(double t, const State& u) const override {
+    if (const auto met = meeting(evaluate(u), fmt::format(" at t = {:.6g}", t)))
+      return StopEvent{"reconnection", met->first};
     return std::nullopt;
   }
 
@@ -330,16 +333,16 @@ class VortexFilament final : public Model {
   }
 
   // The message of a meeting (and the filament to locate it by), or nothing.
-  std::optional<std::pair<std::string, int>> meeting(const Evaluation& e) const {
+  std::optional<std::pair<std::string, int>> meeting(const Evaluation& e, const std::string& when = {}) const {
     const Closest& c = e.induced.closest;
     const double limit = std::max(meet_cores_ * core_.radius, meet_fraction_ * e.spacing);
     if (c.distance >= limit) return std::nullopt;
     const std::string who = c.i == c.j ? fmt::format("two parts of filament {}", c.i + 1)
                                        : fmt::format("filaments {} and {}", c.i + 1, c.j + 1);
     return std::make_pair(
-        fmt::format("reconnection: {} met at ({:.6g}, {:.6g}, {:.6g}), distance {:.3g} below max(run.meet_cores = "
+        fmt::format("reconnection: {} met{} at ({:.6g}, {:.6g}, {:.6g}), distance {:.3g} below max(run.meet_cores = "
                     "{:g} core radii, run.meet_fraction = {:g} grid spacings) = {:.3g}",
-                    who, c.where.x(), c.where.y(), c.where.z(), c.distance, meet_cores_, meet_fraction_, limit),
+                    who, when, c.where.x(), c.where.y(), c.where.z(), c.distance, meet_cores_, meet_fraction_, limit),
         std::max(c.i, c.j));
   }
 

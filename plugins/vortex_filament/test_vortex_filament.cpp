@@ -433,6 +433,20 @@ TEST_SUITE("vortex_filament") {
     CHECK(!read(whole / "diagnostics.csv").empty());
   }
 
+  TEST_CASE("the Sec. 7.6 pair under the full law ends as the event reconnection, exit 0, saying when and where") {
+    const fs::path out = fs::temp_directory_path() / "strand-vf-pair";
+    fs::remove_all(out);
+    // share/configs/vf_pair76.toml, found among the shipped configs; at N = 128 as at 256 (README.md).
+    const std::string pair = "-m vortex_filament -c vf_pair76.toml --set grid.N=128";
+    const Outcome o = run_runner(pair + " -o " + out.string());
+    CAPTURE(o.err);
+    CHECK(o.code == 0);
+    const std::string json = read(out / "run.json");
+    CHECK(json.find("\"status\": \"event\"") != std::string::npos);
+    CHECK(json.find("\"event\": \"reconnection\"") != std::string::npos);
+    CHECK(json.find("reconnection: filaments 1 and 2 met at t = 0.37") != std::string::npos);
+  }
+
   TEST_CASE("bad input (a <= 0 or Delta out of range or closed and periodic filaments mixed) is exit 2 with one line") {
     const fs::path mixed = fs::temp_directory_path() / "strand-vf-mixed.toml";
     std::ofstream(mixed) << R"toml(
