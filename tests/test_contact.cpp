@@ -396,6 +396,85 @@ TEST_SUITE("contact") {
     CHECK(worst < 1e-7);
   }
 
+  TEST_CASE("the smooth mollifier is C2 across each ramp and its slope is M's derivative") {
+    ContactLaw law = ContactLaw::fig15();
+    law.shape = ContactLaw::Mollifier::smooth;
+    law.ramp = 2.0;
+    law.validate();
+    // Plateaus, ramp ends and the vanishing beyond the outer radius.
+    CHECK(law.mollifier(5.0) == 0.1);
+    CHECK(law.mollifier(6.0) == 0.1);
+    CHECK(law.mollifier(7.0) == doctest::Approx(0.0525));  // the ramp's middle: the mean of 0.1 and 0.005
+    CHECK(law.mollifier(8.0) == 0.005);
+    CHECK(law.mollifier(10.0) == 0.005);
+    CHECK(law.mollifier(11.0) == doctest::Approx(0.0025));
+    CHECK(law.mollifier(12.0) == 0.0);
+    CHECK(law.mollifier_slope(12.0 - 1e-12) == doctest::Approx(0.0).scale(1e-12));
+    // The slope against a centred difference of M, at points inside both ramps.
+    for (double rho : {6.3, 7.0, 7.7, 10.4, 11.5}) {
+      const double h = 1e-5;
+      const double fd = (law.mollifier(rho + h) - law.mollifier(rho - h)) / (2 * h);
+      CHECK(law.mollifier_slope(rho) == doctest::Approx(fd).epsilon(1e-8));
+    }
+    // C1 of M' at the ramps' ends (the quintic's slope and curvature vanish there).
+    for (double edge : {6.0, 8.0, 10.0, 12.0}) {
+      CHECK(std::abs(law.mollifier_slope(edge - 1e-6)) < 1e-9);
+      CHECK(std::abs(law.mollifier_slope(edge + 1e-6)) < 1e-9);
+    }
+    ContactLaw wide = law;
+    wide.ramp = 5.0;  // wider than the outer band (4 ds)
+    CHECK_THROWS_AS(wide.validate(), std::invalid_argument);
+  }
+
+  TEST_CASE("with the smooth mollifier the force is -1/ds times the energy's gradient through the ramps too") {
+    const Eigen::Matrix3Xd x0 = random_curve(2000, 11);
+    const double ds = polygon_length(x0) / x0.cols();
+    ContactLaw law = ContactLaw::fig15();
+    law.shape = ContactLaw::Mollifier::smooth;
+    SelfContact contact(law);
+    const Eigen::Matrix3Xd g = contact.force(x0, ds);
+    const std::vector<ContactPair> pairs = contact.pairs();
+    // Nodes with a partner inside a ramp, where the step law's force is not the gradient.
+    const auto in_ramp = [&](int i) {
+      for (const ContactPair& p : pairs) {
+        if (p.i != i && p.j != i) continue;
+        const double rho = (x0.col(p.i) - x0.col(p.j)).norm() / ds;
+        for (const ContactBand& b : law.bands)
+          if (rho > b.below - law.ramp && rho < b.below) return true;
+      }
+      return false;
+    };
+    std::vector<int> strong;
+    for (int i = 0; i < g.cols(); ++i)
+      if (g.col(i).norm() > 1e-2 * max_norm(g) && in_ramp(i)) strong.push_back(i);
+    std::vector<int> nodes;
+    for (std::size_t k = 0; k < strong.size() && nodes.size() < 8; k += strong.size() / 8 + 1)
+      nodes.push_back(strong[k]);
+    REQUIRE(nodes.size() >= 4);
+    const double h = 1e-4 * ds;
+    double worst = 0;
+    for (int i : nodes)
+      for (int a = 0; a < 3; ++a) {
+        Eigen::Matrix3Xd x = x0;
+        x(a, i) += h;
+        contact.force(x, ds);
+        const double ep = contact.stats().energy;
+        x(a, i) = x0(a, i) - h;
+        contact.force(x, ds);
+        const double em = contact.stats().energy;
+        const double fd = -(ep - em) / (2 * h) / ds;
+        worst = std::max(worst, std::abs(fd - g(a, i)) / g.col(i).norm());
+      }
+    MESSAGE("smooth: worst |finite difference - force| / |force| over ", nodes.size(), " nodes in a ramp: ", worst);
+    CHECK(worst < 1e-7);
+    // The step law at the same nodes misses the ramp's slope term: the check above can fail.
+    SelfContact step(ContactLaw::fig15());
+    const Eigen::Matrix3Xd gs = step.force(x0, ds);
+    double differ = 0;
+    for (int i : nodes) differ = std::max(differ, (gs.col(i) - g.col(i)).norm() / g.col(i).norm());
+    CHECK(differ > 1e-3);
+  }
+
   TEST_CASE("a contact law with bands out of order or negative values is an invalid_argument") {
     const auto message = [](const ContactLaw& law) {
       try {

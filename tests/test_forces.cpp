@@ -82,7 +82,8 @@ TEST_SUITE("forces") {
       rod.configure("[contact]\nkind = \"paper\"\n");
       CHECK(rod.contact.active());
       CHECK(rod.forces.any_active());
-      CHECK(names(rod.forces) == std::vector<std::string>{"dissipation", "contact_energy", "contact_distance"});
+      CHECK(names(rod.forces) ==
+            std::vector<std::string>{"dissipation", "contact_energy", "contact_distance", "contact_distance_min"});
     }
   }
 
@@ -134,6 +135,84 @@ TEST_SUITE("forces") {
     Measurement m(table.columns().size());
     for (std::size_t i = 0; i < table.columns().size(); ++i) m.want(i, true);
     CHECK(rod.contact.measure(x, ds, m) == direct.stats().energy);
+  }
+
+  TEST_CASE("contact_distance_min is the least distance over every force call since the previous row") {
+    // Two straight strands `gap` grid spacings apart (a stadium of N = 256 nodes at spacing ds).
+    const int n = 256;
+    const double ds = 0.01;
+    const auto hairpin = [&](double gap) {
+      const double r = gap * ds / 2, straight = (n * ds - std::numbers::pi * 2 * r) / 2;
+      Eigen::Matrix3Xd x(3, n);
+      for (int j = 0; j < n; ++j) {
+        const double s = j * ds;
+        double px = 0, py = 0;
+        if (s < straight) {
+          px = s, py = -r;
+        } else if (s < straight + std::numbers::pi * r) {
+          const double th = (s - straight) / r - std::numbers::pi / 2;
+          px = straight + r * std::cos(th), py = r * std::sin(th);
+        } else if (s < 2 * straight + std::numbers::pi * r) {
+          px = straight - (s - straight - std::numbers::pi * r), py = r;
+        } else {
+          const double th = (s - 2 * straight - std::numbers::pi * r) / r + std::numbers::pi / 2;
+          px = r * std::cos(th), py = r * std::sin(th);
+        }
+        x.col(j) << px, py, 0.0;
+      }
+      return x;
+    };
+    Rod rod;
+    rod.configure("[contact]\nkind = \"paper\"\n");
+    DiagnosticTable table;
+    rod.forces.declare_diagnostics(table);
+    const auto column = [&](const std::string& name) {
+      for (std::size_t i = 0; i < table.columns().size(); ++i)
+        if (table.columns()[i].name == name) return i;
+      FAIL("no column ", name);
+      return std::size_t{0};
+    };
+    const std::size_t at_row = column("contact_distance"), least = column("contact_distance_min");
+    Measurement m(table.columns().size());
+    for (std::size_t i = 0; i < table.columns().size(); ++i) m.want(i, true);
+    const Eigen::Matrix3Xd near = hairpin(4.0), far = hairpin(9.0);
+    rod.contact.force(far, ds);
+    rod.contact.force(near, ds);  // a right-hand side between rows comes closest
+    const double closest = rod.contact.distance_min();
+    CHECK(closest >= 4.0);
+    CHECK(closest < 4.5);
+    rod.contact.force(far, ds);
+    CHECK(rod.contact.distance_min() == closest);  // a later, farther call does not raise it
+    // Restart-safe: the running minimum travels in the term's checkpoint section.
+    CheckpointWriter out;
+    rod.forces.save_state(out);
+    const std::string records = out.records();
+    rod.contact.measure(far, ds, m);
+    const double far_row = m.values()[at_row];
+    CHECK(far_row >= 9.0);
+    CHECK(far_row < 9.5);
+    CHECK(m.values()[least] == closest);
+    // The next row starts afresh.
+    rod.contact.measure(far, ds, m);
+    CHECK(m.values()[least] == far_row);
+    Rod restarted;
+    restarted.configure("[contact]\nkind = \"paper\"\n");
+    CheckpointReader in(records, "test.ck");
+    restarted.forces.load_state(in);
+    CHECK(restarted.contact.distance_min() == closest);
+  }
+
+  TEST_CASE("the contact term's smooth mollifier is ContactLaw's, and a ramp wider than a band is refused") {
+    Rod rod;
+    rod.configure("[contact]\nkind = \"paper\"\nmollifier = \"smooth\"\nramp = 1.5\n");
+    REQUIRE(rod.contact.active());
+    try {
+      Rod wide;
+      wide.configure("[contact]\nkind = \"paper\"\nmollifier = \"smooth\"\nramp = 5.0\n");
+      FAIL("a ramp wider than the outer band was accepted");
+    } catch (const InputError& e) {
+      CHECK(std::string(e.what()).find("contact.ramp") != std::string::npos);
+    }
   }
 
   TEST_CASE("the damping's dissipation is int eta1 |X_t|^2 + eta2 lambda3^2 ds") {

@@ -71,13 +71,50 @@ void ContactLaw::validate() const {
     throw std::invalid_argument(fmt::format("contact law: strength = {} must be finite and non-negative", strength));
   if (units != Units::grid && units != Units::length)
     throw std::invalid_argument("contact law: units must be grid or length");
+  if (shape != Mollifier::step && shape != Mollifier::smooth)
+    throw std::invalid_argument("contact law: the mollifier must be step or smooth");
+  if (shape == Mollifier::smooth) {
+    if (!std::isfinite(ramp) || ramp <= 0.0)
+      throw std::invalid_argument(
+          fmt::format("contact law: ramp = {} must be positive and finite (in units of ds)", ramp));
+    for (std::size_t k = 0; k < bands.size(); ++k) {
+      const double width = bands[k].below - (k > 0 ? bands[k - 1].below : 0.0);
+      if (ramp > width)
+        throw std::invalid_argument(
+            fmt::format("contact law: ramp = {} is wider than band {} ({} ds)", ramp, k + 1, width));
+    }
+  }
 }
 
 double ContactLaw::exclusion_radius() const { return exclusion > 0.0 ? exclusion : std::numbers::pi / 2 * outer(); }
 
+namespace {
+
+// The smooth mollifier's value and slope at rho_grid within band k (rho_grid < bands[k].below):
+// M_k, then the quintic smoothstep to the next band's strength (0 beyond the last) across the
+// ramp just inside the edge.
+std::pair<double, double> smooth_mollifier(const ContactLaw& law, std::size_t k, double rho_grid) {
+  const double m = law.bands[k].strength;
+  const double x = (rho_grid - law.bands[k].below + law.ramp) / law.ramp;
+  if (x <= 0.0) return {m, 0.0};
+  const double next = k + 1 < law.bands.size() ? law.bands[k + 1].strength : 0.0;
+  const double step = x * x * x * (10.0 + x * (6.0 * x - 15.0)), slope = 30.0 * x * x * (1.0 - x) * (1.0 - x);
+  return {m + (next - m) * step, (next - m) * slope / law.ramp};
+}
+
+}  // namespace
+
 double ContactLaw::mollifier(double rho_grid) const {
-  for (const ContactBand& b : bands)
-    if (rho_grid < b.below) return b.strength;
+  for (std::size_t k = 0; k < bands.size(); ++k)
+    if (rho_grid < bands[k].below)
+      return shape == Mollifier::smooth ? smooth_mollifier(*this, k, rho_grid).first : bands[k].strength;
+  return 0.0;
+}
+
+double ContactLaw::mollifier_slope(double rho_grid) const {
+  if (shape == Mollifier::step) return 0.0;
+  for (std::size_t k = 0; k < bands.size(); ++k)
+    if (rho_grid < bands[k].below) return smooth_mollifier(*this, k, rho_grid).second;
   return 0.0;
 }
 
@@ -223,6 +260,7 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
   const double ell = grid ? ds : 1.0;              // Φ = strength M ℓ ρ^(1-p)/(p-1)
   const double force_scale = law_.strength * ds;   // trapezoidal weight ds of the σ sum
   const double energy_scale = law_.strength * ell * ds * ds / (p - 1);
+  const bool smooth = law_.shape == ContactLaw::Mollifier::smooth;
   double min_d2 = std::numeric_limits<double>::infinity();
 
   const auto excluded = [&](int i, int j) {
@@ -253,11 +291,18 @@ const Eigen::Matrix3Xd& SelfContact::force(const Eigen::Matrix3Xd& points, doubl
     std::size_t band = 0;
     while (band < band_below2_.size() && !(d2 < band_below2_[band])) ++band;
     if (band == band_below2_.size()) return;
-    const double m = law_.bands[band].strength;
-    if (m == 0.0) return;
-    const double d = std::sqrt(d2), inv_d = 1.0 / d;
+    double m = law_.bands[band].strength, slope_term = 0.0;  // f ∝ ρ^-p (M - ρ_g M'/(p-1))
+    const double d = std::sqrt(d2);
+    if (smooth) {
+      const double rho_grid = d / ds;
+      const auto [value, slope] = smooth_mollifier(law_, band, rho_grid);
+      m = value;
+      slope_term = -rho_grid * slope / (p - 1);
+    }
+    if (m == 0.0 && slope_term == 0.0) return;
+    const double inv_d = 1.0 / d;
     const double rp = power(inv_d * inv_rho_scale);  // ρ^-p
-    const Eigen::Vector3d f = (force_scale * m * rp * inv_d) * r;
+    const Eigen::Vector3d f = (force_scale * (m + slope_term) * rp * inv_d) * r;
     force_.col(i) += f;
     force_.col(j) -= f;
     stats_.energy += energy_scale * m * rp * (d * rho_scale);
@@ -347,6 +392,15 @@ void ContactTerm::declare(ConfigSpec& spec) const {
            "paper: the force scale at d = d0 per unit of M (the paper's M alone gives no usable force in either "
            "unit of d; strand/forces/contact.hpp)")
       .greater_than(0.0);
+  spec.add("contact.mollifier", ValueType::string, std::string("step"),
+           "paper: the mollifier M across each band edge: step (the paper's jumps; the contact energy is then not a "
+           "potential of the force where a pair crosses an edge) or smooth (a C2 ramp of width contact.ramp inside "
+           "each edge, the force the exact negative gradient of the energy)")
+      .one_of({"step", "smooth"});
+  spec.add("contact.ramp", ValueType::real, 2.0,
+           "paper, smooth mollifier: the ramp's width in units of L/N (at most the innermost radius and the band "
+           "width)")
+      .greater_than(0.0);
 }
 
 void ContactTerm::configure(const Config& config) {
@@ -359,7 +413,15 @@ void ContactTerm::configure(const Config& config) {
   ContactLaw law;
   law.bands = {{inner, config.real("contact.inner_strength")}, {outer, config.real("contact.outer_strength")}};
   law.strength = config.real("contact.stiffness") * std::pow(config.real("contact.diameter"), law.power);
+  if (config.string("contact.mollifier") == "smooth") {
+    law.shape = ContactLaw::Mollifier::smooth;
+    law.ramp = config.real("contact.ramp");
+    const double narrowest = std::min(inner, outer - inner);
+    if (law.ramp > narrowest)
+      config.fail("contact.ramp", fmt::format("the ramp must fit inside each band (at most {} here)", narrowest));
+  }
   contact_ = std::make_unique<SelfContact>(law);
+  distance_min_ = std::numeric_limits<double>::infinity();
 }
 
 void ContactTerm::declare_diagnostics(DiagnosticTable& table) {
@@ -367,13 +429,29 @@ void ContactTerm::declare_diagnostics(DiagnosticTable& table) {
   energy_ = table.add(Diagnostic("contact_energy").means("potential energy of the self-contact force"));
   distance_ = table.add(
       Diagnostic("contact_distance").means("closest approach of points far apart along the rod", "grid spacings"));
+  distance_min_id_ = table.add(Diagnostic("contact_distance_min")
+                                   .means("closest approach of points far apart along the rod in any force "
+                                          "evaluation since the previous row (every step)",
+                                          "grid spacings"));
+}
+
+void ContactTerm::save_state(CheckpointWriter& out) const { out.put("distance_min", distance_min_); }
+
+void ContactTerm::load_state(CheckpointReader& in) { distance_min_ = in.get_real("distance_min"); }
+
+const Eigen::Matrix3Xd& ContactTerm::force(const Eigen::Matrix3Xd& points, double ds) {
+  const Eigen::Matrix3Xd& g = contact_->force(points, ds);
+  distance_min_ = std::min(distance_min_, contact_->stats().min_distance);
+  return g;
 }
 
 double ContactTerm::measure(const Eigen::Matrix3Xd& points, double ds, Measurement& m) {
   if (!active()) return 0.0;
-  contact_->force(points, ds);
+  force(points, ds);
   m.set(energy_, contact_->stats().energy);
   m.set(distance_, contact_->stats().min_distance);
+  m.set(distance_min_id_, distance_min_);
+  distance_min_ = std::numeric_limits<double>::infinity();
   return contact_->stats().energy;
 }
 

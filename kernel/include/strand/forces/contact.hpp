@@ -31,9 +31,19 @@
 // Energy. The force is -1/ds times the gradient, with respect to the node X_i, of the discrete
 // contact energy E = Σ_{pairs i<j} Φ(d_ij) ds², the trapezoidal rule of ½ ∮∮ Φ(d) ds dσ, where
 // Φ(d) = strength M(d) ℓ ρ^(1-p)/(p-1) and ℓ = ds (grid units) or 1 (length units), so that
-// -dΦ/dd = strength M ρ^-p. M is a step function of d, so this holds only while every pair stays
-// inside its band: the energy jumps when a pair crosses a band edge, and an energy balance that
-// includes E is exact only between such crossings.
+// -dΦ/dd = strength M ρ^-p. With the step mollifier (Mollifier::step, the paper's) M is a step
+// function of d, so this holds only while every pair stays inside its band: the energy jumps
+// when a pair crosses a band edge, and an energy balance that includes E is exact only between
+// such crossings.
+//
+// Smooth mollifier (Mollifier::smooth). M falls from M_k to M_(k+1) (M = 0 beyond the outer
+// band) across a ramp of width w = `ramp` grid spacings just inside each band edge b_k, by the
+// quintic smoothstep S(x) = x^3 (10 - 15x + 6x^2), x = (ρ_g - b_k + w)/w, ρ_g = d/ds: M is C², so
+// the force is C¹, and M vanishes at and beyond the outer radius (the search range and the
+// exclusion are the step law's). The potential is the same Φ = strength M(d) ℓ ρ^(1-p)/(p-1) with
+// this M, and the force is its exact negative gradient: since dρ/dd · ℓ = 1 in both units,
+//   -dΦ/dd = strength ρ^-p (M - ρ_g M'(ρ_g)/(p-1)),   M' = dM/dρ_g ≤ 0 for a decreasing M,
+// still repulsive. The energy balance then holds through every band edge.
 //
 // Exclusion. Points near in arclength must not repel (a smooth ring feels nothing). A pair
 // (i, j) is excluded when its periodic index separation k = min(|i - j|, N - |i - j|) is below
@@ -86,29 +96,37 @@ struct STRAND_API ContactBand {
 };
 
 struct STRAND_API ContactLaw {
-  enum class Units { grid, length };  // of ρ in the power law ρ^-power (the bands are always in ds)
+  enum class Units { grid, length };      // of ρ in the power law ρ^-power (the bands are always in ds)
+  enum class Mollifier { step, smooth };  // M's band edges: jumps (the paper's), or C² ramps
 
   std::vector<ContactBand> bands;  // sorted by ascending `below`, at least one
   double exclusion = 0.0;          // periodic index separation below which pairs do not interact (0: automatic)
   int power = 10;                  // p: force ∝ ρ^-p, potential ∝ ρ^(1-p)/(p-1); p ≥ 2
   Units units = Units::grid;
   double strength = 1.0;  // multiplies the whole law (force and energy)
+  Mollifier shape = Mollifier::step;
+  double ramp = 2.0;  // smooth: the ramp's width, in units of ds, inside each band edge
 
   // Throws std::invalid_argument naming the offending value: no bands, a band radius that is not
   // positive and finite or not above the previous one, a negative or non-finite band strength,
-  // a negative exclusion, power < 2, a negative or non-finite strength.
+  // a negative exclusion, power < 2, a negative or non-finite strength; smooth: a ramp that is
+  // not positive or wider than the innermost radius or than a band.
   void validate() const;
   double outer() const { return bands.empty() ? 0.0 : bands.back().below; }  // D, in units of ds
   // `exclusion`, or (π/2) outer() when it is 0.
   double exclusion_radius() const;
   // M at distance rho_grid = d/ds (0 at or beyond outer()); `strength` not included.
   double mollifier(double rho_grid) const;
+  // dM/d(rho_grid): 0 for the step mollifier (its jumps are not in the force), the ramps' slope
+  // for the smooth one.
+  double mollifier_slope(double rho_grid) const;
   // The continuous force per unit length on a point at distance rho_grid ds from an infinite
   // straight partner line (magnitude; it points away from the line), `strength` included:
   //   strength Σ_k M_k (c d)^-p d 2 ∫_{θ_(k-1)}^{θ_k} cos^(p-1) θ dθ,  cos θ_k = min(ρ/b_k, 1),
   // c = 1/ds (grid units) or 1, d = rho_grid ds. For calibrating `strength`: e.g. the force that
   // holds two strands at the rod diameter 6 ds. The trapezoidal sum on nodes at spacing ds
   // differs from it by at most ~ds Σ_k |M_k - M_(k+1)| (c b_k ds)^-p (the band edges' jumps).
+  // The step mollifier's (a calibration estimate for the smooth one).
   double line_force(double rho_grid, double ds) const;
 
   // The paper's two laws (§7.5): Fig. 15, M = 0.1 below 8 ds, 0.005 for 8-12 ds; Fig. 16,
@@ -186,8 +204,12 @@ class STRAND_API SelfContact {
 };
 
 // Self-contact as a term a model composes: keys [contact] kind (none | paper), inner, outer,
-// inner_strength, outer_strength, diameter, stiffness (the paper's two-band law, Sec. 6.3 and
-// 7.5); when on, the columns contact_energy and contact_distance.
+// inner_strength, outer_strength, diameter, stiffness, mollifier (step | smooth), ramp (the
+// paper's two-band law, Sec. 6.3 and 7.5); when on, the columns contact_energy,
+// contact_distance (at the row) and contact_distance_min: the least distance of a non-excluded
+// pair in every force evaluation (every stage of every step) since the previous row, so that the
+// paper's "never closer than 6 h s_α" is checked every step, not at the rows. The running minimum
+// is checkpointed, so a restarted run reports the same rows.
 class STRAND_API ContactTerm final : public ForceTerm {
  public:
   std::string name() const override { return "contact"; }
@@ -195,15 +217,22 @@ class STRAND_API ContactTerm final : public ForceTerm {
   void configure(const Config& config) override;
   bool active() const override { return contact_ != nullptr; }
   void declare_diagnostics(DiagnosticTable& table) override;
+  void save_state(CheckpointWriter& out) const override;
+  void load_state(CheckpointReader& in) override;
 
-  // SelfContact::force of the configured law (active() only).
-  const Eigen::Matrix3Xd& force(const Eigen::Matrix3Xd& points, double ds) { return contact_->force(points, ds); }
-  // Sets the columns from the force at `points` and returns the contact energy (0 when off).
+  // SelfContact::force of the configured law (active() only); folds its closest pair into the
+  // running minimum.
+  const Eigen::Matrix3Xd& force(const Eigen::Matrix3Xd& points, double ds);
+  // Sets the columns from the force at `points` and returns the contact energy (0 when off);
+  // contact_distance_min is the running minimum including `points`, which then restarts.
   double measure(const Eigen::Matrix3Xd& points, double ds, Measurement& m);
+  // The running minimum since the last measure (+infinity when no pair came in range).
+  double distance_min() const { return distance_min_; }
 
  private:
   std::unique_ptr<SelfContact> contact_;
-  DiagnosticId energy_, distance_;
+  DiagnosticId energy_, distance_, distance_min_id_;
+  double distance_min_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace strand
