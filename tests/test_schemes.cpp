@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
+#include <memory>
 #include <numbers>
 #include <string>
 
@@ -342,6 +343,29 @@ double filter_error(const ImexScheme& scheme, int n) {
 }  // namespace
 
 TEST_SUITE("schemes") {
+  TEST_CASE("a field negligible against the state is not a blow-up by its own tail; a growing tail is") {
+    // kappa: a smooth field of amplitude 3; spin: a decaying field carrying a steady tail 5e-6
+    // (Fig. 16 at eta1 = 15.2 near rest: spin amplitude 2.8e-4, its tail 5.2e-6).
+    const int n = 256;
+    SpectralGrid grid(n, 2 * std::numbers::pi);
+    const auto layout = std::make_shared<StateLayout>(StateLayout{{"kappa", "spin"}, {}});
+    const auto state = [&](double spin, double tail) {
+      State u(layout, n);
+      for (int j = 0; j < n; ++j) {
+        const double a = 2 * std::numbers::pi * j / n;
+        u.field(0)[j] = 3.0 + std::cos(2 * a);
+        u.field(1)[j] = spin * std::cos(3 * a) + tail * std::cos(120 * a);
+      }
+      return u;
+    };
+    // Dying away: the spin's own tail fraction is 1.9e-2 at 2.8e-4 and 1 at 1e-8, but against
+    // the floor 1e-3 x 3.2 it stays below 2e-3.
+    for (double spin : {2.8e-4, 1e-6, 1e-8, 0.0}) CHECK(largest_tail_fraction(grid, state(spin, 5.2e-6)) < 2e-3);
+    // Growth: a tail that has reached a few 1e-3 of the state's scale is seen, whatever the field's size.
+    CHECK(largest_tail_fraction(grid, state(1e-8, 3e-2)) > 0.9);
+    CHECK(largest_tail_fraction(grid, state(0.1, 0.02)) > 0.1);
+  }
+
   TEST_CASE("the exponential filter damps by the same amount per unit time whatever the step count") {
     // Multistep schemes apply rho^(h / step) after each step: on u_t = 0, IMEX Euler (which
     // keeps u) is then exact for every h. The additive Runge-Kutta pairs integrate

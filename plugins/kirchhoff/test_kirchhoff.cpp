@@ -48,8 +48,8 @@ y = "sin(a) - 0.03*sin(3*a)"
 z = "0.04*sin(2*a)"
 )toml";
 
-// Fig. 15's rod (share/configs/rod.toml) at N = 128 without contact: it writhes and passes
-// through itself.
+// The narrow-bump variant of Fig. 15 (share/configs/variants/rod_narrow_bump.toml) at N = 128
+// without contact: it writhes and passes through itself.
 const char* crossing_rod = R"toml(
 [grid]
 N = 128

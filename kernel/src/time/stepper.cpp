@@ -522,7 +522,11 @@ double largest_tail_fraction(const SpectralGrid& grid, const State& u) {
     tail[static_cast<std::size_t>(f)] = hat.tail(m - start).abs2().sum();
     largest = std::max(largest, total[static_cast<std::size_t>(f)]);
   }
-  const double floor = 1e-16 * largest + 1e-20;
+  // A field below 1e-3 of the largest field's amplitude is measured against that level, not its
+  // own: a field dying away (the spin of a damped rod at rest, Fig. 16 at eta1 = 15.2) keeps a
+  // tail set by the rest of the state, which is not a blow-up; a genuine instability grows past
+  // tail_limit x 1e-3 of the state's scale within a few tens of steps.
+  const double floor = 1e-6 * largest + 1e-20;
   double worst = 0.0;
   for (std::size_t f = 0; f < total.size(); ++f) worst = std::max(worst, std::sqrt(tail[f] / (total[f] + floor)));
   return worst;
