@@ -143,6 +143,8 @@ def main():
             try:
                 if sub:
                     os.makedirs(out_dir, exist_ok=True)
+                    if hasattr(mod, "WORK"):  # the module's scratch runs go under --work
+                        mod.WORK = os.path.join(ctx.work_dir, name)
                     body = mod.section(ctx.runner, out_dir, ctx.quick)
                 else:
                     body = f"## {getattr(mod, 'TITLE', name)}\n\n{mod.markdown(ctx)}\n"

@@ -39,7 +39,7 @@ import figures  # noqa: E402
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIG = os.path.join(REPO, "share", "configs", "fig09.toml")
 PLOT = os.path.join(REPO, "share", "plot", "plot_sheet.py")
-RUNS = os.path.join(REPO, "runs", "sec73")
+WORK = os.path.join(REPO, "runs", "sec73")
 DT = 1.25e-4
 
 
@@ -52,8 +52,8 @@ def _compare_module():
 
 
 def _run(runner, name, sets):
-    """Run fig09 with overrides into RUNS/name; returns run.json plus the diagnostics rows."""
-    out = os.path.join(RUNS, name)
+    """Run fig09 with overrides into WORK/name; returns run.json plus the diagnostics rows."""
+    out = os.path.join(WORK, name)
     shutil.rmtree(out, ignore_errors=True)
     cmd = [runner, "--model", "vortex_sheet", "--config", CONFIG, "--output", out, "--overwrite", "--quiet"]
     for s in sets:
@@ -66,7 +66,7 @@ def _run(runner, name, sets):
 
 
 def _scan(runner, name, sets, extra):
-    js = os.path.join(RUNS, name + ".json")
+    js = os.path.join(WORK, name + ".json")
     cmd = [runner, "scan-dt", "--model", "vortex_sheet", "--config", CONFIG, "--json", js, "--quiet"] + extra
     for s in sets:
         cmd += ["--set", s]
@@ -116,7 +116,7 @@ def _first_failure(scan):
 def section(runner: str, out_dir: str, quick: bool) -> str:
     runner = os.path.abspath(runner)
     os.makedirs(out_dir, exist_ok=True)
-    os.makedirs(RUNS, exist_ok=True)
+    os.makedirs(WORK, exist_ok=True)
     compare = _compare_module().compare
     # quick (the test suite's smoke run): every run at half the paper's N
     n = 512 if quick else 1024

@@ -18,9 +18,13 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import michell  # noqa: E402
+import rod_energy  # noqa: E402
+import rod_onset  # noqa: E402
 from common import REPO, load, ratio_verdict, runner_env, strandrun  # noqa: E402
 
 DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
+# Scratch runs; share/reproduce.py sets it under its --work.
+WORK = os.path.join(REPO, "runs", "sec75")
 RUNS = {
     "rod": ("share/configs/rod.toml", "Fig. 15", "0,1.6,2.1,2.6,4,12", 1.6, "clover"),
     "fig16": ("share/configs/fig16.toml", "Fig. 16", "0,1.2,2.4,2.8,4,6,12", 1.2, "plectoneme"),
@@ -39,11 +43,9 @@ START = 1.5
 # The linear phase of a run: kappa_max - 1 up to this; its growth is fitted over the rows there
 # where the mode's amplitude is at least FIT_FLOOR (past the start-up from rest).
 LINEAR, FIT_FLOOR = 0.3, 0.01
-# Eq. (104), the paper's bump, read with its first case "0 for |x - pi| >= pi/2" (the printed
-# "<=" contradicts the other two cases); a C-infinity bump of height 1/4 on (pi/2, 3pi/2). With
-# model.link = 5 the twist is 5 (5 + omega1) / (5 + <omega1>), the paper's normalisation.
-BUMP104 = ("5 + ((a > pi/2 && a <= pi) ? 1/(4*cosh((a - pi)/(2*a - pi))^2) : "
-           "((a > pi && a < 3*pi/2) ? 1/(4*cosh((pi - a)/(3*pi - 2*a))^2) : 0))")
+# The narrow bump of the earlier Fig. 15 config (share/configs/variants/rod_narrow_bump.toml),
+# 0.4x as high as eq. (104)'s (which rod.toml now carries) and much narrower.
+NARROW = "1 + 0.02/cosh((a - pi)/0.3)^2"
 # The short runs of the start-time study: to t = 2.5 with a diagnostics row every 0.01.
 SHORT = ["time.t_end=2.5", "output.every=2.5", "output.diagnostics_every=0.01"]
 
@@ -135,8 +137,8 @@ def start_study(runner, growths, quick):
     same = [f"model.eta1={eta_fit:.3g}", f"model.eta2={m15['eta2']!r}"]
     cases = [
         ("the configs", "none", {"rod": [], "fig16": []}, False),
-        ("Fig. 15's bump", "Fig. 15's omega: eq. (104) (`BUMP104` in sec75.py) for our sech^2 bump",
-         {"rod": [f'model.omega="{BUMP104}"']}, True),
+        ("the narrow bump", "Fig. 15's omega: the earlier narrow bump (`NARROW` in sec75.py) for eq. (104)",
+         {"rod": [f'model.omega="{NARROW}"']}, True),
         ("Gamma", f"Gamma = {gamma_fit:.3g} (the linear theory's start of Fig. 15 = {paper['rod']})",
          {"rod": [f"model.gamma={gamma_fit:.3g}"], "fig16": [f"model.gamma={gamma_fit:.3g}"]}, False),
         ("the damping", f"eta1 = {eta_fit:.3g}, eta2 = {m15['eta2']:g} in both (eta1: the linear theory's start of "
@@ -150,14 +152,14 @@ def start_study(runner, growths, quick):
                 cells.append("(the paper's)")
                 state.append("(the paper's)")
                 continue
-            out = os.path.join(REPO, "runs", "sec75", f"start_{label.split()[-1]}_{name}")
+            out = os.path.join(WORK, f"start_{label.split()[-1]}_{name}")
             d, _ = run_rod(runner, runs[name], out, sets[name] + SHORT)
             found[label, name] = crossing(d, "kappa_max", START)
             cells.append(f"{found[label, name]:.3g}")
             if not ends or quick:
                 state.append("(not run)" if label != "the configs" else "(the table above)")
                 continue
-            out = os.path.join(REPO, "runs", "sec75", f"end_{label.split()[-1]}_{name}")
+            out = os.path.join(WORK, f"end_{label.split()[-1]}_{name}")
             info = run_rod(runner, runs[name], out, sets[name], check=False)[1]
             stop = "" if info["status"] == "completed" else f" (blew up at t = {info['t_reached']:.3g})"
             state.append(end_state(out)["name"] + stop)
@@ -174,7 +176,7 @@ def start_study(runner, growths, quick):
 def order():
     """For thresholds on kappa_max and on Wr, when each config (short runs of start_study) first
     passes it: whether Fig. 15 ever passes later than Fig. 16, as in the paper."""
-    d = {name: load(os.path.join(REPO, "runs", "sec75", f"start_configs_{name}"))[1] for name in RUNS}
+    d = {name: load(os.path.join(WORK, f"start_configs_{name}"))[1] for name in RUNS}
     levels = [("kappa_max", k) for k in (1.1, 1.5, 2.0, 3.0)] + [("writhe", w) for w in (0.1, 0.5, 1.0, 2.0)]
     return [(key, level, crossing(d["rod"], key, level), crossing(d["fig16"], key, level)) for key, level in levels]
 
@@ -215,7 +217,7 @@ def scheme_study(runner):
     """A row per scheme: how far it got, max |Lk - Lk(0)|, max closure, wall time."""
     rows = []
     for scheme in SCHEMES:
-        out = os.path.join(REPO, "runs", "sec75", f"scheme_{scheme}")
+        out = os.path.join(WORK, f"scheme_{scheme}")
         d, info = run_rod(runner, "share/configs/rod.toml", out,
                           [f"time.scheme={scheme}", "time.override_refusal=true", "time.t_end=4"], check=False)
         link = max(abs(r["link"] - d[0]["link"]) for r in d)
@@ -227,9 +229,28 @@ def scheme_study(runner):
     return rows
 
 
+STIFFNESS = (1e4, 1e5, 3e5)
+
+
+def stiffness_study(runner):
+    """A row per figure and contact stiffness: the closest approach in any force evaluation
+    (contact_distance_min), the end state, right-hand sides and wall time."""
+    rows = []
+    for name, (config, figure, *_rest) in RUNS.items():
+        for k in STIFFNESS:
+            out = os.path.join(WORK, f"stiffness_{name}_{k:g}")
+            d, info = run_rod(runner, config, out, [f"contact.stiffness={k!r}"], check=False)
+            closest = min(r["contact_distance_min"] for r in d)
+            done = "exit 0" if info["status"] == "completed" else f"stopped at t = {info['t_reached']:.3g}"
+            rows.append(f"| {figure} | {k:g} | {closest:.3g} | {end_state(out)['name']} | {done} | "
+                        f"{info['rhs_evaluations']} | {info['wall_seconds']:.1f} | "
+                        f"{'keeps 6 (the paper)' if closest >= 6 else '**closer than 6**'} |")
+    return rows
+
+
 def scan(runner, n, sets):
     """dt_max of runner scan-dt on rod_stability.toml at N = n with the given overrides."""
-    out = os.path.join(REPO, "runs", "sec75", f"scan_{n}_{len(sets)}.json")
+    out = os.path.join(WORK, f"scan_{n}_{len(sets)}.json")
     cmd = [runner, "scan-dt", "--model", "kirchhoff", "--config",
            os.path.join(REPO, "share", "configs", "rod_stability.toml"), "--set", f"grid.N={n}", "--json", out, "-q"]
     for s in sets:
@@ -258,6 +279,7 @@ def why_text(growths, growth_rows, hypotheses, fitted, levels):
     at = michell.kappa_max(michell.kappa_response(g15["omega"], [RUNS["rod"][3]], *args), len(g15["omega"]),
                            g15["length"])[0] - 1.0
     shrink = (START - 1.0) / at
+    narrow = found["the narrow bump", "rod"]
     touch = (f"- The contact law does not set the starts: no two strands come within its outer band before "
              f"t = {g15['contact']:.3g} in Fig. 15 and {g16['contact']:.3g} in Fig. 16 (the first diagnostics row "
              f"with a pair in range), after the writhing starts ({g15['begins']:.2g} and {g16['begins']:.2g}); "
@@ -268,7 +290,7 @@ def why_text(growths, growth_rows, hypotheses, fitted, levels):
 Every parameter the paper prints for these runs is the configs' (radius 1, Tw = 5, Gamma = 1,
 N = 256, dt = 0.00125, the mollifier's bands and values, a rod radius of 3 grid spacings, Fig. 16's
 omega = (2 pi / L) Tw (1 + 0.8 sin(2 pi s / L))); it prints no damping, no usable contact constant,
-and Fig. 15's bump only as the self-contradicting eq. (104).
+and Fig. 15's bump as eq. (104), read as NOTES.md does (its first case's "<=" as ">=").
 
 `share/repro/michell.py` linearises the rod about the uniformly twisted ring of each run (its
 Gamma, eta1, eta2, L and Tw = <omega> L / 2 pi = 5) and gives every mode n of kappa(s) its growth
@@ -312,11 +334,10 @@ paper's.
 - A time unit (masses and rotational inertia scaled by c^2, the damping by 1/c, which maps the
   equations onto ours exactly) multiplies every time by c: Fig. 15's start needs c =
   {fitted['scale']:.3g}, which puts Fig. 16's at {fitted['scale'] * found['the configs', 'fig16']:.3g}.
-- The paper's own bump, eq. (104) read with ">=", starts Fig. 15 earlier still ({found["Fig. 15's bump", 'rod']:.3g}):
-  its 5 % peak seeds the unstable modes more than our 2 % sech^2 does (and it settles four-lobed:
-  the table). A smaller bump starts Fig. 15 later (the linear theory puts it at the paper's
-  {RUNS['rod'][3]} with our bump's height times {shrink:.2g}) but leaves Fig. 16 (the paper's
-  perturbation) where it is.
+- The earlier narrow bump (2 % sech^2, the variant rod_narrow_bump.toml) starts Fig. 15 at
+  {narrow:.3g} against eq. (104)'s {found['the configs', 'rod']:.3g}; a smaller bump starts it later
+  (the linear theory puts eq. (104)'s start at the paper's {RUNS['rod'][3]} with its height times
+  {shrink:.2g}) but leaves Fig. 16 (the paper's perturbation) where it is.
 - Gamma (printed as 1) fitted by the linear theory to Fig. 15's start ({fitted['gamma']:.3g}) leaves
   Fig. 16 at {found['Gamma', 'fig16']:.3g}.
 - The damping is the one parameter the paper does not print (it says only that eta1, eta2 change
@@ -337,12 +358,13 @@ paper's.
 def section(runner, report, quick):
     runner = os.path.abspath(runner)
     os.makedirs(report, exist_ok=True)
+    os.makedirs(WORK, exist_ok=True)
     rows, study, growths, growth_rows = [], [], {}, []
     for name, (config, figure, times, paper_start, paper_end) in RUNS.items():
-        out = os.path.join(REPO, "runs", "sec75", name)
+        out = os.path.join(WORK, name)
         d, _ = run_rod(runner, config, out)
-        subprocess.run(["/usr/bin/python3", os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--gallery", times,
-                        "--history", "twist,writhe,link,energy,contact_distance"], check=True, capture_output=True)
+        subprocess.run([sys.executable, os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--gallery", times,
+                        "--history", "twist,writhe,link,energy,contact_distance_min"], check=True, capture_output=True)
         for kind in ("gallery", "history"):
             shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
         start = starts(d)
@@ -353,7 +375,7 @@ def section(runner, report, quick):
         g["begins"] = start
         seeded = f"{g['start']:.3g}" if math.isfinite(g["start"]) else "never"
         link = max(abs(r["link"] - d[0]["link"]) for r in d)
-        closest = min(r["contact_distance"] for r in d)
+        closest = min(r["contact_distance_min"] for r in d)  # every force evaluation, not the rows
         closure = max(r["closure"] for r in d)
         end = d[-1]
         state = end_state(out)
@@ -370,14 +392,20 @@ def section(runner, report, quick):
                     f"| end state {'agrees' if same else '**differs**'}; start {ratio_verdict(start, paper_start, 1.25)} |")
         for eta1, eta2 in DAMPING if not quick else ():
             sets = [f"model.eta1={eta1!r}", f"model.eta2={eta2!r}"]
-            dd = run_rod(runner, config, os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"), sets)[0]
+            dd = run_rod(runner, config, os.path.join(WORK, f"{name}_eta_{eta1}_{eta2}"), sets)[0]
             tail = dd[-1]
             begins = starts(dd)
-            e = end_state(os.path.join(REPO, "runs", "sec75", f"{name}_eta_{eta1}_{eta2}"))
+            e = end_state(os.path.join(WORK, f"{name}_eta_{eta1}_{eta2}"))
             study.append(f"| {figure} | {paper_end} (damping not printed) | {eta1:g} | {eta2:g} | {begins:.2g} | "
                          f"{e['name']} | {e['order']:.2f} | {e['contact']:.2f} | {e['mode']} | {tail['writhe']:.3f} | "
                          f"{tail['energy']:.4g} | {tail['kinetic']:.2g} | "
                          f"{'agrees' if paper_end in e['name'] else '**differs**'} |")
+    stiff = stiffness_study(runner)
+    onset_text = rod_onset.report(rod_onset.rates(runner, WORK), rod_onset.onset(runner, WORK),
+                                  rod_onset.forced(runner, WORK))
+    energy_configs, energy_dts = (rod_energy.CONFIGS[:1], rod_energy.DTS[:2]) if quick else (rod_energy.CONFIGS,
+                                                                                             rod_energy.DTS)
+    energy = rod_energy.table(rod_energy.study(runner, WORK, energy_configs, energy_dts))
     hypotheses, fitted = start_study(runner, growths, quick)
     why = why_text(growths, growth_rows, hypotheses, fitted, order())
     schemes = scheme_study(runner)
@@ -407,17 +435,22 @@ nodes with such a partner; kappa mode: the strongest Fourier mode of kappa(s).
 |---|---|---|---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(study) + "\n")
     scheme = table_of(RUNS["rod"][0], "time")["scheme"]
+    stiffness = table_of(RUNS["rod"][0], "contact")["stiffness"]
     text = f"""## §7.5 The Kirchhoff rod (`kirchhoff`, Figs. 15, 16)
 
-N = 256, dt = 0.00125, {scheme}, Gamma = 1, contact stiffness M(d) (d0/d)^10 with d0 = 6 grid
-spacings; damping eta1 = eta2 = 0.5 for Fig. 15, eta1 = 0.5, eta2 = 2 for Fig. 16 (the paper gives
-none; the study below shows why Fig. 16's matters). The configs explain each choice.
+The paper's printed conditions: N = 256, dt = 0.00125, Gamma = 1, Tw = 5, eq. (104)'s bump (as
+NOTES.md reads it) for Fig. 15, omega = (2 pi / L) Tw (1 + 0.8 sin(2 pi s / L)) for Fig. 16, each
+figure's mollifier; {scheme}; contact stiffness {stiffness:g} M(d) (d0/d)^10 with d0 = 6 grid
+spacings (the least that keeps both rods 6 grid spacings apart: the stiffness table below); the
+damping, which the paper does not give, eta1 = eta2 = 0.5 for both (the same parameters in both,
+as the paper says). The configs explain each choice; other choices are the variants in
+share/configs/variants/, measured below.
 "Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1). The end state is named
 from the last snapshot by `end_state()` in share/repro/sec75.py: interwound order > 0.9 is a
 plectoneme; otherwise kappa(s)'s strongest mode 3 is a three-lobed clover. Verdict: the end state
 the paper's; the start within 25 % of the paper's.
 
-| run | writhing starts, paper / here | end state, paper / here | max \\|Lk - Lk(0)\\| | closest strands [L/N] | max closure | Tw(12) | Wr(12) | E(12) | verdict |
+| run | writhing starts, paper / here | end state, paper / here | max \\|Lk - Lk(0)\\| | closest strands, every step [L/N] | max closure | Tw(12) | Wr(12) | E(12) | verdict |
 |---|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(rows) + """
 
@@ -433,7 +466,39 @@ rod as a tube of radius 3 grid spacings with a dark stripe along the material no
 ![Fig. 16 gallery](fig16_gallery.png)
 
 ![Fig. 16 history](fig16_history.png)
-""" + why + """
+
+### Contact: the paper's 6 grid spacings, measured every step
+
+The paper requires the strands never to come closer than 6 h s_alpha (the rod's diameter). The
+column contact_distance_min is the least distance of a non-excluded pair in every force
+evaluation (every stage of every step) since the previous row, so nothing between rows escapes
+it. Each run to t = 12 with only the stiffness changed; right-hand sides and wall time (this
+machine, shared) are the cost. Verdict: closest >= 6.
+
+| run | stiffness | closest [L/N] | end state | run | right-hand sides | wall [s] | verdict |
+|---|---|---|---|---|---|---|---|
+""" + "\n".join(stiff) + """
+
+### The start of writhing against the linearisation (`share/repro/rod_onset.py`)
+
+""" + onset_text + """
+
+The growth rates are the linearisation's (the rate table, tested by CTest to 1 %); the onset
+table shows the start falling later as eta1 grows, reaching the paper's times only at the large
+eta1 of the variants rod_eta1_15.toml and fig16_eta1_15.toml. Fig. 16's early mode 2 is not an
+exponential: the order-one mode-1 twist drives it from t = 0, and the power law fits it better
+than an exponential over the same window (the rms residuals above).
+
+### Energy through contact (`share/repro/rod_energy.py`)
+
+R = E - E(0) + int D dt (E with the contact energy, D the damping's dissipation, a row every step),
+to t = 3 (Fig. 15) and 2 (Fig. 16), through the first contacts, with the step mollifier (the
+paper's) and the smooth one (`contact.mollifier = "smooth"`, a C2 ramp of 2 grid spacings inside
+each band edge, the force minus the gradient of the energy). Verdict: the smooth mollifier's
+residual falls at ars222's order 2; the step's does not fall (its jumps at the band edges do work
+no potential accounts for).
+
+""" + energy + "\n" + why + """
 ### The schemes at the paper's dt
 
 Fig. 15 (`share/configs/rod.toml`) to t = 4, through the writhing, with `time.scheme` changed and
