@@ -102,6 +102,11 @@ def figures(ctx):
             note = (f"y range at the end [{d['y_min'][-1]:.4g}, {d['y_max'][-1]:.4g}]; closure residual max "
                     f"{closure:.3g}")
             ok = span[-1] < 0.2 * span[0] and closure < 1e-2
+        # One closure rule for closed and periodic curves alike: a residual of 1e-2 or more is an
+        # under-resolved run, whatever else agrees.
+        if "closure" in d and "area" in d:
+            note += f"; closure residual max {d['closure'].max():.3g}"
+            ok = ok and d["closure"].max() < 1e-2
         verdict = "agrees" if ok and code == 0 else "**differs**"
         if not ok and "closure" in d and d["closure"].max() >= 1e-2:
             verdict = "**under-resolved** (closure residual above 10⁻²)"

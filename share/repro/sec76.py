@@ -186,7 +186,7 @@ def section(runner, report, quick):
                       f"{n_rows_d[-1]['min_distance']:.3g} | {fmt_t(first_loss)} | {near_paper(collapse(n_info))} |")
 
     # Schemes at the paper's dt (and smaller for the ones that fail).
-    s_rows = []
+    s_rows, sbdf4 = [], {}
     # The paper: CNLF at dt = 0.00125; SBDF4 "requires a small time step for stability".
     paper_says = {"cnlf": "used: reaches the collapse", "sbdf4": "needs a small dt"}
     for scheme, dt in (("cnlf", DT), ("sbdf2", DT), ("sbdf1", DT), ("cnab2", DT), ("cnab2", DT / 2),
@@ -199,11 +199,26 @@ def section(runner, report, quick):
                                                           "output.every=1"])
         met = reason(s_info) == "filaments met"
         paper = paper_says.get(scheme, "not printed")
+        if scheme == "sbdf4":
+            sbdf4[dt] = (met, s_info["steps"])
         verdict = ("agrees" if met else "**differs**") if scheme == "cnlf" else (
-            ("agrees" if not met else "**differs**: reaches the collapse") if scheme == "sbdf4" and dt == DT else
-            "reaches the collapse" if met else "stops before the collapse")
+            "{sbdf4}" if scheme == "sbdf4" and dt == DT else "reaches the collapse" if met else "stops before the collapse")
         s_rows.append(f"| {scheme} | {dt:g} | {paper} | {s_info['t_reached']:.5g} | {s_info['steps']} | {reason(s_info)} "
                       f"| {verdict} |")
+    # The paper's claim is that SBDF4 is stable at a small enough dt: it agrees only if it fails at
+    # the paper's dt and reaches the collapse at some smaller one tried.
+    smaller = [dt for dt, (met, _) in sbdf4.items() if dt < DT and met]
+    if not sbdf4[DT][0] and smaller:
+        sbdf4_verdict = f"agrees (reaches the collapse at dt = {max(smaller):g})"
+    elif sbdf4[DT][0]:
+        sbdf4_verdict = "**differs**: reaches the collapse at the paper's dt"
+    elif len(sbdf4) > 1:
+        steps = sorted(n for _, n in sbdf4.values())
+        sbdf4_verdict = (f"**differs**: fails at every dt tried, after {steps[0]} to {steps[-1]} steps (a small dt "
+                         "does not make it stable)")
+    else:
+        sbdf4_verdict = "not decided (quick: no smaller dt tried)"
+    s_rows = [row.replace("{sbdf4}", sbdf4_verdict) for row in s_rows]
 
     # The bundle.
     b_info, b_rows, b_folder = run(runner, "bundle", [], os.path.join(REPO, "share", "configs", "bundle.toml"))
