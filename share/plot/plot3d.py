@@ -184,6 +184,8 @@ def gallery(run, out, name, times):
         for setter, mid in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
             setter(mid - half, mid + half)
         ax.set_box_aspect((1, 1, 1), zoom=0.88)  # room for the z label
+        ax.locator_params(nbins=4)  # fewer, smaller ticks: the default ones overlap at this panel size
+        ax.tick_params(labelsize=7)
         ax.set_xlabel(fs.symbol("x"))
         ax.set_ylabel(fs.symbol("y"))
         ax.set_zlabel(fs.symbol("z"))

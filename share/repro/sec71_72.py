@@ -371,6 +371,7 @@ def dt_vs_time(ctx):
         ax.semilogy([t for t, _ in ok], [v for _, v in ok], "o-", label=name)
     ax.set_xlabel("t0")
     ax.set_ylabel("max stable dt")
+    ax.set_title("largest stable dt from t0 (Figs. 2 and 5)")
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(ctx.report_dir, "dt_vs_time.png"), dpi=110)
@@ -400,7 +401,8 @@ def dt_max_figures(ctx):
             for kind, method in (("kl", "κ–L frenet"), ("ev", "κ–L evolve"), ("cart", "Cartesian rk4")):
                 paths = [os.path.join(ctx.work_dir, f"scan_{tab}_{model}_{n}_{kind}.json") for n in NS]
                 series.append((f"{LAW[model]}, {method}", [p for p in paths if os.path.exists(p)]))
-            paper.append((f"{LAW[model]}, κ–L frenet", list(zip(NS, PAPER[(tab, model)]))))
+            # The report calls "evolve" the paper's reconstruction (Sec. 6.2): its values carry that label.
+            paper.append((f"{LAW[model]}, κ–L evolve", list(zip(NS, PAPER[(tab, model)]))))
         out.append(plots.dt_max(ctx.report_dir, f"dt_max_{tab}", series, paper, tab.upper()))
     return "**Largest stable Δt against N** (the tables above; open squares: the paper's κ–L values)\n\n" + "\n".join(out)
 

@@ -363,7 +363,7 @@ def section(runner, report, quick):
     for name, (config, figure, times, paper_start, paper_end) in RUNS.items():
         out = os.path.join(WORK, name)
         d, _ = run_rod(runner, config, out)
-        subprocess.run([sys.executable, os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--gallery", times,
+        subprocess.run([sys.executable, os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--title", figure, "--gallery", times,
                         "--history", "twist,writhe,link,energy,contact_distance_min"], check=True, capture_output=True)
         for kind in ("gallery", "history"):
             shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
