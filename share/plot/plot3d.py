@@ -118,12 +118,13 @@ def plot_run(run, out, name):
     return [curves_png, fs.save(fig, os.path.join(out, "kappa.png"))]
 
 
-def overlay(out, field, runs):
+def overlay(out, field, runs, at=None):
     fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
     times = []
     for spec in runs:
         run, label = fs.split_label(spec)
-        last = load(run).snapshots[-1]
+        snapshots = load(run).snapshots
+        last = snapshots[-1] if at is None else snapshots.at(at)
         t, curves = last.t, last.curves
         times.append(t)
         for curve in curves:
@@ -135,7 +136,8 @@ def overlay(out, field, runs):
             ax.plot(s, curve["data"][field], label=f"{text} (t = {t:.4g})")
     fs.label_axes(ax, "s/L", field)
     ax.legend(fontsize=8)
-    ax.set_title(f"{fs.symbol(field)} at the last snapshot, {time_span(sorted(times))}", fontsize=10)
+    when = "the last snapshot" if at is None else "the snapshot nearest t = " + f"{at:.4g}"
+    ax.set_title(f"{fs.symbol(field)} at {when}, {time_span(sorted(times))}", fontsize=10)
     return fs.save(fig, out)
 
 
@@ -220,6 +222,8 @@ def main(argv=None):
     ap = fs.parser(__doc__, "folder for the figures (default: each run folder)")
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR",
                     help="run folders (with --overlay: RUN_DIR[=LABEL], the legend label)")
+    ap.add_argument("--at", type=float, metavar="T",
+                    help="with --overlay: each run's snapshot nearest t = T instead of its last")
     ap.add_argument("--overlay", nargs=2, metavar=("OUT.png", "FIELD"),
                     help="plot FIELD of each run's last snapshot against s/L into OUT.png")
     ap.add_argument("--gallery", metavar="T1,T2,...",
@@ -228,7 +232,7 @@ def main(argv=None):
                     help="also write DIR/history.png: these diagnostics against t (e.g. twist,writhe,energy)")
     a = ap.parse_args(argv)
     if a.overlay:
-        return [overlay(a.overlay[0], a.overlay[1], a.runs)]
+        return [overlay(a.overlay[0], a.overlay[1], a.runs, a.at)]
     written = []
     for folder in a.runs:
         out = fs.out_dir(a, folder)

@@ -44,7 +44,7 @@ import figures  # noqa: E402
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 CONFIGS = os.path.join(REPO, "share", "configs")
 PLOT = os.path.join(REPO, "share", "plot", "plot3d.py")
-RUNS = os.path.join(REPO, "runs", "sec74")
+WORK = os.path.join(REPO, "runs", "sec74")
 PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
 CARTESIAN = ["model.formulation=cartesian-rk4", "time.scheme=rk4"]
 # Paper, Sec. 7.4 table: N -> (explicit RK4 on (x, y, z), kappa1-kappa2-omega-L).
@@ -53,8 +53,8 @@ PAPER_FRENET = 1.015
 
 
 def _run(runner, name, config, sets, timed=False):
-    """Run curvature3d with a config and overrides into RUNS/name; run.json plus diagnostics."""
-    out = os.path.join(RUNS, name)
+    """Run curvature3d with a config and overrides into WORK/name; run.json plus diagnostics."""
+    out = os.path.join(WORK, name)
     shutil.rmtree(out, ignore_errors=True)
     cmd = [runner, "--model", "curvature3d", "--config", os.path.join(CONFIGS, config), "--output", out, "--overwrite", "--quiet"]
     for s in sets:
@@ -73,7 +73,7 @@ def _run(runner, name, config, sets, timed=False):
 
 
 def _scan(runner, name, config, sets, extra):
-    js = os.path.join(RUNS, name + ".json")
+    js = os.path.join(WORK, name + ".json")
     cmd = [runner, "scan-dt", "--model", "curvature3d", "--config", os.path.join(CONFIGS, config), "--json", js,
            "--quiet"] + extra
     for s in sets:
@@ -214,7 +214,7 @@ def _frenet_verdict(r):
 def section(runner: str, out_dir: str, quick: bool) -> str:
     runner = os.path.abspath(runner)
     os.makedirs(out_dir, exist_ok=True)
-    os.makedirs(RUNS, exist_ok=True)
+    os.makedirs(WORK, exist_ok=True)
     md = []
 
     # ---- fig12 ---------------------------------------------------------------------------
@@ -276,11 +276,31 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     # ---- fig13 / fig14 ---------------------------------------------------------------------
     f13a = _run(runner, "fig13a", "fig13.toml", [])
     f13b = _run(runner, "fig13b", "fig13.toml", ["time.dt=0.01", "run.closure_limit=0.05"])
-    _plot("--overlay", os.path.join(out_dir, "fig13_kappa.png"), "kappa", f13a["dir"] + "=dt = 0.00125",
-          f13b["dir"] + "=dt = 0.01")
-    ka, kb = _snapshot(f13a["dir"])["kappa"], _snapshot(f13b["dir"])["kappa"]
+    # dt = 0.01 cannot land on t = 1.015 (it ends at 1.02): the two are compared at t = 1.01, a
+    # step of both and a snapshot of both (every 0.005).
+    T13 = 1.01
+    at13 = [strandrun.load(r["dir"]).snapshots.at(T13) for r in (f13a, f13b)]
+    assert all(abs(snap.t - T13) < 1e-9 for snap in at13), [snap.t for snap in at13]
+    ka, kb = (list(snap.fields["kappa"]) for snap in at13)
     fine = f13a if quick else _run(runner, "kmin", "fig13.toml",
                                    ["time.dt=0.0005", "time.t_end=1.02", "output.every=0.0005"])
+    # The paper's Fig. 13 (its caption): kappa from kappa-tau-L (Frenet) against kappa1-kappa2-omega-L
+    # at one time, the Frenet run's last good snapshot (it stops before t = 1.015), the same dt
+    # and snapshot grid as `fine`.
+    f13f = _run(runner, "fig13f", "fig13.toml", ["model.formulation=frenet", f"time.dt={fine['dt']!r}",
+                                                  "time.t_end=1.02", f"output.every={fine['dt']!r}"])
+    frenet_snaps, omega_snaps = (strandrun.load(r["dir"]).snapshots for r in (f13f, fine))
+    # The last Frenet snapshot at a time the kappa-omega run also has (the run's final, last good
+    # state may fall between them).
+    frenet_last = next(frenet_snaps[i] for i in reversed(range(len(frenet_snaps)))
+                       if abs(omega_snaps.at(frenet_snaps.times[i]).t - frenet_snaps.times[i]) < 1e-9)
+    t13f = frenet_last.t
+    omega_at = omega_snaps.at(t13f)
+    dkf = max(abs(a - b) for a, b in zip(frenet_last.fields["kappa"], omega_at.fields["kappa"]))
+    _plot("--overlay", os.path.join(out_dir, "fig13_kappa.png"), "kappa", "--at", repr(t13f),
+          f13f["dir"] + "=kappa-tau-L (Frenet)", fine["dir"] + "=kappa1-kappa2-omega-L")
+    _plot("--overlay", os.path.join(out_dir, "fig13_kappa_dt.png"), "kappa", "--at", repr(T13),
+          f13a["dir"] + "=dt = 0.00125", f13b["dir"] + "=dt = 0.01")
     kmin = min(fine["diag"], key=lambda r: r["kappa_min"])
     f14 = _run(runner, "fig14", "fig14.toml", [])
     _plot(f14["dir"])
@@ -294,16 +314,22 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
               f"t = 1.015 | {kmin['kappa_min']:.4f} at t = {kmin['t']:.4f} | "
               f"{'agrees' if kmin['kappa_min'] < 0.1 and abs(kmin['t'] - 1.015) < 0.01 else '**differs**'} "
               "(below 0.1 within 0.01 of t = 1.015) |")
-    md.append(f"| Fig. 13: kappa at t = 1.015, dt = 0.00125 vs 0.01 | the two agree | max difference "
-              f"{_e(dk)} (max kappa {max(ka):.4f}); closure at dt = 0.01: "
+    md.append(f"| Fig. 13 (its caption): kappa from kappa-tau-L against kappa1-kappa2-omega-L at t = {t13f:.5g} (the "
+              f"Frenet run's last good snapshot, dt = {fine['dt']:g}) | the two agree | max difference {_e(dkf)} "
+              f"(max kappa {max(omega_at.fields['kappa']):.4f}) | "
+              f"{'agrees' if dkf < 0.05 * max(omega_at.fields['kappa']) else '**differs**'} "
+              "(within 5 % of max kappa: the same curve at plot scale) |")
+    md.append(f"| Fig. 13 (its text): kappa at t = {T13:g}, dt = 0.00125 vs 0.01 (dt = 0.01 has no step at 1.015) | "
+              f"the two agree | max difference {_e(dk)} (max kappa {max(ka):.4f}); closure at dt = 0.01: "
               f"{_e(f13b['diag'][-1]['closure'])} | {'agrees' if dk < 0.05 * max(ka) else '**differs**'} "
               "(within 5 % of max kappa: the same curve at plot scale) |")
     md.append(f"| Fig. 14: kappa1, kappa2 at t = 1.02 (dt = 0.01) | smooth | reached t = {f14['t_reached']:.4g}; "
               f"spectral tails {_e(tails14[0])}, {_e(tails14[1])} (modes > 3N/8) | "
               f"{'agrees' if f14['t_reached'] >= 1.02 - 1e-9 and max(tails14) < 1e-6 else '**differs**'} "
               "(tails below 1e-6) |")
-    md.append("\n![Fig. 13: kappa at t = 1.015](fig13_kappa.png)\n\n![Fig. 14: kappa1, kappa2 at t = 1.02]"
-              "(fig14_kappa12.png)\n")
+    md.append(f"\n![Fig. 13: kappa-tau-L against kappa1-kappa2-omega-L at t = {t13f:.5g}](fig13_kappa.png)\n\n"
+              f"![Fig. 13's text: kappa at t = {T13:g}, dt = 0.00125 and 0.01](fig13_kappa_dt.png)\n\n"
+              "![Fig. 14: kappa1, kappa2 at t = 1.02](fig14_kappa12.png)\n")
 
     # ---- Frenet --------------------------------------------------------------------------
     dts = [0.005, 0.00125] if quick else [0.01, 0.005, 0.0025, 0.00125, 0.0005, 0.00025]
@@ -394,7 +420,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                   f"{PAPER_TABLE[a][1] / PAPER_TABLE[b][1]:.3g} | {r_ko:.3g} | "
                   f"{'agrees' if 1.6 <= r_ko <= 2.5 else '**differs**: not proportional to h'} |")
     md.append("")
-    md.append(figures.dt_max(out_dir, "dt_max_3d", [(lab, [os.path.join(RUNS, f"scan_{k}_{n}.json") for n in ns])
+    md.append(figures.dt_max(out_dir, "dt_max_3d", [(lab, [os.path.join(WORK, f"scan_{k}_{n}.json") for n in ns])
                                                    for k, lab in (("ko", "kappa-omega"), ("ca", "explicit RK4"))],
                              [(lab, [(n, PAPER_TABLE[n][i]) for n in ns]) for i, lab in
                               ((1, "kappa-omega"), (0, "explicit RK4"))], "fig12 curve, t = 0 to 1.0"))

@@ -25,7 +25,7 @@ from common import REPO, load, runner_env, strandrun  # noqa: E402
 
 DIR, CACHE = "klein_majda", "README.md"  # where share/reproduce.py keeps this section
 CONFIG = os.path.join(REPO, "share", "configs", "fig17.toml")
-RUNS = os.path.join(REPO, "runs", "sec76")
+WORK = os.path.join(REPO, "runs", "sec76")
 PAPER_COLLAPSE = 0.79
 DT = 0.00125
 # Runs that follow the collapse check the closure every step (diagnostics every dt) against this
@@ -37,8 +37,8 @@ INVARIANTS = ("impulse_x", "impulse_y", "angular_impulse", "hamiltonian")
 
 
 def run(runner, name, sets, config=CONFIG):
-    """Runs klein_majda into RUNS/name; returns (run.json, diagnostics rows, folder)."""
-    out = os.path.join(RUNS, name)
+    """Runs klein_majda into WORK/name; returns (run.json, diagnostics rows, folder)."""
+    out = os.path.join(WORK, name)
     shutil.rmtree(out, ignore_errors=True)
     cmd = [runner, "-q", "--model", "klein_majda", "--config", config, "--output", out]
     for s in sets:
