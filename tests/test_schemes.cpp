@@ -359,10 +359,13 @@ TEST_SUITE("schemes") {
       return u;
     };
     // Dying away: the spin's own tail fraction is 1.9e-2 at 2.8e-4 and 1 at 1e-8, but against
-    // the floor 1e-3 x 3.2 it stays below 2e-3.
-    for (double spin : {2.8e-4, 1e-6, 1e-8, 0.0}) CHECK(largest_tail_fraction(grid, state(spin, 5.2e-6)) < 2e-3);
-    // Growth: a tail that has reached a few 1e-3 of the state's scale is seen, whatever the field's size.
-    CHECK(largest_tail_fraction(grid, state(1e-8, 3e-2)) > 0.9);
+    // the floor 1e-2 x 3.2 it stays below 1e-3.
+    for (double spin : {2.8e-4, 1e-6, 1e-8, 0.0}) CHECK(largest_tail_fraction(grid, state(spin, 5.2e-6)) < 1e-3);
+    // A rod in contact (Fig. 15 at eta2 = 2, t = 9.4): spin 7.7e-3 with a tail 3.9e-4 inherited
+    // from the state's, 5 % of its own amplitude (the old floor's blow-up), 1.2 % of the floor.
+    CHECK(largest_tail_fraction(grid, state(7.7e-3, 3.9e-4)) < 0.02);
+    // Growth: a tail that has reached a few 1e-2 of the state's scale is seen, whatever the field's size.
+    CHECK(largest_tail_fraction(grid, state(1e-8, 0.3)) > 0.9);
     CHECK(largest_tail_fraction(grid, state(0.1, 0.02)) > 0.1);
   }
 

@@ -522,11 +522,14 @@ double largest_tail_fraction(const SpectralGrid& grid, const State& u) {
     tail[static_cast<std::size_t>(f)] = hat.tail(m - start).abs2().sum();
     largest = std::max(largest, total[static_cast<std::size_t>(f)]);
   }
-  // A field below 1e-3 of the largest field's amplitude is measured against that level, not its
-  // own: a field dying away (the spin of a damped rod at rest, Fig. 16 at eta1 = 15.2) keeps a
-  // tail set by the rest of the state, which is not a blow-up; a genuine instability grows past
-  // tail_limit x 1e-3 of the state's scale within a few tens of steps.
-  const double floor = 1e-6 * largest + 1e-20;
+  // A field below 1e-2 of the largest field's amplitude is measured against that level, not its
+  // own. Such a field inherits its tail from the rest of the state: the spin of a rod coming to
+  // rest (Fig. 16 at eta1 = 15.2: amplitude 8e-5 of kappa's, its tail 5e-6 absolute), or of a rod
+  // whose contact forces leave tails of 1e-4 of kappa in every field (Fig. 15 at eta2 = 2:
+  // spin 2e-3 of kappa's with a tail of 4e-4, 5 % of its own amplitude, the rod neither growing
+  // nor blowing up). A genuine instability grows past tail_limit x 1e-2 of the state's scale
+  // within a few tens of steps of passing tail_limit of the small field.
+  const double floor = 1e-4 * largest + 1e-20;
   double worst = 0.0;
   for (std::size_t f = 0; f < total.size(); ++f) worst = std::max(worst, std::sqrt(tail[f] / (total[f] + floor)));
   return worst;

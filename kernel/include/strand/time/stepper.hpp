@@ -40,9 +40,10 @@ namespace strand {
 STRAND_API void check_stiff_blocks(const std::vector<StiffBlock>& blocks, const StateLayout& layout);
 
 // The largest spectral-tail fraction (tail_fraction) over a state's fields, each field's energy
-// floored at (1e-3 x the largest field amplitude)^2: a field that is zero up to round-off,
-// noise or a negligible remainder (the velocities and spin of a rod coming to rest, kappa2 of a
-// planar curve, a spin measured from a numerical frame) is not all tail.
+// floored at (1e-2 x the largest field amplitude)^2: a field that is zero up to round-off,
+// noise or a small remainder whose tail the rest of the state sets (the velocities and spin of
+// a rod coming to rest or in contact, kappa2 of a planar curve, a spin measured from a
+// numerical frame) is not all tail.
 STRAND_API double largest_tail_fraction(const SpectralGrid& grid, const State& u);
 
 // The model's stiff symbols at a predicted state, as the stepper uses them: [block][mode k],
