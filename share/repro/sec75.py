@@ -441,7 +441,8 @@ nodes with such a partner; kappa mode: the strongest Fourier mode of kappa(s).
 The paper's printed conditions: N = 256, dt = 0.00125, Gamma = 1, Tw = 5, eq. (104)'s bump (as
 NOTES.md reads it) for Fig. 15, omega = (2 pi / L) Tw (1 + 0.8 sin(2 pi s / L)) for Fig. 16, each
 figure's mollifier; {scheme}; contact stiffness {stiffness:g} M(d) (d0/d)^10 with d0 = 6 grid
-spacings (the least that keeps both rods 6 grid spacings apart: the stiffness table below); the
+spacings (of the stiffnesses tried, the least that keeps both rods 6 grid spacings apart: the
+stiffness table below); the
 damping, which the paper does not give, eta1 = eta2 = 0.5 for both (the same parameters in both,
 as the paper says). The configs explain each choice; other choices are the variants in
 share/configs/variants/, measured below.
@@ -484,7 +485,7 @@ machine, shared) are the cost. Verdict: closest >= 6.
 """ + onset_text + """
 
 The growth rates are the linearisation's (the rate table, tested by CTest to 1 %); the onset
-table shows the start falling later as eta1 grows, reaching the paper's times only at the large
+table shows the start moving later as eta1 grows, reaching the paper's times only at the large
 eta1 of the variants rod_eta1_15.toml and fig16_eta1_15.toml. Fig. 16's early mode 2 is not an
 exponential: the order-one mode-1 twist drives it from t = 0, and the power law fits it better
 than an exponential over the same window (the rms residuals above).
