@@ -102,6 +102,11 @@ def figures(ctx):
             note = (f"y range at the end [{d['y_min'][-1]:.4g}, {d['y_max'][-1]:.4g}]; closure residual max "
                     f"{closure:.3g}")
             ok = span[-1] < 0.2 * span[0] and closure < 1e-2
+        # One closure rule for closed and periodic curves alike: a residual of 1e-2 or more is an
+        # under-resolved run, whatever else agrees.
+        if "closure" in d and "area" in d:
+            note += f"; closure residual max {d['closure'].max():.3g}"
+            ok = ok and d["closure"].max() < 1e-2
         verdict = "agrees" if ok and code == 0 else "**differs**"
         if not ok and "closure" in d and d["closure"].max() >= 1e-2:
             verdict = "**under-resolved** (closure residual above 10⁻²)"
@@ -366,6 +371,7 @@ def dt_vs_time(ctx):
         ax.semilogy([t for t, _ in ok], [v for _, v in ok], "o-", label=name)
     ax.set_xlabel("t0")
     ax.set_ylabel("max stable dt")
+    ax.set_title("largest stable dt from t0 (Figs. 2 and 5)")
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(ctx.report_dir, "dt_vs_time.png"), dpi=110)
@@ -395,7 +401,8 @@ def dt_max_figures(ctx):
             for kind, method in (("kl", "κ–L frenet"), ("ev", "κ–L evolve"), ("cart", "Cartesian rk4")):
                 paths = [os.path.join(ctx.work_dir, f"scan_{tab}_{model}_{n}_{kind}.json") for n in NS]
                 series.append((f"{LAW[model]}, {method}", [p for p in paths if os.path.exists(p)]))
-            paper.append((f"{LAW[model]}, κ–L frenet", list(zip(NS, PAPER[(tab, model)]))))
+            # The report calls "evolve" the paper's reconstruction (Sec. 6.2): its values carry that label.
+            paper.append((f"{LAW[model]}, κ–L evolve", list(zip(NS, PAPER[(tab, model)]))))
         out.append(plots.dt_max(ctx.report_dir, f"dt_max_{tab}", series, paper, tab.upper()))
     return "**Largest stable Δt against N** (the tables above; open squares: the paper's κ–L values)\n\n" + "\n".join(out)
 
