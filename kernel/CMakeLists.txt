@@ -33,7 +33,7 @@ add_library(strand_kernel SHARED ${STRAND_KERNEL_SOURCES} ${STRAND_COMMIT_SOURCE
   ${STRAND_INTERFACE_HEADER})
 add_dependencies(strand_kernel strand_commit)
 if(STRAND_WITH_HDF5)
-  target_link_libraries(strand_kernel PRIVATE HDF5::HDF5)
+  target_link_libraries(strand_kernel PRIVATE HDF5::HDF5 ${HDF5_HL_LIBRARIES})  # HL: the dimension scales
 endif()
 add_library(strand::kernel ALIAS strand_kernel)
 target_include_directories(strand_kernel PUBLIC

@@ -131,11 +131,11 @@ int run(Options opt) {
   const std::filesystem::path out_dir =
       opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;
   if (!checkpoint) strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
-  strand::OutputFolder folder(out_dir, rs.output_format);
+  strand::OutputFolder folder(out_dir, rs.output_format, rs.output_csv);
   folder.set_run_info({opt.model, rs.n, rs.scheme, rs.dt, rs.adaptive});
   folder.write_config(fmt::format("# resolved configuration of a {} run (defaults filled in)\n", opt.model) +
                       config.to_toml(&spec));
-  folder.set_diagnostic_names(sim.diagnostic_names());
+  folder.set_diagnostic_columns(sim.diagnostic_columns());
   if (checkpoint) folder.resume(checkpoint->t);
   if (!opt.quiet)
     spdlog::info(

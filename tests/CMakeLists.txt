@@ -13,7 +13,7 @@ function(strand_add_test name)
 endfunction()
 
 strand_add_test(test_kernel test_spectral.cpp test_schemes.cpp test_controller.cpp test_curve.cpp test_config.cpp test_frame2d.cpp test_output.cpp test_periodic_solver.cpp test_filament_skeleton.cpp test_simulation.cpp test_contact.cpp test_forces.cpp)
-target_link_libraries(test_kernel PRIVATE nlohmann_json::nlohmann_json)  # test_output reads run.json back
+target_link_libraries(test_kernel PRIVATE nlohmann_json::nlohmann_json ZLIB::ZLIB)  # test_output reads run.json and .vtp back
 strand_add_test(test_runner test_loader.cpp test_corpus.cpp test_end_to_end.cpp test_sweep.cpp test_reliability.cpp
   test_scan_dt.cpp test_checkpoint.cpp test_run_request.cpp)
 target_compile_definitions(test_runner PRIVATE
@@ -93,11 +93,12 @@ if(STRAND_PYTHON)
     PROPERTIES LABELS python ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;OMP_NUM_THREADS=1")
 endif()
 if(STRAND_WITH_HDF5)
-  foreach(check IN ITEMS hdf5_every_step same_numbers restart_appends)
-    add_test(NAME "strandrun.py and run.h5: ${check}"
-             COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/python/test_strandrun.py" "$<TARGET_FILE:runner>"
-                     "${CMAKE_CURRENT_BINARY_DIR}/strandrun" ${check})
-    set_tests_properties("strandrun.py and run.h5: ${check}" PROPERTIES LABELS python)
+  foreach(check IN ITEMS hdf5_every_step xarray_labels same_numbers restart_appends)
+    add_test(NAME "strand.load and run.h5: ${check}"
+             COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/runner/python/test_run_h5.py" "$<TARGET_FILE:runner>"
+                     "${CMAKE_CURRENT_BINARY_DIR}/run_h5" ${check})
+    set_tests_properties("strand.load and run.h5: ${check}" PROPERTIES LABELS python
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
 endif()
 add_test(NAME "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
@@ -119,4 +120,5 @@ set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
   "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
   "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
-  "compare_builds.py finds no change between a runner and itself" PROPERTIES LABELS python)
+  "compare_builds.py finds no change between a runner and itself" PROPERTIES LABELS python
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")

@@ -87,7 +87,8 @@ TEST_SUITE("runner") {
     const fs::path out = fs::temp_directory_path() / "strand-e2e-ok";
     fs::remove_all(out);
     // t_end = 0.0105 is not a multiple of every = 0.005: the last row is the last step.
-    REQUIRE(run("-m curvature2d -c " STRAND_TEST_DIR "/bad_inputs/good.toml --set time.t_end=0.0105 -o " +
+    REQUIRE(run("-m curvature2d -c " STRAND_TEST_DIR
+                "/bad_inputs/good.toml --set time.t_end=0.0105 --set output.csv=true -o " +
                 out.string()) == 0);
     const auto diag = lines(out / "diagnostics.csv");
     REQUIRE(diag.size() == 5);
@@ -200,7 +201,7 @@ TEST_SUITE("runner") {
       REQUIRE(run("-m curvature2d --set time.t_end=0.01 -o " + out.string()) == 0);
     }
     CHECK(read(a / "diagnostics.csv") == read(b / "diagnostics.csv"));
-    CHECK(read(a / "snapshots" / "snap_000002.csv") == read(b / "snapshots" / "snap_000002.csv"));
+    CHECK(read(a / "snapshots" / "snap_000002.vtp") == read(b / "snapshots" / "snap_000002.vtp"));
   }
 }
 
@@ -232,7 +233,7 @@ TEST_SUITE("runner") {
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.08") == 0);
     CHECK(read(whole / "diagnostics.csv") == read(parts / "diagnostics.csv"));
     CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
-    CHECK(read(whole / "snapshots" / "snap_000016.csv") == read(parts / "snapshots" / "snap_000016.csv"));
+    CHECK(read(whole / "snapshots" / "snap_000016.vtp") == read(parts / "snapshots" / "snap_000016.vtp"));
     CHECK(run("--restart " + parts.string() + " --set grid.N=64") == 2);  // only t_end may change
   }
 }
@@ -274,7 +275,7 @@ TEST_SUITE("runner") {
     REQUIRE(run(adaptive + "--set time.t_end=0.08 -o " + whole.string()) == 0);
     REQUIRE(run(adaptive + "--set time.t_end=0.04 -o " + parts.string()) == 0);
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.08") == 0);
-    check_identical(whole, parts, "snap_000016.csv");
+    check_identical(whole, parts, "snap_000016.vtp");
     // The counts of the continued run are those of the run never stopped.
     auto line_of = [](const std::string& json, const std::string& key) {
       const auto at = json.find("\"" + key + "\"");
@@ -328,7 +329,7 @@ z = "0"
     REQUIRE(run(args + " -o " + whole.string()) == 0);
     REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
-    check_identical(whole, parts, "snap_000004.csv");
+    check_identical(whole, parts, "snap_000004.vtp");
     CHECK(read(parts / "run.json").find("\"status\": \"completed\"") != std::string::npos);
 
     const auto diag = lines(whole / "diagnostics.csv");
@@ -373,7 +374,7 @@ z = "0"
     CHECK(read(parts / "config.toml") == config);
     CHECK(read(parts / "diagnostics.csv") == diagnostics);
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.02") == 0);
-    check_identical(whole, parts, "snap_000004.csv");
+    check_identical(whole, parts, "snap_000004.vtp");
   }
 
   TEST_CASE("a vortex_sheet theta-L run restarted from its checkpoint ends identical to the bit") {
@@ -386,7 +387,7 @@ z = "0"
     REQUIRE(run(args + " --set time.t_end=0.04 -o " + whole.string()) == 0);
     REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
-    check_identical(whole, parts, "snap_000004.csv");
+    check_identical(whole, parts, "snap_000004.vtp");
     CHECK(lines(whole / "diagnostics.csv").size() == 6);
   }
 
@@ -405,7 +406,7 @@ z = "0"
     REQUIRE(run(args + " --set time.t_end=0.04 -o " + whole.string()) == 0);
     REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
-    check_identical(whole, parts, "snap_000004.csv");
+    check_identical(whole, parts, "snap_000004.vtp");
   }
 
   TEST_CASE("a curvature3d frenet run restarted from its checkpoint ends identical to the bit") {
@@ -419,7 +420,7 @@ z = "0"
     REQUIRE(run(args + " --set time.t_end=0.04 -o " + whole.string()) == 0);
     REQUIRE(run(args + " --set time.t_end=0.02 -o " + parts.string()) == 0);
     REQUIRE(run("--restart " + parts.string() + " --set time.t_end=0.04") == 0);
-    check_identical(whole, parts, "snap_000004.csv");
+    check_identical(whole, parts, "snap_000004.vtp");
     CHECK(read(parts / "run.json").find("\"status\": \"completed\"") != std::string::npos);
   }
 }

@@ -2,7 +2,9 @@
 // diagnostics.csv and snapshots.pvd, resume() after a restart, and the snapshot checks.
 #include <doctest/doctest.h>
 #include <fmt/format.h>
+#include <zlib.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -47,15 +49,64 @@ std::vector<std::string> split(const std::string& s, char sep = ' ') {
   return out;
 }
 
-// The text between <DataArray ... Name="name" ...> and </DataArray>, after the first occurrence of
-// after (e.g. "<CellData>").
+// The values of an appended, zlib-compressed array (VTK's layout, UInt64 headers: block count,
+// block size, last block size, compressed sizes, then the blocks) at offset in the data after
+// "<AppendedData encoding="raw">\n_".
+std::string inflate_array(const std::string& vtp, std::size_t offset) {
+  const std::string mark = "<AppendedData encoding=\"raw\">\n_";
+  const auto base = vtp.find(mark);
+  REQUIRE(base != std::string::npos);
+  const char* p = vtp.data() + base + mark.size() + offset;
+  auto word = [&](std::size_t i) {
+    std::uint64_t w;
+    std::memcpy(&w, p + 8 * i, 8);
+    return w;
+  };
+  const std::uint64_t blocks = word(0), block = word(1), last = word(2);
+  std::string raw;
+  const char* z = p + 8 * (3 + blocks);
+  for (std::uint64_t b = 0; b < blocks; ++b) {
+    uLongf size = static_cast<uLongf>(b + 1 == blocks ? last : block);
+    const std::size_t at = raw.size();
+    raw.resize(at + size);
+    REQUIRE(uncompress(reinterpret_cast<Bytef*>(raw.data() + at), &size, reinterpret_cast<const Bytef*>(z),
+                       static_cast<uLong>(word(3 + b))) == Z_OK);
+    z += word(3 + b);
+  }
+  return raw;
+}
+
+template <class T>
+std::string as_text(const std::string& raw, const char* form) {
+  std::string out;
+  for (std::size_t i = 0; i + sizeof(T) <= raw.size(); i += sizeof(T)) {
+    T v;
+    std::memcpy(&v, raw.data() + i, sizeof(T));
+    out += fmt::format(fmt::runtime(form), v);
+  }
+  return out;
+}
+
+// The values of <DataArray ... Name="name" ...> after the first occurrence of after (e.g.
+// "<CellData>") as ASCII VTK would write them: the text between the tags of an ASCII array, the
+// decoded values of an appended one ("{:.17g} " or "{} " each).
 std::string array_text(const std::string& vtp, const std::string& name, const std::string& after = "") {
   const auto from = after.empty() ? 0 : vtp.find(after);
   REQUIRE(from != std::string::npos);
   const auto a = vtp.find("Name=\"" + name + "\"", from);
   REQUIRE(a != std::string::npos);
   const auto open = vtp.find('>', a) + 1;
-  return vtp.substr(open, vtp.find("</DataArray>", open) - open);
+  const std::string tag = vtp.substr(vtp.rfind('<', a), open - vtp.rfind('<', a));
+  if (tag.find("format=\"appended\"") == std::string::npos)
+    return vtp.substr(open, vtp.find("</DataArray>", open) - open);
+  const auto o = tag.find("offset=\"");
+  REQUIRE(o != std::string::npos);
+  const std::string raw = inflate_array(vtp, std::stoul(tag.substr(o + 8)));
+  if (tag.find("type=\"Float64\"") != std::string::npos) return as_text<double>(raw, "{:.17g} ");
+  if (tag.find("type=\"Int64\"") != std::string::npos) return as_text<std::int64_t>(raw, "{} ");
+  if (tag.find("type=\"Int32\"") != std::string::npos) return as_text<std::int32_t>(raw, "{} ");
+  REQUIRE(tag.find("type=\"UInt8\"") != std::string::npos);
+  return as_text<std::uint8_t>(raw, "{} ");
 }
 
 std::string array_tag(const std::string& vtp, const std::string& name) {
@@ -162,13 +213,16 @@ TEST_SUITE("output_folder") {
     CHECK(split(array_text(vtp, "N2")).at(2) == "-1");
     CHECK(split(array_text(vtp, "kappa")).size() == 8);
     // Balanced, complete document.
-    CHECK(count(vtp, "<DataArray") == count(vtp, "</DataArray>"));
+    CHECK(count(vtp, "<DataArray") == count(vtp, "</DataArray>") + count(vtp, "format=\"appended\""));
+    CHECK(count(vtp, "format=\"appended\"") == 10);  // curve, alpha, kappa, N1, N2, cells' 2, points, lines' 2
+    CHECK(vtp.find("header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
+    CHECK(!fs::exists(dir / "snapshots" / "snap_000000.csv"));  // the CSV twin only with [output] csv
     CHECK(vtp.substr(vtp.size() - 11) == "</VTKFile>\n");
   }
 
   TEST_CASE("the snapshot csv: curve id, x, y, z, scalars, vector components, t") {
     const fs::path dir = fresh("csv");
-    OutputFolder folder(dir);
+    OutputFolder folder(dir, OutputFormat::vtp, true);
     folder.set_run_info(test_run);
     folder.write_snapshot(0.5, {curve("a", 4, true), curve("b", 2, false)});
     auto csv = lines(read(dir / "snapshots" / "snap_000000.csv"));

@@ -79,12 +79,9 @@ std::set<std::string> pvd_files(const fs::path& dir) {
       out.insert(l.substr(at + key.size(), l.find('"', at + key.size()) - at - key.size()));
   return out;
 }
-// The .vtp and .csv of every snapshot the .pvd lists: what the folder must hold, nothing more.
-std::set<std::string> listed_files(const fs::path& dir) {
-  std::set<std::string> out;
-  for (const auto& vtp : pvd_files(dir)) out.insert(vtp), out.insert(vtp.substr(0, vtp.size() - 4) + ".csv");
-  return out;
-}
+// The .vtp of every snapshot the .pvd lists: what the folder must hold, nothing more ([output]
+// csv is off).
+std::set<std::string> listed_files(const fs::path& dir) { return pvd_files(dir); }
 
 // A CSV is complete when every line ends with its newline and has the header's columns (after
 // the '#' lines of a snapshot's metadata).
@@ -164,7 +161,7 @@ TEST_SUITE("reliability") {
     const fs::path out = fresh("rerun");
     const std::string run = "-m curvature2d --set grid.N=32 --set output.every=0.01 -o " + out.string();
     REQUIRE(runner(run + " --set time.t_end=0.1").code == 0);
-    REQUIRE(snapshot_files(out).size() == 22);  // t = 0, 0.01, ..., 0.1: .vtp and .csv
+    REQUIRE(snapshot_files(out).size() == 11);  // t = 0, 0.01, ..., 0.1
     REQUIRE(runner(run + " --set time.t_end=0.032").code == 0);
     CHECK(snapshot_files(out) == listed_files(out));
     CHECK(pvd_files(out).size() == 5);  // t = 0, 0.01, 0.02, 0.03 and the end, 0.032
@@ -236,7 +233,7 @@ TEST_SUITE("reliability") {
     CHECK(read(whole / "diagnostics.csv") == read(parts / "diagnostics.csv"));
     CHECK(read(whole / "snapshots.pvd") == read(parts / "snapshots.pvd"));
     CHECK(snapshot_files(whole) == snapshot_files(parts));
-    CHECK(read(whole / "snapshots" / "snap_000100.csv") == read(parts / "snapshots" / "snap_000100.csv"));
+    CHECK(read(whole / "snapshots" / "snap_000100.vtp") == read(parts / "snapshots" / "snap_000100.vtp"));
     CHECK(temporaries(parts) == 0);
   }
 
@@ -251,6 +248,6 @@ TEST_SUITE("reliability") {
       REQUIRE(o.code == 0);
     }
     CHECK(read(outs[0] / "diagnostics.csv") == read(outs[1] / "diagnostics.csv"));
-    CHECK(read(outs[0] / "snapshots" / "snap_000002.csv") == read(outs[1] / "snapshots" / "snap_000002.csv"));
+    CHECK(read(outs[0] / "snapshots" / "snap_000002.vtp") == read(outs[1] / "snapshots" / "snap_000002.vtp"));
   }
 }

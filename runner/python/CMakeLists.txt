@@ -1,8 +1,10 @@
-# The strand Python module (pybind11): build/python/strand.cpython-*.so in the build tree,
-# <prefix>/${STRAND_PYTHON_INSTALL_DIR} once installed.
+# The strand Python package: the extension module (pybind11) strand/_strand.cpython-*.so beside
+# the package's pure-Python files (runner/python/src/strand/, copied by the top CMakeLists.txt), in
+# build/python/strand/ in the build tree, <prefix>/${STRAND_PYTHON_INSTALL_DIR}/strand once
+# installed.
 pybind11_add_module(strand_python MODULE NO_EXTRAS module.cpp)
 target_link_libraries(strand_python PRIVATE strand::kernel tomlplusplus::tomlplusplus)
-set_target_properties(strand_python PROPERTIES OUTPUT_NAME strand LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python")
+set_target_properties(strand_python PROPERTIES OUTPUT_NAME _strand LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/python/strand")
 add_dependencies(strand_python strand_kernel)
 
 # Where Debian's python3 looks under the prefix: /usr/lib/python3/dist-packages for /usr, and
@@ -14,9 +16,10 @@ else()
   set(default_dir "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages")
 endif()
 set(STRAND_PYTHON_INSTALL_DIR "${default_dir}" CACHE STRING "Install folder of the Python module, relative to the prefix")
-file(RELATIVE_PATH to_lib "/${STRAND_PYTHON_INSTALL_DIR}" "/${CMAKE_INSTALL_LIBDIR}")
+file(RELATIVE_PATH to_lib "/${STRAND_PYTHON_INSTALL_DIR}/strand" "/${CMAKE_INSTALL_LIBDIR}")
 set_target_properties(strand_python PROPERTIES INSTALL_RPATH "$ORIGIN/${to_lib}")
-install(TARGETS strand_python LIBRARY DESTINATION "${STRAND_PYTHON_INSTALL_DIR}")
+install(TARGETS strand_python LIBRARY DESTINATION "${STRAND_PYTHON_INSTALL_DIR}/strand")
+install(FILES ${STRAND_PYTHON_PACKAGE_FILES} DESTINATION "${STRAND_PYTHON_INSTALL_DIR}/strand")
 
 if(STRAND_BUILD_TESTS)
   # The pytest suite against the build tree (and the runner, for the bit-identical comparison).
@@ -31,7 +34,7 @@ if(STRAND_BUILD_TESTS)
   set_tests_properties("python: the installed module imports from the prefix and runs the installed plugins" PROPERTIES
     LABELS "python;install")
   # The examples, each writing its figures into the build tree.
-  foreach(example curve_shortening parameter_scan twisted_ring)
+  foreach(example curve_shortening parameter_scan twisted_ring vortex_pair vortex_sheet)
     add_test(NAME "python: share/examples/${example}.py runs and writes its figure"
              COMMAND "${Python_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/share/examples/${example}.py" --output "${CMAKE_BINARY_DIR}/examples")
     set_tests_properties("python: share/examples/${example}.py runs and writes its figure" PROPERTIES

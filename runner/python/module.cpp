@@ -178,14 +178,14 @@ struct Curve {
   std::string name;
   bool closed = true;
   py::array_t<double> points;
-  py::dict fields, vectors;
+  py::dict point_data, vectors;
 };
 
 py::list curves_of(const std::vector<strand::CurveGeometry>& geometry) {
   py::list out;
   for (const auto& g : geometry) {
     Curve c{g.name, g.closed, points_array(g.points), {}, {}};
-    for (const auto& [name, values] : g.point_data) c.fields[py::str(name)] = vector_array(values);
+    for (const auto& [name, values] : g.point_data) c.point_data[py::str(name)] = vector_array(values);
     for (const auto& [name, values] : g.vector_data) c.vectors[py::str(name)] = points_array(values);
     out.append(py::cast(std::move(c)));
   }
@@ -196,7 +196,8 @@ py::list curves_of(const std::vector<strand::CurveGeometry>& geometry) {
 
 class PySimulation {
  public:
-  PySimulation(std::string model, const py::object& config, const py::object& set)
+  PySimulation(std::string model, const py::object& config, const py::object& set,
+               const py::object& output = py::none())
       : model_name_(std::move(model)),
         info_(loader_.info(model_name_)),
         model_(std::make_unique<strand::LoadedModel>(loader_.create(model_name_))) {
@@ -207,7 +208,21 @@ class PySimulation {
     spec_ = std::move(resolved.spec);
     strand::Simulation sim(**model_, config_);  // configures the model: its errors surface here
     names_ = sim.diagnostic_names();
+    columns_ = sim.diagnostic_columns();
     state_ = (*model_)->initial_state();
+    if (!output.is_none()) open_output(py::str(py::module_::import("os").attr("fspath")(output)).cast<std::string>());
+  }
+
+  // The runner's output folder, written as `runner -o dir` writes it (the same files, byte for
+  // byte but the wall time in run.json): config.toml now; diagnostics.csv, the snapshots and
+  // checkpoint.bin as run() goes; run.json after each run().
+  void open_output(const std::filesystem::path& dir) {
+    const strand::RunSettings rs = strand::RunSettings::from(config_);
+    strand::prepare_run_folder(dir, model_name_, strand::config_hash(config_), false);
+    folder_ = std::make_unique<strand::OutputFolder>(dir, rs.output_format, rs.output_csv);
+    folder_->set_run_info({model_name_, rs.n, rs.scheme, rs.dt, rs.adaptive});
+    folder_->write_config(config_text());
+    folder_->set_diagnostic_columns(columns_);
   }
 
   // Continues the run in a folder holding checkpoint.bin and config.toml (the runner's output
@@ -260,6 +275,7 @@ class PySimulation {
     obs.diagnostics = [&](double t, const strand::State& u, const std::vector<double>& d) {
       rows_t_.push_back(t);
       rows_.push_back(d);
+      if (folder_) folder_->add_diagnostics(t, d);
       if (callback.is_none() || raised) return;
       py::gil_scoped_acquire gil;
       try {
@@ -270,7 +286,12 @@ class PySimulation {
         raised.emplace(std::move(e));
       }
     };
-    obs.checkpoint = [&](const strand::Checkpoint& c) { checkpoint_ = c; };
+    obs.checkpoint = [&](const strand::Checkpoint& c) {
+      checkpoint_ = c;
+      if (folder_) strand::write_checkpoint(folder_->dir() / "checkpoint.bin", model_name_, c);
+    };
+    if (folder_)
+      obs.snapshot = [&](double t, const strand::State& u) { folder_->write_snapshot(t, (*model)->geometry(u)); };
     obs.stop_requested = [&] {
       if (raised) return true;
       const auto now = std::chrono::steady_clock::now();
@@ -301,6 +322,7 @@ class PySimulation {
     steps_ = result.steps;
     state_ = std::move(result.last_good);
     last_run_ = result;  // its state moved out above
+    if (folder_) folder_->write_run_json(source_, last_run_);
     if (raised) throw std::move(*raised);
     if (result.blew_up || result.failed) {
       stopped_ = true;
@@ -331,10 +353,10 @@ class PySimulation {
     const std::filesystem::path dir = py::str(py::module_::import("os").attr("fspath")(path)).cast<std::string>();
     // In the config's output format, so that `runner --restart` continues run.h5 too.
     const strand::RunSettings rs = strand::RunSettings::from(config_);
-    strand::OutputFolder folder(dir, rs.output_format);
+    strand::OutputFolder folder(dir, rs.output_format, rs.output_csv);
     folder.set_run_info({model_name_, rs.n, rs.scheme, rs.dt, rs.adaptive});
     folder.write_config(config_text());
-    folder.set_diagnostic_names(names_);
+    folder.set_diagnostic_columns(columns_);
     for (std::size_t i = 0; i < rows_.size(); ++i) folder.add_diagnostics(rows_t_[i], rows_[i]);
     folder.write_run_json(source_, last_run_);
     strand::write_checkpoint(dir / "checkpoint.bin", model_name_, *checkpoint_);
@@ -354,14 +376,37 @@ class PySimulation {
     return out;
   }
   py::list curves() const { return curves_of((*model_)->geometry(state_)); }
-  py::array_t<double> diagnostics() const {
-    py::array_t<double> out({static_cast<py::ssize_t>(rows_.size()), static_cast<py::ssize_t>(names_.size() + 1)});
-    auto a = out.mutable_unchecked<2>();
-    for (std::size_t i = 0; i < rows_.size(); ++i) {
-      a(i, 0) = rows_t_[i];
-      for (std::size_t j = 0; j < names_.size(); ++j) a(i, j + 1) = rows_[i][j];
+  // One step: to t + dt (an adaptive run: to t + its last step, in one step or more); returns t.
+  double step() {
+    run(t_ + dt(), std::nullopt, py::none());
+    return t_;
+  }
+  // time.dt, or an adaptive run's last accepted step.
+  double dt() const {
+    const strand::RunSettings rs = strand::RunSettings::from(config_);
+    return rs.adaptive && checkpoint_ ? checkpoint_->dt : rs.dt;
+  }
+  // name -> the column over the rows so far, t first (as strand.load(folder).diagnostics).
+  py::dict diagnostics() const {
+    py::dict out;
+    out["t"] =
+        vector_array(Eigen::Map<const Eigen::ArrayXd>(rows_t_.data(), static_cast<Eigen::Index>(rows_t_.size())));
+    for (std::size_t j = 0; j < names_.size(); ++j) {
+      py::array_t<double> column(static_cast<py::ssize_t>(rows_.size()));
+      for (std::size_t i = 0; i < rows_.size(); ++i) column.mutable_data()[i] = rows_[i][j];
+      out[py::str(names_[j])] = column;
     }
     return out;
+  }
+  py::object config_dict() const { return py::module_::import("tomllib").attr("loads")(config_text()); }
+  std::string repr() const {
+    const strand::RunSettings rs = strand::RunSettings::from(config_);
+    return fmt::format(
+        "<strand.Simulation {}: N = {}, {} dt = {:g}{}, t = {:g} of {:g} after {} steps, {} "
+        "diagnostics rows{}{}>",
+        model_name_, rs.n, rs.scheme, dt(), rs.adaptive ? " (adaptive)" : "", t_, rs.t_end, steps_, rows_.size(),
+        folder_ ? ", output " + folder_->dir().string() : std::string(),
+        stopped_ ? ", stopped: " + stop_message_ : std::string());
   }
   std::vector<std::string> diagnostic_names() const {
     std::vector<std::string> out{"t"};
@@ -410,6 +455,7 @@ class PySimulation {
   strand::Config config_;                       // validated; time.t_end and output.diagnostics_every of the last run
   strand::ConfigSpec spec_;
   std::vector<std::string> names_;
+  std::vector<strand::Diagnostic> columns_;  // the declared ones: their meanings and units go into run.h5
   strand::State state_;
   double t_ = 0.0;
   long steps_ = 0;
@@ -417,6 +463,7 @@ class PySimulation {
   strand::RunResult last_run_;  // of the last run(): what checkpoint()'s run.json reports
   std::vector<double> rows_t_;
   std::vector<std::vector<double>> rows_;
+  std::unique_ptr<strand::OutputFolder> folder_;  // Simulation(..., output=dir)
   bool stopped_ = false;
   std::string stop_message_;
   std::atomic<bool> running_ = false;
@@ -424,7 +471,7 @@ class PySimulation {
 
 }  // namespace
 
-PYBIND11_MODULE(strand, m) {
+PYBIND11_MODULE(_strand, m) {
   m.doc() =
       "strand: curvature-driven curves and filaments without the stiffness of curvature (Hou, Klapper & Si "
       "1998), driven from Python. The runs are the kernel's and the plugins' (the runner's), with numpy arrays "
@@ -476,19 +523,21 @@ PYBIND11_MODULE(strand, m) {
       .def_readonly("name", &Curve::name)
       .def_readonly("closed", &Curve::closed)
       .def_readonly("points", &Curve::points, "N x 3 (z = 0 for a plane curve)")
-      .def_readonly("fields", &Curve::fields, "name -> N values (kappa, ...)")
+      .def_readonly("point_data", &Curve::point_data, "name -> N values (kappa, ...)")
       .def_readonly("vectors", &Curve::vectors, "name -> N x 3 (the frame vectors N1, N2, ...)")
       .def("__repr__", [](const Curve& c) {
-        return fmt::format("<strand.Curve {} of {} points, fields {}>", c.name, c.points.shape(0),
-                           py::str(py::list(c.fields.attr("keys")())).cast<std::string>());
+        return fmt::format("<strand.Curve {} of {} points, point_data {}>", c.name, c.points.shape(0),
+                           py::str(py::list(c.point_data.attr("keys")())).cast<std::string>());
       });
 
   py::class_<PySimulation>(m, "Simulation",
                            "A run of one model. config: None (the model's default experiment), a TOML file, or a "
                            "dict of sections (a curve's points may be an M x d array: {'curve': {'points': X}}); "
-                           "set: overrides {'section.key': value}, as the runner's --set.")
-      .def(py::init<std::string, const py::object&, const py::object&>(), py::arg("model"),
-           py::arg("config") = py::none(), py::arg("set") = py::none())
+                           "set: overrides {'section.key': value}, as the runner's --set; output: a folder that "
+                           "run() writes as the runner's --output (config.toml, run.json, diagnostics.csv, the "
+                           "snapshots at output.every, checkpoint.bin).")
+      .def(py::init<std::string, const py::object&, const py::object&, const py::object&>(), py::arg("model"),
+           py::arg("config") = py::none(), py::arg("set") = py::none(), py::arg("output") = py::none())
       .def_static("restart", &PySimulation::restart, py::arg("path"),
                   "Continues the run saved in a folder (checkpoint(), or the runner's output folder).")
       .def("run", &PySimulation::run, py::arg("until") = py::none(), py::arg("every") = py::none(),
@@ -501,8 +550,13 @@ PYBIND11_MODULE(strand, m) {
            "it) and propagates.")
       .def("checkpoint", &PySimulation::checkpoint, py::arg("path"),
            "Writes checkpoint.bin, config.toml, run.json and diagnostics.csv into the folder `path`.")
+      .def("step", &PySimulation::step,
+           "One step of dt (an adaptive run: to t + its last step); returns the new t. A diagnostics row is "
+           "recorded at it.")
+      .def("__repr__", &PySimulation::repr)
       .def_property_readonly("model", &PySimulation::model)
       .def_property_readonly("t", &PySimulation::t, "time reached")
+      .def_property_readonly("dt", &PySimulation::dt, "time.dt (an adaptive run: its last accepted step)")
       .def_property_readonly("steps", &PySimulation::steps, "steps taken from t = 0")
       .def_property_readonly("state", &PySimulation::state,
                              "the state vector: every field (N values each), then the scalars")
@@ -510,9 +564,12 @@ PYBIND11_MODULE(strand, m) {
       .def_property_readonly("scalars", &PySimulation::scalars, "the state's scalars, name -> value")
       .def_property_readonly("curves", &PySimulation::curves, "the state's curves (strand.Curve)")
       .def_property_readonly("diagnostics", &PySimulation::diagnostics,
-                             "every diagnostics row so far: t, then the columns of diagnostic_names[1:]")
-      .def_property_readonly("diagnostic_names", &PySimulation::diagnostic_names)
-      .def_property_readonly("config", &PySimulation::config_text, "the resolved configuration (TOML, documented)")
+                             "the diagnostics rows so far: name -> 1-D array, t first, then diagnostic_names[1:]")
+      .def_property_readonly("diagnostic_names", &PySimulation::diagnostic_names, "t, then the model's diagnostics")
+      .def_property_readonly("config", &PySimulation::config_dict,
+                             "the resolved configuration as a dict (sections of keys)")
+      .def_property_readonly("config_toml", &PySimulation::config_text,
+                             "the resolved configuration as TOML text, every key documented (config.toml)")
       .def("stiff_spectrum", &PySimulation::stiff_spectrum,
            "The eigenvalues of the model's stiff linear part at the current state: one complex array (N/2 + 1) x m "
            "per stiff block (m fields), row k the Fourier mode k. Empty for a formulation without one.");

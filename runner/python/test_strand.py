@@ -10,6 +10,7 @@ import signal
 import subprocess
 import threading
 import time
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +39,11 @@ def runner_rows(tmp_path, *args):
     return table[0], np.array([[float(x) for x in row] for row in table[1:]])
 
 
+def table(sim):
+    """sim.diagnostics (name -> column) as the rows of diagnostics.csv."""
+    return np.column_stack(list(sim.diagnostics.values()))
+
+
 def sets(*assignments):
     """--set arguments (numbers) for the runner and the same overrides as a dict for strand."""
     args = [a for s in assignments for a in ("--set", s)]
@@ -62,9 +68,9 @@ def test_a_run_gives_the_runners_diagnostics_to_the_bit(tmp_path, model, config,
     header, rows = runner_rows(tmp_path, "--model", model, *(["--config", str(config)] if config else []), *args)
     sim = strand.Simulation(model, config=config, set=overrides)
     sim.run()
-    assert sim.diagnostic_names == header
-    assert sim.diagnostics.shape == rows.shape
-    assert np.array_equal(sim.diagnostics, rows)
+    assert sim.diagnostic_names == header == list(sim.diagnostics)
+    assert all(column.shape == (len(rows),) for column in sim.diagnostics.values())
+    assert np.array_equal(table(sim), rows)
 
 
 def test_a_run_continued_by_run_calls_and_a_restart_is_the_uninterrupted_run(tmp_path):
@@ -80,13 +86,13 @@ def test_a_run_continued_by_run_calls_and_a_restart_is_the_uninterrupted_run(tmp
     parts.run(until=0.01)
     assert np.array_equal(parts.state, whole.state)
     assert np.array_equal(again.state, whole.state)
-    assert np.array_equal(parts.diagnostics[-1], whole.diagnostics[-1])
+    assert np.array_equal(table(parts)[-1], table(whole)[-1])
     # The runner continues the saved folder to the same end.
     code, message = runner("--restart", str(tmp_path / "saved"), "--set", "time.t_end=0.01")
     assert code == 0, message
     with open(tmp_path / "saved" / "diagnostics.csv") as f:
         last = [float(x) for x in list(csv.reader(f))[-1]]
-    assert np.array_equal(last, whole.diagnostics[-1])
+    assert np.array_equal(last, table(whole)[-1])
 
 
 def test_a_checkpoint_folder_has_the_run_json_the_runner_writes(tmp_path):
@@ -112,7 +118,7 @@ def test_a_config_dict_is_the_same_run_as_its_toml():
     from_file = strand.Simulation("curvature2d", set={"time.t_end": 0.004})
     from_dict.run()
     from_file.run()
-    assert np.array_equal(from_dict.diagnostics, from_file.diagnostics)
+    assert np.array_equal(table(from_dict), table(from_file))
 
 
 def test_the_callback_gets_t_the_diagnostics_and_the_curves():
@@ -122,11 +128,11 @@ def test_the_callback_gets_t_the_diagnostics_and_the_curves():
     assert [t for t, _, _ in seen] == pytest.approx([0, 0.0025, 0.005, 0.0075, 0.01], abs=1e-12)
     t, d, curves = seen[-1]
     assert list(d) == sim.diagnostic_names[1:]
-    assert [float(d[k]) for k in d] == list(sim.diagnostics[-1, 1:])
+    assert [float(d[k]) for k in d] == list(table(sim)[-1, 1:])
     assert [c.name for c in curves] == ["filament_1", "filament_2"]
     for c, r0 in zip(curves, (1.0, 0.5)):
         assert c.points.shape == (64, 3)
-        assert "kappa1" in c.fields and c.fields["kappa1"].shape == (64,)
+        assert "kappa1" in c.point_data and c.point_data["kappa1"].shape == (64,)
         # A circle shrinking by curvature: r^2 = r0^2 - 2t about its fixed centre.
         centre = c.points.mean(axis=0)
         assert np.linalg.norm(c.points - centre, axis=1) == pytest.approx(np.sqrt(r0**2 - 2 * t), rel=1e-8)
@@ -246,9 +252,9 @@ def test_a_numpy_circle_is_the_formula_circle():
     assert np.abs(from_formula.curves[0].points - exact).max() < 1e-10
     from_points.run()
     from_formula.run()
-    assert close(from_points.diagnostics, from_formula.diagnostics, 1e-10)
-    length = from_points.diagnostics[:, from_points.diagnostic_names.index("L")]
-    assert length == pytest.approx(2 * np.pi * np.sqrt(1 - 2 * from_points.diagnostics[:, 0]), rel=1e-10)
+    assert close(table(from_points), table(from_formula), 1e-10)
+    length = from_points.diagnostics["L"]
+    assert length == pytest.approx(2 * np.pi * np.sqrt(1 - 2 * from_points.diagnostics["t"]), rel=1e-10)
 
 
 @pytest.mark.parametrize("model, dimension", [("curvature2d", 2), ("curvature3d", 3)])
@@ -294,7 +300,7 @@ def test_two_simulations_in_two_threads_give_the_serial_results():
     for t in threads:
         t.join()
     for s in sims:
-        assert np.array_equal(s.diagnostics, serial.diagnostics)
+        assert np.array_equal(table(s), table(serial))
 
 
 def test_the_gil_is_released_while_the_kernel_steps():
@@ -352,3 +358,77 @@ def test_schemes_tables_are_consistent():
             assert np.allclose(np.array(s["ai"]).sum(axis=1), s["c"], atol=1e-12)
             assert np.allclose(np.array(s["ae"]).sum(axis=1), s["c"], atol=1e-12)
     assert kinds == {"multistep": 6, "additive_rk": 4, "explicit_rk": 1}
+
+
+def folder_files(folder):
+    """Every file of an output folder, relative path -> bytes."""
+    out = {}
+    for root, _, files in os.walk(folder):
+        for name in files:
+            path = Path(root) / name
+            out[str(path.relative_to(folder))] = path.read_bytes()
+    return out
+
+
+@pytest.mark.parametrize("model, config, assignments", [
+    ("curvature2d", None, ["time.t_end=0.01", "output.every=0.004"]),
+    ("kirchhoff", SOURCE / "share/configs/rod.toml", ["time.t_end=0.02", "output.every=0.01", "output.csv=true"]),
+])
+def test_output_writes_the_runners_folder_byte_for_byte_but_the_wall_time(tmp_path, model, config, assignments):
+    args = [a for s in assignments for a in ("--set", s)]
+    overrides = {k: v == "true" if v in ("true", "false") else float(v)
+                 for k, v in (a.split("=", 1) for a in assignments)}
+    code, message = runner("--model", model, *(["--config", str(config)] if config else []), *args,
+                           "--output", str(tmp_path / "cli"))
+    assert code == 0, message
+    sim = strand.Simulation(model, config=config, set=overrides, output=tmp_path / "py")
+    sim.run()
+    cli, py = folder_files(tmp_path / "cli"), folder_files(tmp_path / "py")
+    assert sorted(py) == sorted(cli)
+    assert any(name.endswith(".vtp") for name in py) and "checkpoint.bin" in py
+    assert any(name.endswith(".csv") and name.startswith("snapshots") for name in py) == ("output.csv=true" in assignments)
+    for name in cli:
+        if name != "run.json":
+            assert py[name] == cli[name], name
+    a, b = json.loads(py["run.json"]), json.loads(cli["run.json"])
+    assert a.pop("wall_seconds") >= 0 and b.pop("wall_seconds") >= 0
+    assert a == b
+    # The folder read back: the simulation's diagnostics and curves, to the bit.
+    run = strand.load(tmp_path / "py")
+    assert run.source == "vtp" and list(run.diagnostics) == list(sim.diagnostics)
+    for name, column in sim.diagnostics.items():
+        assert np.array_equal(run.diagnostics[name], column), name
+    last = run.snapshots[-1]
+    assert last.t == sim.t
+    for loaded, live in zip(last.curves, sim.curves, strict=True):
+        assert (loaded.name, loaded.closed) == (live.name, live.closed)
+        assert np.array_equal(loaded.points, live.points)
+        assert list(loaded.point_data) == list(live.point_data) and list(loaded.vectors) == list(live.vectors)
+        for name in live.point_data:
+            assert np.array_equal(loaded.point_data[name], live.point_data[name]), name
+        for name in live.vectors:
+            assert np.array_equal(loaded.vectors[name], live.vectors[name]), name
+
+
+def test_output_refuses_a_folder_holding_another_run(tmp_path):
+    strand.Simulation("curvature2d", set={"time.t_end": 0.002}, output=tmp_path / "x").run()
+    with pytest.raises(strand.ConfigError, match="holds a run of another configuration"):
+        strand.Simulation("curvature2d", set={"time.t_end": 0.002, "grid.N": 64}, output=tmp_path / "x")
+
+
+def test_step_t_dt_steps_config_and_repr():
+    sim = strand.Simulation("curvature2d", set={"time.t_end": 0.01})
+    assert (sim.t, sim.steps, sim.dt) == (0.0, 0, 0.00025)
+    assert sim.step() == sim.t == 0.00025 and sim.steps == 1
+    sim.step()
+    assert sim.t == 0.0005 and sim.steps == 2
+    # Steps are the run's steps: two of them end where a run to 0.002 ends.
+    whole = strand.Simulation("curvature2d", set={"time.t_end": 0.01})
+    whole.run(until=0.0005)
+    assert np.array_equal(sim.state, whole.state)
+    assert isinstance(sim.config, dict) and sim.config["time"]["dt"] == 0.00025 and sim.config["grid"]["N"] == 128
+    assert sim.config_toml.startswith("# resolved configuration of a curvature2d run")
+    assert tomllib.loads(sim.config_toml) == sim.config
+    assert repr(sim).startswith("<strand.Simulation curvature2d: N = 128, sbdf4 dt = 0.00025, t = 0.0005 of 0.01 "
+                                "after 2 steps")
+    assert list(sim.diagnostics)[0] == "t" and sim.diagnostics["t"][-1] == 0.0005

@@ -16,3 +16,8 @@ target_link_libraries(bench_fft PRIVATE strand::kernel PkgConfig::FFTW3)
 add_executable(bench_work_precision bench_work_precision.cpp)
 target_link_libraries(bench_work_precision PRIVATE strand::kernel)
 target_compile_definitions(bench_work_precision PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The output's size and cost (a rod snapshot; the pair with dense snapshots), through the runner.
+add_executable(bench_output bench_output.cpp)
+target_link_libraries(bench_output PRIVATE fmt::fmt)
+target_compile_definitions(bench_output PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STRAND_RUNNER="$<TARGET_FILE:runner>")
+add_dependencies(bench_output runner)

@@ -27,8 +27,7 @@ sim = strand.Simulation("curvature2d", config={
 shapes = []
 sim.run(every=0.05, callback=lambda t, d, curves: shapes.append((t, curves[0].points)))
 
-names = sim.diagnostic_names
-t, length, area = (sim.diagnostics[:, names.index(k)] for k in ("t", "L", "area"))
+t, length, area = (sim.diagnostics[k] for k in ("t", "L", "area"))
 rate = np.polyfit(t, area, 1)[0]
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.2))
 for ti, p in shapes:

@@ -29,7 +29,7 @@ for scheme in ("sbdf1", "sbdf2", "sbdf3", "sbdf4", "cnab2"):
             "curve": {"x": "cos(a)", "y": "sin(a)"},
         })
         sim.run()
-        t, length = sim.diagnostics[-1, 0], sim.diagnostics[-1, sim.diagnostic_names.index("L")]
+        t, length = sim.t, sim.diagnostics["L"][-1]
         errors.append(abs(length - 2 * np.pi * np.sqrt(1 - 2 * t)))
     orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
     print(f"{scheme:6s} error at dt = {steps[-1]:.3g}: {errors[-1]:.3g}; observed orders "

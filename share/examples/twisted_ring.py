@@ -6,7 +6,8 @@ A ring (Gamma = 1) with total twist 2, above Michell's threshold sqrt(3)/Gamma =
 as exp(s t). The callback records the departure and the largest height |z| of the centreline;
 a least-squares line through log(departure) over 2.5 <= t <= 5 gives s, for both formulations
 (which share no code beyond the kernel); the height grows at about s/2 (the energy is
-quadratic in it).
+quadratic in it). The third panel shows how the link splits into twist and writhe as the ring
+writhes (sim.diagnostics: name -> column, t included).
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/twisted_ring.py --output runs/examples
 """
@@ -25,7 +26,7 @@ ring = {
     "curve": {"x": "cos(a) + 1e-4*cos(2*a)", "y": "sin(a)", "z": "1e-4*sin(2*a)"},
 }
 formulations = {"intrinsic": ({}, "-"), "cartesian-rk4": ({"model.formulation": "cartesian-rk4", "time.scheme": "rk4"}, ":")}
-fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.5))
+fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(16, 4.5))
 for name, (overrides, style) in formulations.items():
     t, departure, height = [], [], []
 
@@ -44,12 +45,19 @@ for name, (overrides, style) in formulations.items():
     ax.semilogy(t, departure, style, lw=2, label=f"{name}: fitted rate {rate:.4f}")
     ax.semilogy(t[window], np.exp(offset + rate * t[window]), "k--", lw=0.8)
     bx.semilogy(t, height, style, lw=2, label=f"{name}: rate {height_rate:.4f}")
+    d = sim.diagnostics
+    cx.plot(d["t"], d["twist"], style, color="C0", label=f"{name}: twist Tw")
+    cx.plot(d["t"], d["writhe"], style, color="C1", label=f"{name}: writhe Wr")
+    print(repr(sim))
 ax.set_xlabel("t")
 ax.set_title("|bending energy - pi/Gamma| (fit over t >= 2.5 dashed)")
 ax.legend()
 bx.set_xlabel("t")
 bx.set_title("largest |z| of the centreline")
 bx.legend()
+cx.set_xlabel("t")
+cx.set_title("Tw + Wr = Lk = 2")
+cx.legend(fontsize=8)
 fig.tight_layout()
 fig.savefig(out / "twisted_ring.png", dpi=120)
 print(f"figure {out / 'twisted_ring.png'}")

@@ -1,5 +1,5 @@
 """What every script in share/plot/ shares: the command line (a run's name, --out, --title), run
-folders read through share/python/strandrun.py (run.h5, else the CSV files), the reader of
+folders read through the installed strand package (strand.load: run.h5, else the .vtp files), the reader of
 scan-dt JSON, and the figure standards (the paper's symbols on labelled axes, time as a colour
 map with a colour bar, conserved quantities as relative deviations on log axes). Scripts import it
 from their own folder; it needs numpy and matplotlib (Debian's /usr/bin/python3 has both; h5py,
@@ -16,8 +16,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "python"))
-import strandrun  # noqa: E402
+try:  # installed (share/strand/plot beside it), on PYTHONPATH, or by share/setup.sh's .pth
+    import strand
+except ImportError:  # a source checkout's own build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                    "build", "python"))
+    import strand
 
 DPI = 120
 CMAP = "viridis"
@@ -44,7 +48,7 @@ def symbol(name):
 
 # ---- the command line -----------------------------------------------------------------------
 
-def parser(doc, out_help="folder for the figures (default: the run folder)"):
+def parser(doc, out_help="folder for the figures (default: RUN_DIR/figures)"):
     """An ArgumentParser whose --help prints the script's docstring, with --out DIR and --title."""
     p = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", metavar="DIR", help=out_help)
@@ -57,9 +61,16 @@ def run_name(folder):
     return os.path.basename(os.path.normpath(os.path.abspath(folder)))
 
 
-def out_dir(args, default):
-    """args.out, else default; created."""
-    out = args.out or default
+# What a run (or sweep) folder holds of its own: a figure never takes one of these names. A rerun
+# of the run (runner, or Simulation(..., output=...)) removes the folder's figures/.
+RUN_FILES = ("config.toml", "run.json", "diagnostics.csv", "snapshots.pvd", "run.h5", "checkpoint.bin",
+             "sweep.csv", "sweep.json")
+
+
+def out_dir(args, folder, figures=True):
+    """args.out, else folder/figures (folder: a run or sweep folder), or folder itself for a script
+    whose input is a file (figures=False: scan-dt JSON, a benchmark's CSV); created."""
+    out = args.out or (os.path.join(folder, "figures") if figures else folder)
     os.makedirs(out, exist_ok=True)
     return out
 
@@ -73,10 +84,10 @@ def fail(script, message):
 # ---- reading ---------------------------------------------------------------------------------
 
 def load(script, folder):
-    """The run in output folder `folder` (strandrun.load: run.h5, else the CSV files), or exit 2
+    """The run in output folder `folder` (strand.load: run.h5, else the .vtp files), or exit 2
     naming the script and the run when it is not strand output."""
     try:
-        return strandrun.load(folder)
+        return strand.load(folder)
     except ValueError as e:
         fail(script, str(e).replace(folder, run_name(folder)))
 
@@ -144,7 +155,11 @@ def slope_guide(ax, x, y, order, label=None, **style):
 
 
 def save(fig, path):
-    """Writes the figure (tight layout unless it has a colour bar laid out already) and closes it."""
+    """Writes the figure (tight layout unless it has a colour bar laid out already) and closes it;
+    refuses a path that is one of a run folder's own files or its snapshots."""
+    name = os.path.basename(path)
+    if name in RUN_FILES or os.path.basename(os.path.dirname(os.path.abspath(path))) == "snapshots":
+        fail(os.path.basename(sys.argv[0]), f"{path}: a run folder's own file, not a figure's place")
     fig.savefig(path, dpi=DPI, bbox_inches="tight")
     plt.close(fig)
     print(path)

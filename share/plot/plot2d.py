@@ -4,8 +4,9 @@
     /usr/bin/python3 share/plot/plot2d.py RUN_DIR [--out DIR] [--prefix NAME] [--title NAME]
                                          [--panels 4] [--every K]
 
-Reads RUN_DIR with share/python/strandrun.py: its snapshots (columns curve, x, y, z, alpha, kappa,
-...), diagnostics and run.json, from run.h5 when it has one, else the CSV files. Writes into DIR (default: RUN_DIR), NAME defaulting to the
+Reads RUN_DIR with strand.load (the installed strand package): its snapshots (columns curve, x,
+y, z, alpha, kappa, ...), diagnostics and run.json, from run.h5 when it has one, else the .vtp
+files. Writes into DIR (default: RUN_DIR/figures), NAME defaulting to the
 run folder's name, which also titles the figures (--title replaces it):
   NAME_curves.png   the curve (x, y; equal aspect) at the snapshot times, split over --panels
                     panels of consecutive time ranges (the paper's (a)-(d)), coloured by t;
@@ -119,7 +120,7 @@ def main(argv=None):
     run = fs.load("plot2d", a.folder)
     snaps = list(run.snapshots)  # each unpacks as (t, {column: array})
     if not snaps:
-        fs.fail("plot2d", f"no snapshots in {fs.run_name(a.folder)} (snapshots.pvd and its CSVs, or run.h5)")
+        fs.fail("plot2d", f"no snapshots in {fs.run_name(a.folder)} (snapshots.pvd and its .vtp files, or run.h5)")
     return [plot_curves(snaps, a.panels, title, os.path.join(out, f"{prefix}_curves.png")),
             plot_kappa(snaps, title, os.path.join(out, f"{prefix}_kappa.png"), max(1, a.every)),
             plot_history(run.diagnostics, run.meta.get("model", ""), title, os.path.join(out, f"{prefix}_history.png"))]

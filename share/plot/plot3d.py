@@ -1,18 +1,18 @@
 #!/usr/bin/python3
-"""3-D curve snapshots of strand run folders: three projections and a 3-D view of every
-snapshot (coloured by t, one line style per curve), and kappa, kappa1, kappa2, tau (those
-present) against s/L at the last snapshot.
+"""3-D curve snapshots of strand run folders: three projections and a 3-D view of a few
+snapshots (the first, the last and up to --times - 2 evenly between; coloured by t, one line
+style per curve), and kappa, kappa1, kappa2, tau (those present) against s/L at the last snapshot.
 
-    /usr/bin/python3 share/plot/plot3d.py RUN_DIR [RUN_DIR ...] [--out DIR] [--title NAME]
-        # writes DIR/curves3d.png and DIR/kappa.png for each run (DIR: the run folder)
+    /usr/bin/python3 share/plot/plot3d.py RUN_DIR [RUN_DIR ...] [--out DIR] [--title NAME] [--times 6]
+        # writes DIR/curves3d.png and DIR/kappa.png for each run (DIR: RUN_DIR/figures)
     /usr/bin/python3 share/plot/plot3d.py RUN_DIR --gallery 0,1.6,2.1,2.6,4,12 --history twist,writhe,energy
         # also DIR/gallery.png (3-D panels at those times) and DIR/history.png (the columns against
         # t; the run's invariants, run.json's invariant_drift, as relative deviations on log axes)
     /usr/bin/python3 share/plot/plot3d.py --overlay OUT.png FIELD RUN_DIR[=LABEL] ...
         # FIELD (e.g. kappa) of each run's last snapshot against s/L, on one axes (Fig. 13)
 
-Reads RUN_DIR with share/python/strandrun.py (run.h5, else snapshots.pvd and the snapshot CSVs it
-lists): each snapshot's curves, with their names, closed or open (a closed curve is drawn joined
+Reads RUN_DIR with strand.load (the installed strand package: run.h5, else snapshots.pvd and
+the .vtp files it lists): each snapshot's curves, with their names, closed or open (a closed curve is drawn joined
 back to its first point; an open, periodic one is not), and their point fields. Panels are titled
 with the run's name (its folder's, or --title) and the time.
 """
@@ -30,16 +30,16 @@ STYLES = ("-", "--", "-.", ":")
 
 
 def load(run):
-    """The run in folder `run` (strandrun), or exit 2 naming the run when it has no snapshots."""
+    """The run in folder `run` (strand.load), or exit 2 naming the run when it has no snapshots."""
     loaded = fs.load("plot3d", run)
     if not len(loaded.snapshots):
-        fs.fail("plot3d", f"no snapshots in {fs.run_name(run)} (snapshots.pvd and its CSVs, or run.h5)")
+        fs.fail("plot3d", f"no snapshots in {fs.run_name(run)} (snapshots.pvd and its .vtp files, or run.h5)")
     return loaded
 
 
 def cube(loaded):
     """Centre and half side of a cube holding every curve of the loaded snapshots (equal 3-D axes)."""
-    allp = np.vstack([curve["points"] for _, curves in loaded for curve in curves])
+    allp = np.vstack([curve.points for _, curves in loaded for curve in curves])
     return 0.5 * (allp.min(0) + allp.max(0)), 0.5 * max(np.ptp(allp, axis=0).max(), 1e-12)
 
 
@@ -52,8 +52,8 @@ def arclength(points):
 
 def polyline(curve):
     """The points to draw: a closed curve is joined back to its first point, an open one is not."""
-    p = curve["points"]
-    return np.vstack([p, p[:1]]) if curve["closed"] and len(p) > 1 else p
+    p = curve.points
+    return np.vstack([p, p[:1]]) if curve.closed and len(p) > 1 else p
 
 
 def time_span(times):
@@ -61,8 +61,13 @@ def time_span(times):
         f"t = {times[0]:.4g} to {times[-1]:.4g}"
 
 
-def plot_run(run, out, name):
-    loaded = [(s.t, s.curves) for s in run.snapshots]
+def chosen(n, k):
+    """Indices of k of n snapshots: the first, the last and the rest evenly between (all when n <= k)."""
+    return sorted(set(np.linspace(0, n - 1, max(2, min(n, k))).round().astype(int).tolist()))
+
+
+def plot_run(run, out, name, count=6):
+    loaded = [(run.snapshots[i].t, run.snapshots[i].curves) for i in chosen(len(run.snapshots), count)]
     times = [t for t, _ in loaded]
     span = time_span(times)
     norm, colour = fs.time_colours(times)
@@ -92,21 +97,21 @@ def plot_run(run, out, name):
     curves = loaded[-1][1]
     if len(curves) > 1:  # line style names the curve
         axes[3].legend([matplotlib.lines.Line2D([], [], color="k", ls=STYLES[c % len(STYLES)]) for c in range(len(curves))],
-                       [curve["name"] for curve in curves], fontsize=8, loc="upper left")
+                       [curve.name for curve in curves], fontsize=8, loc="upper left")
     fs.time_colourbar(fig, axes, norm)
-    fig.suptitle(f"{name}: {len(loaded)} snapshots, {span}", fontsize=10)
+    fig.suptitle(f"{name}: {len(loaded)} of {len(run.snapshots)} snapshots, {span}", fontsize=10)
     curves_png = fs.save(fig, os.path.join(out, "curves3d.png"))
 
     t, curves = loaded[-1]
     fig, ax = plt.subplots(figsize=(7.5, 4.2), constrained_layout=True)
     shown = []
     for c, curve in enumerate(curves):
-        s = arclength(curve["points"])
+        s = arclength(curve.points)
         s = s / arclength(polyline(curve))[-1]
         for f, field in enumerate(FIELDS):
-            if field in curve["data"] and curve["data"][field].ndim == 1:
-                label = fs.symbol(field) if len(curves) == 1 else f"{curve['name']}: {fs.symbol(field)}"
-                ax.plot(s, curve["data"][field], STYLES[f % len(STYLES)] if len(curves) > 1 else "-",
+            if field in curve.point_data and curve.point_data[field].ndim == 1:
+                label = fs.symbol(field) if len(curves) == 1 else f"{curve.name}: {fs.symbol(field)}"
+                ax.plot(s, curve.point_data[field], STYLES[f % len(STYLES)] if len(curves) > 1 else "-",
                         color=fs.COLOURS[(f if len(curves) == 1 else c) % len(fs.COLOURS)], label=label)
                 shown.append(field)
     fs.label_axes(ax, "s/L", shown[0] if len(set(shown)) == 1 else "")
@@ -127,12 +132,12 @@ def overlay(out, field, runs):
         t, curves = last.t, last.curves
         times.append(t)
         for curve in curves:
-            if field not in curve["data"]:
+            if field not in curve.point_data:
                 fs.fail("plot3d", f"{fs.run_name(run)} has no point field {field!r} "
-                                  f"(it has {', '.join(sorted(curve['data']))})")
-            text = label if len(curves) == 1 else f"{label}: {curve['name']}"
-            s = arclength(curve["points"]) / arclength(polyline(curve))[-1]
-            ax.plot(s, curve["data"][field], label=f"{text} (t = {t:.4g})")
+                                  f"(it has {', '.join(sorted(curve.point_data))})")
+            text = label if len(curves) == 1 else f"{label}: {curve.name}"
+            s = arclength(curve.points) / arclength(polyline(curve))[-1]
+            ax.plot(s, curve.point_data[field], label=f"{text} (t = {t:.4g})")
     fs.label_axes(ax, "s/L", field)
     ax.legend(fontsize=8)
     ax.set_title(f"{fs.symbol(field)} at the last snapshot, {time_span(sorted(times))}", fontsize=10)
@@ -143,8 +148,8 @@ def tube(ax, curve, radius, colour, sides=12):
     """Draws a closed rod as a tube of the given radius around its centreline. With the material
     normal N1 in the point data (the kirchhoff model writes it) a dark stripe runs along N1, so
     the tube shows the rod's twist; without it, the tube is plain."""
-    p = curve["points"]
-    data = curve["data"]
+    p = curve.points
+    data = curve.vectors
     if "N1" in data and "N2" in data:
         n1, n2 = data["N1"], data["N2"]
     else:  # any smooth normal pair: the tangent's rotation of a fixed axis
@@ -154,7 +159,7 @@ def tube(ax, curve, radius, colour, sides=12):
         n1 = np.cross(t, ref)
         n1 /= np.linalg.norm(n1, axis=1, keepdims=True)
         n2 = np.cross(t, n1)
-    close = (lambda a: np.vstack([a, a[:1]])) if curve["closed"] else (lambda a: a)
+    close = (lambda a: np.vstack([a, a[:1]])) if curve.closed else (lambda a: a)
     p, n1, n2 = close(p), close(n1), close(n2)
     theta = np.linspace(0.0, 2.0 * np.pi, sides + 1)
     ring = np.cos(theta)[None, :, None] * n1[:, None, :] + np.sin(theta)[None, :, None] * n2[:, None, :]
@@ -179,7 +184,7 @@ def gallery(run, out, name, times):
     for k, (t, curves) in enumerate(loaded):
         ax = fig.add_subplot(rows, cols, k + 1, projection="3d")
         for c, curve in enumerate(curves):
-            radius = 3.0 * arclength(polyline(curve))[-1] / len(curve["points"])
+            radius = 3.0 * arclength(polyline(curve))[-1] / len(curve.points)
             tube(ax, curve, radius, fs.COLOURS[c % len(fs.COLOURS)])
         for setter, mid in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), centre):
             setter(mid - half, mid + half)
@@ -215,13 +220,15 @@ def history(run, out, name, columns):
 
 
 def main(argv=None):
-    ap = fs.parser(__doc__, "folder for the figures (default: each run folder)")
+    ap = fs.parser(__doc__, "folder for the figures (default: each RUN_DIR/figures)")
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR",
                     help="run folders (with --overlay: RUN_DIR[=LABEL], the legend label)")
     ap.add_argument("--overlay", nargs=2, metavar=("OUT.png", "FIELD"),
                     help="plot FIELD of each run's last snapshot against s/L into OUT.png")
     ap.add_argument("--gallery", metavar="T1,T2,...",
                     help="also write DIR/gallery.png: a 3-D panel at each of these times (nearest snapshot)")
+    ap.add_argument("--times", type=int, default=6, metavar="K",
+                    help="snapshots in curves3d.png: the first, the last and K - 2 between (default 6)")
     ap.add_argument("--history", metavar="COLUMN,...",
                     help="also write DIR/history.png: these diagnostics against t (e.g. twist,writhe,energy)")
     a = ap.parse_args(argv)
@@ -232,7 +239,7 @@ def main(argv=None):
         out = fs.out_dir(a, folder)
         name = a.title or fs.run_name(folder)
         run = load(folder)
-        written += plot_run(run, out, name)
+        written += plot_run(run, out, name, a.times)
         if a.gallery:
             written.append(gallery(run, out, name, [float(t) for t in a.gallery.split(",")]))
         if a.history:

@@ -67,7 +67,7 @@ def main(argv=None):
     name = a.title or f"{first['model']}, N = {first['N']}, t = {first.get('t0', 0):g} to {first['t_end']:g}"
     ax.set_title(f"{name}: error against " + r"$\Delta t$" + (f" (dotted: tolerance {tol:g})" if tol else ""),
                  fontsize=9)
-    out = fs.out_dir(a, os.path.dirname(os.path.abspath(a.scans[0].partition("=")[0])))
+    out = fs.out_dir(a, os.path.dirname(os.path.abspath(a.scans[0].partition("=")[0])), figures=False)
     return [fs.save(fig, os.path.join(out, a.name + ".png"))]
 
 

@@ -20,7 +20,7 @@ RESIDUALS = ("closure", "min_neck", "min_distance", "contact_distance")  # posit
 
 
 def main(argv=None):
-    ap = fs.parser(__doc__, "folder for the figure (default: the first run folder)")
+    ap = fs.parser(__doc__, "folder for the figure (default: the first run folder's figures/)")
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR[=LABEL]")
     ap.add_argument("--column", default="closure", help="the diagnostics.csv column (default closure)")
     ap.add_argument("--name", help="the figure's file name, without .png (default: the column)")

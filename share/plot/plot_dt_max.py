@@ -62,7 +62,7 @@ def main(argv=None):
     ax.legend(fontsize=7)
     name = a.title or (f"{first[1]['model']}" if first else "")
     ax.set_title(f"{name}: largest stable " + r"$\Delta t$" + " against N", fontsize=10)
-    out = fs.out_dir(a, os.path.dirname(os.path.abspath(first[0])) if first else ".")
+    out = fs.out_dir(a, os.path.dirname(os.path.abspath(first[0])) if first else ".", figures=False)
     return [fs.save(fig, os.path.join(out, a.name + ".png"))]
 
 

@@ -3,11 +3,11 @@
 twist Tw) and model.gamma (share/configs/sweeps/michell.toml says how to run it).
 
     /usr/bin/python3 share/plot/plot_michell.py SWEEP_DIR [--out DIR] [--title NAME]
-        # writes DIR/michell.png and DIR/michell.md (DIR: SWEEP_DIR unless given; NAME, in the
+        # writes DIR/michell.png and DIR/michell.md (DIR: SWEEP_DIR/figures unless given; NAME, in the
         # title: the sweep folder's name)
 
 Reads SWEEP_DIR/sweep.csv (one row per point: its folder, model.gamma, model.link, status) and
-each point's diagnostics (share/python/strandrun.py: run.h5, else diagnostics.csv). The
+each point's diagnostics (strand.load: run.h5, else diagnostics.csv). The
 perturbation's amplitude is A(t) = kappa_max - kappa_min (first order in the mode-2 bump; 0 for
 the ring), and its growth rate sigma the least-squares slope of ln A over the rows from t = T0 up to the first with A > A_LINEAR (the linear
 regime: the bump starts at 1e-4). A point counts as unstable when sigma > SIGMA_MIN: a neutral
@@ -25,7 +25,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figstyle as fs  # noqa: E402
-from figstyle import plt, strandrun  # noqa: E402
+from figstyle import plt, strand  # noqa: E402
 
 T0 = 0.2  # s: after the start-up of the rod's motion from rest
 A_LINEAR = 1e-2
@@ -35,7 +35,7 @@ SIGMA_MIN = 0.2
 def growth(point):
     """The growth rate sigma of one point's diagnostics (nan without them or a linear regime)."""
     try:
-        d = strandrun.load(point).diagnostics
+        d = strand.load(point).diagnostics
     except ValueError:  # the point wrote no output
         return math.nan
     if not d:
@@ -50,7 +50,7 @@ def growth(point):
 
 
 def main(argv=None):
-    parser = fs.parser(__doc__, "folder for michell.png and michell.md (default: the sweep's)")
+    parser = fs.parser(__doc__, "folder for michell.png and michell.md (default: the sweep's figures/)")
     parser.add_argument("sweep", metavar="SWEEP_DIR", help="the sweep's folder (holds sweep.csv)")
     args = parser.parse_args(argv)
     name = args.title or fs.run_name(args.sweep)

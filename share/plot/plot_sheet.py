@@ -5,7 +5,7 @@
     /usr/bin/python3 share/plot/plot_sheet.py runs/fig09 [--out DIR] [--title NAME]
         [--compare runs/fig09_thetaL] [--label kappa-L --compare-label theta-L]
 
-Writes into DIR (default: the run folder), every figure titled by the run's name (its folder's,
+Writes into DIR (default: RUN_DIR/figures), every figure titled by the run's name (its folder's,
 or --title):
   fig09_interface.png  the interface (x, y; equal aspect) at t = 0, 0.6, 0.8, 1.2, 1.4 and a
                        close-up of the pinching region (the narrowest neck) at t = 1.4
@@ -54,7 +54,7 @@ def interface(snaps, other, labels, title, path):
         ts, s = snaps.at(t)
         draw_sheet(ax, s, "k-", labels[0])
         if other:
-            draw_sheet(ax, other.at(t).fields, "r--", labels[1])
+            draw_sheet(ax, other.at(t).columns, "r--", labels[1])
             if t == 0.0:
                 ax.legend(loc="upper right", fontsize=8)
         ax.set_xlim(0, 1)
@@ -68,7 +68,7 @@ def interface(snaps, other, labels, title, path):
     ax = axes.flat[5]
     draw_sheet(ax, s, "k.-")
     if other:
-        draw_sheet(ax, other.at(1.4).fields, "r--")
+        draw_sheet(ax, other.at(1.4).columns, "r--")
     w = max(6 * d, 0.02)
     ax.set_xlim(cx - w, cx + w)
     ax.set_ylim(cy - w, cy + w)
@@ -85,7 +85,7 @@ def field_panels(snaps, other, labels, field, fig_no, title, path):
         ts, s = snaps.at(t)
         ax.plot(s["alpha"], s[field], "k-", lw=0.8, label=labels[0])
         if other:
-            o = other.at(t).fields
+            o = other.at(t).columns
             ax.plot(o["alpha"], o[field], "r--", lw=0.8, label=labels[1])
             if t == 0.0:
                 ax.legend(fontsize=8)

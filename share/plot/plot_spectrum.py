@@ -20,7 +20,7 @@ from figstyle import plt  # noqa: E402
 
 
 def main(argv=None):
-    ap = fs.parser(__doc__, "folder for the figure (default: the first run folder)")
+    ap = fs.parser(__doc__, "folder for the figure (default: the first run folder's figures/)")
     ap.add_argument("runs", nargs="+", metavar="RUN_DIR[=LABEL]")
     ap.add_argument("--field", default="kappa", help="the point field (default kappa)")
     ap.add_argument("--time", type=float, default=0.0, help="the snapshot nearest to this t (default 0)")

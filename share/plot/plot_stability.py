@@ -139,7 +139,7 @@ def main(argv=None):
     ay.set_title("the imaginary axis: SBDF3/4 amplify (|R| > 1) on a band every dispersive spectrum meets",
                  fontsize=9)
     fig.suptitle(a.title or "IMEX stability regions and the models' stiff spectra at t = 0", fontsize=10)
-    out = fs.out_dir(a, ".")
+    out = fs.out_dir(a, ".", figures=False)
     return [fs.save(fig, os.path.join(out, a.name + ".png"))]
 
 

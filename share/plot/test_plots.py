@@ -6,7 +6,9 @@ plot_spectrum.py and plot_diagnostic.py on the 2-D runs, plot_convergence.py and
 on two scan-dt JSON files, plot_michell.py on a two-point sweep, plot_work_precision.py on a
 two-row CSV, and (with --module: the strand Python module is on PYTHONPATH) plot_stability.py;
 with --hdf5 (a build with HDF5 output) plot2d.py on the curvature2d run written as run.h5 must
-draw the same pixels as from its CSV files. Each must write every figure it promises; every axes that shows data has both axis labels; no
+draw the same pixels as from its .vtp files. Each must write every figure it promises, into
+RUN_DIR/figures/ unless --out says otherwise, leaving the run folder's own files as they were
+(a rerun of the run clears figures/); every axes that shows data has both axis labels; no
 title carries the scratch folder's path or a snapshot file name, only the run's name; and every
 script's --help prints its usage and exits 0.
 
@@ -89,20 +91,32 @@ def main():
 
     run(runner, "curvature2d", at("plane"), "grid.N=32", "time.t_end=0.02", "output.every=0.005")
     run(runner, "area_preserving2d", at("area"), "grid.N=32", "time.t_end=0.02", "output.every=0.005")
-    require(plot2d.main([at("plane")]) + plot2d.main([at("area"), "--out", at("figs"), "--title", "ellipse"]))
+    own = {name: open(at("plane", name), "rb").read() for name in ("config.toml", "run.json", "diagnostics.csv",
+                                                                    "snapshots.pvd")}
+    written = plot2d.main([at("plane")])
+    require(written + plot2d.main([at("area"), "--out", at("figs"), "--title", "ellipse"]))
+    if {os.path.dirname(p) for p in written} != {at("plane", "figures")}:
+        sys.exit(f"error: plot2d.py wrote {written}, not into the run's figures/")
+    if any(open(at("plane", name), "rb").read() != text for name, text in own.items()):
+        sys.exit("error: plotting changed a file of the run folder")
     if with_hdf5:
         run(runner, "curvature2d", at("plane_h5"), "grid.N=32", "time.t_end=0.02", "output.every=0.005",
             "output.format=hdf5")
         h5 = plot2d.main([at("plane_h5"), "--out", at("figs", "h5"), "--title", "plane", "--prefix", "plane"])
         for path in h5:
-            from_csv = os.path.join(at("plane"), os.path.basename(path))
-            if not np.array_equal(matplotlib.image.imread(path), matplotlib.image.imread(from_csv)):
-                sys.exit(f"error: {os.path.basename(path)} from run.h5 differs from the one from the CSV files")
+            from_vtp = os.path.join(at("plane", "figures"), os.path.basename(path))
+            if not np.array_equal(matplotlib.image.imread(path), matplotlib.image.imread(from_vtp)):
+                sys.exit(f"error: {os.path.basename(path)} from run.h5 differs from the one from the .vtp files")
     require(plot_spectrum.main([at("plane"), at("area") + "=ellipse", "--out", at("figs")]))
     require(plot_diagnostic.main([at("plane"), at("area"), "--out", at("figs")]))
 
     run(runner, "curvature3d", at("space"), "grid.N=128", "time.t_end=0.02", "time.dt=0.001", "output.every=0.01")
     require(plot3d.main([at("space"), "--gallery", "0,0.02", "--history", "L,closure"]))
+    # A rerun of the run (here a shorter one) leaves no figure of the earlier one behind.
+    run(runner, "curvature3d", at("space"), "grid.N=128", "time.t_end=0.01", "time.dt=0.001", "output.every=0.01")
+    if os.path.exists(at("space", "figures")):
+        sys.exit("error: a rerun of the run kept the earlier run's figures/")
+    require(plot3d.main([at("space"), "--times", "2"]))
     require(plot3d.main(["--overlay", at("overlay.png"), "kappa", at("space") + "=label", at("space")]))
     run(runner, "kirchhoff", at("rod"), "time.t_end=0.02", "output.every=0.01")
     require(plot3d.main([at("rod"), "--out", at("figs", "rod"), "--history", "twist,link"]))
@@ -133,7 +147,7 @@ def main():
             f.write("t,kappa_max,kappa_min\n" + "".join(
                 f"{0.1 * i:g},{1 + 1e-4 * 2.718281828 ** (growth * 0.1 * i):.12g},1\n" for i in range(40)))
     plot_michell.main([sweep])
-    require([os.path.join(sweep, "michell.png")])
+    require([os.path.join(sweep, "figures", "michell.png")])
 
     wp = at("wp", "work_precision.csv")
     os.makedirs(os.path.dirname(wp))

@@ -1,13 +1,17 @@
 """Helpers shared by the reproduction section modules (share/repro/sec*.py) and the driver; run
-folders are read with share/python/strandrun.py (importable from here as common.strandrun)."""
+folders are read with strand.load (the strand package: installed, or the build's python/ on
+PYTHONPATH; importable from here as common.strand)."""
 import math
 import os
 import subprocess
 import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-sys.path.insert(0, os.path.join(REPO, "share", "python"))
-import strandrun  # noqa: E402
+try:  # installed, on PYTHONPATH, or by share/setup.sh's .pth
+    import strand
+except ImportError:  # the checkout's own build
+    sys.path.insert(0, os.path.join(REPO, "build", "python"))
+    import strand
 
 
 def stamp():
@@ -31,9 +35,9 @@ def runner_env():
 
 
 def load(folder):
-    """The run in output folder `folder` (strandrun.load) and its diagnostics as a list of rows
+    """The run in output folder `folder` (strand.load) and its diagnostics as a list of rows
     {column: float}, in file order."""
-    run = strandrun.load(folder)
+    run = strand.load(folder)
     d = run.diagnostics
     return run, [dict(zip(d, map(float, row))) for row in zip(*d.values())]
 

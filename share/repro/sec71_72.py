@@ -14,7 +14,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures as plots  # noqa: E402
-from common import ratio_verdict, strandrun  # noqa: E402
+from common import ratio_verdict, strand  # noqa: E402
 
 TITLE = "§7.1–7.2: motion by curvature and by κ − ⟨κ⟩ in 2-D"
 
@@ -75,7 +75,7 @@ def figures(ctx):
     for name, model, sets, title in runs:
         cfg = ctx.config(name.split("_")[0] + ".toml")
         code, folder = ctx.run(model, cfg, name, sets)
-        d = strandrun.load(folder).diagnostics
+        d = strand.load(folder).diagnostics
         res[name] = d
         if len(d["t"]) < 2:
             out.append(f"| {name} | {paper[name]} | exit {code} | {d['t'][-1]:.4g} | — | — | blew up in the first output "
@@ -287,7 +287,7 @@ def convergence(ctx):
         for dt in dts:
             code, folder = ctx.run("curvature2d", ctx.config("circle.toml"), f"circle_{scheme}_{dt}",
                                    [f"time.scheme={scheme}", f"time.dt={dt}"])
-            d = strandrun.load(folder).diagnostics
+            d = strand.load(folder).diagnostics
             errs.append(abs(d["L"][-1] - exact) if code == 0 and abs(d["t"][-1] - 0.25) < 1e-12 else float("nan"))
         orders = [math.log2(a / b) for a, b in zip(errs, errs[1:])]
         ok = all(abs(o - order) <= 0.5 for o in orders)
@@ -309,7 +309,7 @@ def evolve_unfiltered(ctx):
             code, folder = ctx.run("curvature2d", ctx.config("table_x2.toml"), f"evolve_nofilter_{n}_{dt}",
                                    [f"grid.N={n}", f"time.dt={dt}", "model.reconstruction=evolve", "filter.kind=none",
                                     "output.every=0.01"])
-            run = strandrun.load(folder)
+            run = strand.load(folder)
             d = run.diagnostics
             reached[(n, dt)] = d["t"][-1]
             msg = str(run.meta.get("message", ""))[:110]

@@ -21,7 +21,7 @@ in the returned Markdown is measured here, by running the given runner executabl
 Figures (share/plot/plot_sheet.py, run with /usr/bin/python3 for numpy/matplotlib) and
 section.md are written into out_dir; the Markdown links them by file name (relative to
 section.md). Runs go to <repo>/runs/sec73/ (git-ignored) and are read with
-share/python/strandrun.py (numpy). OMP_NUM_THREADS defaults to 1 (the machine has 2 shared cores).
+strand.load (numpy). OMP_NUM_THREADS defaults to 1 (the machine has 2 shared cores).
 Quick runs everything at N = 512 (a smoke test of the script, not a reproduction).
 """
 import importlib.util

@@ -23,7 +23,7 @@ in the returned Markdown is measured here, by running the given runner executabl
 
 Figures (share/plot/plot3d.py, run with /usr/bin/python3 for numpy/matplotlib) and section.md
 are written into out_dir; the Markdown links them by file name. Runs go to <repo>/runs/sec74/
-(git-ignored) and are read with share/python/strandrun.py (numpy).
+(git-ignored) and are read with strand.load (numpy).
 Full: ~6 min on the 2-core machine; quick: ~1 min.
 """
 import cmath
@@ -38,7 +38,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import load, ratio_verdict, runner_env, strandrun  # noqa: E402
+from common import load, ratio_verdict, runner_env, strand  # noqa: E402
 import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -113,7 +113,7 @@ def _g(x, digits=4):
 
 def _snapshot(run_dir):
     """The last snapshot's columns, as lists (for the pure-Python spectral helpers below)."""
-    return {k: v.tolist() for k, v in strandrun.load(run_dir).snapshots[-1].fields.items()}
+    return {k: v.tolist() for k, v in strand.load(run_dir).snapshots[-1].columns.items()}
 
 
 def _tail(values):
@@ -147,11 +147,11 @@ def _derivative(values):
 def _torsion_tail_crossing(run_dir, t_lo, t_hi, limit=0.01):
     """First snapshot time in [t_lo, t_hi] at which the exact torsion of the kappa-omega solution,
     tau = omega + (kappa2 kappa1_s - kappa1 kappa2_s) / kappa^2, has a spectral tail above limit."""
-    snaps = strandrun.load(run_dir).snapshots
+    snaps = strand.load(run_dir).snapshots
     for i, t in enumerate(snaps.times.tolist()):
         if t < t_lo - 1e-12 or t > t_hi + 1e-12:
             continue
-        fields = snaps[i].fields
+        fields = snaps[i].columns
         k1, k2, w = (fields[c].tolist() for c in ("kappa1", "kappa2", "omega"))
         d1, d2 = _derivative(k1), _derivative(k2)  # the common 1/s_alpha factor cancels in the tail
         tau = [wi + (b * da - a * db) / (a * a + b * b) for wi, a, b, da, db in zip(w, k1, k2, d1, d2)]
@@ -234,8 +234,8 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
                                                                 "time.dt=1.25e-5", "time.t_end=1.0",
                                                                 "output.every=0.5"])))
     _plot(fig12["dir"])
-    shutil.copy(os.path.join(fig12["dir"], "curves3d.png"), os.path.join(out_dir, "fig12_curves.png"))
-    shutil.copy(os.path.join(fig12["dir"], "kappa.png"), os.path.join(out_dir, "fig12_kappa_t1.4.png"))
+    shutil.copy(os.path.join(fig12["dir"], "figures", "curves3d.png"), os.path.join(out_dir, "fig12_curves.png"))
+    shutil.copy(os.path.join(fig12["dir"], "figures", "kappa.png"), os.path.join(out_dir, "fig12_kappa_t1.4.png"))
     end = d12[-1]
     md.append("## 7.4 Motion by curvature in 3-D (`curvature3d`)\n")
     md.append("### Fig. 12: the curve X(a) = (sin 2a, cos a, sin a + 2 cos 2a)\n")
@@ -284,7 +284,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     kmin = min(fine["diag"], key=lambda r: r["kappa_min"])
     f14 = _run(runner, "fig14", "fig14.toml", [])
     _plot(f14["dir"])
-    shutil.copy(os.path.join(f14["dir"], "kappa.png"), os.path.join(out_dir, "fig14_kappa12.png"))
+    shutil.copy(os.path.join(f14["dir"], "figures", "kappa.png"), os.path.join(out_dir, "fig14_kappa12.png"))
     s14 = _snapshot(f14["dir"])
     md.append("### Figs. 13, 14: past the near-zero of the curvature\n")
     dk = max(abs(a - b) for a, b in zip(ka, kb))

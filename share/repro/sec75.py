@@ -18,7 +18,7 @@ import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import michell  # noqa: E402
-from common import REPO, load, ratio_verdict, runner_env, strandrun  # noqa: E402
+from common import REPO, load, ratio_verdict, runner_env, strand  # noqa: E402
 
 DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
 RUNS = {
@@ -88,9 +88,9 @@ def growth(run, config):
     over the same snapshots, the theory's ratio to the measured amplitude at the last of them, the
     mode's eigenvalue, the fastest mode's, and the theory's start."""
     model = model_of(config)
-    data = strandrun.load(run)
+    data = strand.load(run)
     length = data.diagnostics["L"][0]
-    snaps = [s.fields for s in data.snapshots]
+    snaps = [s.columns for s in data.snapshots]
     t = data.snapshots.times
     kappa = np.array([s["kappa"] for s in snaps])
     nodes = kappa.shape[1]
@@ -185,7 +185,7 @@ def end_state(run):
     interwinding order |<exp(2 pi i (i + j) / N)>| over those pairs (1 when they pair node i with
     c - i all along: two antiparallel arms, a plectoneme), the strongest Fourier mode of kappa(s)
     (3 for a three-lobed clover), and a name from those."""
-    last = strandrun.load(run).snapshots[-1].fields
+    last = strand.load(run).snapshots[-1].columns
     x = np.column_stack([last["x"], last["y"], last["z"]])
     n = len(x)
     ds = np.linalg.norm(np.roll(x, -1, 0) - x, axis=1).sum() / n
@@ -344,7 +344,7 @@ def section(runner, report, quick):
         subprocess.run(["/usr/bin/python3", os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--gallery", times,
                         "--history", "twist,writhe,link,energy,contact_distance"], check=True, capture_output=True)
         for kind in ("gallery", "history"):
-            shutil.copy(os.path.join(out, f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
+            shutil.copy(os.path.join(out, "figures", f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
         start = starts(d)
         g = growths[name] = growth(out, config)
         # The first row with a pair of strands inside the contact's outer band (before it the

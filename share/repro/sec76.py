@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import REPO, load, runner_env, strandrun  # noqa: E402
+from common import REPO, load, runner_env, strand  # noqa: E402
 
 DIR, CACHE = "klein_majda", "README.md"  # where share/reproduce.py keeps this section
 CONFIG = os.path.join(REPO, "share", "configs", "fig17.toml")
@@ -83,13 +83,13 @@ def drift(rows, t_max):
 
 def curves_at(folder, t):
     """The snapshot nearest t: (its time, [curve dicts])."""
-    s = strandrun.load(folder).snapshots.at(t)
+    s = strand.load(folder).snapshots.at(t)
     return s.t, s.curves
 
 
 def figures(folder, report):
     """Figs. 17-20 from the default run."""
-    last = strandrun.load(folder).snapshots[-1].t
+    last = strand.load(folder).snapshots[-1].t
     times = [0.0, 0.73, last]
     fig = plt.figure(figsize=(13, 8.5))
     for k, t in enumerate(times):
@@ -97,9 +97,9 @@ def figures(folder, report):
         ax = fig.add_subplot(2, 3, k + 1, projection="3d")
         top = fig.add_subplot(2, 3, k + 4)
         for c, curve in enumerate(curves):
-            p = curve["points"]
+            p = curve.points
             ax.plot(p[:, 0], p[:, 1], p[:, 2], lw=2, color=f"C{c}")
-            top.plot(p[:, 0], p[:, 1], lw=1.5, color=f"C{c}", label=curve["name"])
+            top.plot(p[:, 0], p[:, 1], lw=1.5, color=f"C{c}", label=curve.name)
         ax.set_title(f"Fig. {18 + k}: t = {time:.4g}", fontsize=10)
         ax.set_xlabel("x")
         ax.set_ylabel("y")
@@ -115,11 +115,11 @@ def figures(folder, report):
     plt.close(fig)
     time, curves = curves_at(folder, last)
     second = curves[1]
-    p = second["points"]
+    p = second.points
     s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))])
     fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
     for ax, field in zip(axes, ("kappa", "omega")):
-        ax.plot(s, second["data"][field])
+        ax.plot(s, second.point_data[field])
         ax.set_xlabel("arclength s")
         ax.set_ylabel(field)
         ax.set_title(f"Fig. 17: {field} of filament 2, t = {time:.5g}", fontsize=10)
@@ -211,7 +211,7 @@ def section(runner, report, quick):
                     "0,1,2,3", "--history", "min_distance,angular_impulse,hamiltonian"], check=True,
                    capture_output=True)
     for kind in ("gallery", "history"):
-        shutil.copy(os.path.join(b_folder, f"{kind}.png"), os.path.join(report, f"bundle_{kind}.png"))
+        shutil.copy(os.path.join(b_folder, "figures", f"{kind}.png"), os.path.join(report, f"bundle_{kind}.png"))
     b_drift = ", ".join(f"{k} {v:.2g}" for k, v in b_info["invariant_drift"].items())
 
     text = f"""## §7.6 The antiparallel vortex pair (`klein_majda`, Figs. 17-20)

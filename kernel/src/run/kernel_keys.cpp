@@ -39,9 +39,12 @@ void declare_kernel_keys(ConfigSpec& spec) {
   spec.add("output.every", ValueType::real, 0.1, "simulated time between snapshots and diagnostics rows")
       .greater_than(0.0);
   spec.add("output.format", ValueType::string, std::string("vtp"),
-           "vtp: a .vtp and a .csv file per snapshot (ParaView: snapshots.pvd); hdf5: one file run.h5 holding "
+           "vtp: a .vtp file per snapshot (ParaView: snapshots.pvd); hdf5: one file run.h5 holding "
            "every snapshot and diagnostics row (needs a build with HDF5); both")
       .one_of({"vtp", "hdf5", "both"});
+  spec.add("output.csv", ValueType::boolean, false,
+           "beside each .vtp (formats vtp and both) a .csv twin with the same numbers as text (for a spreadsheet; "
+           "the .vtp and run.h5 hold them to the last bit)");
   spec.add("output.diagnostics_every", ValueType::real, std::nullopt,
            "simulated time between diagnostics rows (default: output.every)")
       .greater_than(0.0)

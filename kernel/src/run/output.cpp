@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -152,17 +153,6 @@ std::string comment_safe(std::string s) {
   return s;
 }
 
-template <class Out>
-void append_values(Out out, const Eigen::ArrayXd& values) {
-  for (Eigen::Index i = 0; i < values.size(); ++i) fmt::format_to(out, "{:.17g} ", values[i]);
-}
-
-template <class Out>
-void append_vectors(Out out, const Eigen::Matrix3Xd& v) {
-  for (Eigen::Index j = 0; j < v.cols(); ++j)
-    fmt::format_to(out, "{:.17g} {:.17g} {:.17g} ", v(0, j), v(1, j), v(2, j));
-}
-
 // VTK's ASCII encoding of a string array: the character codes, each string ended by 0.
 template <class Out>
 void append_strings(Out out, const char* name, const std::vector<std::string>& values) {
@@ -175,12 +165,57 @@ void append_strings(Out out, const char* name, const std::vector<std::string>& v
   fmt::format_to(out, "</DataArray>\n");
 }
 
+// The appended data block of a .vtp: each array is VTK's zlib-compressed layout with UInt64
+// headers (number of blocks, block size, size of the last block, each block's compressed size),
+// then the blocks. The <DataArray> tag names its offset in the block.
+class Appended {
+ public:
+  // Appends the bytes of values as one array; returns its tag's attributes after the name.
+  template <class T>
+  std::string add(const std::vector<T>& values) {
+    const std::size_t offset = data_.size();
+    const auto* bytes = reinterpret_cast<const Bytef*>(values.data());
+    const std::size_t size = values.size() * sizeof(T);
+    std::vector<std::uint64_t> header{0, block, 0};
+    std::string blocks;
+    for (std::size_t at = 0; at < size; at += block) {
+      const std::size_t n = std::min(block, size - at);
+      uLongf packed = compressBound(static_cast<uLong>(n));
+      const std::size_t before = blocks.size();
+      blocks.resize(before + packed);
+      if (compress2(reinterpret_cast<Bytef*>(blocks.data() + before), &packed, bytes + at, static_cast<uLong>(n),
+                    level) != Z_OK)
+        throw std::runtime_error("zlib could not compress a snapshot array");
+      blocks.resize(before + packed);
+      header.push_back(packed);
+      ++header[0];
+      header[2] = n;  // the last block's size: equal to block when it is full
+    }
+    data_.append(reinterpret_cast<const char*>(header.data()), header.size() * sizeof(std::uint64_t));
+    data_ += blocks;
+    return fmt::format("format=\"appended\" offset=\"{}\"/>\n", offset);
+  }
+  const std::string& data() const { return data_; }
+
+ private:
+  // VTK's own block size; level 1 (zlib's fastest): on float64 data the higher levels save a
+  // few per cent at several times the cost (share/bench/bench_output.cpp).
+  static constexpr std::size_t block = 32768;
+  static constexpr int level = 1;
+  std::string data_;
+};
+
+std::vector<double> flat(const Eigen::Matrix3Xd& v) { return {v.data(), v.data() + v.size()}; }
+
 std::string snapshot_vtp(double t, const RunInfo& info, const std::vector<CurveGeometry>& curves) {
   Eigen::Index points = 0;
   for (const auto& c : curves) points += c.points.cols();
   std::string vtp;
+  Appended data;
   auto out = std::back_inserter(vtp);
-  vtp += "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+  vtp +=
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+      "header_type=\"UInt64\" compressor=\"vtkZLibDataCompressor\">\n";
   fmt::format_to(out, "<!-- t = {:.17g}", t);
   for (std::size_t c = 0; c < curves.size(); ++c)
     fmt::format_to(out, "\n     curve {} {}: {} points, {}", c, comment_safe(curves[c].name), curves[c].points.cols(),
@@ -206,41 +241,52 @@ std::string snapshot_vtp(double t, const RunInfo& info, const std::vector<CurveG
                  "<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
                  "NumberOfPolys=\"0\">\n<PointData>\n",
                  points, curves.size());
-  vtp += "<DataArray type=\"Int32\" Name=\"curve\" format=\"ascii\">";
-  for (std::size_t c = 0; c < curves.size(); ++c)
-    for (Eigen::Index j = 0; j < curves[c].points.cols(); ++j) fmt::format_to(out, "{} ", c);
-  vtp += "</DataArray>\n";
+  std::vector<std::int32_t> ids;
+  for (std::size_t c = 0; c < curves.size(); ++c) ids.insert(ids.end(), curves[c].points.cols(), std::int32_t(c));
+  vtp += "<DataArray type=\"Int32\" Name=\"curve\" " + data.add(ids);
   if (!curves.empty()) {
     for (std::size_t f = 0; f < curves[0].point_data.size(); ++f) {
-      fmt::format_to(out, "<DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">", curves[0].point_data[f].first);
-      for (const auto& c : curves) append_values(out, c.point_data[f].second);
-      vtp += "</DataArray>\n";
+      std::vector<double> values;
+      for (const auto& c : curves)
+        values.insert(values.end(), c.point_data[f].second.begin(), c.point_data[f].second.end());
+      fmt::format_to(out, "<DataArray type=\"Float64\" Name=\"{}\" ", curves[0].point_data[f].first);
+      vtp += data.add(values);
     }
     for (std::size_t f = 0; f < curves[0].vector_data.size(); ++f) {
-      fmt::format_to(out, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" format=\"ascii\">",
+      std::vector<double> values;
+      for (const auto& c : curves) {
+        const auto v = flat(c.vector_data[f].second);
+        values.insert(values.end(), v.begin(), v.end());
+      }
+      fmt::format_to(out, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" ",
                      curves[0].vector_data[f].first);
-      for (const auto& c : curves) append_vectors(out, c.vector_data[f].second);
-      vtp += "</DataArray>\n";
+      vtp += data.add(values);
     }
   }
-  vtp += "</PointData>\n<CellData>\n<DataArray type=\"Int32\" Name=\"curve\" format=\"ascii\">";
-  for (std::size_t c = 0; c < curves.size(); ++c) fmt::format_to(out, "{} ", c);
-  vtp += "</DataArray>\n<DataArray type=\"UInt8\" Name=\"closed\" format=\"ascii\">";
-  for (const auto& c : curves) vtp += c.closed ? "1 " : "0 ";
-  vtp += "</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">";
-  for (const auto& c : curves) append_vectors(out, c.points);
-  vtp += "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">";
-  std::string offsets;
-  Eigen::Index base = 0, offset = 0;
-  for (const auto& c : curves) {
-    for (Eigen::Index j = 0; j < c.points.cols(); ++j) fmt::format_to(out, "{} ", base + j);
-    offset += c.points.cols();
-    if (c.closed) fmt::format_to(out, "{} ", base), ++offset;  // a closed polyline repeats its first point
-    offsets += fmt::format("{} ", offset);
-    base += c.points.cols();
+  std::vector<std::int32_t> cells;
+  std::vector<std::uint8_t> closed;
+  std::vector<double> xyz;
+  std::vector<std::int64_t> connectivity, offsets;
+  std::int64_t base = 0;
+  for (std::size_t c = 0; c < curves.size(); ++c) {
+    const CurveGeometry& g = curves[c];
+    cells.push_back(std::int32_t(c));
+    closed.push_back(g.closed ? 1 : 0);
+    const auto v = flat(g.points);
+    xyz.insert(xyz.end(), v.begin(), v.end());
+    for (Eigen::Index j = 0; j < g.points.cols(); ++j) connectivity.push_back(base + j);
+    if (g.closed) connectivity.push_back(base);  // a closed polyline repeats its first point
+    offsets.push_back(std::int64_t(connectivity.size()));
+    base += g.points.cols();
   }
-  vtp += "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">" + offsets +
-         "</DataArray>\n</Lines>\n</Piece>\n</PolyData>\n</VTKFile>\n";
+  vtp += "</PointData>\n<CellData>\n<DataArray type=\"Int32\" Name=\"curve\" " + data.add(cells);
+  vtp += "<DataArray type=\"UInt8\" Name=\"closed\" " + data.add(closed);
+  vtp += "</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" " + data.add(xyz);
+  vtp += "</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" " + data.add(connectivity);
+  vtp += "<DataArray type=\"Int64\" Name=\"offsets\" " + data.add(offsets);
+  vtp += "</Lines>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
+  vtp += data.data();
+  vtp += "\n</AppendedData>\n</VTKFile>\n";
   return vtp;
 }
 
@@ -376,7 +422,8 @@ void prepare_run_folder(const fs::path& dir, const std::string& model, std::uint
   }
 }
 
-OutputFolder::OutputFolder(fs::path dir, OutputFormat format) : dir_(std::move(dir)), format_(format) {
+OutputFolder::OutputFolder(fs::path dir, OutputFormat format, bool csv)
+    : dir_(std::move(dir)), format_(format), csv_(csv) {
   require_folder(dir_);
   std::error_code ec;
   fs::create_directories(writes_vtp() ? dir_ / "snapshots" : dir_, ec);
@@ -401,12 +448,15 @@ RunFile& OutputFolder::run_file() {
       throw std::logic_error("OutputFolder: run.h5 needs set_run_info and set_diagnostic_names first");
     std::vector<std::string> columns{"t"};
     columns.insert(columns.end(), names_.begin(), names_.end());
-    h5_ = RunFile::create(dir_ / "run.h5", info_, columns);
+    h5_ = RunFile::create(dir_ / "run.h5", info_, columns, {config_toml_, long_names_, units_});
   }
   return *h5_;
 }
 
-void OutputFolder::write_config(const std::string& toml) { write_atomically(dir_ / "config.toml", toml); }
+void OutputFolder::write_config(const std::string& toml) {
+  write_atomically(dir_ / "config.toml", toml);
+  config_toml_ = toml;
+}
 
 void OutputFolder::write_run_json(const std::string& config_source, const RunResult& result) {
   if (!info_set_) throw std::logic_error("OutputFolder::write_run_json before set_run_info");
@@ -452,6 +502,13 @@ void OutputFolder::start_pvd(const std::string& datasets) {
   pvd_tail_ = static_cast<std::int64_t>(head.size());
 }
 
+void OutputFolder::set_diagnostic_columns(const std::vector<Diagnostic>& columns) {
+  std::vector<std::string> names, long_names, units;
+  for (const auto& c : columns) names.push_back(c.name), long_names.push_back(c.meaning), units.push_back(c.unit);
+  set_diagnostic_names(std::move(names));
+  long_names_ = std::move(long_names), units_ = std::move(units);
+}
+
 void OutputFolder::set_diagnostic_names(std::vector<std::string> names) {
   names_ = std::move(names);
   names_set_ = true;
@@ -485,7 +542,7 @@ void OutputFolder::write_snapshot(double t, const std::vector<CurveGeometry>& cu
   }
   const std::string stem = fmt::format("snap_{:06d}", next_snapshot_);
   write_atomically(dir_ / "snapshots" / (stem + ".vtp"), snapshot_vtp(t, info_, curves));
-  write_atomically(dir_ / "snapshots" / (stem + ".csv"), snapshot_csv(t, info_, curves));
+  if (csv_) write_atomically(dir_ / "snapshots" / (stem + ".csv"), snapshot_csv(t, info_, curves));
 
   const std::string dataset =
       fmt::format("<DataSet timestep=\"{:.17g}\" part=\"0\" file=\"snapshots/{}.vtp\"/>\n", t, stem);

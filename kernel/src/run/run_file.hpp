@@ -13,12 +13,19 @@
 
 namespace strand {
 
+// What run.h5 says in words: the resolved configuration (TOML; its numbers also become root
+// attributes "section.key") and, per diagnostics column after t, its meaning and unit.
+struct RunFileText {
+  std::string config_toml;
+  std::vector<std::string> long_names, units;
+};
+
 class RunFile {
  public:
   // A new file at path (an old one replaced): written under a temporary name with the metadata,
   // the diagnostics columns (t first) and empty datasets, renamed, then opened for writing.
   static std::unique_ptr<RunFile> create(const std::filesystem::path& path, const RunInfo& info,
-                                         const std::vector<std::string>& diagnostic_columns);
+                                         const std::vector<std::string>& diagnostic_columns, const RunFileText& text);
   // An existing file, to continue (a restart); std::runtime_error when it cannot be read.
   static std::unique_ptr<RunFile> open(const std::filesystem::path& path);
   ~RunFile();

@@ -25,6 +25,7 @@ RunSettings RunSettings::from(const Config& config) {
   s.scheme = config.string("time.scheme");
   const std::string format = config.string("output.format");
   s.output_format = format == "hdf5" ? OutputFormat::hdf5 : format == "both" ? OutputFormat::both : OutputFormat::vtp;
+  s.output_csv = config.boolean("output.csv");
   if (s.output_format != OutputFormat::vtp && !has_hdf5())
     config.fail("output.format", "this build has no HDF5 output (install Debian's libhdf5-dev and rebuild)");
   s.adaptive = config.boolean("time.adaptive");

@@ -1,6 +1,7 @@
 // One folder per run: config.toml, run.json, diagnostics.csv, and the snapshots: with format vtp
 // (the default) snapshots/ (.vtp per output time, collected by snapshots.pvd for ParaView, and
-// .csv), with hdf5 run.h5 (every snapshot and diagnostics row in one file), with both all of them.
+// with [output] csv a .csv twin), with hdf5 run.h5 (every snapshot and diagnostics row in one file), with both all of
+// them.
 //
 // config.toml, run.json and each snapshot's .vtp and .csv are written to a temporary name and
 // renamed, so a reader never sees a half-written file. diagnostics.csv and snapshots.pvd grow by
@@ -9,28 +10,38 @@
 // so the .pvd is a complete XML document after every output.
 //
 // Snapshot formats (one snapshot may hold several named curves):
-//   snap_NNNNNN.vtp  ASCII VTK XML PolyData, one polyline per curve (a closed curve repeats its
-//                    first point). FieldData: TimeValue (Float64, 1), curve_name (String, one per
-//                    curve, VTK's ASCII string encoding: character codes, each name ended by 0),
-//                    the run's metadata: model, scheme, strand_version, commit (String, 1), N
-//                    (Int32, 1), dt (Float64, 1: the fixed step, or an adaptive run's first).
-//                    PointData: curve (Int32 id), the scalar point data (Float64) and the vector
-//                    point data (Float64, NumberOfComponents="3"). CellData (one value per
+//   snap_NNNNNN.vtp  VTK XML PolyData (version 1.0, header_type UInt64), one polyline per curve
+//                    (a closed curve repeats its first point). FieldData is ASCII; PointData,
+//                    CellData, Points and Lines are in one raw <AppendedData> block, each array
+//                    zlib-compressed (compressor vtkZLibDataCompressor: UInt64 header of block
+//                    count, block size, last block size, compressed sizes; 32 KiB blocks), the
+//                    values little-endian, as in memory (bit for bit). FieldData: TimeValue (Float64, 1), curve_name
+//                    (String, one per curve, VTK's ASCII string encoding: character codes, each name ended by 0), the
+//                    run's metadata: model, scheme, strand_version, commit (String, 1), N (Int32, 1), dt (Float64, 1:
+//                    the fixed step, or an adaptive run's first). PointData: curve (Int32 id), the scalar point data
+//                    (Float64) and the vector point data (Float64, NumberOfComponents="3"). CellData (one value per
 //                    polyline): curve (Int32 id), closed (UInt8 0/1). An XML comment lists
 //                    "curve <id> <name>: <n> points, closed|open" for a human reader.
-//   snap_NNNNNN.csv  '#' lines first: "# strand <version> commit <commit> model=<m> N=<N>
+//   snap_NNNNNN.csv  (with [output] csv) '#' lines first: "# strand <version> commit <commit> model=<m> N=<N>
 //                    scheme=<s> dt=<dt> adaptive=<true|false> t=<t>", then one "# curve <id>
 //                    closed|open name=<name>" per curve; then the header
 //                    curve,x,y,z,<scalars...>,<v>_x,<v>_y,<v>_z,...,t and one numeric row per point
 //                    (curve is the id of the curve lines and of the .vtp's curve_name; t the time).
-//   run.h5           HDF5. Root attributes: strand_version, commit, model, scheme (strings), N
-//                    (int64), dt (float64), adaptive (int64 0/1). /diagnostics: attribute columns
-//                    (t, the diagnostics, dt), one 1-D float64 dataset per column, a row per
-//                    diagnostics row. /snapshots: datasets t (float64) and index (int64, the
-//                    NNNNNN a .vtp of the same snapshot has), one per snapshot; attribute columns
-//                    (the CSV's columns without t), one 2-D dataset per column (snapshots x
-//                    points: float64, curve int32); attributes curve_names, curve_closed (uint8).
-//                    Flushed (H5Fflush) after every row and snapshot; see OutputFolder.
+//   run.h5           HDF5 in netCDF-4's conventions (dimensions are dimension scales, so
+//                    xarray.open_dataset(path, engine="h5netcdf") gives labelled arrays). The
+//                    root: the snapshots over the dimensions time (coordinate: their times),
+//                    point (0 .. P-1, every curve's points one after the other) and component
+//                    (x, y, z); position (time, point, component), each point-data array (time,
+//                    point), each vector (time, point, component), float64; curve (point, int32,
+//                    a coordinate) and index (time, int64: the NNNNNN of the .vtp). Root
+//                    attributes: strand_version, commit, model, scheme, title, config (the
+//                    resolved config.toml), N (int64), dt (float64), adaptive (int64 0/1), every
+//                    number of the config's tables as "section.key" (model.gamma, ...), columns
+//                    (curve, position, the point data, the vectors), curve_names, curve_closed
+//                    (uint8). Group /diagnostics: one float64 variable per diagnostics column
+//                    over its own dimension time (the rows' times), with long_name and units
+//                    from the model's declared diagnostics; attribute columns (t, ...). Flushed
+//                    (H5Fflush) after every row and snapshot; see OutputFolder.
 #pragma once
 
 #include <cstdint>
@@ -87,7 +98,8 @@ class STRAND_API OutputFolder {
   // with everything written up to the kill. HDF5 has no journal: a kill during a write or flush
   // can leave it unreadable, and then only the vtp files (format both) keep the run's history.
   // HDF5 locks the file while the run writes it: read it when the run has ended.
-  explicit OutputFolder(std::filesystem::path dir, OutputFormat format = OutputFormat::vtp);
+  // csv: a snap_NNNNNN.csv twin beside each .vtp ([output] csv).
+  explicit OutputFolder(std::filesystem::path dir, OutputFormat format = OutputFormat::vtp, bool csv = false);
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -106,6 +118,9 @@ class STRAND_API OutputFolder {
   // an old one; when an old diagnostics.csv exists it is kept until the first row (or resume(),
   // which may follow, and then keeps its rows up to the restart time).
   void set_diagnostic_names(std::vector<std::string> names);
+  // The same from the model's declared columns, whose meanings and units run.h5 records
+  // (long_name, units).
+  void set_diagnostic_columns(const std::vector<Diagnostic>& columns);
   // Appends one row (one write of the whole line). Throws std::logic_error when the number of
   // values differs from the number of names.
   void add_diagnostics(double t, const std::vector<double>& values);
@@ -130,10 +145,13 @@ class STRAND_API OutputFolder {
 
   std::filesystem::path dir_;
   OutputFormat format_;
+  bool csv_ = false;
   RunInfo info_;
   bool info_set_ = false;
   std::unique_ptr<RunFile> h5_;
   std::vector<std::string> names_;
+  std::vector<std::string> long_names_, units_;  // per name, when set from the declared columns
+  std::string config_toml_;                      // write_config's, for run.h5
   bool names_set_ = false;
   bool header_pending_ = false;  // diagnostics.csv still holds an old run's rows
   bool resumed_ = false;

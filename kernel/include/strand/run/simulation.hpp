@@ -43,6 +43,7 @@ struct STRAND_API RunSettings {
   double diagnostics_every = 0.0;  // diagnostics rows (output.diagnostics_every, default output.every)
   std::string scheme;
   OutputFormat output_format = OutputFormat::vtp;
+  bool output_csv = false;  // output.csv: a .csv twin beside each .vtp
   bool adaptive = false;
   StepLimits limits;  // adaptive: tolerances and step bounds
   double tail_limit = 0.0, closure_limit = 0.0;

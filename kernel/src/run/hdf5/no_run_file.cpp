@@ -13,7 +13,7 @@ namespace {
 }  // namespace
 
 std::unique_ptr<RunFile> RunFile::create(const std::filesystem::path&, const RunInfo&,
-                                         const std::vector<std::string>&) {
+                                         const std::vector<std::string>&, const RunFileText&) {
   no_hdf5();
 }
 std::unique_ptr<RunFile> RunFile::open(const std::filesystem::path&) { no_hdf5(); }
