@@ -7,25 +7,28 @@ Both runs use the equal-arclength parameter alpha with the same anchor conventio
 so points are compared at equal alpha; with different N the finer run is subsampled onto the
 coarser grid (N must divide). Prints max |X_a - X_b| and max |gamma_a - gamma_b|, |kappa_a - kappa_b|.
 
-The runs are read with share/python/strandrun.py (numpy); share/repro/sec73.py imports `compare`.
+The runs are read with strand.load (the strand package); share/repro/sec73.py imports `compare`.
 """
 import argparse
 import math
 import os
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
-                                "share", "python"))
-import strandrun  # noqa: E402
+try:  # installed, on PYTHONPATH, or by share/setup.sh's .pth
+    import strand
+except ImportError:  # the checkout's own build
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                                    "build", "python"))
+    import strand
 
 
 def snapshot(run, t):
     """(time, {column: array}) of the snapshot of `run` nearest to time t."""
-    snaps = strandrun.load(run).snapshots
+    snaps = strand.load(run).snapshots
     if not len(snaps):
         raise ValueError(f"no snapshots in {run}")
     s = snaps.at(t)
-    return s.t, s.fields
+    return s.t, s.columns
 
 
 def compare(run_a, run_b, t=1.0):

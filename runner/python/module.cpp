@@ -209,6 +209,7 @@ class PySimulation {
     strand::Simulation sim(**model_, config_);  // configures the model: its errors surface here
     names_ = sim.diagnostic_names();
     columns_ = sim.diagnostic_columns();
+    t_end_ = config_.real("time.t_end");
     state_ = (*model_)->initial_state();
     if (!output.is_none()) open_output(py::str(py::module_::import("os").attr("fspath")(output)).cast<std::string>());
   }
@@ -404,7 +405,7 @@ class PySimulation {
     return fmt::format(
         "<strand.Simulation {}: N = {}, {} dt = {:g}{}, t = {:g} of {:g} after {} steps, {} "
         "diagnostics rows{}{}>",
-        model_name_, rs.n, rs.scheme, dt(), rs.adaptive ? " (adaptive)" : "", t_, rs.t_end, steps_, rows_.size(),
+        model_name_, rs.n, rs.scheme, dt(), rs.adaptive ? " (adaptive)" : "", t_, t_end_, steps_, rows_.size(),
         folder_ ? ", output " + folder_->dir().string() : std::string(),
         stopped_ ? ", stopped: " + stop_message_ : std::string());
   }
@@ -459,6 +460,7 @@ class PySimulation {
   strand::State state_;
   double t_ = 0.0;
   long steps_ = 0;
+  double t_end_ = 0.0;  // the config's time.t_end (run() without until runs to it)
   std::optional<strand::Checkpoint> checkpoint_;
   strand::RunResult last_run_;  // of the last run(): what checkpoint()'s run.json reports
   std::vector<double> rows_t_;

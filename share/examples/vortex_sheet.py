@@ -1,8 +1,9 @@
 """A vortex sheet rolling up (vortex_sheet, the paper's Sec. 7.3): the interface drawn from the
 callback at a few times, and its narrowest neck against t from sim.diagnostics.
 
-The default experiment (N = 1024 to t = 1.4) at N = 128 to t = 0.6: the callback keeps the
-interface's points every 0.2; the diagnostics dict gives min_neck and y_amplitude over every row.
+The default experiment (N = 1024 to t = 1.4) at N = 128 to t = 0.4 (at this resolution its
+spectral tail outgrows the blow-up limit near t = 0.43): the callback keeps the interface's points
+every 0.1; the diagnostics dict gives min_neck and y_amplitude over every row.
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/vortex_sheet.py --output runs/examples
 """
@@ -16,11 +17,11 @@ shapes = {}
 
 
 def record(t, d, curves):
-    if abs(t / 0.2 - round(t / 0.2)) < 1e-9:
+    if abs(t / 0.1 - round(t / 0.1)) < 1e-9:
         shapes[t] = curves[0].points.copy()
 
 
-sim = strand.Simulation("vortex_sheet", set={"grid.N": 128, "time.t_end": 0.6, "time.dt": 1e-3})
+sim = strand.Simulation("vortex_sheet", set={"grid.N": 128, "time.t_end": 0.4, "time.dt": 2.5e-4})
 sim.run(every=0.05, callback=record)
 print(repr(sim))
 d = sim.diagnostics

@@ -23,7 +23,6 @@ sbdf4 blows up on fig09 at any dt. Writes DIR/NAME.png (DIR: the current folder)
 """
 import os
 import sys
-import tomllib
 
 import numpy as np
 
@@ -73,7 +72,7 @@ def spectrum(spec):
     what, _, label = spec.partition("=")
     model, _, config = what.partition(":")
     sim = strand.Simulation(model, config or None)
-    dt = tomllib.loads(sim.config)["time"]["dt"]
+    dt = sim.config["time"]["dt"]
     eig = np.concatenate([b.ravel() for b in sim.stiff_spectrum()]) if sim.stiff_spectrum() else np.zeros(0)
     name = label or (os.path.splitext(os.path.basename(config))[0] if config else model)
     return f"{name} ({model}, dt = {dt:g})", dt, eig[np.abs(eig) > 0]
