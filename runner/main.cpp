@@ -158,7 +158,7 @@ int run(Options opt) {
   strand::PreviousRun previous =
       checkpoint ? strand::PreviousRun()
                  : strand::prepare_run_folder(out_dir, opt.model, strand::config_hash(config), opt.overwrite);
-  strand::OutputFolder folder(out_dir, rs.output_format);
+  strand::OutputFolder folder(out_dir, rs.output_format, rs.output_csv);
   folder.set_run_info({opt.model, rs.n, rs.scheme, rs.dt, rs.adaptive});
   // The first line names the file the run started from; a restart keeps it (its source is the
   // folder's own config.toml).
@@ -168,7 +168,7 @@ int run(Options opt) {
     if (std::string line; std::getline(old, line) && line.starts_with("# resolved configuration")) header = line + "\n";
   }
   folder.write_config(header + config.to_toml(&spec));
-  folder.set_diagnostic_names(sim.diagnostic_names());
+  folder.set_diagnostic_columns(sim.diagnostic_columns());
   if (checkpoint) folder.resume(checkpoint->t);
   if (!opt.quiet)
     spdlog::info(

@@ -60,7 +60,7 @@ def measured_rate(runner, work, n):
             f'curve.y="(1 + 1e-6*cos({n}*a))*sin(a)"', f'curve.z="1e-6*sin({n}*a)"']
     data = run(runner, "share/configs/sweeps/michell.toml", os.path.join(work, f"ring_mode{n}"), sets)[0]
     t = np.array(data.snapshots.times)
-    kappa = np.array([s.fields["kappa"] for s in data.snapshots])
+    kappa = np.array([s.columns["kappa"] for s in data.snapshots])
     a = 2.0 * np.abs(np.fft.rfft(kappa, axis=1)[:, n]) / kappa.shape[1]
     window = (a > 20 * a[0]) & (a < 1e-2) & (np.cumsum(a >= 1e-2) == 0)
     return np.polyfit(t[window], np.log(a[window]), 1)[0], theory, t[window].min(), t[window].max()
@@ -95,7 +95,7 @@ def forced(runner, work):
     data = run(runner, CONFIGS["Fig. 16"], os.path.join(work, "forced_16"),
                ["time.t_end=0.8", "output.every=0.02"])[0]
     t = np.array(data.snapshots.times)
-    kappa = np.array([s.fields["kappa"] for s in data.snapshots])
+    kappa = np.array([s.columns["kappa"] for s in data.snapshots])
     amp = 2.0 * np.abs(np.fft.rfft(kappa, axis=1)[:, 2]) / kappa.shape[1]
     w = (t >= 0.1) & (t <= 0.6)
     power = np.polyfit(np.log(t[w]), np.log(amp[w]), 1)

@@ -12,6 +12,7 @@
 """
 import math
 import os
+import shutil
 import subprocess
 import sys
 
@@ -33,6 +34,7 @@ def threshold(gamma, eta1, eta2):
 
 def measured(runner, work, gamma, tw, eta1, eta2):
     out = os.path.join(work, f"ring_{gamma:g}_{tw:g}_{eta1:g}_{eta2:g}")
+    shutil.rmtree(out, ignore_errors=True)  # a folder left by an earlier run would refuse this one
     sets = [f"model.gamma={gamma!r}", f"model.link={tw!r}", f"model.eta1={eta1!r}", f"model.eta2={eta2!r}",
             'curve.x="cos(a) + 1e-8*cos(2*a)"', 'curve.z="1e-8*sin(2*a)"', "time.t_end=14", "output.every=14"]
     cmd = [runner, "-q", "--model", "kirchhoff", "--config",
