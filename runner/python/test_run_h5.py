@@ -6,7 +6,8 @@ tests/CMakeLists.txt, label python; the strand package on PYTHONPATH):
 
 hdf5_every_step    a format = "both" run's run.h5, read with h5py alone, holds every snapshot
                    time of snapshots.pvd and every row of diagnostics.csv, with the numbers of
-                   the .vtp files (read by VTK when Debian's python3-vtk9 is there, else by
+                   the .vtp files (read by VTK's own reader when it is there: Debian's
+                   python3-paraview ships it, as vtkmodules; else by
                    strand.load) to the bit, the run's metadata, the resolved config and its
                    numbers as attributes;
 xarray_labels      xarray (engine h5netcdf) opens run.h5 as labelled arrays: dimensions time,
@@ -48,8 +49,8 @@ def csv_table(path):
 def vtp_arrays(path):
     """{name: array} of a .vtp's points and point data, by VTK's own reader when it is installed."""
     try:
-        import vtk
-        from vtk.util.numpy_support import vtk_to_numpy
+        from vtkmodules.util.numpy_support import vtk_to_numpy
+        from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
     except ImportError:
         s = strand.folder._vtp_snapshot(path)[1]
         vectors = strand.folder._vector_names(list(s))
@@ -58,7 +59,7 @@ def vtp_arrays(path):
                     and not any(k.startswith(v + "_") for v in vectors)})
         out.update({v: np.column_stack([s[f"{v}_{a}"] for a in "xyz"]) for v in vectors})
         return out
-    reader = vtk.vtkXMLPolyDataReader()
+    reader = vtkXMLPolyDataReader()
     reader.SetFileName(path)
     reader.Update()
     assert reader.GetErrorCode() == 0, path
