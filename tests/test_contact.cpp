@@ -137,6 +137,27 @@ double line_force_jump_bound(const ContactLaw& law, double ds) {
   return law.strength * bound;
 }
 
+// The largest |(-dE/dX_i) / ds - g_i| / |g_i| over the nodes' coordinates, dE by central
+// differences of the contact energy about x0 (g: the force at x0).
+double gradient_misfit(SelfContact& contact, const Eigen::Matrix3Xd& x0, double ds, const Eigen::Matrix3Xd& g,
+                       const std::vector<int>& nodes) {
+  const double h = 1e-4 * ds;
+  double worst = 0;
+  for (int i : nodes)
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Matrix3Xd x = x0;
+      x(a, i) += h;
+      contact.force(x, ds);
+      const double ep = contact.stats().energy;
+      x(a, i) = x0(a, i) - h;
+      contact.force(x, ds);
+      const double em = contact.stats().energy;
+      const double fd = -(ep - em) / (2 * h) / ds;
+      worst = std::max(worst, std::abs(fd - g(a, i)) / g.col(i).norm());
+    }
+  return worst;
+}
+
 }  // namespace
 
 TEST_SUITE("contact") {
@@ -379,20 +400,7 @@ TEST_SUITE("contact") {
     for (std::size_t k = 0; k < strong.size() && nodes.size() < 8; k += strong.size() / 8 + 1)
       nodes.push_back(strong[k]);
     REQUIRE(nodes.size() >= 6);
-    const double h = 1e-4 * ds;
-    double worst = 0;
-    for (int i : nodes)
-      for (int a = 0; a < 3; ++a) {
-        Eigen::Matrix3Xd x = x0;
-        x(a, i) += h;
-        contact.force(x, ds);
-        const double ep = contact.stats().energy;
-        x(a, i) = x0(a, i) - h;
-        contact.force(x, ds);
-        const double em = contact.stats().energy;
-        const double fd = -(ep - em) / (2 * h) / ds;
-        worst = std::max(worst, std::abs(fd - g(a, i)) / g.col(i).norm());
-      }
+    const double worst = gradient_misfit(contact, x0, ds, g, nodes);
     MESSAGE("worst |finite difference - force| / |force| over ", nodes.size(), " nodes: ", worst);
     CHECK(worst < 1e-7);
   }
@@ -452,20 +460,7 @@ TEST_SUITE("contact") {
     for (std::size_t k = 0; k < strong.size() && nodes.size() < 8; k += strong.size() / 8 + 1)
       nodes.push_back(strong[k]);
     REQUIRE(nodes.size() >= 4);
-    const double h = 1e-4 * ds;
-    double worst = 0;
-    for (int i : nodes)
-      for (int a = 0; a < 3; ++a) {
-        Eigen::Matrix3Xd x = x0;
-        x(a, i) += h;
-        contact.force(x, ds);
-        const double ep = contact.stats().energy;
-        x(a, i) = x0(a, i) - h;
-        contact.force(x, ds);
-        const double em = contact.stats().energy;
-        const double fd = -(ep - em) / (2 * h) / ds;
-        worst = std::max(worst, std::abs(fd - g(a, i)) / g.col(i).norm());
-      }
+    const double worst = gradient_misfit(contact, x0, ds, g, nodes);
     MESSAGE("smooth: worst |finite difference - force| / |force| over ", nodes.size(), " nodes in a ramp: ", worst);
     CHECK(worst < 1e-7);
     // The step law at the same nodes misses the ramp's slope term: the check above can fail.

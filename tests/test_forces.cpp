@@ -33,6 +33,30 @@ struct Rod {
   }
 };
 
+// A hairpin of n nodes at spacing ds: two parallel strands `gap` grid spacings apart, joined by
+// half circles (a stadium).
+Eigen::Matrix3Xd hairpin(int n, double ds, double gap) {
+  const double r = gap * ds / 2, straight = (n * ds - std::numbers::pi * 2 * r) / 2;
+  Eigen::Matrix3Xd x(3, n);
+  for (int j = 0; j < n; ++j) {
+    const double s = j * ds;
+    double px = 0, py = 0;
+    if (s < straight) {
+      px = s, py = -r;
+    } else if (s < straight + std::numbers::pi * r) {
+      const double th = (s - straight) / r - std::numbers::pi / 2;
+      px = straight + r * std::cos(th), py = r * std::sin(th);
+    } else if (s < 2 * straight + std::numbers::pi * r) {
+      px = straight - (s - straight - std::numbers::pi * r), py = r;
+    } else {
+      const double th = (s - 2 * straight - std::numbers::pi * r) / r + std::numbers::pi / 2;
+      px = r * std::cos(th), py = r * std::sin(th);
+    }
+    x.col(j) << px, py, 0.0;
+  }
+  return x;
+}
+
 std::vector<std::string> names(Forces& forces) {
   DiagnosticTable table;
   forces.declare_diagnostics(table);
@@ -101,24 +125,8 @@ TEST_SUITE("forces") {
   TEST_CASE("the contact term's force is SelfContact's for the law its keys describe") {
     // A hairpin: two parallel strands 5 grid spacings apart, joined by half circles.
     const int n = 256;
-    const double ds = 0.01, gap = 5 * ds;
-    const double r = gap / 2, straight = (n * ds - std::numbers::pi * gap) / 2;
-    Eigen::Matrix3Xd x(3, n);
-    for (int j = 0; j < n; ++j) {
-      double s = j * ds, px = 0, py = 0;
-      if (s < straight) {
-        px = s, py = -r;
-      } else if (s < straight + std::numbers::pi * r) {
-        const double th = (s - straight) / r - std::numbers::pi / 2;
-        px = straight + r * std::cos(th), py = r * std::sin(th);
-      } else if (s < 2 * straight + std::numbers::pi * r) {
-        px = straight - (s - straight - std::numbers::pi * r), py = r;
-      } else {
-        const double th = (s - 2 * straight - std::numbers::pi * r) / r + std::numbers::pi / 2;
-        px = r * std::cos(th), py = r * std::sin(th);
-      }
-      x.col(j) << px, py, 0.0;
-    }
+    const double ds = 0.01;
+    const Eigen::Matrix3Xd x = hairpin(n, ds, 5.0);
     Rod rod;
     rod.configure(
         "[contact]\nkind = \"paper\"\ninner = 7.0\nouter = 10.0\ninner_strength = 0.2\n"
@@ -141,27 +149,6 @@ TEST_SUITE("forces") {
     // Two straight strands `gap` grid spacings apart (a stadium of N = 256 nodes at spacing ds).
     const int n = 256;
     const double ds = 0.01;
-    const auto hairpin = [&](double gap) {
-      const double r = gap * ds / 2, straight = (n * ds - std::numbers::pi * 2 * r) / 2;
-      Eigen::Matrix3Xd x(3, n);
-      for (int j = 0; j < n; ++j) {
-        const double s = j * ds;
-        double px = 0, py = 0;
-        if (s < straight) {
-          px = s, py = -r;
-        } else if (s < straight + std::numbers::pi * r) {
-          const double th = (s - straight) / r - std::numbers::pi / 2;
-          px = straight + r * std::cos(th), py = r * std::sin(th);
-        } else if (s < 2 * straight + std::numbers::pi * r) {
-          px = straight - (s - straight - std::numbers::pi * r), py = r;
-        } else {
-          const double th = (s - 2 * straight - std::numbers::pi * r) / r + std::numbers::pi / 2;
-          px = r * std::cos(th), py = r * std::sin(th);
-        }
-        x.col(j) << px, py, 0.0;
-      }
-      return x;
-    };
     Rod rod;
     rod.configure("[contact]\nkind = \"paper\"\n");
     DiagnosticTable table;
@@ -175,7 +162,7 @@ TEST_SUITE("forces") {
     const std::size_t at_row = column("contact_distance"), least = column("contact_distance_min");
     Measurement m(table.columns().size());
     for (std::size_t i = 0; i < table.columns().size(); ++i) m.want(i, true);
-    const Eigen::Matrix3Xd near = hairpin(4.0), far = hairpin(9.0);
+    const Eigen::Matrix3Xd near = hairpin(n, ds, 4.0), far = hairpin(n, ds, 9.0);
     rod.contact.force(far, ds);
     rod.contact.force(near, ds);  // a right-hand side between rows comes closest
     const double closest = rod.contact.distance_min();
