@@ -49,8 +49,20 @@ enum Exit { ok = 0, bad_input = 2, blew_up = 3, plugin_failure = 4, failed = 5, 
 // every output file is written to a temporary name and renamed, so the folder keeps the last
 // complete checkpoint and outputs. SIGPIPE is ignored: a closed stdout (`runner | head`) must not
 // end a run; the progress written there is lost, nothing else.
-volatile std::sig_atomic_t stop_signal = 0;
+// Until the first checkpoint is written (the set-up: reading the curve, the reparametrisation,
+// the FFT plans, the first diagnostics and snapshot) there is no state to save, and some of its
+// stages (an O(N^2) diagnostic, a snapshot of 2^20 points) poll no flag: a signal then ends the
+// process at once, leaving a folder without a checkpoint, which holds no run (a rerun on it needs
+// neither --overwrite nor --restart); files being written are temporaries the next run removes,
+// and an old run set aside by --overwrite is put back by the next run on the folder. The first
+// step after it (the stiff symbols, a multistep scheme's start-up substeps) polls the flag.
+volatile std::sig_atomic_t stop_signal = 0, in_set_up = 1;
 extern "C" void request_stop(int sig) {
+  if (in_set_up != 0) {
+    static const char message[] = "error: interrupted during the set-up (before the first checkpoint)\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, message, sizeof message - 1);
+    ::_exit(interrupted);
+  }
   if (stop_signal != 0) ::_exit(interrupted);
   stop_signal = sig;
 }
@@ -90,7 +102,7 @@ int list_models(const strand::PluginLoader& loader) {
 bool stop_requested() { return stop_signal != 0; }
 
 void install_signal_handlers() {
-  strand::set_interrupt_check(stop_requested);  // the set-up (at N = 2^20, seconds) polls it
+  strand::set_interrupt_check(stop_requested);  // the first step (at N = 2^20, seconds) polls it
   std::signal(SIGINT, request_stop);
   std::signal(SIGTERM, request_stop);
   std::signal(SIGHUP, request_stop);
@@ -145,10 +157,6 @@ int run(Options opt) {
   strand::Simulation sim(*model, config);
   const strand::RunSettings& rs = sim.settings();
   if (checkpoint) sim.check_restart(*checkpoint);  // before the folder is touched
-  if (stop_signal != 0) {                          // during the set-up: nothing is written, the folder is as it was
-    std::cerr << "error: interrupted during the set-up; nothing was written\n";
-    return interrupted;
-  }
 
   const std::filesystem::path out_dir =
       opt.output.empty() ? fmt::format("runs/{}-{}", opt.model, timestamp()) : opt.output;
@@ -185,6 +193,7 @@ int run(Options opt) {
   obs.checkpoint = [&](const strand::Checkpoint& c) {
     write_checkpoint(out_dir / "checkpoint.bin", opt.model, c);
     previous.discard();
+    in_set_up = 0;  // from now on a signal stops the run, whose checkpoint holds the state reached
   };
   const strand::RunResult result = checkpoint ? sim.resume(*checkpoint, obs) : sim.run(obs);
   progress.finish();

@@ -450,3 +450,42 @@ TEST_SUITE("reliability") {
     }
   }
 }
+
+// The set-up at the largest N answers a signal (issue 25): over 20 s, so labelled slow.
+TEST_SUITE("slow") {
+  TEST_CASE("SIGTERM at any moment of the set-up of a 1048576-point run ends it at once with exit 130 and leaves no run") {
+    // The delays fall in the reparametrisation, the FFT plans, the first diagnostics (the rod's
+    // O(N^2) writhe), the first snapshot and checkpoint, and the first step (its start-up
+    // substeps) of curvature2d, whose set-up at this N takes ~10 s on a loaded 2-core machine.
+    const std::vector<std::pair<std::string, double>> cases = {
+        {"curvature2d", 0.2}, {"curvature2d", 1.0}, {"curvature2d", 3.0}, {"curvature2d", 6.0},
+        {"curvature2d", 10.0}, {"curvature2d", 16.0}, {"kirchhoff", 2.0}, {"kirchhoff", 12.0}};
+    double worst = 0.0;
+    for (const auto& [model, delay] : cases) {
+      const fs::path out = fresh("setup-signal");
+      const pid_t pid = start("-m " + model + " --set grid.N=1048576 -o " + out.string());
+      std::this_thread::sleep_for(std::chrono::duration<double>(delay));
+      const auto sent = std::chrono::steady_clock::now();
+      kill(pid, SIGTERM);
+      const int code = exit_code(pid);
+      const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+      const bool checkpointed = fs::exists(out / "checkpoint.bin");
+      MESSAGE(model << " SIGTERM after " << delay << " s: exit " << code << " in " << latency << " s"
+                    << (checkpointed ? " (after the first checkpoint)" : ""));
+      CAPTURE(model);
+      CAPTURE(delay);
+      CHECK(code == 130);
+      CHECK(latency < 3.0);  // the claim is < 1 s (measured above); 3 s leaves room for a loaded machine
+      worst = std::max(worst, latency);
+      if (checkpointed) {
+        CHECK(read(out / "run.json").find("\"status\": \"interrupted\"") != std::string::npos);
+      } else {
+        // A folder the run never checkpointed holds no run: another run takes it as it is.
+        const Outcome o = runner("-m curvature3d --set grid.N=32 --set time.t_end=0.01 -o " + out.string());
+        CAPTURE(o.err);
+        CHECK(o.code == 0);
+      }
+    }
+    MESSAGE("largest latency " << worst << " s");
+  }
+}

@@ -22,6 +22,7 @@
 #include <cstring>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include "cartesian.hpp"
@@ -81,7 +82,8 @@ class Kirchhoff final : public Model {
       formulation_ = std::make_unique<IntrinsicRod>(grid, p_);
     set_ = std::make_unique<space::FilamentSet>(config, grid, formulation_->fields());
     formulation_->bind(*set_);
-    initial_length_ = equal_arclength((*set_)[0].formula(), grid.size()).length;
+    initial_curve_ = equal_arclength((*set_)[0].formula(), grid.size());
+    initial_length_ = initial_curve_->length;
     if (set_->size() != 1)
       config.fail("filament.2.x", fmt::format("kirchhoff evolves one rod; {} [[filament]] tables given", set_->size()));
     if (!(*set_)[0].closed())
@@ -142,7 +144,9 @@ class Kirchhoff final : public Model {
     State u(set_->layout(), grid_->size());
     u.data.setZero();
     const space::Filament& f = (*set_)[0];
-    const EqualArclengthCurve c = equal_arclength(f.formula(), grid_->size());
+    const EqualArclengthCurve c =
+        initial_curve_ ? std::move(*initial_curve_) : equal_arclength(f.formula(), grid_->size());
+    initial_curve_.reset();
     space::Intrinsic in = material_frame(c);
     formulation_->initialise(*grid_, f, in, c.points, u);
     stiff_twist_ = cartesian_ ? 0.0 : f.omega(u).mean();
@@ -341,6 +345,9 @@ class Kirchhoff final : public Model {
   static constexpr int rod_watch = 50;  // steps between measurements of the link and the closure
   double stiff_twist_ = 0.0;            // the twist the stiff blocks are linearised about (refreshed by project)
   double initial_length_ = 1.0;         // of the initial curve (refuse_scheme's estimate of the wavenumbers)
+  // configure's reparametrisation of the curve, taken by the first initial_state() (a later one
+  // reparametrises again: it is N points of several columns, not kept for the run).
+  std::optional<EqualArclengthCurve> initial_curve_;
   struct Columns {
     DiagnosticId length, kappa_max, kappa_min, twist, writhe, link, energy, kinetic, bending, twisting;
     DiagnosticId closure;

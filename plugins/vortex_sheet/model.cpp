@@ -73,7 +73,8 @@ void VortexSheet::configure(const Config& config, const SpectralGrid& grid) {
                 "the vortex sheet is periodic in x with period 1: set shift = [1.0, 0.0] (its Birkhoff-Rott "
                 "kernel cot pi (z - z') assumes that period)");
   gamma0_ = std::make_unique<Formula>(config, "model.gamma");
-  initial_length_ = equal_arclength(*curve_, grid.size()).length;
+  initial_curve_ = equal_arclength(*curve_, grid.size());
+  initial_length_ = initial_curve_->length;
   br_ = std::make_unique<BirkhoffRott>(grid.size());
   if (formulation_ == Formulation::kappa_l) {
     StateLayout layout{plane::frame_field_names(), plane::frame_scalar_names()};
@@ -93,7 +94,8 @@ void VortexSheet::configure(const Config& config, const SpectralGrid& grid) {
 }
 
 State VortexSheet::initial_state() {
-  const EqualArclengthCurve c = equal_arclength(*curve_, grid_->size());
+  const EqualArclengthCurve c = initial_curve_ ? std::move(*initial_curve_) : equal_arclength(*curve_, grid_->size());
+  initial_curve_.reset();
   const plane::Intrinsic in = plane::intrinsic(c);
   State u(layout_, grid_->size());
   // gamma is a density per d alpha: gamma_new(alpha) = gamma_old(a(alpha)) da/dalpha keeps the

@@ -56,8 +56,11 @@ class VortexSheet final : public Model {
  private:
   Formulation formulation_ = Formulation::kappa_l;
   double s_ = 0.0;
-  double winding_ = 0.0;               // theta-L: theta = field + 2 pi winding alpha / P
-  double initial_length_ = 1.0;        // of the initial curve (refuse_scheme's estimate of s_alpha)
+  double winding_ = 0.0;         // theta-L: theta = field + 2 pi winding alpha / P
+  double initial_length_ = 1.0;  // of the initial curve (refuse_scheme's estimate of s_alpha)
+  // configure's reparametrisation of the curve, taken by the first initial_state() (a later one
+  // reparametrises again: it is N points of several columns, not kept for the run).
+  std::optional<EqualArclengthCurve> initial_curve_;
   plane::FrameSlots frame_;            // kappa-L: all of it; theta-L: length, x0, y0
   FieldId shape_field_, gamma_field_;  // kappa (or theta) and gamma
   struct Columns {

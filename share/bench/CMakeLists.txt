@@ -21,3 +21,6 @@ add_executable(bench_output bench_output.cpp)
 target_link_libraries(bench_output PRIVATE fmt::fmt)
 target_compile_definitions(bench_output PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STRAND_RUNNER="$<TARGET_FILE:runner>")
 add_dependencies(bench_output runner)
+# The set-up's stages against N (the models' default experiments, loaded by name).
+add_executable(bench_setup bench_setup.cpp)
+target_link_libraries(bench_setup PRIVATE strand::kernel)

@@ -210,13 +210,29 @@ class LocalInterpolant {
 constexpr int direct_evaluation_up_to = 4096;
 }  // namespace
 
+namespace {
+// The fine grid's size: a power of two, at least 4 n.
+std::size_t fine_size(int n) {
+  std::size_t m = 1024;
+  while (m < 4 * static_cast<std::size_t>(n)) m *= 2;
+  return m;
+}
+}  // namespace
+
+std::size_t equal_arclength_bytes(int dimension, int n) {
+  const auto d = static_cast<std::size_t>(dimension);
+  // Per fine node: the node, the samples, X_a, the derivative being formed and its row, the
+  // 1 + 3 d interpolated columns, the Newton table (2 columns and its spectra), speed,
+  // antiderivative and arclength, the FFT plans' buffers (4); per point: the result.
+  return sizeof(double) * (fine_size(n) * (14 + 6 * d) + static_cast<std::size_t>(n) * (2 + 4 * d));
+}
+
 EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n) {
   const int dim = curve.dimension();
   const double period = curve.period;
   // A sampled curve's fine spectra are cut to its band below (the series, not the node values).
   const bool local = n > direct_evaluation_up_to && !curve.samples;
-  int m = 1024;
-  while (m < 4 * n) m *= 2;
+  const int m = static_cast<int>(fine_size(n));
   const SpectralGrid fine(m, period);
   const Eigen::ArrayXd a = fine.nodes();
   Eigen::MatrixXd pts(dim, m);

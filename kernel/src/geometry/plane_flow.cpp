@@ -128,7 +128,9 @@ void FlowModel::configure(const Config& config, const SpectralGrid& grid) {
     length_ = slots_.length;
   }
   layout_ = std::move(layout);
-  const LeadingOrder lead = leading_order(initial_state());
+  initial_.reset();
+  initial_ = initial_state();
+  const LeadingOrder lead = leading_order(*initial_);
   if (auto why = unsuitable(lead)) config.fail("model", *why + " (strand/geometry/plane_flow.hpp)");
   initial_spread_ = lead.coefficient.minCoeff() / lead.coefficient.maxCoeff();
 }
@@ -140,6 +142,7 @@ std::vector<StiffBlock> FlowModel::stiff_blocks() const {
 }
 
 State FlowModel::initial_state() {
+  if (initial_) return *initial_;
   const EqualArclengthCurve c = equal_arclength(*curve_, grid_->size());
   State u(layout_, grid_->size());
   if (points_in_state()) {

@@ -10,7 +10,9 @@
 namespace strand {
 
 void declare_kernel_keys(ConfigSpec& spec) {
-  spec.add("grid.N", ValueType::integer, 128LL, "number of grid points per period (even)").at_least(8).at_most(1 << 20);
+  // The largest N is what the machine's memory holds (Simulation checks it before allocating);
+  // this bound is the reparametrisation's: its fine grid of 4 N nodes is an FFTW (int) size.
+  spec.add("grid.N", ValueType::integer, 128LL, "number of grid points per period (even)").at_least(8).at_most(1 << 28);
   spec.add("grid.period", ValueType::real, std::nullopt,
            "period P of the parameter alpha shared by every curve (default: the curve's or every filament's period)")
       .greater_than(0.0)

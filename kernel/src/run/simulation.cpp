@@ -7,8 +7,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
 
 #include "strand/error.hpp"
+#include "strand/geometry/curve.hpp"
 #include "strand/run/output.hpp"
 #include "strand/time/stepper.hpp"
 
@@ -90,6 +97,57 @@ void require_suitable_scheme(const Model& model, const ImexScheme& scheme, const
 }
 }  // namespace
 
+namespace {
+// The memory a run may use, in bytes, and where the figure comes from: the cgroup's limit
+// (memory.max, v2; memory.limit_in_bytes, v1) when one is set, else MemAvailable of
+// /proc/meminfo, the smaller of the two; STRAND_MEMORY_AVAILABLE (bytes) stands in for both
+// (tests). Nothing known: no limit.
+std::optional<std::pair<double, std::string>> available_memory() {
+  if (const char* pretend = std::getenv("STRAND_MEMORY_AVAILABLE"))
+    return std::pair(std::strtod(pretend, nullptr), std::string("STRAND_MEMORY_AVAILABLE"));
+  std::optional<std::pair<double, std::string>> best;
+  auto consider = [&](double bytes, std::string source) {
+    if (bytes > 0 && (!best || bytes < best->first)) best = std::pair(bytes, std::move(source));
+  };
+  std::ifstream groups("/proc/self/cgroup");
+  for (std::string line; std::getline(groups, line);) {
+    // "0::/path" (v2) or "N:memory:/path" (v1); a namespaced cgroup shows "/" at its root.
+    const auto first = line.find(':'), second = line.find(':', first + 1);
+    if (first == std::string::npos || second == std::string::npos) continue;
+    const std::string controllers = line.substr(first + 1, second - first - 1), path = line.substr(second + 1);
+    const bool v2 = controllers.empty();
+    if (!v2 && controllers != "memory") continue;
+    for (const std::string& dir : {std::string(v2 ? "/sys/fs/cgroup" : "/sys/fs/cgroup/memory") + path,
+                                   std::string(v2 ? "/sys/fs/cgroup" : "/sys/fs/cgroup/memory")}) {
+      const std::string file = dir + (v2 ? "/memory.max" : "/memory.limit_in_bytes");
+      std::ifstream in(file);
+      std::string value;
+      if (!(in >> value)) continue;
+      if (value != "max") consider(std::strtod(value.c_str(), nullptr), file);
+      break;
+    }
+  }
+  std::ifstream meminfo("/proc/meminfo");
+  for (std::string key; meminfo >> key;) {
+    double kib = 0.0;
+    meminfo >> kib;
+    if (key == "MemAvailable:") consider(kib * 1024.0, "MemAvailable in /proc/meminfo");
+    meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+  }
+  return best;
+}
+
+// Refuses (InputError at grid.N) a run whose estimated memory exceeds what is available.
+void require_memory(const Config& config, double needed, const std::string& what) {
+  const auto available = available_memory();
+  if (!available || needed <= available->first) return;
+  const double gib = 1024.0 * 1024.0 * 1024.0;
+  config.fail("grid.N",
+              fmt::format("N = {} needs about {:.3g} GiB ({}), more than the {:.3g} GiB available ({})",
+                          config.integer("grid.N"), needed / gib, what, available->first / gib, available->second));
+}
+}  // namespace
+
 std::uint64_t config_hash(const Config& config) {
   Config c = config;
   c.set("time.t_end=0.0");
@@ -113,8 +171,22 @@ Simulation::Simulation(Model& model, const Config& config) : model_(model), sett
   if (settings_.adaptive && settings_.limits.dt_min > settings_.limits.dt_max)
     config.fail("time.dt_min", fmt::format("exceeds time.dt_max = {:g}", settings_.limits.dt_max));
   settings_.period = model.period(config);
+  // Checked before anything of size N is allocated: the set-up's reparametrisation (of a curve
+  // in up to 3 dimensions; the model's is not known before configure) ...
+  const double n = settings_.n;
+  require_memory(config, static_cast<double>(equal_arclength_bytes(3, settings_.n)),
+                 "the equal-arclength reparametrisation of the initial curve");
   grid_ = std::make_unique<SpectralGrid>(settings_.n, settings_.period);
   model_.configure(config, *grid_);
+  // ... and, once the model's layout is known, the run: the stepper's arrays and the run's own
+  // states (the state, the last good one, an adaptive step's trial, the result), and as many
+  // again for the model's right-hand side and its temporaries.
+  const double state_bytes =
+      sizeof(double) * (static_cast<double>(model_.layout()->fields.size()) * n + model_.layout()->scalars.size());
+  const int states = Stepper::state_arrays(scheme) + 4 + 4;
+  require_memory(config, states * state_bytes,
+                 fmt::format("{} state-sized arrays of {} fields: the {} stepper's, the run's, the model's", states,
+                             model_.layout()->fields.size(), scheme.name));
   require_suitable_scheme(model_, scheme, config);
   if (auto why = model.refuse_scheme(scheme, settings_.dt, *grid_)) {
     if (!config.boolean("time.override_refusal"))
@@ -429,7 +501,14 @@ RunResult Simulation::advance(State u, double t0, const Checkpoint* resumed, Ste
     } catch (const InputError&) {
       throw;
     } catch (const Interrupted&) {
-      throw;
+      // A stop request in the first step from the start (Stepper::extrapolated_start): the
+      // start's checkpoint holds the state, which is where the run stopped.
+      result.interrupted = true;
+      result.message = fmt::format("interrupted at t = {:.6g} ({})", t_good, of_total(n - 1));
+      result.t = t_good;
+      result.steps = n - 1;
+      result.last_good = std::move(good);
+      return finish(result);
     } catch (const SolverError& e) {
       failure = fmt::format("a solver failed: {}", e.what());
     } catch (const NonFiniteError& e) {

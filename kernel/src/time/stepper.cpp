@@ -9,6 +9,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "strand/error.hpp"
+
 namespace strand {
 
 // One entry (i, j) of a block's per-mode matrices, over all modes k: the stiff symbol A_k or
@@ -347,6 +349,14 @@ void Stepper::multistep(const ImexScheme& s, const std::deque<Level>& history, d
   solve(rhs, s.a[0], h * s.c[0], u, h);
 }
 
+int Stepper::state_arrays(const ImexScheme& scheme) {
+  constexpr int level = 3;    // u_hat, f_hat, g_hat: a state's worth each
+  constexpr int scratch = 2;  // scratch_, error_
+  if (scheme.additive_rk()) return level * scheme.ark->stages + 1 + scratch;  // + first_input_
+  if (scheme.explicit_rk()) return 5 + scratch;                               // k1 .. k4, v
+  return level * scheme.steps + scheme.order + 1 + scratch;                   // + extrapolated_start's table and v
+}
+
 void Stepper::extrapolated_start(State& u, double t) {
   // Aitken-Neville extrapolation of IMEX Euler with n_j = j substeps, j = 1..p.
   const ImexScheme& euler = scheme_by_name("sbdf1");
@@ -356,6 +366,9 @@ void Stepper::extrapolated_start(State& u, double t) {
     State v = u;
     const double h = dt_ / j;
     for (int i = 0; i < j; ++i) {
+      // The first step from the start (p (p + 1) / 2 substeps, seconds at N = 2^20) is part of
+      // the set-up: a stop request ends it (Interrupted), the start's checkpoint holding the state.
+      if (history_.size() == 1) check_interrupt();
       std::deque<Level> one;
       one.push_back(i == 0 ? history_.front() : evaluate(v, t + i * h));
       multistep(euler, one, h, v);

@@ -69,6 +69,9 @@ struct EqualArclengthCurve {
 // Points at equal arclength spacing, found by Newton iteration on the arclength function of
 // a finely sampled (spectrally interpolated) speed |X_a|; accurate to ~1e-13 for analytic X.
 STRAND_API EqualArclengthCurve equal_arclength(const CurveFormula& curve, int n);
+// The bytes equal_arclength holds at its peak for a d-dimensional curve on n points (its fine
+// grid of >= 4 n nodes: samples, derivatives, interpolation tables, FFT buffers; the result).
+STRAND_API std::size_t equal_arclength_bytes(int dimension, int n);
 
 // Periodic part X(alpha) - shift alpha / P of points sampled at alpha_j = j P / N (d x N).
 STRAND_API Eigen::MatrixXd periodic_part(const Eigen::MatrixXd& points, const Eigen::VectorXd& shift);

@@ -187,6 +187,9 @@ class STRAND_API FlowModel : public Model {
   Eigen::Vector2d shift_ = Eigen::Vector2d::Zero();
   bool equal_arclength_ = true;
   double initial_spread_ = 1.0;  // min a / max a of the initial state (refuse_scheme)
+  // The initial state configure computed (its leading order is checked there): initial_state()
+  // returns it rather than reparametrise the curve again.
+  std::optional<State> initial_;
   struct Columns {
     DiagnosticId length, kappa_max, kappa_min, closure;
     DiagnosticId area, isoperimetric;  // closed curves

@@ -78,6 +78,9 @@ class STRAND_API Stepper {
   double last_tail_fraction() const { return last_tail_; }
   // Applies the stiff part: returns A(u) u for the fields (zero elsewhere), for tests.
   State stiff_part(const State& u) const;
+  // The state-sized arrays a stepper of this scheme holds at once (history levels or stages of
+  // three spectra each, the start-up table, scratch): the run's memory estimate.
+  static int state_arrays(const ImexScheme& scheme);
 
  private:
   struct Level;  // one history level: spectra of u, f, A u; scalars and their rates
