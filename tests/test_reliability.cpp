@@ -451,15 +451,43 @@ TEST_SUITE("reliability") {
   }
 }
 
+TEST_SUITE("reliability") {
+  TEST_CASE(
+      "an N whose run needs more memory than is available is refused with exit 2 and one line before allocating") {
+    // A pretended small memory: the estimate (about 8 MiB at N = 65536) is above it.
+    Outcome o = runner("-m curvature2d --set grid.N=65536 -o " + fresh("memory-small").string(),
+                       "STRAND_MEMORY_AVAILABLE=4000000 ");
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
+    CHECK(o.err.find("N = 65536 needs about") != std::string::npos);
+    CHECK(o.err.find("GiB available (STRAND_MEMORY_AVAILABLE)") != std::string::npos);
+    CHECK(!fs::exists(fs::temp_directory_path() / "strand-rel-memory-small"));  // refused before the folder
+    // The largest N the kernel allows, on this machine's own memory: refused at once, not by
+    // the allocator (the reparametrisation alone needs about 284 GiB).
+    const auto start = std::chrono::steady_clock::now();
+    o = runner("-m kirchhoff --set grid.N=268435456 -o " + fresh("memory-large").string());
+    CAPTURE(o.err);
+    CHECK(o.code == 2);
+    CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(20));
+    CHECK(o.err.find("N = 268435456 needs about") != std::string::npos);
+    // With enough memory pretended the same small run goes ahead.
+    o = runner("-m curvature2d --set grid.N=64 --set time.t_end=0.001 -o " + fresh("memory-enough").string(),
+               "STRAND_MEMORY_AVAILABLE=1e12 ");
+    CHECK(o.code == 0);
+  }
+}
+
 // The set-up at the largest N answers a signal (issue 25): over 20 s, so labelled slow.
 TEST_SUITE("slow") {
-  TEST_CASE("SIGTERM at any moment of the set-up of a 1048576-point run ends it at once with exit 130 and leaves no run") {
+  TEST_CASE(
+      "SIGTERM at any moment of the set-up of a 1048576-point run ends it at once with exit 130 and leaves no run") {
     // The delays fall in the reparametrisation, the FFT plans, the first diagnostics (the rod's
     // O(N^2) writhe), the first snapshot and checkpoint, and the first step (its start-up
     // substeps) of curvature2d, whose set-up at this N takes ~10 s on a loaded 2-core machine.
     const std::vector<std::pair<std::string, double>> cases = {
-        {"curvature2d", 0.2}, {"curvature2d", 1.0}, {"curvature2d", 3.0}, {"curvature2d", 6.0},
-        {"curvature2d", 10.0}, {"curvature2d", 16.0}, {"kirchhoff", 2.0}, {"kirchhoff", 12.0}};
+        {"curvature2d", 0.2},  {"curvature2d", 1.0},  {"curvature2d", 3.0}, {"curvature2d", 6.0},
+        {"curvature2d", 10.0}, {"curvature2d", 16.0}, {"kirchhoff", 2.0},   {"kirchhoff", 12.0}};
     double worst = 0.0;
     for (const auto& [model, delay] : cases) {
       const fs::path out = fresh("setup-signal");
@@ -471,7 +499,7 @@ TEST_SUITE("slow") {
       const double latency = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
       const bool checkpointed = fs::exists(out / "checkpoint.bin");
       MESSAGE(model << " SIGTERM after " << delay << " s: exit " << code << " in " << latency << " s"
-                    << (checkpointed ? " (after the first checkpoint)" : ""));
+                    << std::string(checkpointed ? " (after the first checkpoint)" : ""));
       CAPTURE(model);
       CAPTURE(delay);
       CHECK(code == 130);
@@ -481,7 +509,7 @@ TEST_SUITE("slow") {
         CHECK(read(out / "run.json").find("\"status\": \"interrupted\"") != std::string::npos);
       } else {
         // A folder the run never checkpointed holds no run: another run takes it as it is.
-        const Outcome o = runner("-m curvature3d --set grid.N=32 --set time.t_end=0.01 -o " + out.string());
+        const Outcome o = runner("-m curvature2d --set grid.N=64 --set time.t_end=0.001 -o " + out.string());
         CAPTURE(o.err);
         CHECK(o.code == 0);
       }

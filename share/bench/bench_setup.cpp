@@ -96,8 +96,8 @@ int main(int argc, char** argv) {
                   s.checkpoint, total, s.first_step);
       std::fflush(stdout);
       // An O(N^2) stage (the writhe) takes 16 times longer at each next N: not run.
-      if (total > 60.0 && n < max_n) {
-        std::printf("%-12s (larger N not run: this set-up took over 60 s, its O(N^2) part x16 at each next N)\n", name);
+      if (total > 10.0 && n < max_n) {
+        std::printf("%-12s (larger N not run: this set-up took over 10 s, its O(N^2) part x16 at each next N)\n", name);
         break;
       }
     }
