@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <complex>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -65,7 +66,7 @@ class LinearTest final : public Model {
   }
   void stiff_symbol(std::size_t, int k, const std::vector<double>& p, StiffMatrix& a) const override {
     ++symbol_calls;
-    const double q = D * (p.empty() ? 1.0 : p[0]) * k * k;
+    const double q = nan_symbol ? std::numeric_limits<double>::quiet_NaN() : D * (p.empty() ? 1.0 : p[0]) * k * k;
     if (dispersive_) {
       a(0, 1) = q;
       a(1, 0) = -q;
@@ -98,6 +99,7 @@ class LinearTest final : public Model {
 
   static constexpr double D = 1.0, c = -0.4, lambda = 0.5;
   bool frozen_symbol = false;
+  bool nan_symbol = false;  // a NaN symbol (a model's failure the step must not hide)
   mutable long symbol_calls = 0;
 
  private:
@@ -545,6 +547,22 @@ TEST_SUITE("schemes") {
       const double bound = 10.0 * std::pow(dt, scheme_by_name(name).order);  // measured: 4-6 and 1-2.4 dt^p
       CHECK((u.data - exact.data).abs().maxCoeff() < bound);
       CHECK((v.data - exact.data).abs().maxCoeff() < bound);
+    }
+  }
+
+  TEST_CASE("a NaN symbol reaches the solve: the step is not finite") {
+    for (const bool dispersive : {false, true}) {
+      for (const std::string name : {"sbdf2", "ark324"}) {
+        CAPTURE(dispersive);
+        CAPTURE(name);
+        LinearTest m(dispersive);
+        m.nan_symbol = true;
+        const SpectralGrid grid(16, 2.0 * std::numbers::pi);
+        Stepper stepper(m, grid, scheme_by_name(name), 0.01);
+        State u = m.initial_state();
+        stepper.step(u, 0.0);
+        CHECK_FALSE(u.data.isFinite().all());
+      }
     }
   }
 

@@ -1,33 +1,14 @@
 // Per-step cost of curvature2d (kappa-L, SBDF4) beside one forward + inverse FFT pair of the
 // same size, on the ellipse of fig08.
 //   ./build/bin/bench_curvature2d
-#include <chrono>
 #include <cstdio>
 
+#include "least_time.hpp"
 #include "strand/plugin/plugin.hpp"
 #include "strand/run/simulation.hpp"
 #include "strand/time/stepper.hpp"
 
 extern "C" const strand_plugin_descriptor* strand_plugin_entry() noexcept;
-
-namespace {
-
-using clock_type = std::chrono::steady_clock;
-
-template <class F>
-double seconds_per_call(F&& f, double min_seconds = 0.5) {
-  long calls = 0;
-  const auto start = clock_type::now();
-  double elapsed = 0.0;
-  do {
-    f();
-    ++calls;
-    elapsed = std::chrono::duration<double>(clock_type::now() - start).count();
-  } while (elapsed < min_seconds);
-  return elapsed / static_cast<double>(calls);
-}
-
-}  // namespace
 
 int main() {
   std::printf("%6s %16s %16s %10s\n", "N", "step [us]", "FFT pair [us]", "ratio");
@@ -44,14 +25,14 @@ int main() {
     strand::Stepper stepper(*model, sim.grid(), strand::scheme_by_name("sbdf4"), 1e-5);
     for (int i = 0; i < 8; ++i) stepper.step(u, i * 1e-5);  // past the start-up steps
     double t = 8e-5;
-    const double step = seconds_per_call([&] {
+    const double step = strand::bench::least_seconds_per_call([&] {
       stepper.step(u, t);
       t += 1e-5;
     });
     const strand::Field f = u.field(0);
     strand::Spectrum fhat(sim.grid().modes());
     strand::Field back(n);
-    const double fft = seconds_per_call([&] {
+    const double fft = strand::bench::least_seconds_per_call([&] {
       sim.grid().forward(f, fhat);
       sim.grid().inverse(fhat, back);
     });

@@ -1,12 +1,13 @@
 // Per-step cost of curvature3d's kappa-omega formulation (SBDF4, the fig12 curve) at N = 256
-// and 1024, beside one FFT forward + inverse pair of the same size, and the wall time of the
-// whole fig12 run (the model's default experiment, N = 256 to t = 1.4, with diagnostics).
+// and 1024, beside one FFT forward + inverse pair of the same size (the least time of batches), and the wall time of
+// the whole fig12 run (the model's default experiment, N = 256 to t = 1.4, with diagnostics).
 //   build/bin/bench_curvature3d
 #include <chrono>
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "least_time.hpp"
 #include "strand/plugin/plugin.hpp"
 #include "strand/run/record.hpp"
 #include "strand/run/simulation.hpp"
@@ -32,20 +33,18 @@ int main() {
     State u = model->initial_state();
     Stepper stepper(*model, grid, scheme_by_name("sbdf4"), 1e-4);
     for (int i = 0; i < 20; ++i) stepper.step(u, i * 1e-4);  // past the start-up steps
-    const int steps = n == 256 ? 2000 : 500;
-    auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < steps; ++i) stepper.step(u, i * 1e-4);
-    const double step = seconds_since(t0) / steps;
+    double t = 20e-4;
+    const double step = bench::least_seconds_per_call([&] {
+      stepper.step(u, t);
+      t += 1e-4;
+    });
     const Field f = u.field(0);
     Field g(n);
     Spectrum h(grid.modes());
-    const int pairs = 20000;
-    t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < pairs; ++i) {
+    const double fft = bench::least_seconds_per_call([&] {
       grid.forward(f, h);
       grid.inverse(h, g);
-    }
-    const double fft = seconds_since(t0) / pairs;
+    });
     std::printf("N = %5d: kappa-omega step %8.2f us, FFT pair %6.2f us, ratio %.1f\n", n, step * 1e6, fft * 1e6,
                 step / fft);
   }

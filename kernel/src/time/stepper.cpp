@@ -186,16 +186,17 @@ void Stepper::refresh_symbols(const State& u) const {
   couplings_.clear();
   for (std::size_t b = 0; b < blocks_.size(); ++b) {
     const std::vector<StiffMatrix> symbol = tabulate(model_, b, blocks_[b], m, parameters_);
-    StiffMatrix any = StiffMatrix::Zero();
-    for (const StiffMatrix& a : symbol) any += a.cwiseAbs().cast<std::complex<double>>();
     const auto& fields = blocks_[b].fields;
     const auto size = static_cast<Eigen::Index>(fields.size());
     for (Eigen::Index i = 0; i < size; ++i)
       for (Eigen::Index j = 0; j < size; ++j) {
-        if (any(i, j) == 0.0) continue;
         ModeCoupling c = entry(b, fields, i, j, m);
-        for (int k = 0; k < m; ++k) c.value[k] = symbol[static_cast<std::size_t>(k)](i, j);
-        couplings_.push_back(std::move(c));
+        bool nonzero = false;  // (a NaN counts: it must reach the solve and fail the step)
+        for (int k = 0; k < m; ++k) {
+          c.value[k] = symbol[static_cast<std::size_t>(k)](i, j);
+          nonzero = nonzero || c.value[k] != 0.0;
+        }
+        if (nonzero) couplings_.push_back(std::move(c));
       }
   }
   symbols_valid_ = true;
@@ -274,14 +275,23 @@ void Stepper::factorise(double a0, double c0dt) const {
     // The inverse of (a0 + c0dt d_k) I - c0dt A_k per mode: a reciprocal for one field, Cramer's
     // rule with one reciprocal of the determinant for two, Eigen's closed forms (cofactors, one
     // complex division) for three or four.
+    std::vector<const ModeCoupling*> symbol;  // the block's entries of A_k
+    for (const ModeCoupling& c : couplings_)
+      if (c.block == b) symbol.push_back(&c);
+    if (size == 1) {  // one field: the reciprocal, without the 4 x 4 matrices below
+      Eigen::ArrayXcd& inverse = solvers_[first].value;
+      for (int k = 0; k < m; ++k) {
+        std::complex<double> lhs(a0 + c0dt * damping(k), 0.0);
+        for (const ModeCoupling* c : symbol) lhs -= c0dt * c->value[k];
+        inverse[k] = reciprocal(lhs);
+      }
+      continue;
+    }
     for (int k = 0; k < m; ++k) {
       StiffMatrix lhs = (a0 + c0dt * damping(k)) * StiffMatrix::Identity();  // minus c0dt A_k:
-      for (const ModeCoupling& c : couplings_)
-        if (c.block == b) lhs(c.row, c.col) -= c0dt * c.value[k];
+      for (const ModeCoupling* c : symbol) lhs(c->row, c->col) -= c0dt * c->value[k];
       StiffMatrix inverse = StiffMatrix::Zero();
-      if (size == 1) {
-        inverse(0, 0) = reciprocal(lhs(0, 0));
-      } else if (size == 2) {
+      if (size == 2) {
         const std::complex<double> r = reciprocal(lhs(0, 0) * lhs(1, 1) - lhs(0, 1) * lhs(1, 0));
         inverse(0, 0) = lhs(1, 1) * r;
         inverse(0, 1) = -lhs(0, 1) * r;
