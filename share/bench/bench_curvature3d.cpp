@@ -1,6 +1,8 @@
 // Per-step cost of curvature3d's kappa-omega formulation (SBDF4, the fig12 curve) at N = 256
-// and 1024, beside one FFT forward + inverse pair of the same size (the least time of batches), and the wall time of
-// the whole fig12 run (the model's default experiment, N = 256 to t = 1.4, with diagnostics).
+// and 1024, beside one FFT forward + inverse pair of the same size (the least time of batches);
+// one right-hand side of kappa-omega against one of the Cartesian reference (cartesian-rk4); and
+// the wall time of the whole fig12 run (the model's default experiment, N = 256 to t = 1.4,
+// with diagnostics).
 //   build/bin/bench_curvature3d
 #include <chrono>
 #include <cstdio>
@@ -47,6 +49,41 @@ int main() {
     });
     std::printf("N = %5d: kappa-omega step %8.2f us, FFT pair %6.2f us, ratio %.1f\n", n, step * 1e6, fft * 1e6,
                 step / fft);
+  }
+  // One right-hand side and one step of each formulation: the intrinsic one (SBDF4, one
+  // right-hand side a step) against the Cartesian reference (X_t = kappa N on the points with the
+  // equal-arclength tangential velocity, rk4: four a step), both without a filter.
+  struct Cost {
+    double rhs, step;
+  };
+  for (int n : {256, 1024}) {
+    const auto cost = [n](const std::vector<std::string>& sets, const char* scheme) {
+      ModelPtr model = make_model(strand_plugin_entry());
+      Config config = Config::from_string(strand_plugin_entry()->default_toml, "default.toml");
+      config.set("grid.N=" + std::to_string(n));
+      for (const std::string& s : sets) config.set(s);
+      validated_spec(*model, config);
+      Simulation sim(*model, config);
+      State u = model->initial_state();
+      State dudt(u.layout_ptr(), u.size());
+      Cost c{};
+      c.rhs = bench::least_seconds_per_call([&] { model->rhs(0.0, u, dudt); });
+      Stepper stepper(*model, sim.grid(), scheme_by_name(scheme), 1e-6);
+      double t = 0.0;
+      for (int i = 0; i < 20; ++i, t += 1e-6) stepper.step(u, t);  // past the start-up steps
+      c.step = bench::least_seconds_per_call([&] {
+        stepper.step(u, t);
+        t += 1e-6;
+      });
+      return c;
+    };
+    const Cost intrinsic = cost({}, "sbdf4");
+    const Cost cartesian = cost({"model.formulation=\"cartesian-rk4\"", "time.scheme=\"rk4\""}, "rk4");
+    std::printf("N = %5d: right-hand side kappa-omega %7.2f us, Cartesian %7.2f us, ratio %.2f\n", n,
+                intrinsic.rhs * 1e6, cartesian.rhs * 1e6, intrinsic.rhs / cartesian.rhs);
+    std::printf(
+        "N = %5d: step per right-hand side kappa-omega (sbdf4) %7.2f us, Cartesian (rk4) %7.2f us, ratio %.2f\n", n,
+        intrinsic.step * 1e6, cartesian.step / 4 * 1e6, intrinsic.step / (cartesian.step / 4));
   }
   {
     ModelPtr model = make_model(strand_plugin_entry());
