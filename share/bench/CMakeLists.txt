@@ -21,3 +21,9 @@ add_executable(bench_output bench_output.cpp)
 target_link_libraries(bench_output PRIVATE fmt::fmt)
 target_compile_definitions(bench_output PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}" STRAND_RUNNER="$<TARGET_FILE:runner>")
 add_dependencies(bench_output runner)
+# The wall time to one accuracy against N, the intrinsic method against the explicit Cartesian
+# reference at its largest stable step (found by runner scan-dt).
+add_executable(bench_time_to_accuracy bench_time_to_accuracy.cpp)
+target_link_libraries(bench_time_to_accuracy PRIVATE strand::kernel nlohmann_json::nlohmann_json)
+target_compile_definitions(bench_time_to_accuracy PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(bench_time_to_accuracy runner)
