@@ -27,3 +27,9 @@ add_executable(bench_time_to_accuracy bench_time_to_accuracy.cpp)
 target_link_libraries(bench_time_to_accuracy PRIVATE strand::kernel nlohmann_json::nlohmann_json)
 target_compile_definitions(bench_time_to_accuracy PRIVATE STRAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(bench_time_to_accuracy runner)
+if(STRAND_BUILD_TESTS)
+  add_test(NAME "bench_time_to_accuracy measures fig12 and the twisted ring at their smallest N"
+           COMMAND bench_time_to_accuracy --repeat 1 --max-n 128 fig12 twisted_ring)
+  set_tests_properties("bench_time_to_accuracy measures fig12 and the twisted ring at their smallest N"
+                       PROPERTIES LABELS "slow;bench")
+endif()

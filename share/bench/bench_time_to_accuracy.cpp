@@ -1,10 +1,12 @@
 // bench_time_to_accuracy: the wall time each method needs to reach one accuracy, against N.
 //
-// For each case and N: a reference run (the intrinsic formulation, adaptive ark436 at
-// rtol = atol = 1e-12); the intrinsic method at the cheapest setting of a short ladder (adaptive
-// pairs at a few tolerances, fixed-step SBDF4 at a few steps) whose error is within the target;
+// Cases: fig12 (curvature3d), the twisted ring and Fig. 15 to t = 4 (kirchhoff), the pair of
+// Fig. 17 (klein_majda). For each case and N: a reference run (the intrinsic formulation,
+// adaptive ark436 at rtol = atol = 1e-12); the intrinsic method at the cheapest setting of a
+// short ladder (adaptive pairs at rtol 1e-5 .. 1e-8, the case's fixed-step scheme at 200 .. 3200
+// steps) whose error is within the target;
 // and the explicit Cartesian reference (rk4 on the points) at its largest stable step, found by
-// `runner scan-dt` (share/docs/stability.md), or at the largest step n-halvings below it whose
+// `runner scan-dt` (share/docs/stability.md), or at the first of 0.9, 0.8, .. 0.1 of it whose
 // error is within the target (near its stability edge an explicit run's error grows). The error
 // is strand::accuracy_error at t_end (the model's accuracy columns, as scan-dt and
 // bench_work_precision measure it) against the one reference for both methods: equal accuracy
@@ -13,7 +15,8 @@
 // Cartesian / intrinsic; its slope in N is the least-squares fit of log ratio on log N.
 //   cmake --build build --target bench_time_to_accuracy runner
 //   build/bin/bench_time_to_accuracy [--repeat R] [--target E] [--max-n N] [case...]
-// Prints a table per case and, with --csv FILE, one CSV row per (case, N).
+// Prints a table per case and, with --csv FILE, one CSV row per (case, N); exits 1 when a
+// reference run or a scan failed (a row that reaches no setting within the target is a result).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -38,6 +41,11 @@ struct Setting {
   std::vector<std::string> sets;
 };
 
+std::vector<std::string> adaptive(const std::string& scheme, double rtol) {
+  return {fmt::format("time.scheme=\"{}\"", scheme), "time.adaptive=true", fmt::format("time.rtol={:g}", rtol),
+          fmt::format("time.atol={:g}", rtol)};
+}
+
 struct Case {
   std::string name, model, config;
   std::vector<std::string> sets;       // common to every run
@@ -45,16 +53,16 @@ struct Case {
   std::vector<std::string> intrinsic;  // the intrinsic formulation's keys (for scan-dt's reference run)
   std::vector<int> sizes;
   double dt0_at_first_size;  // scan-dt's starting step for the Cartesian run at sizes.front()
+  std::string fixed_scheme;  // the intrinsic ladder: this scheme at fixed steps, and
+  std::vector<std::string> pairs = {"ark436", "ark324"};           // these pairs adaptive
+  double target = 0.0;                                             // the case's target error (0: --target)
+  std::vector<std::string> reference = adaptive("ark436", 1e-12);  // the reference run's time keys
+  std::string reference_label = "adaptive ark436 at rtol 1e-12";
 };
 
 std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
   return a;
-}
-
-std::vector<std::string> adaptive(const std::string& scheme, double rtol) {
-  return {fmt::format("time.scheme=\"{}\"", scheme), "time.adaptive=true", fmt::format("time.rtol={:g}", rtol),
-          fmt::format("time.atol={:g}", rtol)};
 }
 
 std::vector<std::string> fixed(const std::string& scheme, double dt) {
@@ -80,7 +88,7 @@ double cartesian_dt_max(const std::string& runner, const Case& c, const std::vec
   for (const auto& s : joined(sets, joined(c.cartesian, {"time.scheme=\"rk4\"", fmt::format("time.dt={:g}", dt0)})))
     cmd += fmt::format(" --set '{}'", s);
   for (const auto& s : c.intrinsic) cmd += fmt::format(" --reference-set '{}'", s);
-  cmd += " --reference-set 'time.scheme=\"sbdf4\"' > /dev/null";
+  cmd += fmt::format(" --reference-set 'time.scheme=\"{}\"' > /dev/null", c.fixed_scheme);
   if (std::system(cmd.c_str()) != 0) return NAN;
   std::ifstream in(json);
   const nlohmann::json j = nlohmann::json::parse(in);
@@ -95,6 +103,7 @@ struct Row {
   long intrinsic_rhs = 0;
   double dt_max = NAN, cartesian_dt = NAN, cartesian_error = NAN, cartesian_wall = NAN;
   long cartesian_rhs = 0;
+  std::string problem;  // why the row is incomplete (a run or the scan failed)
   double ratio() const { return cartesian_wall / intrinsic_wall; }
 };
 
@@ -103,27 +112,24 @@ Row measure(const strand::PluginLoader& loader, const std::string& runner, const
   Row row;
   row.n = n;
   const std::vector<std::string> at_n = joined(c.sets, {fmt::format("grid.N={}", n)});
-  const Outcome ref = strand::bench::run(loader, c.model, c.config, joined(at_n, adaptive("ark436", 1e-12)));
+  const Outcome ref = strand::bench::run(loader, c.model, c.config, joined(at_n, c.reference));
   if (!ref.finished()) {
-    fmt::print(stderr, "{} N = {}: the reference run stopped: {}\n", c.name, n, ref.result.message);
+    row.problem = "the reference run stopped: " + ref.result.message;
     return row;
   }
   // The intrinsic ladder: within each family the settings go from cheap to accurate, and the
   // first one within the target is that family's cheapest.
   const double t_end = ref.result.t;
-  const std::vector<std::vector<Setting>> families = {
-      {{"ark436 rtol 1e-5", adaptive("ark436", 1e-5)},
-       {"ark436 rtol 1e-6", adaptive("ark436", 1e-6)},
-       {"ark436 rtol 1e-7", adaptive("ark436", 1e-7)},
-       {"ark436 rtol 1e-8", adaptive("ark436", 1e-8)}},
-      {{"ark324 rtol 1e-6", adaptive("ark324", 1e-6)},
-       {"ark324 rtol 1e-7", adaptive("ark324", 1e-7)},
-       {"ark324 rtol 1e-8", adaptive("ark324", 1e-8)}},
-      {{"sbdf4 200 steps", fixed("sbdf4", t_end / 200)},
-       {"sbdf4 400 steps", fixed("sbdf4", t_end / 400)},
-       {"sbdf4 800 steps", fixed("sbdf4", t_end / 800)},
-       {"sbdf4 1600 steps", fixed("sbdf4", t_end / 1600)}},
-  };
+  std::vector<std::vector<Setting>> families;
+  for (const std::string& pair : c.pairs) {
+    families.emplace_back();
+    for (double rtol : {1e-5, 1e-6, 1e-7, 1e-8})
+      families.back().push_back({fmt::format("{} rtol {:g}", pair, rtol), adaptive(pair, rtol)});
+  }
+  families.emplace_back();
+  for (int steps : {200, 400, 800, 1600, 3200})
+    families.back().push_back(
+        {fmt::format("{} {} steps", c.fixed_scheme, steps), fixed(c.fixed_scheme, t_end / steps)});
   for (const auto& family : families)
     for (const Setting& s : family) {
       const Outcome o = timed(loader, c, joined(at_n, s.sets), repeat);
@@ -138,11 +144,17 @@ Row measure(const strand::PluginLoader& loader, const std::string& runner, const
       break;
     }
   row.dt_max = cartesian_dt_max(runner, c, at_n, dt0);
-  if (!std::isfinite(row.dt_max)) return row;
+  if (!std::isfinite(row.dt_max)) {
+    row.problem = "runner scan-dt found no stable step for the Cartesian formulation";
+    return row;
+  }
   const std::vector<std::string> cartesian = joined(at_n, joined(c.cartesian, {"time.scheme=\"rk4\""}));
-  for (int halvings = 0; halvings < 4; ++halvings) {
-    const long steps = std::lround(t_end / row.dt_max) << halvings;
-    const double dt = t_end / static_cast<double>(steps);
+  // Near its stability edge an explicit run's error grows quickly: the first of these fractions of
+  // dt_max whose error is within the target (steps 10 % apart, so the explicit run's cost is
+  // overstated by at most about 10 %).
+  for (double fraction : {1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1}) {
+    const double steps = std::ceil(t_end / (fraction * row.dt_max) - 1e-9);
+    const double dt = t_end / steps;
     const Outcome o = timed(loader, c, joined(cartesian, {fmt::format("time.dt={:.17g}", dt)}), repeat);
     row.cartesian_dt = dt;
     row.cartesian_error = strand::bench::error_against(o, ref);
@@ -197,7 +209,46 @@ int main(int argc, char** argv) {
        {"model.formulation=\"cartesian-rk4\"", "model.tangential=\"arclength\""},
        {"model.formulation=\"kappa-omega\"", "model.tangential=\"none\""},
        {128, 256, 512, 1024},
-       1e-3},
+       1e-3,
+       "sbdf4"},
+      // The twisted ring below Michell's threshold (Tw + Wr = 1, perturbed, no damping, no
+      // contact) to t = 0.5: the rod's bending and twist waves without the writhing instability.
+      {"twisted_ring",
+       "kirchhoff",
+       STRAND_SOURCE_DIR "/share/configs/rod_stability.toml",
+       {},
+       {"model.formulation=\"cartesian-rk4\""},
+       {"model.formulation=\"intrinsic\""},
+       {64, 128, 256},
+       1e-3,
+       "ars222"},
+      // Fig. 15 (the rod at the paper's conditions, with contact) to t = 4, past its first contacts.
+      // Its contacts switch forces on across the step mollifier's band edges, which the adaptive
+      // pairs resolve with very small steps: the reference is ars222 at 1/8 of the config's step,
+      // and the target 1e-4 (the runs at the config's step differ from it by about 1e-2).
+      {"fig15",
+       "kirchhoff",
+       STRAND_SOURCE_DIR "/share/configs/rod.toml",
+       {"time.t_end=4.0"},
+       {"model.formulation=\"cartesian-rk4\""},
+       {"model.formulation=\"intrinsic\""},
+       {256, 512},
+       1e-4,
+       "ars222",
+       {"ark436", "ark324"},
+       1e-4,
+       fixed("ars222", 0.00125 / 8),
+       "ars222 at dt = 0.00125 / 8"},
+      // The antiparallel pair of Fig. 17 to t = 0.5, before the filaments meet.
+      {"pair",
+       "klein_majda",
+       STRAND_SOURCE_DIR "/share/configs/fig17.toml",
+       {"time.t_end=0.5"},
+       {"model.formulation=\"cartesian-rk4\""},
+       {"model.formulation=\"intrinsic\""},
+       {128, 256, 512, 1024},
+       1e-3,
+       "cnlf"},
   };
   std::ofstream csv_out;
   if (!csv.empty()) {
@@ -205,32 +256,40 @@ int main(int argc, char** argv) {
     csv_out << "case,N,intrinsic,intrinsic_error,intrinsic_wall,intrinsic_rhs,dt_max,cartesian_dt,cartesian_error,"
                "cartesian_wall,cartesian_rhs,ratio\n";
   }
-  fmt::print("target error {:g} at t_end against the intrinsic ark436 run at rtol 1e-12; wall: least of {}\n", target,
-             repeat);
+  fmt::print("wall: least of {} runs (one for runs above 5 s)\n", repeat);
+  bool failures = false;
   for (const Case& c : cases) {
     if (!names.empty() && std::find(names.begin(), names.end(), c.name) == names.end()) continue;
-    fmt::print("{} ({}):\n{:>6} {:>18} {:>9} {:>9} {:>8} {:>10} {:>10} {:>9} {:>9} {:>8} {:>8}\n", c.name, c.model, "N",
-               "intrinsic", "error", "wall [s]", "rhs", "dt_max", "dt", "error", "wall [s]", "rhs", "ratio");
+    const double case_target = c.target > 0.0 ? c.target : target;
+    fmt::print(
+        "{} ({}): target error {:g} at t_end against the intrinsic formulation, {}\n{:>6} {:>18} {:>9} {:>9} {:>8} "
+        "{:>10} {:>10} {:>9} {:>9} {:>8} {:>8}\n",
+        c.name, c.model, case_target, c.reference_label, "N", "intrinsic", "error", "wall [s]", "rhs", "dt_max", "dt",
+        "error", "wall [s]", "rhs", "ratio");
     std::vector<double> sizes, ratios;
     double dt0 = c.dt0_at_first_size;
     for (int n : c.sizes) {
       if (n > max_n) break;
-      const Row r = measure(loader, runner, c, n, target, repeat, dt0);
+      const Row r = measure(loader, runner, c, n, case_target, repeat, dt0);
       fmt::print("{:>6} {:>18} {:>9.2e} {:>9.3f} {:>8} {:>10.4g} {:>10.4g} {:>9.2e} {:>9.3f} {:>8} {:>8.1f}\n", n,
                  r.intrinsic_setting.empty() ? "none" : r.intrinsic_setting, r.intrinsic_error, r.intrinsic_wall,
                  r.intrinsic_rhs, r.dt_max, r.cartesian_dt, r.cartesian_error, r.cartesian_wall, r.cartesian_rhs,
                  r.ratio());
+      if (!r.problem.empty()) {
+        fmt::print(stderr, "{} N = {}: {}\n", c.name, n, r.problem);
+        failures = true;
+      }
       std::fflush(stdout);
       if (csv_out)
         csv_out << fmt::format("{},{},{},{:.6e},{:.6g},{},{:.6g},{:.6g},{:.6e},{:.6g},{},{:.6g}\n", c.name, n,
                                r.intrinsic_setting, r.intrinsic_error, r.intrinsic_wall, r.intrinsic_rhs, r.dt_max,
                                r.cartesian_dt, r.cartesian_error, r.cartesian_wall, r.cartesian_rhs, r.ratio());
-      if (std::isfinite(r.ratio()) && r.cartesian_error <= target) sizes.push_back(n), ratios.push_back(r.ratio());
+      if (std::isfinite(r.ratio()) && r.cartesian_error <= case_target) sizes.push_back(n), ratios.push_back(r.ratio());
       if (std::isfinite(r.dt_max)) dt0 = r.dt_max / 4.0;  // the explicit step scales like h^2
     }
     if (sizes.size() >= 2)
       fmt::print("{}: the ratio grows like N^{:.2f} (least squares over N = {} .. {})\n", c.name,
                  log_slope(sizes, ratios), sizes.front(), sizes.back());
   }
-  return 0;
+  return failures ? 1 : 0;
 }
