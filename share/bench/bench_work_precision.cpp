@@ -22,32 +22,12 @@
 #include <string>
 #include <vector>
 
-#include "strand/io/config.hpp"
-#include "strand/plugin/plugin.hpp"
-#include "strand/run/simulation.hpp"
+#include "run_case.hpp"
 
 namespace {
 
-struct Outcome {
-  std::vector<double> row;
-  strand::RunResult result;
-  std::vector<strand::Diagnostic> columns;
-};
-
-Outcome run(const strand::PluginLoader& loader, const std::string& model, const std::string& config_file,
-            const std::vector<std::string>& sets) {
-  strand::LoadedModel m = loader.create(model);
-  strand::Config config = strand::Config::from_file(config_file);
-  for (const auto& s : sets) config.set(s);
-  strand::validated_spec(*m, config);
-  strand::Simulation sim(*m, config);
-  Outcome o;
-  strand::Observer obs;
-  obs.diagnostics = [&](double, const strand::State&, const std::vector<double>& d) { o.row = d; };
-  o.result = sim.run(obs);
-  o.columns = sim.diagnostic_columns();
-  return o;
-}
+using strand::bench::Outcome;
+using strand::bench::run;
 
 struct Case {
   std::string name, model, config;
@@ -83,13 +63,7 @@ void bench(const strand::PluginLoader& loader, const Case& c, int repeat) {
     Outcome o = run(loader, c.model, c.config, sets);
     for (int i = 1; i < repeat; ++i)
       o.result.wall_seconds = std::min(o.result.wall_seconds, run(loader, c.model, c.config, sets).result.wall_seconds);
-    const bool done = !o.result.blew_up && !o.result.failed;
-    // The row in the reference's column order (the Cartesian formulation has other columns).
-    std::vector<double> row(ref.columns.size(), NAN);
-    for (std::size_t i = 0; i < ref.columns.size(); ++i)
-      for (std::size_t j = 0; j < o.columns.size() && j < o.row.size(); ++j)
-        if (o.columns[j].name == ref.columns[i].name) row[i] = o.row[j];
-    const double error = done ? strand::accuracy_error(ref.columns, row, ref.row) : NAN;
+    const double error = strand::bench::error_against(o, ref);
     fmt::print("{},{},{:g},{:.6e},{:.4f},{},{},{}\n", c.name, method, parameter, error, o.result.wall_seconds,
                o.result.rhs_evaluations, o.result.steps, o.result.rejected_steps);
     std::fflush(stdout);
