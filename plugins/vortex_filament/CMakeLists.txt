@@ -1,5 +1,5 @@
 # vortex_filament: thin-core vortex filaments under the full Biot-Savart law (README.md here).
-strand_add_model(vortex_filament SOURCES model.cpp biot_savart.cpp TESTS test_vortex_filament.cpp)
+strand_add_model(vortex_filament SOURCES model.cpp biot_savart.cpp treecode.cpp TESTS test_vortex_filament.cpp)
 # The direct sum threads over target points (a fixed order per target: bit-identical results for
 # any OMP_NUM_THREADS); without OpenMP the pragma is ignored and it runs serially.
 find_package(OpenMP COMPONENTS CXX)

@@ -3,6 +3,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+
+#include "treecode.hpp"
 
 namespace strand::vortex_filament {
 
@@ -56,19 +59,45 @@ int representative(int i, int j, int n) {
   return 0;
 }
 
-// The window chi of (BS4): 1 for |m| <= N/8, 0 for |m| >= 3N/8, a C-infinity step between.
-double window(int m, int n) {
-  const double x = (std::min(m, n - m) - n / 8.0) / (n / 4.0);
+// A C-infinity step: 1 for distance <= inner, 0 for distance >= inner + width.
+double smooth_step(double distance, double inner, double width) {
+  const double x = (distance - inner) / width;
   if (x <= 0.0) return 1.0;
   if (x >= 1.0) return 0.0;
   const double f = std::exp(-1.0 / x), g = std::exp(-1.0 / (1.0 - x));
   return g / (f + g);
 }
 
+// The window chi of (BS4): 1 for |m| <= N/8, 0 for |m| >= 3N/8.
+double window(int m, int n) { return smooth_step(std::min(m, n - m), n / 8.0, n / 4.0); }
+
+// The closest of the per-target closest pairs, in a fixed order.
+Closest closest(const std::vector<Eigen::ArrayXd>& best, const std::vector<Eigen::ArrayXi>& best_j,
+                const std::vector<Eigen::Matrix3Xd>& best_at) {
+  Closest c;
+  for (std::size_t a = 0; a < best.size(); ++a)
+    for (Eigen::Index i = 0; i < best[a].size(); ++i)
+      if (best[a][i] < c.distance) {
+        c.distance = best[a][i];
+        c.i = static_cast<int>(a);
+        c.j = best_j[a][i];
+        c.where = best_at[a].col(i);
+      }
+  return c;
+}
+
 }  // namespace
 
-BiotSavart::BiotSavart(int n, double period, Core core, int images)
-    : n_(n), period_(period), core_(core), images_(images), w_(n), chord_(n), window_(n), weighted_(n) {
+BiotSavart::BiotSavart(int n, double period, Core core, int images, Summation summation)
+    : n_(n),
+      period_(period),
+      core_(core),
+      images_(images),
+      w_(n),
+      chord_(n),
+      window_(n),
+      weighted_(n),
+      summation_(summation) {
   // H_k = sum_{l <= k} 1 / (2l - 1): the finite part of int cos(k theta) / |sin(theta / 2)| is
   // 4 ln(4 / eps) - 8 H_k (README.md, (BS2)).
   Eigen::ArrayXd h(n / 2 + 1);
@@ -83,9 +112,18 @@ BiotSavart::BiotSavart(int n, double period, Core core, int images)
     window_[m] = window(m, n);
     weighted_[m] = w_[m] * chord_[m];
   }
+  // The band (at most half the filament: the window then is (BS4)'s).
+  summation_.band = std::min(summation_.band, n / 2);
+  band_window_.resize(summation_.band);
+  for (int m = 0; m < summation_.band; ++m)
+    band_window_[m] = smooth_step(m, summation_.band / 4.0, summation_.band / 2.0);
 }
 
-Induced BiotSavart::velocity(const std::vector<FilamentCurve>& filaments) const {
+Induced BiotSavart::velocity(const std::vector<FilamentCurve>& filaments, double near) const {
+  return summation_.tree ? tree_velocity(filaments, near) : direct_velocity(filaments);
+}
+
+Induced BiotSavart::direct_velocity(const std::vector<FilamentCurve>& filaments) const {
   const int n = n_, count = static_cast<int>(filaments.size());
   const double dalpha = period_ / n;
   Induced out;
@@ -171,16 +209,83 @@ Induced BiotSavart::velocity(const std::vector<FilamentCurve>& filaments) const 
     }
     out.velocity.push_back(std::move(v));
   }
-  for (int a = 0; a < count; ++a)
+  out.closest = closest(best, best_j, best_at);
+  return out;
+}
+
+Induced BiotSavart::tree_velocity(const std::vector<FilamentCurve>& filaments, double near) const {
+  const int n = n_, count = static_cast<int>(filaments.size()), band = summation_.band;
+  const double dalpha = period_ / n;
+  // Every point of every filament a source of charge Gamma dalpha X_alpha (the trapezoidal rule).
+  Eigen::Matrix3Xd sources(3, count * n), charges(3, count * n);
+  for (int b = 0; b < count; ++b) {
+    const FilamentCurve& fb = filaments[static_cast<std::size_t>(b)];
+    if (fb.shift.squaredNorm() != 0.0)
+      throw std::invalid_argument("the tree summation sums closed filaments only (no periodic images)");
+    sources.middleCols(b * n, n) = *fb.points;
+    charges.middleCols(b * n, n) = (fb.circulation * dalpha) * *fb.xa;
+  }
+  Treecode tree(summation_.order, summation_.theta);
+  tree.build(sources, charges);
+  // The band's points, within band spacings of their target, summed directly: each is ~ 1 / h
+  // alone (their sum is not: the kernel's singularity is 1 / |sigma|), so expanding them would
+  // lose the expansion's relative error times 1 / h.
+  double spacing = 0.0;
+  for (const FilamentCurve& f : filaments) spacing = std::max(spacing, f.xa->colwise().norm().maxCoeff() * dalpha);
+  near = std::max(near, band * spacing);
+  Induced out;
+  std::vector<Eigen::ArrayXd> best(static_cast<std::size_t>(count));
+  std::vector<Eigen::ArrayXi> best_j(static_cast<std::size_t>(count));
+  std::vector<Eigen::Matrix3Xd> best_at(static_cast<std::size_t>(count));
+  for (int a = 0; a < count; ++a) {
+    const FilamentCurve& fa = filaments[static_cast<std::size_t>(a)];
+    const Eigen::Matrix3Xd &xa = *fa.points, &ta = *fa.xa;
+    Eigen::Matrix3Xd v(3, n);
+    Eigen::ArrayXd& bd = best[static_cast<std::size_t>(a)];
+    Eigen::ArrayXi& bj = best_j[static_cast<std::size_t>(a)];
+    Eigen::Matrix3Xd& bw = best_at[static_cast<std::size_t>(a)];
+    bd.setConstant(n, std::numeric_limits<double>::infinity());
+    bj.setConstant(n, -1);
+    bw.setZero(3, n);
+#pragma omp parallel for schedule(dynamic, 64)
     for (int i = 0; i < n; ++i) {
-      const double d = best[static_cast<std::size_t>(a)][i];
-      if (d < out.closest.distance) {
-        out.closest.distance = d;
-        out.closest.i = a;
-        out.closest.j = best_j[static_cast<std::size_t>(a)][i];
-        out.closest.where = best_at[static_cast<std::size_t>(a)].col(i);
+      const Eigen::Vector3d x = xa.col(i), kb = fa.kb->col(i);
+      const double speed = ta.col(i).norm();
+      // The closest pair under the rule of Closest (two parts of one filament: a chord under half
+      // their arclength), among the pairs summed directly.
+      auto near_pair = [&](int source, const Eigen::Vector3d& r) {
+        const int b = source / n, j = source % n;
+        const double r2 = r.squaredNorm();
+        if (r2 >= bd[i] * bd[i]) return;
+        if (b == a) {
+          const double along = 0.5 * speed * std::min(std::abs(j - i), n - std::abs(j - i)) * dalpha;
+          if (r2 >= along * along) return;
+        }
+        bd[i] = std::sqrt(r2);
+        bj[i] = b;
+        bw.col(i) = x - 0.5 * r;
+      };
+      Eigen::Vector3d vi = tree.velocity(x, a * n + i, near, near_pair) / (4.0 * pi);
+      // (BS9): the product rule on chi K within the band, less the trapezoidal rule's chi K
+      // (the tree summed every point's K), G_ii = kappaB_i / 2.
+      Eigen::Vector3d product = w_[0] * 0.5 * kb, trapezoidal = Eigen::Vector3d::Zero();
+      for (int m = 1 - band; m < band; ++m) {
+        if (m == 0) continue;
+        const int j = (i + m + n) % n, mm = (m + n) % n;
+        const Eigen::Vector3d r = x - xa.col(j);
+        const Eigen::Vector3d k = band_window_[std::abs(m)] * kernel(ta.col(j), r);
+        product += weighted_[mm] * k;
+        trapezoidal += k;
+        near_pair(a * n + j, r);
       }
+      vi += fa.circulation / (4.0 * pi) *
+            (kb * (std::log(4.0 * period_ * speed / (pi * core_.radius)) - core_.parameter) - 4.0 * product -
+             dalpha * trapezoidal);
+      v.col(i) = vi;
     }
+    out.velocity.push_back(std::move(v));
+  }
+  out.closest = closest(best, best_j, best_at);
   return out;
 }
 

@@ -16,6 +16,9 @@
 // summed for |n| <= images and the rest as the midpoint-rule integral of the image index n with its first
 // Euler-Maclaurin correction (BS5); the neglected remainder is O(images^-5). The sum over source points has a fixed
 // order for every target point: the result is the same to the bit for any number of OpenMP threads.
+// The tree summation (closed filaments only, (BS9)) keeps the local term and takes the product rule
+// on the filament's own kernel times a window of `band` points each side, the trapezoidal rule on
+// the rest, that rest (every other point of every filament) by the treecode of treecode.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -31,6 +34,14 @@ struct FilamentCurve {
   const Eigen::Matrix3Xd* kb = nullptr;             // kappa B = X_s x X_ss
   Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // zero: closed
   double circulation = 0.0;
+};
+
+// How the far field is summed: directly (O(N^2)) or by the treecode (closed filaments only).
+struct Summation {
+  bool tree = false;
+  int order = 8;       // p: the Taylor order of a cluster's expansion
+  double theta = 0.3;  // a cluster of radius r is expanded at distances over r / theta
+  int band = 32;       // the product rule's window: 1 for |j - i| <= band / 4, 0 from 3 band / 4
 };
 
 struct Core {
@@ -54,8 +65,10 @@ struct Induced {
 class BiotSavart {
  public:
   // n nodes on the period P of alpha; `images` periodic images each side summed directly.
-  BiotSavart(int n, double period, Core core, int images);
-  Induced velocity(const std::vector<FilamentCurve>& filaments) const;
+  BiotSavart(int n, double period, Core core, int images, Summation summation = {});
+  // With the tree summation every pair of points closer than `near` is summed directly and
+  // Induced::closest is exact below `near` (and otherwise the closest pair summed directly).
+  Induced velocity(const std::vector<FilamentCurve>& filaments, double near = 0.0) const;
   // The thin-core model's Hamiltonian, closed filaments only (BS6):
   //   H = sum_i (Gamma_i^2 / 8 pi) int s_alpha dalpha [2 ln(4 P s_alpha / (pi a)) - 2 Delta + 2 - 4 sum_j w G]
   //       + sum_{i < j} (Gamma_i Gamma_j / 4 pi) oint oint X_alpha . X'_alpha / |X - X'| dalpha dalpha'.
@@ -69,6 +82,10 @@ class BiotSavart {
   Core core_;
   int images_;
   Eigen::ArrayXd w_, chord_, window_, weighted_;  // w_m, d(m), chi(m) and w_m d(m)
+  Summation summation_;
+  Eigen::ArrayXd band_window_;  // the tree summation's window chi(|m|), |m| < band
+  Induced direct_velocity(const std::vector<FilamentCurve>& filaments) const;
+  Induced tree_velocity(const std::vector<FilamentCurve>& filaments, double near) const;
 };
 
 }  // namespace strand::vortex_filament

@@ -38,6 +38,7 @@
 #include "strand/geometry/filament.hpp"
 #include "strand/plugin/plugin.hpp"
 #include "strand/time/scheme.hpp"
+#include "treecode.hpp"
 
 namespace strand::vortex_filament {
 
@@ -111,6 +112,22 @@ class VortexFilament final : public Model {
              "z-periodic filaments: periodic images summed directly on each side, the rest as an integral with its "
              "first Euler-Maclaurin correction (remainder O(images^-5))")
         .at_least(1.0);
+    spec.add("model.summation", ValueType::string, std::string("direct"),
+             "direct (every pair, O(N^2)) or tree (a Barnes-Hut treecode of order model.tree_order and opening "
+             "angle model.tree_theta, the product rule within model.tree_band points; closed filaments only)")
+        .one_of({"direct", "tree"});
+    spec.add("model.tree_order", ValueType::integer, static_cast<long long>(Summation{}.order),
+             "summation = \"tree\": Taylor order p of a cluster's expansion (error O(tree_theta^(p + 1)))")
+        .at_least(0.0)
+        .at_most(Treecode::max_order);
+    spec.add("model.tree_theta", ValueType::real, Summation{}.theta,
+             "summation = \"tree\": a cluster of radius r is expanded at distances over r / tree_theta")
+        .greater_than(0.0)
+        .at_most(0.9);
+    spec.add("model.tree_band", ValueType::integer, static_cast<long long>(Summation{}.band),
+             "summation = \"tree\": the product rule takes the filament's own kernel times a window of this many "
+             "points each side (1 within tree_band / 4, 0 from 3 tree_band / 4), the trapezoidal rule the rest")
+        .at_least(8.0);
     spec.add("run.meet_fraction", ValueType::real, 1.0,
              "the run stops when two filaments (or two parts of one) come closer than this many grid spacings L/N "
              "or run.meet_cores core radii, whichever is larger")
@@ -130,8 +147,13 @@ class VortexFilament final : public Model {
     core_ = {config.real("model.core_radius"), config.real("model.core_parameter")};
     meet_fraction_ = config.real("run.meet_fraction");
     meet_cores_ = config.real("run.meet_cores");
+    Summation summation;
+    summation.tree = config.string("model.summation") == "tree";
+    summation.order = static_cast<int>(config.integer("model.tree_order"));
+    summation.theta = config.real("model.tree_theta");
+    summation.band = static_cast<int>(config.integer("model.tree_band"));
     sum_ = std::make_unique<BiotSavart>(grid.size(), grid.period(), core_,
-                                        static_cast<int>(config.integer("model.images")));
+                                        static_cast<int>(config.integer("model.images")), summation);
 
     // Every filament closed, or every one z-periodic with the same shift (0, 0, P): the images
     // of one filament are the images of all.
@@ -150,6 +172,10 @@ class VortexFilament final : public Model {
         config.fail(f.key("shift"), fmt::format("every z-periodic filament must have the same shift (filament 1: "
                                                 "(0, 0, {:g})): the images are one lattice",
                                                 first.shift().z()));
+      if (summation.tree && !f.closed())
+        config.fail("model.summation", fmt::format("filament {} is z-periodic: the tree summation sums closed "
+                                                   "filaments only (the periodic images need summation = \"direct\")",
+                                                   f.index() + 1));
       gamma_.push_back(config.real(f.key("circulation")));
       moving = moving || gamma_.back() != 0.0;
     }
@@ -328,14 +354,18 @@ class VortexFilament final : public Model {
       cache_.shapes.push_back(cartesian_ ? cartesian_shape(*grid_, f, u) : intrinsic_shape(*grid_, f, u));
       cache_.spacing = std::min(cache_.spacing, cache_.shapes.back().length / grid_->size());
     }
-    cache_.induced = sum_->velocity(curves(cache_));
+    cache_.induced = sum_->velocity(curves(cache_), meeting_limit(cache_));
     return cache_;
+  }
+
+  double meeting_limit(const Evaluation& e) const {
+    return std::max(meet_cores_ * core_.radius, meet_fraction_ * e.spacing);
   }
 
   // The message of a meeting (and the filament to locate it by), or nothing.
   std::optional<std::pair<std::string, int>> meeting(const Evaluation& e, const std::string& when = {}) const {
     const Closest& c = e.induced.closest;
-    const double limit = std::max(meet_cores_ * core_.radius, meet_fraction_ * e.spacing);
+    const double limit = meeting_limit(e);
     if (c.distance >= limit) return std::nullopt;
     const std::string who = c.i == c.j ? fmt::format("two parts of filament {}", c.i + 1)
                                        : fmt::format("filaments {} and {}", c.i + 1, c.j + 1);

@@ -23,6 +23,7 @@
 #include "biot_savart.hpp"
 #include "strand/run/record.hpp"
 #include "strand/testing.hpp"
+#include "treecode.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -368,6 +369,123 @@ TEST_SUITE("vortex_filament") {
   }
 #endif
 
+  // A trefoil and a tilted ellipse threading it (two filaments, opposite circulations), for the
+  // tree summation against the direct sum.
+  struct Threaded {
+    Sampled knot, loop;
+    explicit Threaded(int n)
+        : knot(trefoil, n),
+          loop({[](double t) { return Eigen::Vector3d(2.2 + 1.2 * std::cos(t), 0.3 * std::sin(t), 1.1 * std::sin(t)); },
+                [](double t) { return Eigen::Vector3d(-1.2 * std::sin(t), 0.3 * std::cos(t), 1.1 * std::cos(t)); },
+                [](double t) { return Eigen::Vector3d(-1.2 * std::cos(t), -0.3 * std::sin(t), -1.1 * std::sin(t)); }},
+               n) {}
+    std::vector<FilamentCurve> curves() const { return {knot.curve(1.0), loop.curve(-0.7)}; }
+  };
+
+  Eigen::Vector3d kernel_of(const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
+    return q.cross(r) / std::pow(r.norm(), 3);
+  }
+
+  // The largest difference of the velocities relative to the largest speed.
+  double relative_difference(const vortex_filament::Induced& a, const vortex_filament::Induced& b) {
+    double difference = 0.0, speed = 0.0;
+    for (std::size_t f = 0; f < a.velocity.size(); ++f) {
+      difference = std::max(difference, (a.velocity[f] - b.velocity[f]).colwise().norm().maxCoeff());
+      speed = std::max(speed, b.velocity[f].colwise().norm().maxCoeff());
+    }
+    return difference / speed;
+  }
+
+  vortex_filament::Induced tree_sum(const Threaded& c, int n, int order, double theta, int band) {
+    vortex_filament::Summation tree{true, order, theta, band};
+    return BiotSavart(n, 2 * pi, {0.01, 0.25}, 8, tree).velocity(c.curves());
+  }
+
+  TEST_CASE("the tree summation's windowed product rule converges to the direct sum as the band widens") {
+    // theta = 0.1, p = 10: the expansion's own error (~ 1e-13) below the window's.
+    const int n = 512;
+    const Threaded c(n);
+    const vortex_filament::Induced direct = BiotSavart(n, 2 * pi, {0.01, 0.25}, 8).velocity(c.curves());
+    std::vector<double> e;
+    for (int band : {8, 16, 32, 64, 128}) e.push_back(relative_difference(tree_sum(c, n, 10, 0.1, band), direct));
+    MESSAGE(
+        fmt::format("band 8, 16, 32, 64, 128: {:.3g}, {:.3g}, {:.3g}, {:.3g}, {:.3g}", e[0], e[1], e[2], e[3], e[4]));
+    for (std::size_t i = 1; i < e.size(); ++i) CHECK(e[i - 1] / e[i] > 10.0);
+    CHECK(e.back() < 1e-12);
+  }
+
+  TEST_CASE("the treecode's error against the direct sum falls with theta and geometrically in p") {
+    // The reference: the same band, every pair summed directly (theta -> 0).
+    const int n = 512;
+    const Threaded c(n);
+    const vortex_filament::Induced all_direct = tree_sum(c, n, 0, 1e-9, 32);
+    const std::vector<double> thetas{0.6, 0.45, 0.3, 0.2};
+    std::vector<double> by_theta, by_order;
+    for (double theta : thetas) by_theta.push_back(relative_difference(tree_sum(c, n, 4, theta, 32), all_direct));
+    for (int order : {2, 4, 6, 8, 10})
+      by_order.push_back(relative_difference(tree_sum(c, n, order, 0.5, 32), all_direct));
+    const double order = std::log(by_theta.front() / by_theta.back()) / std::log(thetas.front() / thetas.back());
+    MESSAGE(fmt::format("p = 4, theta = 0.6, 0.45, 0.3, 0.2: {:.3g}, {:.3g}, {:.3g}, {:.3g}; order {:.2f}", by_theta[0],
+                        by_theta[1], by_theta[2], by_theta[3], order));
+    MESSAGE(fmt::format("theta = 0.5, p = 2, 4, 6, 8, 10: {:.3g}, {:.3g}, {:.3g}, {:.3g}, {:.3g}", by_order[0],
+                        by_order[1], by_order[2], by_order[3], by_order[4]));
+    // The clusters expanded change with theta: the error falls, not at one order (that is the
+    // single cluster's, below).
+    for (std::size_t i = 1; i < by_theta.size(); ++i) CHECK(by_theta[i] < by_theta[i - 1]);
+    // theta^-1.5 per two orders at least (theta^-2 = 4 in theory).
+    for (std::size_t i = 1; i < by_order.size(); ++i) CHECK(by_order[i - 1] / by_order[i] > 2.8);
+  }
+
+  TEST_CASE("one cluster's expansion of order p has a relative error falling like (r / D)^(p + 1)") {
+    // 24 sources in the unit ball (one leaf, expanded whole), targets at distance D = 4, 8, 16.
+    Eigen::Matrix3Xd sources(3, 24), charges(3, 24);
+    for (int j = 0; j < 24; ++j) {
+      sources.col(j) =
+          0.9 * Eigen::Vector3d(std::sin(1.3 * j), std::cos(2.1 * j), std::sin(0.7 * j + 1.0)) / std::sqrt(3.0);
+      charges.col(j) = Eigen::Vector3d(std::cos(0.4 * j), 1.0 + std::sin(j), std::cos(3.3 * j));
+    }
+    const Eigen::Vector3d direction = Eigen::Vector3d(1.0, 0.6, -0.3).normalized();
+    for (int p : {2, 4, 6}) {
+      vortex_filament::Treecode tree(p, 0.9);
+      tree.build(sources, charges);
+      std::vector<double> e;
+      for (double d : {4.0, 8.0, 16.0}) {
+        const Eigen::Vector3d x = d * direction;
+        Eigen::Vector3d exact = Eigen::Vector3d::Zero();
+        for (int j = 0; j < 24; ++j) exact += kernel_of(charges.col(j), x - sources.col(j));
+        e.push_back((tree.velocity(x, -1, 0.0, [](int, const Eigen::Vector3d&) {}) - exact).norm() / exact.norm());
+      }
+      const double o1 = std::log2(e[0] / e[1]), o2 = std::log2(e[1] / e[2]);
+      MESSAGE(fmt::format("p = {}: D = 4, 8, 16: {:.3g}, {:.3g}, {:.3g}; orders {:.2f}, {:.2f}", p, e[0], e[1], e[2],
+                          o1, o2));
+      CHECK(o2 == doctest::Approx(p + 1.0).epsilon(0.1));
+    }
+  }
+
+  TEST_CASE("the tree summation finds the direct sum's closest pair when it is nearer than `near`") {
+    const int n = 256;
+    const Threaded c(n);
+    const vortex_filament::Induced direct = BiotSavart(n, 2 * pi, {0.01, 0.25}, 8).velocity(c.curves());
+    const BiotSavart tree(n, 2 * pi, {0.01, 0.25}, 8, {true, 6, 0.5, 16});
+    const vortex_filament::Closest found = tree.velocity(c.curves(), 1.01 * direct.closest.distance).closest;
+    CHECK(found.distance == direct.closest.distance);
+    CHECK(found.i == direct.closest.i);
+    CHECK(found.j == direct.closest.j);
+    CHECK((found.where - direct.closest.where).norm() == 0.0);
+  }
+
+#ifdef _OPENMP
+  TEST_CASE("the tree summation gives the same bits on 1 and 2 threads") {
+    const Threaded c(512);
+    const BiotSavart sum(512, 2 * pi, {0.01, 0.25}, 8, {true, 6, 0.5, 32});
+    omp_set_num_threads(1);
+    const vortex_filament::Induced one = sum.velocity(c.curves());
+    omp_set_num_threads(2);
+    const vortex_filament::Induced two = sum.velocity(c.curves());
+    for (std::size_t f = 0; f < 2; ++f) CHECK((one.velocity[f].array() == two.velocity[f].array()).all());
+  }
+#endif
+
   TEST_CASE("the stiff symbol beta(q) q^2 matches the linearised full right-hand side with a misfit falling in K") {
     ModelPtr model = make_model(strand_plugin_entry());
     const std::string toml = std::string(wobbly);
@@ -447,7 +565,9 @@ TEST_SUITE("vortex_filament") {
     CHECK(json.find("reconnection: filaments 1 and 2 met at t = 0.37") != std::string::npos);
   }
 
-  TEST_CASE("bad input (a <= 0 or Delta out of range or closed and periodic filaments mixed) is exit 2 with one line") {
+  TEST_CASE(
+      "bad input (a <= 0, Delta out of range, closed and periodic filaments mixed, a tree on z-periodic filaments or "
+      "theta >= 1) is exit 2 with one line") {
     const fs::path mixed = fs::temp_directory_path() / "strand-vf-mixed.toml";
     std::ofstream(mixed) << R"toml(
 [grid]
@@ -471,6 +591,9 @@ circulation = 1.0
         {"-m vortex_filament --set model.core_parameter=-0.1", "model.core_parameter = -0.1: value must be >= 0"},
         {"-m vortex_filament --set model.core_parameter=1.5", "model.core_parameter = 1.5: value must be <= 1"},
         {"-m vortex_filament -c " + mixed.string(), "must be all closed or all z-periodic"},
+        {"-m vortex_filament -c vf_kelvin_waves.toml --set model.summation=tree",
+         "the tree summation sums closed filaments only"},
+        {"-m vortex_filament --set model.summation=tree --set model.tree_theta=1", "value must be <= 0.9"},
     };
     for (const auto& [args, text] : cases) {
       CAPTURE(args);
