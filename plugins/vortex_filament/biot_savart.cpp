@@ -71,20 +71,41 @@ double smooth_step(double distance, double inner, double width) {
 // The window chi of (BS4): 1 for |m| <= N/8, 0 for |m| >= 3N/8.
 double window(int m, int n) { return smooth_step(std::min(m, n - m), n / 8.0, n / 4.0); }
 
-// The closest of the per-target closest pairs, in a fixed order.
-Closest closest(const std::vector<Eigen::ArrayXd>& best, const std::vector<Eigen::ArrayXi>& best_j,
-                const std::vector<Eigen::Matrix3Xd>& best_at) {
-  Closest c;
-  for (std::size_t a = 0; a < best.size(); ++a)
-    for (Eigen::Index i = 0; i < best[a].size(); ++i)
-      if (best[a][i] < c.distance) {
-        c.distance = best[a][i];
-        c.i = static_cast<int>(a);
-        c.j = best_j[a][i];
-        c.where = best_at[a].col(i);
-      }
-  return c;
-}
+// Per target node of every filament: the closest other point offered (under the rule of
+// Closest, checked by the caller), reduced in a fixed order by closest().
+class Nearest {
+ public:
+  Nearest(int count, int n)
+      : distance_(static_cast<std::size_t>(count),
+                  Eigen::ArrayXd::Constant(n, std::numeric_limits<double>::infinity())),
+        partner_(static_cast<std::size_t>(count), Eigen::ArrayXi::Constant(n, -1)),
+        where_(static_cast<std::size_t>(count), Eigen::Matrix3Xd::Zero(3, n)) {}
+  // Source filament b at r = X_target - X_source, |r|^2 = r2, for target i of filament a.
+  void offer(int a, int i, double r2, int b, const Eigen::Vector3d& x, const Eigen::Vector3d& r) {
+    double& d = distance_[static_cast<std::size_t>(a)][i];
+    if (r2 >= d * d) return;
+    d = std::sqrt(r2);  // squared distances: the square root only for a new closest pair
+    partner_[static_cast<std::size_t>(a)][i] = b;
+    where_[static_cast<std::size_t>(a)].col(i) = x - 0.5 * r;
+  }
+  Closest closest() const {
+    Closest c;
+    for (std::size_t a = 0; a < distance_.size(); ++a)
+      for (Eigen::Index i = 0; i < distance_[a].size(); ++i)
+        if (distance_[a][i] < c.distance) {
+          c.distance = distance_[a][i];
+          c.i = static_cast<int>(a);
+          c.j = partner_[a][i];
+          c.where = where_[a].col(i);
+        }
+    return c;
+  }
+
+ private:
+  std::vector<Eigen::ArrayXd> distance_;
+  std::vector<Eigen::ArrayXi> partner_;
+  std::vector<Eigen::Matrix3Xd> where_;
+};
 
 }  // namespace
 
@@ -127,20 +148,11 @@ Induced BiotSavart::direct_velocity(const std::vector<FilamentCurve>& filaments)
   const int n = n_, count = static_cast<int>(filaments.size());
   const double dalpha = period_ / n;
   Induced out;
-  // Per target node: the closest other point under the rule of Closest, reduced in order below.
-  std::vector<Eigen::ArrayXd> best(static_cast<std::size_t>(count));
-  std::vector<Eigen::ArrayXi> best_j(static_cast<std::size_t>(count));
-  std::vector<Eigen::Matrix3Xd> best_at(static_cast<std::size_t>(count));
+  Nearest nearest(count, n);
   for (int a = 0; a < count; ++a) {
     const FilamentCurve& fa = filaments[static_cast<std::size_t>(a)];
     const Eigen::Matrix3Xd& xa = *fa.points;
     Eigen::Matrix3Xd v(3, n);
-    Eigen::ArrayXd& bd = best[static_cast<std::size_t>(a)];
-    Eigen::ArrayXi& bj = best_j[static_cast<std::size_t>(a)];
-    Eigen::Matrix3Xd& bw = best_at[static_cast<std::size_t>(a)];
-    bd.setConstant(n, std::numeric_limits<double>::infinity());
-    bj.setConstant(n, -1);
-    bw.setZero(3, n);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d x = xa.col(i);
@@ -174,13 +186,8 @@ Induced BiotSavart::direct_velocity(const std::vector<FilamentCurve>& filaments)
             } else {
               sum += (weighted_[m] / (r2 * std::sqrt(r2))) * tb.col(j).cross(r);
             }
-            // Squared distances: the square root only for a new closest pair.
             const double near = 0.5 * speed * std::min(m, n - m) * dalpha;
-            if (r2 < near * near && r2 < bd[i] * bd[i]) {
-              bd[i] = std::sqrt(r2);
-              bj[i] = b;
-              bw.col(i) = x - 0.5 * r;
-            }
+            if (r2 < near * near) nearest.offer(a, i, r2, b, x, r);
           }
           vi += fb.circulation / (4.0 * pi) *
                 (kb * (std::log(4.0 * period_ * speed / (pi * core_.radius)) - core_.parameter) - 4.0 * sum +
@@ -194,12 +201,7 @@ Induced BiotSavart::direct_velocity(const std::vector<FilamentCurve>& filaments)
             const int c = ls == 0.0 ? 0 : static_cast<int>(std::lround(r0.dot(fb.shift) / ls));
             for (int k = c - (ls == 0.0 ? 0 : 1); k <= c + (ls == 0.0 ? 0 : 1); ++k) {
               const Eigen::Vector3d r = r0 - k * fb.shift;
-              const double r2 = r.squaredNorm();
-              if (r2 < bd[i] * bd[i]) {
-                bd[i] = std::sqrt(r2);
-                bj[i] = b;
-                bw.col(i) = x - 0.5 * r;
-              }
+              nearest.offer(a, i, r.squaredNorm(), b, x, r);
             }
           }
           vi += fb.circulation / (4.0 * pi) * dalpha * sum;
@@ -209,7 +211,7 @@ Induced BiotSavart::direct_velocity(const std::vector<FilamentCurve>& filaments)
     }
     out.velocity.push_back(std::move(v));
   }
-  out.closest = closest(best, best_j, best_at);
+  out.closest = nearest.closest();
   return out;
 }
 
@@ -234,19 +236,11 @@ Induced BiotSavart::tree_velocity(const std::vector<FilamentCurve>& filaments, d
   for (const FilamentCurve& f : filaments) spacing = std::max(spacing, f.xa->colwise().norm().maxCoeff() * dalpha);
   near = std::max(near, band * spacing);
   Induced out;
-  std::vector<Eigen::ArrayXd> best(static_cast<std::size_t>(count));
-  std::vector<Eigen::ArrayXi> best_j(static_cast<std::size_t>(count));
-  std::vector<Eigen::Matrix3Xd> best_at(static_cast<std::size_t>(count));
+  Nearest nearest(count, n);
   for (int a = 0; a < count; ++a) {
     const FilamentCurve& fa = filaments[static_cast<std::size_t>(a)];
     const Eigen::Matrix3Xd &xa = *fa.points, &ta = *fa.xa;
     Eigen::Matrix3Xd v(3, n);
-    Eigen::ArrayXd& bd = best[static_cast<std::size_t>(a)];
-    Eigen::ArrayXi& bj = best_j[static_cast<std::size_t>(a)];
-    Eigen::Matrix3Xd& bw = best_at[static_cast<std::size_t>(a)];
-    bd.setConstant(n, std::numeric_limits<double>::infinity());
-    bj.setConstant(n, -1);
-    bw.setZero(3, n);
 #pragma omp parallel for schedule(dynamic, 64)
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d x = xa.col(i), kb = fa.kb->col(i);
@@ -256,14 +250,11 @@ Induced BiotSavart::tree_velocity(const std::vector<FilamentCurve>& filaments, d
       auto near_pair = [&](int source, const Eigen::Vector3d& r) {
         const int b = source / n, j = source % n;
         const double r2 = r.squaredNorm();
-        if (r2 >= bd[i] * bd[i]) return;
         if (b == a) {
           const double along = 0.5 * speed * std::min(std::abs(j - i), n - std::abs(j - i)) * dalpha;
           if (r2 >= along * along) return;
         }
-        bd[i] = std::sqrt(r2);
-        bj[i] = b;
-        bw.col(i) = x - 0.5 * r;
+        nearest.offer(a, i, r2, b, x, r);
       };
       Eigen::Vector3d vi = tree.velocity(x, a * n + i, near, near_pair) / (4.0 * pi);
       // (BS9): the product rule on chi K within the band, less the trapezoidal rule's chi K
@@ -285,7 +276,7 @@ Induced BiotSavart::tree_velocity(const std::vector<FilamentCurve>& filaments, d
     }
     out.velocity.push_back(std::move(v));
   }
-  out.closest = closest(best, best_j, best_at);
+  out.closest = nearest.closest();
   return out;
 }
 
