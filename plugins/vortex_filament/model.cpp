@@ -19,6 +19,9 @@
 //     is explicit (the kernel forms it: full minus stiff).
 //   cartesian-rk4: the points by explicit RK4 with the same velocity and the equal-arclength
 //     tangential velocity: the independent reference, stiff like h^2 / ln(h / a).
+// The far field ([model] summation): direct (every pair, the default) or tree (closed filaments:
+// a Barnes-Hut treecode of order tree_order and opening angle tree_theta, the product rule within
+// tree_band points; README.md, (BS9)).
 // Filaments closer than max(run.meet_cores a, run.meet_fraction L/N) (two of them, or two parts
 // of one: points whose chord is under half their arclength apart) stop the run naming the
 // filaments, the place and the time: the thin-core model ends where the cores touch and would
@@ -117,7 +120,7 @@ class VortexFilament final : public Model {
              "angle model.tree_theta, the product rule within model.tree_band points; closed filaments only)")
         .one_of({"direct", "tree"});
     spec.add("model.tree_order", ValueType::integer, static_cast<long long>(Summation{}.order),
-             "summation = \"tree\": Taylor order p of a cluster's expansion (error O(tree_theta^(p + 1)))")
+             "summation = \"tree\": Taylor order p of a cluster's expansion (its relative error O(tree_theta^(p + 1)))")
         .at_least(0.0)
         .at_most(Treecode::max_order);
     spec.add("model.tree_theta", ValueType::real, Summation{}.theta,

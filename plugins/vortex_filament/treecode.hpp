@@ -64,6 +64,7 @@ template <class NearPair>
 Eigen::Vector3d Treecode::velocity(const Eigen::Vector3d& x, int skip, double near, NearPair&& near_pair) const {
   Eigen::Vector3d v = Eigen::Vector3d::Zero();
   if (nodes_.empty()) return v;
+  // A node's children replace it on the stack: it holds at most the depth + 1 (~ log2(M / 32) + 1).
   int stack[128];
   int top = 0;
   stack[top++] = 0;
