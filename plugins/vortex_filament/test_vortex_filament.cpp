@@ -521,6 +521,31 @@ TEST_SUITE("vortex_filament") {
     CHECK(differences[1] < 1e-5);
   }
 
+  TEST_CASE("a run with summation = tree ends within the tree's error of the direct sum's run") {
+    // N = 256, band 16, p = 4, theta = 0.5: the tree expands clusters (the runs differ).
+    const std::vector<std::string> sets{"grid.N=256", "time.dt=0.001", "time.t_end=0.02"};
+    std::vector<std::string> tree = sets;
+    for (const char* set :
+         {"model.summation=\"tree\"", "model.tree_band=16", "model.tree_order=4", "model.tree_theta=0.5"})
+      tree.emplace_back(set);
+    const Record direct = record(*make_model(strand_plugin_entry()), wobbly, sets);
+    const Record fast = record(*make_model(strand_plugin_entry()), wobbly, tree);
+    REQUIRE(!direct.result.blew_up);
+    REQUIRE(!fast.result.blew_up);
+    auto relative = [&](const char* q) {
+      return std::abs(fast.column(q).back() - direct.column(q).back()) / std::abs(direct.column(q).back());
+    };
+    double integral = 0.0;
+    for (const char* q : {"L", "impulse_z", "energy"}) integral = std::max(integral, relative(q));
+    MESSAGE(fmt::format("relative difference at t = 0.02: L, impulse_z, energy at most {:.3g}; kappa_max {:.3g}",
+                        integral, relative("kappa_max")));
+    CHECK(integral > 0.0);
+    CHECK(integral < 1e-6);
+    // The tree's error jumps where the clusters expanded change from one point to the next: the
+    // curvature sees it amplified (two derivatives of the motion).
+    CHECK(relative("kappa_max") < 1e-3);
+  }
+
   TEST_CASE("impulse and energy drift falls like dt^2 (cnlf) on a wobbly ring") {
     std::vector<double> drift;
     for (const char* dt : {"time.dt=0.004", "time.dt=0.002"}) {
