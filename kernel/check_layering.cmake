@@ -1,5 +1,5 @@
 # The kernel's groups, lowest first; a file may include only headers of its own group or of
-# groups before it (the README's "Design": the layering, and why it is this order). The core
+# groups before it (share/docs/design.md: the layering, and why it is this order). The core
 # headers (strand/api.hpp, error.hpp, state.hpp, checked in at the top of include/strand) come
 # before every group. Run as: cmake -DKERNEL=<kernel dir> -P check_layering.cmake
 set(groups core io spectral plugin time geometry forces run)

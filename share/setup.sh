@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libfftw3-dev libfmt-dev libspdlog-dev
           libtomlplusplus-dev doctest-dev libcli11-dev libmuparser-dev zlib1g-dev nlohmann-json3-dev libopenmpi-dev openmpi-bin python3-matplotlib
           python3-numpy pybind11-dev python3-pybind11 python3-pytest python3-pyflakes clang libclang-rt-14-dev
-          libhdf5-dev python3-h5py python3-xarray python3-h5netcdf
+          libhdf5-dev python3-h5py python3-xarray python3-h5netcdf python3-pandas
           paraview python3-paraview xvfb xauth)
 missing=()
 for p in "${packages[@]}"; do

@@ -1,13 +1,15 @@
 #!/usr/bin/python3
-"""Fills the README's measured blocks from committed benchmarks, so no number is typed by hand.
+"""Fills the measured blocks of README.md and the manual's pages (share/docs/*.md) from
+committed benchmarks, so no number is typed by hand.
 
     /usr/bin/python3 share/update_readme.py [build-dir] [--only NAME ...]
 
-Every block `<!-- bench:NAME -->` ... `<!-- /bench:NAME -->` in README.md (or only the named
+Every block `<!-- bench:NAME -->` ... `<!-- /bench:NAME -->` in those files (or only the named
 ones) is replaced by the output of `<build-dir>/bin/bench_NAME`, with the machine and date it
-was measured on.
+was measured on. A file without blocks is left untouched.
 """
 import datetime
+import glob
 import os
 import platform
 import re
@@ -19,8 +21,7 @@ args = sys.argv[1:]
 only = set(args[args.index("--only") + 1:]) if "--only" in args else None
 args = args[:args.index("--only")] if "--only" in args else args
 build = args[0] if args else os.path.join(root, "build")
-readme_path = os.path.join(root, "README.md")
-readme = open(readme_path).read()
+pages = [os.path.join(root, "README.md")] + sorted(glob.glob(os.path.join(root, "share", "docs", "*.md")))
 
 
 def fill(match):
@@ -34,5 +35,8 @@ def fill(match):
     return f"<!-- bench:{name} -->\n```\n{out}\n```\n{stamp}\n<!-- /bench:{name} -->"
 
 
-readme = re.sub(r"<!-- bench:(\w+) -->.*?<!-- /bench:\1 -->", fill, readme, flags=re.S)
-open(readme_path, "w").write(readme)
+for path in pages:
+    text = open(path).read()
+    filled = re.sub(r"<!-- bench:(\w+) -->.*?<!-- /bench:\1 -->", fill, text, flags=re.S)
+    if filled != text:
+        open(path, "w").write(filled)

@@ -56,7 +56,7 @@ add_dependencies(test_runner strand_slow_steps)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
 
-# The README's example plugins built against the installed kernel (find_package(strand)), each
+# The example plugins of share/docs/plugins.md built against the installed kernel (find_package(strand)), each
 # one's suite run, and run by the installed runner: what a plugin author outside this repository does.
 set(STRAND_EXAMPLES "${CMAKE_SOURCE_DIR}/share/examples/plugins")
 function(strand_add_install_test example)  # [a config for its scan-dt]
@@ -128,6 +128,9 @@ add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, e
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
                  "${CMAKE_CURRENT_BINARY_DIR}/demo")
+add_test(NAME "README.md and share/docs: every relative link resolves, every measured block has its benchmark, the commands run"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/docs/check_docs.py" "${CMAKE_BINARY_DIR}"
+                 "${CMAKE_CURRENT_BINARY_DIR}/docs")
 add_test(NAME "compare_builds.py finds no change between a runner and itself"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/compare_builds.py" --old "$<TARGET_FILE:runner>"
                  --new "$<TARGET_FILE:runner>" --only "^(circle|two_circles)$" --quick)
@@ -140,5 +143,6 @@ set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "the rod's growth rates of modes 2, 3, 4 about the twisted ring are the linearisation's to 1 %"
   "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
   "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
+  "README.md and share/docs: every relative link resolves, every measured block has its benchmark, the commands run"
   "compare_builds.py finds no change between a runner and itself" PROPERTIES LABELS python
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")

@@ -1,4 +1,4 @@
-// The README's filament-model skeleton, built and run: X_t = kappa N + c kappa B per filament
+// The filament-model skeleton of share/docs/plugins.md, built and run: X_t = kappa N + c kappa B per filament
 // on the kernel's FilamentSet. For a circle of radius r0 the flow has the exact solution
 //   r(t)^2 = r0^2 - 2t (curve shortening),  centre moving along the binormal with speed c / r,
 //   so it travels c (r0 - r(t)),
@@ -15,7 +15,7 @@
 
 namespace {
 
-// --- the README's code, unchanged ------------------------------------------------------------
+// --- share/docs/plugins.md's code, unchanged -------------------------------------------------
 class MyFilaments final : public strand::Model {
  public:
   void declare(strand::ConfigSpec& spec) const override {
@@ -77,7 +77,7 @@ class MyFilaments final : public strand::Model {
   std::vector<double> c_;
   std::vector<std::pair<strand::DiagnosticId, strand::DiagnosticId>> columns_;  // L and closure per filament
 };
-// --- end of the README's code ----------------------------------------------------------------
+// --- end of share/docs/plugins.md's code -----------------------------------------------------
 
 // Unit circle in the xy-plane (binormal +z) with c = 0.5; radius-0.5 circle in the plane
 // x = 4 traversed so that its binormal is +x, with c = -0.25 (moves towards -x). The small

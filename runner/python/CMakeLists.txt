@@ -33,11 +33,12 @@ if(STRAND_BUILD_TESTS)
                    "${Python_EXECUTABLE}")
   set_tests_properties("python: the installed module imports from the prefix and runs the installed plugins" PROPERTIES
     LABELS "python;install")
-  # The examples, each writing its figures into the build tree.
+  # The examples, each writing its run and its figure (in the run's figures/) into the build tree.
   foreach(example curve_shortening parameter_scan twisted_ring vortex_pair vortex_sheet)
-    add_test(NAME "python: share/examples/${example}.py runs and writes its figure"
-             COMMAND "${Python_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/share/examples/${example}.py" --output "${CMAKE_BINARY_DIR}/examples")
-    set_tests_properties("python: share/examples/${example}.py runs and writes its figure" PROPERTIES
+    add_test(NAME "python: share/examples/${example}.py runs and writes its figure into its run's figures/"
+             COMMAND sh -c "\"$0\" \"$1\" --output \"$2\" && test -s \"$2/$3/figures/$3.png\""
+                     "${Python_EXECUTABLE}" "${CMAKE_SOURCE_DIR}/share/examples/${example}.py" "${CMAKE_BINARY_DIR}/examples" ${example})
+    set_tests_properties("python: share/examples/${example}.py runs and writes its figure into its run's figures/" PROPERTIES
       LABELS "python;examples" ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
   endforeach()
 endif()

@@ -499,3 +499,33 @@ def test_step_t_dt_steps_config_and_repr():
     assert repr(sim).startswith("<strand.Simulation curvature2d: N = 128, sbdf4 dt = 0.00025, t = 0.0005 of 0.01 "
                                 "after 2 steps")
     assert list(sim.diagnostics)[0] == "t" and sim.diagnostics["t"][-1] == 0.0005
+
+
+def test_diagnostics_table_is_a_dataframe_of_the_simulations_and_the_loaders_diagnostics(tmp_path):
+    pandas = pytest.importorskip("pandas")
+    sim = strand.Simulation("curvature2d", set={"time.t_end": 0.002, "output.diagnostics_every": 0.0005},
+                            output=tmp_path / "x")
+    sim.run()
+    for diagnostics, table in ((sim.diagnostics, sim.diagnostics_table()),
+                               (strand.load(tmp_path / "x").diagnostics, strand.load(tmp_path / "x").diagnostics_table())):
+        assert isinstance(table, pandas.DataFrame)
+        assert list(table.columns) == list(diagnostics) and list(table.columns)[0] == "t"
+        assert len(table) == len(diagnostics["t"]) == 5
+        for name, values in diagnostics.items():
+            assert np.array_equal(table[name].to_numpy(), values)
+
+
+def test_diagnostics_table_without_pandas_is_a_strand_error_naming_the_package(monkeypatch):
+    import builtins
+    real_import = builtins.__import__
+
+    def no_pandas(name, *args, **kwargs):
+        if name == "pandas":
+            raise ModuleNotFoundError("No module named 'pandas'", name="pandas")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_pandas)
+    sim = strand.Simulation("curvature2d", set={"time.t_end": 0.002})
+    with pytest.raises(strand.MissingDependency, match="needs pandas.*python3-pandas") as raised:
+        sim.diagnostics_table()
+    assert isinstance(raised.value, strand.Error)

@@ -7,14 +7,15 @@ callback collects the curves; the diagnostics give L(t) and the area, which for 
 closed curve falls at exactly dA/dt = -2 pi: the figure shows both, the script prints the rate.
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/curve_shortening.py --output runs/examples
+    # its run in runs/examples/curve_shortening/, the figure in runs/examples/curve_shortening/figures/curve_shortening.png
 """
 import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import output_dir
+from example_common import figures_folder, run_folder
 
-out = output_dir(__doc__)
+run = run_folder(__file__, __doc__)
 a = 2 * np.pi * np.arange(128) / 128
 r = 1 + 0.25 * np.cos(3 * a)
 points = np.column_stack([r * np.cos(a), r * np.sin(a)])
@@ -23,7 +24,7 @@ sim = strand.Simulation("curvature2d", config={
     "time": {"dt": 2e-4, "t_end": 0.45, "scheme": "sbdf4"},
     "output": {"every": 0.05},
     "curve": {"points": points},
-})
+}, output=run)
 shapes = []
 sim.run(every=0.05, callback=lambda t, d, curves: shapes.append((t, curves[0].points)))
 
@@ -41,5 +42,6 @@ bx.plot(t, area, label=f"area (slope {rate:.6f}; exact -2 pi = {-2 * np.pi:.6f})
 bx.set_xlabel("t")
 bx.legend()
 fig.tight_layout()
-fig.savefig(out / "curve_shortening.png", dpi=120)
-print(f"area rate {rate:.8f} (exact {-2 * np.pi:.8f}); figure {out / 'curve_shortening.png'}")
+figure = figures_folder(run) / "curve_shortening.png"
+fig.savefig(figure, dpi=120)
+print(f"area rate {rate:.8f} (exact {-2 * np.pi:.8f}); figure {figure}")

@@ -1,11 +1,22 @@
-"""What the examples share: where their figures go (--output, default runs/examples)."""
+"""What the examples share: where each one's run and figures go. With --output OUT (default
+runs/examples) the example's run folder is OUT/<example>/ (written by Simulation(output=...),
+the runner's files) and its figures are in OUT/<example>/figures/, emptied by each rerun."""
 import argparse
+import shutil
 from pathlib import Path
 
 
-def output_dir(description):
+def run_folder(script, description):
+    """OUT/<example>/ from the command line's --output OUT."""
     parser = argparse.ArgumentParser(description=description)
-    parser.add_argument("--output", default="runs/examples", help="folder for the figures")
-    out = Path(parser.parse_args().output)
-    out.mkdir(parents=True, exist_ok=True)
-    return out
+    parser.add_argument("--output", default="runs/examples",
+                        help="folder of the examples' runs (this one's: OUTPUT/<example>/, figures in its figures/)")
+    return Path(parser.parse_args().output) / Path(script).stem
+
+
+def figures_folder(run):
+    """run/figures/, empty: the figures of an earlier run of the example go."""
+    figures = run / "figures"
+    shutil.rmtree(figures, ignore_errors=True)
+    figures.mkdir(parents=True)
+    return figures

@@ -6,14 +6,15 @@ the error of L against the exact value gives the observed order of each scheme, 
 plotted on log-log axes.
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/parameter_scan.py --output runs/examples
+    # its run in runs/examples/parameter_scan/, the figure in runs/examples/parameter_scan/figures/parameter_scan.png
 """
 import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import output_dir
+from example_common import figures_folder, run_folder
 
-out = output_dir(__doc__)
+run = run_folder(__file__, __doc__)
 t_end = 0.25
 steps = 0.005 / 2.0 ** np.arange(5)  # each divides t_end
 fig, ax = plt.subplots(figsize=(6, 4.5))
@@ -40,5 +41,6 @@ ax.set_ylabel(f"|L({t_end}) - 2 pi sqrt(1 - 2 t)|")
 ax.set_title("shrinking circle, N = 32")
 ax.legend()
 fig.tight_layout()
-fig.savefig(out / "parameter_scan.png", dpi=120)
-print(f"figure {out / 'parameter_scan.png'}")
+figure = figures_folder(run) / "parameter_scan.png"
+fig.savefig(figure, dpi=120)
+print(f"figure {figure}")

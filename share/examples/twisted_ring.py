@@ -7,17 +7,18 @@ as exp(s t). The callback records the departure and the largest height |z| of th
 a least-squares line through log(departure) over 2.5 <= t <= 5 gives s, for both formulations
 (which share no code beyond the kernel); the height grows at about s/2 (the energy is
 quadratic in it). The third panel shows how the link splits into twist and writhe as the ring
-writhes (sim.diagnostics: name -> column, t included).
+writhes, from the diagnostics the callback gets (a dict: name -> value).
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/twisted_ring.py --output runs/examples
+    # its run in runs/examples/twisted_ring/, the figure in runs/examples/twisted_ring/figures/twisted_ring.png
 """
 import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import output_dir
+from example_common import figures_folder, run_folder
 
-out = output_dir(__doc__)
+run = run_folder(__file__, __doc__)
 ring = {
     "grid": {"N": 32, "period": 2 * np.pi},
     "time": {"dt": 5e-4, "t_end": 5.0, "scheme": "sbdf2"},
@@ -28,14 +29,17 @@ ring = {
 formulations = {"intrinsic": ({}, "-"), "cartesian-rk4": ({"model.formulation": "cartesian-rk4", "time.scheme": "rk4"}, ":")}
 fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(16, 4.5))
 for name, (overrides, style) in formulations.items():
-    t, departure, height = [], [], []
+    t, departure, height, twist, writhe = [], [], [], [], []
 
     def record(ti, d, curves):
         t.append(ti)
         departure.append(abs(d["bending"] - np.pi / ring["model"]["gamma"]))
         height.append(np.abs(curves[0].points[:, 2]).max())
+        twist.append(d["twist"])
+        writhe.append(d["writhe"])
 
-    sim = strand.Simulation("kirchhoff", config=ring, set=overrides)
+    # The intrinsic run writes its output folder (the runner's files); the reference only computes.
+    sim = strand.Simulation("kirchhoff", config=ring, set=overrides, output=run if name == "intrinsic" else None)
     sim.run(every=0.05, callback=record)
     t, departure, height = map(np.array, (t, departure, height))
     window = t >= 2.5
@@ -45,9 +49,8 @@ for name, (overrides, style) in formulations.items():
     ax.semilogy(t, departure, style, lw=2, label=f"{name}: fitted rate {rate:.4f}")
     ax.semilogy(t[window], np.exp(offset + rate * t[window]), "k--", lw=0.8)
     bx.semilogy(t, height, style, lw=2, label=f"{name}: rate {height_rate:.4f}")
-    d = sim.diagnostics
-    cx.plot(d["t"], d["twist"], style, color="C0", label=f"{name}: twist Tw")
-    cx.plot(d["t"], d["writhe"], style, color="C1", label=f"{name}: writhe Wr")
+    cx.plot(t, twist, style, color="C0", label=f"{name}: twist Tw")
+    cx.plot(t, writhe, style, color="C1", label=f"{name}: writhe Wr")
     print(repr(sim))
 ax.set_xlabel("t")
 ax.set_title("|bending energy - pi/Gamma| (fit over t >= 2.5 dashed)")
@@ -59,5 +62,6 @@ cx.set_xlabel("t")
 cx.set_title("Tw + Wr = Lk = 2")
 cx.legend(fontsize=8)
 fig.tight_layout()
-fig.savefig(out / "twisted_ring.png", dpi=120)
-print(f"figure {out / 'twisted_ring.png'}")
+figure = figures_folder(run) / "twisted_ring.png"
+fig.savefig(figure, dpi=120)
+print(f"figure {figure}")

@@ -7,14 +7,15 @@ between them and where along z it is. The pair's perturbations grow and the fila
 (the default experiment, N = 1024, runs on to t = 0.79, where they meet); here to t = 0.3.
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/vortex_pair.py --output runs/examples
+    # its run in runs/examples/vortex_pair/, the figure in runs/examples/vortex_pair/figures/vortex_pair.png
 """
 import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import output_dir
+from example_common import figures_folder, run_folder
 
-out = output_dir(__doc__)
+run = run_folder(__file__, __doc__)
 t, distance, where = [], [], []
 
 
@@ -27,7 +28,7 @@ def record(ti, d, curves):
     where.append(0.5 * (a[i, 2] + b[j, 2]))
 
 
-sim = strand.Simulation("klein_majda", set={"grid.N": 128, "time.t_end": 0.3, "time.dt": 0.005})
+sim = strand.Simulation("klein_majda", set={"grid.N": 128, "time.t_end": 0.3, "time.dt": 0.005}, output=run)
 print(repr(sim))
 sim.run(every=0.01, callback=record)
 print(repr(sim))
@@ -42,5 +43,6 @@ bx.set_xlabel("x")
 bx.set_ylabel("z")
 bx.legend(fontsize=8)
 fig.tight_layout()
-fig.savefig(out / "vortex_pair.png", dpi=120)
-print(f"figure {out / 'vortex_pair.png'}")
+figure = figures_folder(run) / "vortex_pair.png"
+fig.savefig(figure, dpi=120)
+print(f"figure {figure}")

@@ -6,13 +6,14 @@ spectral tail outgrows the blow-up limit near t = 0.43): the callback keeps the 
 every 0.1; the diagnostics dict gives min_neck and y_amplitude over every row.
 
     PYTHONPATH=build/python /usr/bin/python3 share/examples/vortex_sheet.py --output runs/examples
+    # its run in runs/examples/vortex_sheet/, the figure in runs/examples/vortex_sheet/figures/vortex_sheet.png
 """
 import matplotlib.pyplot as plt
 
 import strand
-from example_common import output_dir
+from example_common import figures_folder, run_folder
 
-out = output_dir(__doc__)
+run = run_folder(__file__, __doc__)
 shapes = {}
 
 
@@ -21,7 +22,7 @@ def record(t, d, curves):
         shapes[t] = curves[0].points.copy()
 
 
-sim = strand.Simulation("vortex_sheet", set={"grid.N": 128, "time.t_end": 0.4, "time.dt": 2.5e-4})
+sim = strand.Simulation("vortex_sheet", set={"grid.N": 128, "time.t_end": 0.4, "time.dt": 2.5e-4}, output=run)
 sim.run(every=0.05, callback=record)
 print(repr(sim))
 d = sim.diagnostics
@@ -38,5 +39,6 @@ bx.set_xlabel("t")
 bx.set_ylabel("length")
 bx.legend(fontsize=8)
 fig.tight_layout()
-fig.savefig(out / "vortex_sheet.png", dpi=120)
-print(f"figure {out / 'vortex_sheet.png'}")
+figure = figures_folder(run) / "vortex_sheet.png"
+fig.savefig(figure, dpi=120)
+print(f"figure {figure}")

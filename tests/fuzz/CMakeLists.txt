@@ -1,4 +1,4 @@
-# libFuzzer targets for what reads untrusted bytes (README "Fuzzing"): built with -DSTRAND_FUZZ=ON
+# libFuzzer targets for what reads untrusted bytes (share/docs/verification.md, "Fuzzing"): built with -DSTRAND_FUZZ=ON
 # and clang; tests/fuzz/run.sh runs them.
 foreach(target config formula set checkpoint plugin)
   add_executable(fuzz_${target} fuzz_${target}.cpp)

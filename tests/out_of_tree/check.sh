@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Installs strand from the build tree into a scratch prefix and does what the README's plugin
-# tutorial tells an author to do with an example of share/examples/plugins (power_flow,
+# Installs strand from the build tree into a scratch prefix and does what the plugin tutorial (share/docs/plugins.md)
+# tells an author to do with an example of share/examples/plugins (power_flow,
 # binormal_flow): configure and build it against the install (find_package(strand)), run its
 # doctest suite, run it with the installed runner (STRAND_PLUGIN_PATH) at N = 64 and 256 with
 # dt = 1e-3, compare the runs with the example's exact solution, and check that scan-dt's dt_max

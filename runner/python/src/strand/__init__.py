@@ -5,6 +5,7 @@ Si 1998), driven from Python, and its output folders read back.
     sim = strand.Simulation("kirchhoff", config="share/configs/rod.toml", output="runs/rod")
     sim.run()                      # the runner's run: the same numbers, the same output folder
     sim.diagnostics["twist"]       # name -> 1-D numpy array over the rows, t included
+    sim.diagnostics_table()        # the same as a pandas DataFrame (when pandas is installed)
     run = strand.load("runs/rod")  # any output folder: .vtp, .csv twins or run.h5
 
 The simulation (Simulation, models, default_config, schemes, Curve and the exceptions) is the
@@ -12,9 +13,9 @@ compiled extension strand._strand; the loader (load, Run, Snapshot) is strand.fo
 Python (numpy; h5py for run.h5), and works without the extension, in a build without the
 Python module too.
 """
-from .folder import Run, Snapshot, Snapshots, load
+from .folder import MissingDependency, Run, Snapshot, Snapshots, diagnostics_table, load
 
-__all__ = ["Run", "Snapshot", "Snapshots", "load"]
+__all__ = ["MissingDependency", "Run", "Snapshot", "Snapshots", "diagnostics_table", "load"]
 try:
     from . import _strand
 except ModuleNotFoundError as _e:  # a build without the extension: the loader only
@@ -30,4 +31,5 @@ else:
     _names = [k for k in dir(_strand) if not k.startswith("_")]
     globals().update({k: getattr(_strand, k) for k in _names})
     __all__ += _names
+    _strand.Simulation.diagnostics_table = Run.diagnostics_table
     __version__ = _strand.__version__

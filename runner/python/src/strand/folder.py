@@ -11,6 +11,8 @@
                                              #   order: t, the model's diagnostics, dt (as
                                              #   Simulation.diagnostics)
     run.diagnostics["L"]
+    run.diagnostics_table()                  # the same as a pandas DataFrame, one column per name
+                                             #   (needs pandas, Debian python3-pandas)
     len(run.snapshots)                       # the snapshots, in time order
     run.snapshots.times                      # their times (numpy array)
     s = run.snapshots[-1]                    # by index (negative counts from the end)
@@ -42,6 +44,13 @@ import zlib
 
 import numpy as np
 
+try:  # the errors are the extension's strand.Error when the package has it
+    from ._strand import Error as _Error
+except ModuleNotFoundError as _e:
+    if _e.name != __package__ + "._strand":
+        raise
+    _Error = RuntimeError
+
 HDF5_NAME = "run.h5"
 SOURCES = ("vtp", "csv", "hdf5")
 
@@ -63,6 +72,22 @@ def load(folder, source=None):
     raise ValueError(f"source = {source!r}: not one of {', '.join(map(repr, SOURCES))} or None")
 
 
+class MissingDependency(_Error):
+    """An optional Python package that a call needs is not installed."""
+
+
+def diagnostics_table(diagnostics):
+    """A dict of equally long 1-D arrays (Simulation.diagnostics, Run.diagnostics) as a pandas
+    DataFrame: one column per name, in the dict's order (t first), one row per diagnostics row."""
+    try:
+        import pandas
+    except ModuleNotFoundError as e:
+        raise MissingDependency("diagnostics_table() needs pandas, which is not installed (Debian: "
+                                "apt-get install python3-pandas); the diagnostics are a dict of "
+                                "numpy arrays without it") from e
+    return pandas.DataFrame(diagnostics)
+
+
 class Run:
     """A loaded output folder: folder, source, meta, diagnostics, snapshots."""
 
@@ -77,6 +102,10 @@ class Run:
         return (f"<strand.Run {self.folder} ({self.source}): {self.meta.get('model', '?')}, "
                 f"{len(self.snapshots)} snapshots, {len(next(iter(self.diagnostics.values()), []))} "
                 f"diagnostics rows>")
+
+    def diagnostics_table(self):
+        """The diagnostics as a pandas DataFrame (see diagnostics_table)."""
+        return diagnostics_table(self.diagnostics)
 
 
 class Curve:

@@ -1,6 +1,6 @@
 // binormal_flow: space curves moving by X_t = c kappa B, the local induction approximation of a
 // thin vortex filament; closed or periodic with a shift, one or several ([[filament]]), each
-// moving on its own. The 3-D example plugin of README.md's "Writing a model plugin", built out
+// moving on its own. The 3-D example plugin of share/docs/plugins.md, built out
 // of tree.
 #include <string>
 

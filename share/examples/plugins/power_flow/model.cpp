@@ -1,5 +1,5 @@
 // power_flow: a plane curve moving by X_t = c kappa^p n, for closed curves and curves periodic
-// with a shift. The example plugin of README.md's "Writing a model plugin", built out of tree.
+// with a shift. The example plugin of share/docs/plugins.md, built out of tree.
 #include "strand/geometry/plane_flow.hpp"
 #include "strand/plugin/plugin.hpp"
 
