@@ -41,7 +41,8 @@ target_include_directories(strand_kernel PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(strand_kernel
   PUBLIC Eigen3::Eigen fmt::fmt spdlog::spdlog
-  PRIVATE tomlplusplus::tomlplusplus muparser::muparser nlohmann_json::nlohmann_json PkgConfig::FFTW3 ZLIB::ZLIB ${CMAKE_DL_LIBS})
+  PRIVATE tomlplusplus::tomlplusplus muparser::muparser nlohmann_json::nlohmann_json PkgConfig::FFTW3 ZLIB::ZLIB Threads::Threads
+          ${CMAKE_DL_LIBS})  # Threads: the output folder's writer thread
 target_compile_definitions(strand_kernel PRIVATE
   STRAND_PLUGIN_SUBDIR="${STRAND_PLUGIN_SUBDIR}"
   STRAND_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${STRAND_PLUGIN_SUBDIR}"

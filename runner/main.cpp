@@ -182,9 +182,14 @@ int run(Options opt) {
   obs.snapshot = [&](double t, const strand::State& u) { folder.write_snapshot(t, model->geometry(u)); };
   obs.progress = [&](double t, long step, long total, double dt) { progress.update(t, step, total, dt); };
   obs.stop_requested = stop_requested;
+  bool checkpointed = false;
   obs.checkpoint = [&](const strand::Checkpoint& c) {
-    write_checkpoint(out_dir / "checkpoint.bin", opt.model, c);
-    previous.discard();
+    folder.write_checkpoint(opt.model, c);
+    if (!checkpointed) {
+      folder.flush();  // the old run's files go once the new run's first checkpoint is on disk
+      previous.discard();
+      checkpointed = true;
+    }
   };
   const strand::RunResult result = checkpoint ? sim.resume(*checkpoint, obs) : sim.run(obs);
   progress.finish();

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "strand/run/checkpoint.hpp"
 #include "strand/run/output.hpp"
 #include "strand/run/simulation.hpp"
 
@@ -103,6 +104,7 @@ std::string array_text(const std::string& vtp, const std::string& name, const st
   REQUIRE(o != std::string::npos);
   const std::string raw = inflate_array(vtp, std::stoul(tag.substr(o + 8)));
   if (tag.find("type=\"Float64\"") != std::string::npos) return as_text<double>(raw, "{:.17g} ");
+  if (tag.find("type=\"Float32\"") != std::string::npos) return as_text<float>(raw, "{:.9g} ");
   if (tag.find("type=\"Int64\"") != std::string::npos) return as_text<std::int64_t>(raw, "{} ");
   if (tag.find("type=\"Int32\"") != std::string::npos) return as_text<std::int32_t>(raw, "{} ");
   REQUIRE(tag.find("type=\"UInt8\"") != std::string::npos);
@@ -167,6 +169,7 @@ TEST_SUITE("output_folder") {
     OutputFolder folder(dir);
     folder.set_run_info(test_run);
     folder.write_snapshot(0.25, {curve("filament_1", 5, true), curve("filament_2", 3, false)});
+    folder.flush();
     const std::string vtp = read(dir / "snapshots" / "snap_000000.vtp");
     CHECK(vtp.find("NumberOfPoints=\"8\"") != std::string::npos);
     CHECK(vtp.find("NumberOfLines=\"2\"") != std::string::npos);
@@ -204,10 +207,10 @@ TEST_SUITE("output_folder") {
     CHECK(split(array_text(vtp, "dt")) == std::vector<std::string>{"0.001"});
     CHECK(vtp.find("Name=\"dt\"") < vtp.find("</FieldData>"));
     CHECK(vtp.find("<FieldData>") < vtp.find("<Piece"));
-    // Vector point data: 3 components, one triple per point.
+    // Vector point data: 3 components, one triple per point, single precision.
     for (const char* v : {"N1", "N2"}) {
       CHECK(array_tag(vtp, v).find("NumberOfComponents=\"3\"") != std::string::npos);
-      CHECK(array_tag(vtp, v).find("type=\"Float64\"") != std::string::npos);
+      CHECK(array_tag(vtp, v).find("type=\"Float32\"") != std::string::npos);
       CHECK(split(array_text(vtp, v)).size() == 3 * 8);
     }
     CHECK(split(array_text(vtp, "N2")).at(2) == "-1");
@@ -225,6 +228,7 @@ TEST_SUITE("output_folder") {
     OutputFolder folder(dir, OutputFormat::vtp, true);
     folder.set_run_info(test_run);
     folder.write_snapshot(0.5, {curve("a", 4, true), curve("b", 2, false)});
+    folder.flush();
     auto csv = lines(read(dir / "snapshots" / "snap_000000.csv"));
     REQUIRE(csv.size() == 3 + 1 + 4 + 2);  // a closed curve's first point is not repeated here
     // '#' lines first: the run's metadata with the time, then one line per curve.
@@ -269,6 +273,7 @@ TEST_SUITE("output_folder") {
     std::uintmax_t size = 0;
     for (int i = 0; i < 50; ++i) {
       folder.write_snapshot(0.1 * i, {curve("curve", 3, true)});
+      folder.flush();
       const std::string pvd = read(dir / "snapshots.pvd");
       const auto entries = pvd_entries(pvd);
       REQUIRE(entries.size() == static_cast<std::size_t>(i + 1));
@@ -309,6 +314,7 @@ TEST_SUITE("output_folder") {
 
     folder.add_diagnostics(0.5, {5.0});
     folder.write_snapshot(0.6, {curve("c", 3, false)});
+    folder.flush();
     diag = lines(read(dir / "diagnostics.csv"));
     REQUIRE(diag.size() == 7);
     CHECK(diag.back() == "0.5,5");
@@ -339,7 +345,59 @@ TEST_SUITE("output_folder") {
     folder.add_diagnostics(0.0, {3.0});
     CHECK(read(dir / "diagnostics.csv") == "t,L\n0,3\n");
     folder.write_snapshot(0.0, {curve("c", 3, true)});
+    folder.flush();
     CHECK(pvd_entries(read(dir / "snapshots.pvd")).size() == 1);
+  }
+
+  TEST_CASE("vectors are single precision, the same value in the .vtp and the .csv; points and scalars doubles") {
+    const fs::path dir = fresh("single");
+    OutputFolder folder(dir, OutputFormat::vtp, true);
+    folder.set_run_info(test_run);
+    CurveGeometry g = curve("c", 2, false);
+    g.vector_data[0].second(0, 0) = 0.1;  // N1_x of the first point: not a float
+    g.points(0, 0) = 0.1;
+    folder.write_snapshot(0.0, {g});
+    folder.flush();
+    const std::string vtp = read(dir / "snapshots" / "snap_000000.vtp");
+    CHECK(split(array_text(vtp, "N1")).at(0) == fmt::format("{:.9g}", 0.1f));
+    const auto csv = lines(read(dir / "snapshots" / "snap_000000.csv"));
+    REQUIRE(csv.size() == 2 + 1 + 2);
+    CHECK(csv[2] == "curve,x,y,z,alpha,kappa,N1_x,N1_y,N1_z,N2_x,N2_y,N2_z,t");
+    CHECK(split(csv[3], ',').at(1) == "0.10000000000000001");                              // x, a double
+    CHECK(split(csv[3], ',').at(6) == fmt::format("{:.17g}", static_cast<double>(0.1f)));  // N1_x, the float
+  }
+
+  TEST_CASE("the writer thread: files in the order asked; a failed write is thrown and nothing after it is written") {
+    const fs::path dir = fresh("writer");
+    OutputFolder folder(dir);
+    folder.set_run_info(test_run);
+    Checkpoint c;
+    c.t = 0.1;
+    for (int i = 0; i < 20; ++i) folder.write_snapshot(0.1 * i, {curve("c", 3, true)});
+    folder.write_checkpoint("test_model", c);
+    folder.flush();
+    // Every snapshot, in order, and the checkpoint after them (each file complete: no temporaries).
+    const auto entries = pvd_entries(read(dir / "snapshots.pvd"));
+    REQUIRE(entries.size() == 20);
+    for (int i = 0; i < 20; ++i) CHECK(entries[i].find(fmt::format("snap_{:06d}.vtp", i)) != std::string::npos);
+    std::string model;
+    CHECK(read_checkpoint(dir / "checkpoint.bin", model).t == 0.1);
+    fs::remove(dir / "checkpoint.bin");
+
+    // A folder where snap_000020.vtp cannot be renamed into place (a folder holds its name).
+    fs::create_directories(dir / "snapshots" / "snap_000020.vtp");
+    folder.write_snapshot(2.0, {curve("c", 3, true)});
+    try {
+      folder.write_snapshot(2.1, {curve("c", 3, true)});
+      folder.write_checkpoint("test_model", c);
+    } catch (const std::exception&) {
+      // the writer may have failed already: then these are refused at once
+    }
+    CHECK_THROWS_WITH_AS(folder.flush(), doctest::Contains("snap_000020.vtp"), std::exception);
+    CHECK_THROWS_AS(folder.write_snapshot(2.2, {curve("c", 3, true)}), std::exception);  // the folder stays failed
+    CHECK(pvd_entries(read(dir / "snapshots.pvd")).size() == 20);
+    CHECK_FALSE(fs::exists(dir / "snapshots" / "snap_000021.vtp"));
+    CHECK_FALSE(fs::exists(dir / "checkpoint.bin"));
   }
 
   TEST_CASE("run.json is a JSON object of the run's metadata, counts and end, and keeps any message") {

@@ -363,7 +363,7 @@ class PySimulation {
     };
     obs.checkpoint = [&](const strand::Checkpoint& c) {
       checkpoint_ = c;
-      if (folder_) strand::write_checkpoint(folder_->dir() / "checkpoint.bin", model_name_, c);
+      if (folder_) folder_->write_checkpoint(model_name_, c);
     };
     if (folder_)
       obs.snapshot = [&](double t, const strand::State& u) { folder_->write_snapshot(t, (*model)->geometry(u)); };

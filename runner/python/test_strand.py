@@ -473,8 +473,9 @@ def test_output_writes_the_runners_folder_byte_for_byte_but_the_wall_time(tmp_pa
         assert list(loaded.point_data) == list(live.point_data) and list(loaded.vectors) == list(live.vectors)
         for name in live.point_data:
             assert np.array_equal(loaded.point_data[name], live.point_data[name]), name
-        for name in live.vectors:
-            assert np.array_equal(loaded.vectors[name], live.vectors[name]), name
+        for name in live.vectors:  # written at single precision (share/docs/output.md)
+            assert loaded.vectors[name].dtype == np.float64
+            assert np.array_equal(loaded.vectors[name], live.vectors[name].astype(np.float32)), name
 
 
 def test_output_refuses_a_folder_holding_another_run(tmp_path):

@@ -1,7 +1,8 @@
 // The output's size and cost (kernel/src/run/output.cpp), measured through the runner as a user
 // runs it:
 //  - the rod (share/configs/rod.toml, N = 256): the size of one snapshot, .vtp (binary, zlib)
-//    and its optional .csv twin ([output] csv = true);
+//    and its optional .csv twin ([output] csv = true), at t = 0 (a ring at rest: its velocity
+//    zero, which compresses to nothing) and at t = 2.5 (writhing: every array busy);
 //  - the paper's pair (klein_majda's default experiment, N = 1024 x 2 filaments) with a snapshot
 //    every 0.005: wall time and folder size against the same run writing snapshots only at the
 //    start and the end (output.every = 100, the diagnostics rows still every 0.005: the
@@ -27,7 +28,7 @@ double least_run_seconds(const std::string& args, const fs::path& dir) {
   for (int i = 0; i < 3; ++i) {
     fs::remove_all(dir);
     const std::string command =
-        fmt::format("OMP_NUM_THREADS=1 {} -q {} -o {} 2>/dev/null", STRAND_RUNNER, args, dir.string());
+        fmt::format("OMP_NUM_THREADS=1 {} -q {} -o {} >/dev/null 2>&1", STRAND_RUNNER, args, dir.string());
     const auto t0 = std::chrono::steady_clock::now();
     const int code = std::system(command.c_str());
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
@@ -60,13 +61,15 @@ int main() {
   fs::create_directories(scratch);
   {
     const fs::path dir = scratch / "rod";
-    least_run_seconds(fmt::format("--model kirchhoff --config {}/share/configs/rod.toml --set time.t_end=0.01 "
-                                  "--set output.csv=true",
+    least_run_seconds(fmt::format("--model kirchhoff --config {}/share/configs/rod.toml --set time.t_end=2.5 "
+                                  "--set output.every=2.5 --set output.csv=true",
                                   STRAND_SOURCE_DIR),
                       dir);
-    std::printf("rod snapshot (N = 256, kirchhoff, share/configs/rod.toml): .vtp %.1f KB, .csv twin %.1f KB\n",
-                fs::file_size(dir / "snapshots" / "snap_000000.vtp") / 1e3,
-                fs::file_size(dir / "snapshots" / "snap_000000.csv") / 1e3);
+    const auto kb = [&](const char* name) { return fs::file_size(dir / "snapshots" / name) / 1e3; };
+    std::printf(
+        "rod snapshot (N = 256, kirchhoff, share/configs/rod.toml): at t = 0 .vtp %.1f KB, .csv twin %.1f KB; "
+        "at t = 2.5 .vtp %.1f KB, .csv twin %.1f KB\n",
+        kb("snap_000000.vtp"), kb("snap_000000.csv"), kb("snap_000001.vtp"), kb("snap_000001.csv"));
   }
   const fs::path dense = scratch / "pair-dense", sparse = scratch / "pair-alone";
   const double alone =

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <pthread.h>
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 #include <zlib.h>
@@ -9,16 +11,23 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
+#include <exception>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "run_file.hpp"
 #include "strand/error.hpp"
+#include "strand/run/checkpoint.hpp"
 #include "strand/run/simulation.hpp"
 
 namespace strand {
@@ -254,12 +263,12 @@ std::string snapshot_vtp(double t, const RunInfo& info, const std::vector<CurveG
       vtp += data.add(values);
     }
     for (std::size_t f = 0; f < curves[0].vector_data.size(); ++f) {
-      std::vector<double> values;
+      std::vector<float> values;  // exact: write_snapshot rounded them to single precision
       for (const auto& c : curves) {
         const auto v = flat(c.vector_data[f].second);
         values.insert(values.end(), v.begin(), v.end());
       }
-      fmt::format_to(out, "<DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"3\" ",
+      fmt::format_to(out, "<DataArray type=\"Float32\" Name=\"{}\" NumberOfComponents=\"3\" ",
                      curves[0].vector_data[f].first);
       vtp += data.add(values);
     }
@@ -504,6 +513,79 @@ PreviousRun prepare_run_folder(const fs::path& dir, const std::string& model, st
   return PreviousRun(dir);
 }
 
+// One thread running the folder's file jobs in the order they were handed in. At most `depth`
+// wait, so a writer slower than the computation holds it back instead of piling up copies of
+// the state. After a job throws, the rest are dropped and its error is kept for the caller.
+class OutputFolder::Writer {
+ public:
+  Writer() : thread_([this] { loop(); }) {}
+  ~Writer() {
+    {
+      std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    changed_.notify_all();
+    thread_.join();  // after the jobs still waiting: they are the run's files
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  void submit(std::function<void()> job) {
+    std::unique_lock lock(mutex_);
+    throw_error();
+    changed_.wait(lock, [&] { return jobs_.size() < depth || error_; });
+    throw_error();
+    jobs_.push_back(std::move(job));
+    changed_.notify_all();
+  }
+  void flush() {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return (jobs_.empty() && !busy_) || error_; });
+    throw_error();
+  }
+
+ private:
+  static constexpr std::size_t depth = 2;
+
+  void throw_error() const {
+    if (error_) std::rethrow_exception(error_);
+  }
+  void loop() {
+    // The run's stop signals go to the thread that steps it, as without a writer.
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_BLOCK, &all, nullptr);
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      changed_.wait(lock, [&] { return stopping_ || !jobs_.empty(); });
+      if (jobs_.empty()) return;  // stopping, with nothing left
+      std::function<void()> job = std::move(jobs_.front());
+      jobs_.pop_front();
+      if (error_) continue;  // a write failed: nothing after it is written
+      busy_ = true;
+      changed_.notify_all();
+      lock.unlock();
+      std::exception_ptr error;
+      try {
+        job();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      lock.lock();
+      busy_ = false;
+      error_ = error;
+      changed_.notify_all();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable changed_;  // a job handed in or done, the error set, or stopping
+  std::deque<std::function<void()>> jobs_;
+  bool busy_ = false, stopping_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: started once the rest is ready
+};
+
 OutputFolder::OutputFolder(fs::path dir, OutputFormat format, bool csv)
     : dir_(std::move(dir)), format_(format), csv_(csv) {
   require_folder(dir_);
@@ -515,6 +597,7 @@ OutputFolder::OutputFolder(fs::path dir, OutputFormat format, bool csv)
 }
 
 OutputFolder::~OutputFolder() {
+  writer_.reset();  // its jobs write through pvd_fd_
   close_fd(diag_fd_);
   close_fd(pvd_fd_);
 }
@@ -542,6 +625,7 @@ void OutputFolder::write_config(const std::string& toml) {
 
 void OutputFolder::write_run_json(const std::string& config_source, const RunResult& result) {
   if (!info_set_) throw std::logic_error("OutputFolder::write_run_json before set_run_info");
+  flush();  // run.json describes files that are all there
   nlohmann::ordered_json drift = nlohmann::ordered_json::object();
   for (const auto& [name, value] : result.invariant_drift) drift[name] = value;
   const nlohmann::ordered_json run = {
@@ -617,31 +701,53 @@ void OutputFolder::add_diagnostics(double t, const std::vector<double>& values) 
   if (writes_hdf5()) run_file().add_diagnostics(t, values);
 }
 
-void OutputFolder::write_snapshot(double t, const std::vector<CurveGeometry>& curves) {
-  validate_snapshot(curves);
+void OutputFolder::write_snapshot(double t, const std::vector<CurveGeometry>& given) {
+  validate_snapshot(given);
   if (!info_set_) throw std::logic_error("OutputFolder::write_snapshot before set_run_info");
+  // The vectors (frames, velocities: what ParaView's Tube, Ribbon and Glyph draw) at single
+  // precision, in every form alike (.vtp Float32; the .csv and run.h5 the same values as
+  // doubles), so all sources of a snapshot agree to the bit; points and scalars stay doubles.
+  std::vector<CurveGeometry> curves = given;
+  for (auto& c : curves)
+    for (auto& [name, v] : c.vector_data) v = v.cast<float>().cast<double>();
   if (writes_hdf5()) run_file().add_snapshot(next_snapshot_, t, curves);
   if (!writes_vtp()) {
     ++next_snapshot_;
     return;
   }
   const std::string stem = fmt::format("snap_{:06d}", next_snapshot_);
-  write_atomically(dir_ / "snapshots" / (stem + ".vtp"), snapshot_vtp(t, info_, curves));
-  if (csv_) write_atomically(dir_ / "snapshots" / (stem + ".csv"), snapshot_csv(t, info_, curves));
+  submit([this, t, stem, curves = std::move(curves), info = info_] {
+    write_atomically(dir_ / "snapshots" / (stem + ".vtp"), snapshot_vtp(t, info, curves));
+    if (csv_) write_atomically(dir_ / "snapshots" / (stem + ".csv"), snapshot_csv(t, info, curves));
 
-  const std::string dataset =
-      fmt::format("<DataSet timestep=\"{:.17g}\" part=\"0\" file=\"snapshots/{}.vtp\"/>\n", t, stem);
-  if (pvd_fd_ < 0) {
-    start_pvd(dataset);
-  } else {
-    // Over the closing tags, which follow again: the file stays a complete document.
-    write_fd(pvd_fd_, dataset + pvd_tail, pvd_tail_, dir_ / "snapshots.pvd");
-    pvd_tail_ += static_cast<std::int64_t>(dataset.size());
-  }
+    const std::string dataset =
+        fmt::format("<DataSet timestep=\"{:.17g}\" part=\"0\" file=\"snapshots/{}.vtp\"/>\n", t, stem);
+    if (pvd_fd_ < 0) {
+      start_pvd(dataset);
+    } else {
+      // Over the closing tags, which follow again: the file stays a complete document.
+      write_fd(pvd_fd_, dataset + pvd_tail, pvd_tail_, dir_ / "snapshots.pvd");
+      pvd_tail_ += static_cast<std::int64_t>(dataset.size());
+    }
+  });
   ++next_snapshot_;
 }
 
+void OutputFolder::write_checkpoint(const std::string& model, const Checkpoint& c) {
+  submit([this, model, c] { strand::write_checkpoint(dir_ / "checkpoint.bin", model, c); });
+}
+
+void OutputFolder::submit(std::function<void()> job) {
+  if (!writer_) writer_ = std::make_unique<Writer>();
+  writer_->submit(std::move(job));
+}
+
+void OutputFolder::flush() {
+  if (writer_) writer_->flush();
+}
+
 void OutputFolder::resume(double t) {
+  flush();
   const fs::path csv = dir_ / "diagnostics.csv";
   if (!fs::exists(csv)) throw std::runtime_error(fmt::format("{}: no diagnostics.csv", dir_.string()));
   const auto rows = complete_lines(read_file(csv));

@@ -14,7 +14,7 @@
 #include "strand/interface_hash.hpp"
 #include "strand/plugin/model.hpp"
 
-#define STRAND_ABI_VERSION 3
+#define STRAND_ABI_VERSION 4
 
 extern "C" {
 struct strand_plugin_descriptor {

@@ -19,9 +19,10 @@
 //                    (String, one per curve, VTK's ASCII string encoding: character codes, each name ended by 0), the
 //                    run's metadata: model, scheme, strand_version, commit (String, 1), N (Int32, 1), dt (Float64, 1:
 //                    the fixed step, or an adaptive run's first). PointData: curve (Int32 id), the scalar point data
-//                    (Float64) and the vector point data (Float64, NumberOfComponents="3"). CellData (one value per
-//                    polyline): curve (Int32 id), closed (UInt8 0/1). An XML comment lists
-//                    "curve <id> <name>: <n> points, closed|open" for a human reader.
+//                    (Float64) and the vector point data (Float32, NumberOfComponents="3": frames and
+//                    velocities, for drawing; every form holds them rounded to single precision). CellData (one value
+//                    per polyline): curve (Int32 id), closed (UInt8 0/1). An XML comment lists "curve <id> <name>: <n>
+//                    points, closed|open" for a human reader.
 //   snap_NNNNNN.csv  (with [output] csv) '#' lines first: "# strand <version> commit <commit> model=<m> N=<N>
 //                    scheme=<s> dt=<dt> adaptive=<true|false> t=<t>", then one "# curve <id>
 //                    closed|open name=<name>" per curve; then the header
@@ -46,6 +47,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <utility>
@@ -123,6 +125,15 @@ class STRAND_API PreviousRun {
 // std::logic_error naming the curve and the array (a model bug).
 STRAND_API void validate_snapshot(const std::vector<CurveGeometry>& curves);
 
+struct Checkpoint;
+
+// The snapshot files (.vtp, .csv, the .pvd entry) and checkpoint.bin are formatted, compressed
+// and written by one writer thread, in the order they were asked for, while the caller computes
+// on: the same bytes, in the same order, as written in line (a killed run leaves the same
+// prefix of that sequence). Diagnostics rows, config.toml, run.json and run.h5 are written by
+// the caller; run.json and resume() wait for the writer first. A write that fails stops the
+// writer (what was asked after it is not written) and its error is thrown by the next call
+// that hands the writer work, by flush() and by write_run_json().
 class STRAND_API OutputFolder {
  public:
   // Creates dir (and snapshots/) and removes the temporary files a killed writer left; a path
@@ -136,7 +147,7 @@ class STRAND_API OutputFolder {
   // HDF5 locks the file while the run writes it: read it when the run has ended.
   // csv: a snap_NNNNNN.csv twin beside each .vtp ([output] csv).
   explicit OutputFolder(std::filesystem::path dir, OutputFormat format = OutputFormat::vtp, bool csv = false);
-  ~OutputFolder();
+  ~OutputFolder();  // waits for the writer; a write error not yet thrown is dropped
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
 
@@ -164,6 +175,10 @@ class STRAND_API OutputFolder {
   // snapshots.pvd, and/or appends it to run.h5. Every snapshot of a run has the same curves,
   // point counts and arrays (a std::logic_error otherwise, with run.h5).
   void write_snapshot(double t, const std::vector<CurveGeometry>& curves);
+  // checkpoint.bin (write_checkpoint's bytes for model), after every snapshot asked for before.
+  void write_checkpoint(const std::string& model, const Checkpoint& c);
+  // Waits until every snapshot and checkpoint asked for is on disk; throws a write's error.
+  void flush();
   // Continues the folder of a run restarted at time t: keeps diagnostics rows and snapshots up
   // to t (those after it belong to the part of the run that is being redone: their rows, a
   // row cut by a kill, their .pvd entries and files go), rewriting diagnostics.csv and
@@ -172,6 +187,7 @@ class STRAND_API OutputFolder {
   void resume(double t);
 
  private:
+  void submit(std::function<void()> job);  // to the writer thread, started at the first job
   void start_diagnostics(const std::string& content);
   void start_pvd(const std::string& datasets);
   void resume_snapshots(double t);  // snapshots.pvd and snapshots/ cut back to t
@@ -195,6 +211,8 @@ class STRAND_API OutputFolder {
   int pvd_fd_ = -1;            // snapshots.pvd, written at pvd_tail_
   std::int64_t pvd_tail_ = 0;  // offset of the closing tags in snapshots.pvd
   std::size_t next_snapshot_ = 0;
+  class Writer;
+  std::unique_ptr<Writer> writer_;  // last: joined before the members its jobs use go
 };
 
 }  // namespace strand

@@ -337,6 +337,8 @@ def _vtp_snapshot(path):
     def values(e):
         if e.get("format") == "appended":
             a = np.frombuffer(_inflate(block, int(e.get("offset"))), _TYPES[e.get("type")])
+            if e.get("type") == "Float32":  # the vectors: as doubles, as the .csv and run.h5 hold them
+                a = a.astype(np.float64)
         else:
             a = np.array((e.text or "").split(), dtype=_TYPES.get(e.get("type"), "<f8"))
         comps = int(e.get("NumberOfComponents", "1"))
