@@ -22,6 +22,9 @@ Interface for section modules:
       - section(runner, out_dir, quick) -> str, a self-contained section (its own "## " title)
         that writes its figures into out_dir = share/report/<DIR>/ (DIR a module attribute,
         default the module's name) and is kept there as <CACHE> (default section.md);
+  * a module may write further Markdown files of its own (PRODUCTS: their paths relative to
+    share/report/, e.g. sweeps/michell.md): the driver stamps each with the section's first-line
+    comment, so that everything under share/report/ carries the one commit;
   * ctx is a Context (below): ctx.runner (path of the runner), ctx.repo, ctx.report_dir
     (share/report: write figures there, refer to them by file name), ctx.work_dir (scratch run
     folders, not committed), ctx.quick (bool: smaller/fewer runs), ctx.run(...), ctx.scan(...),
@@ -120,7 +123,7 @@ def main():
     ap.add_argument("--report", default=os.path.join(REPO, "share", "report"),
                     help="where REPORT.md, the sections and their figures go")
     a = ap.parse_args()
-    ctx = Context(os.path.abspath(a.runner), a.quick, a.work, os.path.abspath(a.report))
+    ctx = Context(os.path.abspath(a.runner), a.quick, os.path.abspath(a.work), os.path.abspath(a.report))
     known = [name for name, _ in sections()]
     unknown = sorted(set(a.only or []) - set(known))
     if unknown:
@@ -155,6 +158,12 @@ def main():
                         f"{'quick' if ctx.quick else 'full'}, {time.time() - t:.0f} s -->\n")
                 with open(cache, "w") as f:
                     f.write(line + body)
+                for product in getattr(mod, "PRODUCTS", ()):
+                    path = os.path.join(ctx.report_dir, product)
+                    with open(path) as f:
+                        kept = f.read()
+                    with open(path, "w") as f:
+                        f.write(line + (kept[STAMP.match(kept).end():] if STAMP.match(kept) else kept))
             except Exception as e:  # one broken section must not lose the others
                 body = f"## {name}\n\n**This section failed:** `{type(e).__name__}: {e}`\n"
                 ctx.log(f"   section {name} failed: {e!r}")
@@ -177,7 +186,7 @@ def main():
     if len(kinds) == 1 and next(iter(kinds))[0] != "none":
         c, state, mode = next(iter(kinds))
         stamp_line = (f"Generated at commit **{c}** (working tree outside share/report/ {state}; {mode} runs) by "
-                      f"`/usr/bin/python3 share/reproduce.py`, every section with the runner of one build.")
+                      f"`share/reproduce.py`, every section with the runner of one build.")
     else:
         listed = ", ".join(f"{n}: {c} {s} {m}".strip() for n, (c, s, m) in stamps.items())
         stamp_line = (f"**The sections come from different runs** ({listed}): rerun `share/reproduce.py` (or "

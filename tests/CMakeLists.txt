@@ -123,7 +123,7 @@ add_test(NAME "Figs. 15 and 16 keep 6 grid spacings, finish at rest, and the smo
                  "${CMAKE_CURRENT_BINARY_DIR}/rod_runs")
 set_tests_properties("Figs. 15 and 16 keep 6 grid spacings, finish at rest, and the smooth mollifier's energy closes at order 2"
   PROPERTIES LABELS "python;slow")
-add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+add_test(NAME "the committed report: one commit stamp on every Markdown file under share/report, no machine path, no stale FFTW claim, every section and variant, the paper and a verdict in every table"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_report.py")
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
@@ -138,7 +138,7 @@ set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
   "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
   "the rod's growth rates of modes 2, 3, 4 about the twisted ring are the linearisation's to 1 %"
-  "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+  "the committed report: one commit stamp on every Markdown file under share/report, no machine path, no stale FFTW claim, every section and variant, the paper and a verdict in every table"
   "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
   "compare_builds.py finds no change between a runner and itself" PROPERTIES LABELS python
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")

@@ -4,7 +4,7 @@ ParaView's own reader, a Tube of the rod's radius (half of [contact] diameter gr
 L/N each; 3 when the run has no contact) coloured by the twist density omega, and a thin dark
 stripe along the material normal N1 (the ribbon that shows the twist), at a few chosen times.
 
-    xvfb-run -a pvbatch share/plot/paraview_rod.py RUN_DIR [--times 0,1.6,4,12] [--out DIR]
+    xvfb-run -a pvbatch share/plot/paraview_rod.py RUN_DIR [--times 0,1.6,4,12] [--out DIR] [--label TEXT]
         # writes DIR/rod_paraview_<i>.png, one per time (nearest snapshot), and
         # DIR/rod_paraview.txt naming each file's time; DIR defaults to RUN_DIR/figures
 
@@ -48,6 +48,7 @@ def main(argv):
     ap.add_argument("run")
     ap.add_argument("--times", help="comma-separated times (the nearest snapshot of each)")
     ap.add_argument("--out", help="folder for the PNGs (default RUN/figures)")
+    ap.add_argument("--label", help="the text before each panel's t (default: the run folder's name)")
     args = ap.parse_args(argv)
     pvd = os.path.join(args.run, "snapshots.pvd")
     if not os.path.exists(pvd):
@@ -88,7 +89,7 @@ def main(argv):
     shown.Color = [0.0, 0.0, 0.0]
     shown.WindowLocation = "Upper Left Corner"
 
-    name = os.path.basename(os.path.normpath(args.run))
+    name = args.label or os.path.basename(os.path.normpath(args.run))
     wanted = [float(t) for t in args.times.split(",")] if args.times else []
     listing = []
     for i, t in enumerate(chosen(times, wanted)):

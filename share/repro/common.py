@@ -6,6 +6,8 @@ import os
 import subprocess
 import sys
 
+import numpy as np
+
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 try:  # installed, on PYTHONPATH, or by share/setup.sh's .pth
     import strand
@@ -50,3 +52,17 @@ def ratio_verdict(ours, paper, factor=2.0):
     if 1 / factor <= r <= factor:
         return f"agrees (×{r:.2g})"
     return f"**differs** (×{r:.3g})"
+
+
+def shape_error(folder, reference):
+    """max_i |X_i - X_ref(alpha_i)| / R_ref between the last snapshots of two runs of one curve, the
+    reference's N a multiple of the run's (its every (N_ref/N)-th node is at the run's alpha_i);
+    R_ref = max |X_ref - its centroid|, as scan-dt's shape test (share/docs/stability.md)."""
+    a, b = (strand.load(f).snapshots[-1].columns for f in (folder, reference))
+    keys = [k for k in ("x", "y", "z") if k in a]
+    x, ref = (np.column_stack([c[k] for k in keys]) for c in (a, b))
+    step, rest = divmod(len(ref), len(x))
+    if rest:
+        raise ValueError(f"{reference}: N = {len(ref)} is not a multiple of {folder}'s N = {len(x)}")
+    scale = np.linalg.norm(ref - ref.mean(axis=0), axis=1).max()
+    return float(np.linalg.norm(x - ref[::step], axis=1).max() / scale)

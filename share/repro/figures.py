@@ -81,3 +81,53 @@ def stability(runner, out_dir, name="stability"):
             "on the imaginary axis, the rod's just left of it (damped). Right: |R(iy)| on the imaginary axis: SBDF3 "
             "and SBDF4 exceed 1 for 0 < y < √15/2 and 0 < y < 10√2/3, and the sheet's modes cover that band at any "
             "useful Δt, so some mode grows every step: SBDF4 blows up on fig09 whatever the Δt or filter.\n")
+
+
+# The spatial-convergence rule: a row agrees with spectral accuracy when its local algebraic order
+# -d ln e / d ln N exceeds the previous row's (the decay steepens as exp(-c N) does; an error of
+# fixed algebraic order keeps its order), or when the error is at the floor the other errors
+# (the fixed dt's time error, round-off) set.
+SPECTRAL_RULE = ("a row agrees (\"spectral\") when its local order -d ln e / d ln N exceeds the previous row's "
+                 "(an exponential decay steepens; an algebraic one keeps its order) or its error is below the "
+                 "floor {floor:g} that the fixed Δt and round-off leave")
+
+
+def spatial_convergence(out_dir, name, title, series, floor):
+    """Error against N: series {quantity: [(N, error)]} drawn as NAME.png (log error against N:
+    a spectral decay is a straight or steepening line) and a table with the local orders and the
+    SPECTRAL_RULE verdicts; Markdown."""
+    import math
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    rows = ["| quantity | N | paper | error | local order | verdict |", "|---|---|---|---|---|---|"]
+    for label, points in series.items():
+        good = [(n, e) for n, e in points if e is not None and e > 0]
+        ax.semilogy([n for n, _ in good], [e for _, e in good], "o-", label=label)
+        previous, order = None, None
+        for n, e in points:
+            last_order = order
+            order = (math.log(previous[1] / e) / math.log(n / previous[0])
+                     if previous and e and previous[1] and e > 0 else None)
+            if e is None:
+                verdict = "not measured (the run failed)"
+            elif e < floor:
+                verdict = "agrees: at the floor"
+            elif order is None or last_order is None:
+                verdict = "—: a first row"
+            else:
+                verdict = "agrees: spectral" if order > last_order else "**differs**: not steepening"
+            rows.append(f"| {label} | {n} | not printed | {'—' if e is None else f'{e:.2e}'} | "
+                        f"{'—' if order is None else f'{order:.3g}'} | {verdict} |")
+            previous = (n, e) if e else previous
+    ax.axhline(floor, color="k", lw=0.5, ls=":", label="floor")
+    ax.set_xlabel("N")
+    ax.set_ylabel("relative error against the finest run")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, name + ".png"), dpi=100)
+    plt.close(fig)
+    return "\n".join(rows) + f"\n\nVerdict: {SPECTRAL_RULE.format(floor=floor)}.\n\n![error against N]({name}.png)\n"

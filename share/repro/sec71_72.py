@@ -14,7 +14,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import figures as plots  # noqa: E402
-from common import ratio_verdict, strand  # noqa: E402
+from common import ratio_verdict, shape_error, strand  # noqa: E402
 
 TITLE = "§7.1–7.2: motion by curvature and by κ − ⟨κ⟩ in 2-D"
 
@@ -31,7 +31,7 @@ CARTESIAN = ["model.formulation=cartesian-rk4", "time.scheme=rk4", "filter.kind=
 # Unfiltered it has a semi-discrete high-mode instability (measured in evolve_unfiltered()), so the
 # tables use the exponential filter with it.
 EVOLVE = ["model.reconstruction=evolve", "filter.kind=exponential"]
-LOOSE = ["--tolerance", "0.1"]  # criterion 2 relaxed to 10 %: (nearly) the boundedness limit alone
+BOUNDED = ["--tolerance", "1e6"]  # criterion 1 alone (share/docs/stability.md, "Bounded only")
 
 
 def in_band(r):
@@ -162,7 +162,7 @@ def tables(ctx):
            "a grid-scale instability near t ≈ 0.5 at N = 128 for every dt), reference the κ–L run at a small dt. "
            "Every scan compares L, κ_max and the points at every output time (t_end/10, 2 t_end/10, ...; "
            "share/docs/stability.md).\n"]
-    kl, ca, ev, kl_loose, ev_loose, kl_end = {}, {}, {}, {}, {}, {}
+    kl, ca, ev, kl_bounded, ev_bounded, kl_end = {}, {}, {}, {}, {}, {}
     for tab in ("x1", "x2", "x3"):
         cfg = ctx.config(f"table_{tab}.toml")
         for model in ("curvature2d", "area_preserving2d"):
@@ -175,10 +175,10 @@ def tables(ctx):
                 kl_end[(tab, model, n)] = j and j["dt_max"]
                 j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_ev", base + EVOLVE)
                 ev[(tab, model, n)] = j and j["dt_max"]
-                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl_loose", base, LOOSE)
-                kl_loose[(tab, model, n)] = j and j["dt_max"]
-                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_ev_loose", base + EVOLVE, LOOSE)
-                ev_loose[(tab, model, n)] = j and j["dt_max"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_kl_bounded", base, BOUNDED)
+                kl_bounded[(tab, model, n)] = j and j["dt_max"]
+                j = ctx.scan(model, cfg, f"scan_{tab}_{model}_{n}_ev_bounded", base + EVOLVE, BOUNDED)
+                ev_bounded[(tab, model, n)] = j and j["dt_max"]
             guess = 1e-4 * SCALE[tab] ** 2
             for n in NS:
                 if n == 512 and (ctx.quick and not (tab == "x2" and model == "curvature2d")):
@@ -194,14 +194,16 @@ def tables(ctx):
                "equations (no filter, as configured); **evolve** = the paper's reconstruction, X evolved explicitly by "
                "X_t = κn + Ts and redistributed by eq. (88) (`model.reconstruction=evolve`, exponential filter); "
                "both sbdf4 with the same κ, L equations, tolerance 10⁻³; **frenet, t_end only** = frenet under the "
-               "earlier definition (`--end-only`: L and κ_max at t_end alone). Verdicts: within a factor 2 of the "
+               "earlier definition (`--end-only`: L and κ_max at t_end alone); **bounded only** = the same scans with "
+               "criterion 1 alone (`--tolerance 1e6`: no blow-up, whatever the accuracy). Verdicts: within a factor 2 of the "
                "paper's value. The paper prints no Cartesian step for 2-D.\n")
-    ratios = {"frenet": [], "evolve": [], "evolve_loose": [], "frenet_loose": []}
+    ratios = {"frenet": [], "evolve": [], "evolve_bounded": [], "frenet_bounded": []}
     within2 = {"frenet": [0, 0], "evolve": [0, 0]}
     for tab in ("x1", "x2", "x3"):
         out.append(f"**{tab.upper()}**\n")
-        out.append("| law | N | paper | frenet | verdict | evolve | verdict | frenet, t_end only | Cartesian rk4 |")
-        out.append("|---|---|---|---|---|---|---|---|---|")
+        out.append("| law | N | paper | frenet | verdict | evolve | verdict | frenet, bounded only | "
+                   "evolve, bounded only | frenet, t_end only | Cartesian rk4 |")
+        out.append("|---|---|---|---|---|---|---|---|---|---|---|")
         for model in ("curvature2d", "area_preserving2d"):
             for i, n in enumerate(NS):
                 p, v, e, c = PAPER[(tab, model)][i], kl[(tab, model, n)], ev[(tab, model, n)], ca[(tab, model, n)]
@@ -210,18 +212,18 @@ def tables(ctx):
                         within2[key][1] += 1
                         within2[key][0] += 0.5 <= val / p <= 2.0
                 out.append(f"| {LAW[model]} | {n} | {p:g} | {fmt(v)} | {ratio_verdict(v, p)} | {fmt(e)} "
-                           f"| {ratio_verdict(e, p)} | {fmt(kl_end[(tab, model, n)])} | {fmt(c)} |")
+                           f"| {ratio_verdict(e, p)} | {fmt(kl_bounded[(tab, model, n)])} | {fmt(ev_bounded[(tab, model, n)])} "
+                           f"| {fmt(kl_end[(tab, model, n)])} | {fmt(c)} |")
         out.append("\nRatios Δt(N)/Δt(2N) (Δt ∝ h gives 2; the band 1.6–2.5 counts as h-scaling). "
-                   "\"loose\": the same scan with tolerance 0.1 instead of 10⁻³, i.e. (nearly) the boundedness limit "
-                   "alone. Verdict: which of ours scale like the paper's (in the band when the paper's is):\n")
-        out.append("| law | N | paper | frenet | evolve | frenet loose | evolve loose | Cartesian | verdict |\n"
+                   "\"bounded\": the bounded-only scans. Verdict: which of ours scale like the paper's (in the band when the paper's is):\n")
+        out.append("| law | N | paper | frenet | evolve | frenet bounded | evolve bounded | Cartesian | verdict |\n"
                    "|---|---|---|---|---|---|---|---|---|")
         for model in ("curvature2d", "area_preserving2d"):
             for i in range(2):
                 n, m = NS[i], NS[i + 1]
                 p = PAPER[(tab, model)][i] / PAPER[(tab, model)][i + 1]
                 cells, agree = [], []
-                for key, d in (("frenet", kl), ("evolve", ev), ("frenet_loose", kl_loose), ("evolve_loose", ev_loose),
+                for key, d in (("frenet", kl), ("evolve", ev), ("frenet_bounded", kl_bounded), ("evolve_bounded", ev_bounded),
                                (None, ca)):
                     a, b = d[(tab, model, n)], d[(tab, model, m)]
                     r = a / b if a and b else None
@@ -234,8 +236,8 @@ def tables(ctx):
                 out.append(f"| {LAW[model]} | {n}/{m} | {p:.3g} | " + " | ".join(cells) + f" | {verdict} |")
         out.append("")
     out.append("**Summary (computed from the tables above)**\n")
-    for key, label in (("frenet", "frenet"), ("evolve", "evolve"), ("frenet_loose", "frenet, tolerance 0.1"),
-                       ("evolve_loose", "evolve, tolerance 0.1")):
+    for key, label in (("frenet", "frenet"), ("evolve", "evolve"), ("frenet_bounded", "frenet, bounded only"),
+                       ("evolve_bounded", "evolve, bounded only")):
         rs = [r for r in ratios[key] if r is not None]
         out.append(f"- {label}: {sum(in_band(r) for r in rs)} of {len(rs)} ratios Δt(N)/Δt(2N) in 1.6–2.5 "
                    f"(range {min(rs):.3g}–{max(rs):.3g})" if rs else f"- {label}: no ratios")
@@ -275,6 +277,33 @@ def tables(ctx):
                            f"{'stiffness removed (κ–L step > 100× explicit)' if a / c > 100 else '**not**'} |")
     out.append("")
     return "\n".join(out)
+
+
+# Fig. 1's spatial convergence: N against the finest run (its N a multiple of every other), at one
+# small fixed dt, no filter, at t = SPACE_T (past the near-cusp of the start, kappa_max 126, before
+# the curve flattens); quick: the three smallest against the fourth.
+SPACE_NS, SPACE_REF, SPACE_DT, SPACE_T = (256, 384, 512, 768, 1024, 1536), 3072, 2.5e-5, 0.01
+
+
+def spatial(ctx):
+    """Fig. 1's L and shape at SPACE_T against N (the finest run the reference)."""
+    ns, ref = (SPACE_NS[:3], SPACE_NS[5]) if ctx.quick else (SPACE_NS, SPACE_REF)
+    sets = [f"time.dt={SPACE_DT}", "filter.kind=none", f"time.t_end={SPACE_T}", f"output.every={SPACE_T}"]
+    done = {}
+    for n in ns + (ref,):
+        code, folder = ctx.run("curvature2d", ctx.config("fig01.toml"), f"space_fig01_{n}", [f"grid.N={n}"] + sets)
+        d = strand.load(folder).diagnostics
+        done[n] = (folder, d["L"][-1]) if code == 0 and abs(d["t"][-1] - SPACE_T) < 1e-12 else None
+    ok = [n for n in ns if done[n] and done[ref]]
+    series = {"L": [(n, abs(done[n][1] / done[ref][1] - 1) if n in ok else None) for n in ns],
+              "shape": [(n, shape_error(done[n][0], done[ref][0]) if n in ok else None) for n in ns]}
+    return ("### Spatial convergence: Fig. 1 (error against N)\n\n"
+            f"`share/configs/fig01.toml` (κ–L, SBDF4) without the filter at Δt = {SPACE_DT:g} for every N, to "
+            f"t = {SPACE_T:g}, against the run at N = {ref}: |L/L_ref − 1| and the shape, max_i |X_i − X_ref(α_i)| / "
+            "R_ref (scan-dt's shape test; κ_max, a maximum over the grid's nodes, does not converge spectrally). "
+            "N = 128 blows up unfiltered (the figures' notes). The paper prints no spatial convergence study.\n\n"
+            + plots.spatial_convergence(ctx.report_dir, "space_fig01", f"fig01 at t = {SPACE_T:g}: error against N",
+                                        series, 1e-10))
 
 
 def convergence(ctx):
@@ -339,7 +368,8 @@ def dt_vs_time(ctx):
            "Each point: run at the config's dt to t0, then scan-dt of the continuation from t0 to t0 + w. The "
            "window starts at w = 0.02 and doubles (up to 0.32) while the largest stable step spans it in fewer than "
            "10 steps (then the window, not stability, may bound the answer; the earlier fixed 0.01 was a single "
-           "step from t0 = 0.02 on). Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
+           "step from t0 = 0.02 on). \"Bounded only\": the same window scanned with criterion 1 alone "
+           "(`--tolerance 1e6`), so that stability is not read from the 10⁻³ accuracy test. Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -347,8 +377,8 @@ def dt_vs_time(ctx):
     fig, ax = plt.subplots(figsize=(6, 4))
     for name in ("fig01", "fig04"):
         pts = []
-        out.append(f"**{name}**\n\n| t0 | paper | window w | max stable Δt | steps in the window | verdict |\n"
-                   "|---|---|---|---|---|---|")
+        out.append(f"**{name}**\n\n| t0 | paper | window w | max stable Δt | steps in the window | "
+                   "max Δt, bounded only | verdict |\n|---|---|---|---|---|---|---|")
         for t0 in t0s:
             extra = ["--t0", str(t0)] if t0 > 0 else []
             w, j = 0.02, None
@@ -360,11 +390,16 @@ def dt_vs_time(ctx):
                 w *= 2
             v = j and j["dt_max"]
             note = "≥ (single step)" if j and j["dt_unstable"] is None else ""
+            # Criterion 1 alone over the same window.
+            b = ctx.scan("curvature2d", ctx.config(name + ".toml"), f"dtt_{name}_{t0}_{w}_bounded",
+                         [f"time.t_end={t0 + w}"], extra + BOUNDED)
+            bounded = (f"{fmt(b['dt_max'])}{' ≥ (single step)' if b['dt_unstable'] is None else ''}" if b
+                       else "not measured")
             first = pts[0][1] if pts else None
             verdict = ("—: the reference point" if not pts else "not measured" if not (v and first) else
                        "agrees (larger than at t = 0)" if v > first else "**differs** (not larger than at t = 0)")
             out.append(f"| {t0:g} | Fig. {'2' if name == 'fig01' else '5'}: values not printed in the text; Δt "
-                       f"grows with t | {w:g} | {fmt(v)} {note} | {round(w / v) if v else '—'} | {verdict} |")
+                       f"grows with t | {w:g} | {fmt(v)} {note} | {round(w / v) if v else '—'} | {bounded} | {verdict} |")
             pts.append((t0, v))
         out.append("")
         ok = [(t, v) for t, v in pts if v]
@@ -409,5 +444,6 @@ def dt_max_figures(ctx):
 
 def markdown(ctx):
     figs, res = figures(ctx)
-    return "\n".join([figs, initial_kappa(ctx, res), resolution_figures(ctx), convergence(ctx), dt_vs_time(ctx),
+    return "\n".join([figs, initial_kappa(ctx, res), resolution_figures(ctx), spatial(ctx), convergence(ctx),
+                      dt_vs_time(ctx),
                       tables(ctx), dt_max_figures(ctx), evolve_unfiltered(ctx)])

@@ -38,7 +38,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import load, ratio_verdict, runner_env, strand  # noqa: E402
+from common import load, ratio_verdict, runner_env, shape_error, strand  # noqa: E402
 import figures  # noqa: E402
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
@@ -211,6 +211,32 @@ def _frenet_verdict(r):
     return "agrees" if abs(off) <= 0.02 else f"**differs** ({off:+.3g})"
 
 
+# fig12's spatial convergence: N against the finest run (its N a multiple of every other), at one
+# small fixed dt, no filter, at t = SPACE_T (smooth, before the curvature's near-zero near t = 1);
+# quick: the three smallest against the fifth.
+SPACE_NS, SPACE_REF, SPACE_DT, SPACE_T = (64, 96, 128, 192, 256, 384), 768, 1.25e-4, 0.5
+
+
+def _spatial(runner, out_dir, quick):
+    ns, ref = (SPACE_NS[:3], SPACE_NS[5]) if quick else (SPACE_NS, SPACE_REF)
+    sets = [f"time.dt={SPACE_DT}", "filter.kind=none", f"time.t_end={SPACE_T}", f"output.every={SPACE_T}"]
+    done = {}
+    for n in ns + (ref,):
+        r = _run(runner, f"space_fig12_{n}", "fig12.toml", [f"grid.N={n}"] + sets)
+        done[n] = r if r["rc"] == 0 and abs(r["diag"][-1]["t"] - SPACE_T) < 1e-12 else None
+    ok = [n for n in ns if done[n] and done[ref]]
+    series = {"L": [(n, abs(done[n]["diag"][-1]["L"] / done[ref]["diag"][-1]["L"] - 1) if n in ok else None)
+                    for n in ns],
+              "shape": [(n, shape_error(done[n]["dir"], done[ref]["dir"]) if n in ok else None) for n in ns]}
+    return ("### Spatial convergence: fig12 (error against N)\n\n"
+            f"`share/configs/fig12.toml` (kappa-omega, SBDF4) without the filter at dt = {SPACE_DT:g} for every N, "
+            f"to t = {SPACE_T:g}, against the run at N = {ref}: |L/L_ref - 1| and the shape, max_i |X_i - X_ref(a_i)| "
+            "/ R_ref (scan-dt's shape test; kappa_max, a maximum over the nodes, does not converge spectrally). "
+            "N = 48 and below stop unfiltered on the closure limit. The paper prints no spatial convergence study.\n\n"
+            + figures.spatial_convergence(out_dir, "space_fig12", f"fig12 at t = {SPACE_T:g}: error against N", series,
+                                        1e-10))
+
+
 def section(runner: str, out_dir: str, quick: bool) -> str:
     runner = os.path.abspath(runner)
     os.makedirs(out_dir, exist_ok=True)
@@ -306,6 +332,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
     _plot(f14["dir"])
     shutil.copy(os.path.join(f14["dir"], "figures", "kappa.png"), os.path.join(out_dir, "fig14_kappa12.png"))
     s14 = _snapshot(f14["dir"])
+    md.append(_spatial(runner, out_dir, quick))
     md.append("### Figs. 13, 14: past the near-zero of the curvature\n")
     dk = max(abs(a - b) for a, b in zip(ka, kb))
     tails14 = (_tail(s14["kappa1"]), _tail(s14["kappa2"]))

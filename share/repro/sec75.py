@@ -12,6 +12,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 import tomllib
 
 import numpy as np  # noqa: E402
@@ -25,9 +26,14 @@ from common import REPO, load, ratio_verdict, runner_env, strand  # noqa: E402
 DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
 # Scratch runs; share/reproduce.py sets it under its --work.
 WORK = os.path.join(REPO, "runs", "sec75")
+VARIANTS = os.path.join("share", "configs", "variants")
+PVBATCH_STARTS = 6
+# Each run: config, figure, the paper's snapshot times, its start of writhing and its word for the
+# end state (the captions: 'Approach to equilibrium "clover" configuration', '... "plectonemic"
+# configuration'; the paper counts no lobes).
 RUNS = {
     "rod": ("share/configs/rod.toml", "Fig. 15", "0,1.6,2.1,2.6,4,12", 1.6, "clover"),
-    "fig16": ("share/configs/fig16.toml", "Fig. 16", "0,1.2,2.4,2.8,4,6,12", 1.2, "plectoneme"),
+    "fig16": ("share/configs/fig16.toml", "Fig. 16", "0,1.2,2.4,2.8,4,6,12", 1.2, "plectonemic"),
 }
 
 
@@ -162,7 +168,7 @@ def start_study(runner, growths, quick):
             out = os.path.join(WORK, f"end_{label.split()[-1]}_{name}")
             info = run_rod(runner, runs[name], out, sets[name], check=False)[1]
             stop = "" if info["status"] == "completed" else f" (blew up at t = {info['t_reached']:.3g})"
-            state.append(end_state(out)["name"] + stop)
+            state.append(end_state(out)["text"] + stop)
         verdict = "; ".join(f"{RUNS[name][1]} {ratio_verdict(found[label, name], paper[name], 1.25)}"
                             for name in runs if (label, name) in found)
         rows.append(f"| {label} | {change} | {cells[0]} | {cells[1]} | {' / '.join(state)} | {verdict} |")
@@ -181,12 +187,51 @@ def order():
     return [(key, level, crossing(d["rod"], key, level), crossing(d["fig16"], key, level)) for key, level in levels]
 
 
+# The one rule from what end_state() measures to the paper's words: interwound (order above
+# INTERWOUND: two arms wound about each other) is "plectonemic"; not interwound and lobed (kappa(s)
+# with a strongest mode n >= 2) is "clover" (the paper's "clover-like structures"); else neither.
+INTERWOUND = 0.9
+RULE = (f"the paper's word for what is measured: interwound order > {INTERWOUND} is \"plectonemic\"; "
+        f"interwound order <= {INTERWOUND} with kappa(s)'s strongest mode n >= 2 (n lobes) is \"clover\" "
+        "(the paper counts no lobes: any n); anything else is neither. Verdict: that word is the caption's")
+
+
+def word(state):
+    """The paper's word (WORDS) that the RULE gives a measured end state, or "neither"."""
+    if state["order"] > INTERWOUND:
+        return "plectonemic"
+    return "clover" if state["lobes"] >= 2 else "neither"
+
+
+def crossings(x):
+    """Self-crossings of the closed polygon x (n x 3) projected on its plane of best fit (the
+    plane of the two largest principal axes): pairs of non-adjacent edges that intersect."""
+    centred = x - x.mean(axis=0)
+    axes = np.linalg.svd(centred, full_matrices=False)[2]
+    p = centred @ axes[:2].T
+    a, b = p, np.roll(p, -1, axis=0)
+    d = b - a
+
+    def side(origin, direction, points):  # sign of the cross product, edges against points
+        return np.sign(direction[:, None, 0] * (points[None, :, 1] - origin[:, None, 1])
+                       - direction[:, None, 1] * (points[None, :, 0] - origin[:, None, 0]))
+
+    straddle = side(a, d, a) * side(a, d, b) < 0  # [i, j]: edge j's ends either side of edge i's line
+    straddles = straddle & straddle.T
+    n = len(x)
+    i, j = np.indices((n, n))
+    gap = np.abs(i - j)
+    return int((straddles & (np.minimum(gap, n - gap) > 1)).sum() // 2)
+
+
 def end_state(run):
-    """What the last snapshot's centreline is: the share of nodes with a partner closer than 12
-    grid spacings (pairs nearer than (pi/2) 12 in index excluded, as the contact law does), the
-    interwinding order |<exp(2 pi i (i + j) / N)>| over those pairs (1 when they pair node i with
-    c - i all along: two antiparallel arms, a plectoneme), the strongest Fourier mode of kappa(s)
-    (3 for a three-lobed clover), and a name from those."""
+    """What the last snapshot's centreline is, measured: the lobes (the strongest Fourier mode n
+    of kappa(s)), its n-fold symmetry (the share of kappa(s)'s variance in the harmonics of n),
+    the interwound order |<exp(2 pi i (i + j) / N)>| over the node pairs closer than 12 grid
+    spacings (pairs nearer than (pi/2) 12 in index excluded, as the contact law does; 1 when
+    they pair node i with c - i all along: two antiparallel arms), the share of nodes with such a
+    partner, the crossings in projection on the plane of best fit, a text of those and the
+    paper's word for them (RULE)."""
     last = strand.load(run).snapshots[-1].columns
     x = np.column_stack([last["x"], last["y"], last["z"]])
     n = len(x)
@@ -196,10 +241,91 @@ def end_state(run):
     near = (np.linalg.norm(x[:, None] - x[None], axis=2) < 12 * ds) & (np.minimum(k, n - k) > np.pi / 2 * 12)
     pairs = (i + j)[near] % n
     order = float(np.abs(np.exp(2j * np.pi * pairs / n).mean())) if pairs.size else 0.0
-    kappa = last["kappa"]
-    mode = int(np.argmax(np.abs(np.fft.rfft(kappa - kappa.mean()))[1:n // 4]) + 1)
-    name = "plectoneme (interwound)" if order > 0.9 else "clover (three lobes)" if mode == 3 else f"lobed (mode {mode})"
-    return {"contact": float(near.any(1).mean()), "order": order, "mode": mode, "name": name}
+    power = np.abs(np.fft.rfft(last["kappa"] - last["kappa"].mean()))[1:n // 4] ** 2
+    lobes = int(np.argmax(power) + 1)
+    symmetry = float(power[lobes - 1::lobes].sum() / power.sum()) if power.sum() > 0 else 1.0
+    state = {"contact": float(near.any(1).mean()), "order": order, "lobes": lobes, "mode": lobes,
+             "symmetry": symmetry, "crossings": crossings(x)}
+    state["word"] = word(state)
+    state["text"] = (f"{lobes} lobes, {symmetry:.0%} {lobes}-fold; interwound {order:.2f}; {state['crossings']} "
+                     f"crossings in projection: {state['word']}")
+    return state
+
+
+def main_row(label, d, out, paper_start, paper_end):
+    """A row of the main table: a run's start of writhing, end state (RULE), link, closest strands,
+    closure and final Tw, Wr, E beside the paper's, with the verdict."""
+    start = starts(d)
+    state = end_state(out)
+    end = d[-1]
+    link = max(abs(r["link"] - d[0]["link"]) for r in d)
+    closest = min(r["contact_distance_min"] for r in d)  # every force evaluation, not the rows
+    closure = max(r["closure"] for r in d)
+    return (f"| {label} | {paper_start} / {start:.2g} | {paper_end} / {state['text']} | {link:.2g} | {closest:.3g} | "
+            f"{closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} | end state "
+            f"{'agrees' if state['word'] == paper_end else '**differs**'}; start "
+            f"{ratio_verdict(start, paper_start, 1.25)} |")
+
+
+def flat(table, prefix=""):
+    """A config's tables as {"model.eta1": value, ...}."""
+    out = {}
+    for key, value in table.items():
+        if isinstance(value, dict):
+            out.update(flat(value, prefix + key + "."))
+        else:
+            out[prefix + key] = value
+    return out
+
+
+def changes(config, variant):
+    """What a variant config changes against its main config: "key = value" for each setting."""
+    with open(os.path.join(REPO, config), "rb") as f:
+        main = flat(tomllib.load(f))
+    with open(os.path.join(REPO, variant), "rb") as f:
+        other = flat(tomllib.load(f))
+    changed = [key for key in other if main.get(key) != other[key]] + [key for key in main if key not in other]
+    return "; ".join(f"{key} = {other.get(key, '(unset)')}" if key != "model.omega" else "model.omega (the bump: "
+                     f"`{other.get(key)}`)" for key in changed)
+
+
+def gallery(out, figure, times, png):
+    """The run's rod drawn by ParaView (share/plot/paraview_rod.py under pvbatch, off-screen) at
+    the paper's snapshot times, the panels in one PNG, each labelled with the figure and t."""
+    panels = os.path.join(out, "paraview")
+    shutil.rmtree(panels, ignore_errors=True)
+    cmd = ["xvfb-run", "-a", "pvbatch", os.path.join(REPO, "share", "plot", "paraview_rod.py"), out, "--times", times,
+           "--out", panels, "--label", figure]
+    # pvbatch under xvfb-run aborts now and then while it starts (SIGABRT before the first
+    # rendering, about one start in four on this machine): a second start renders.
+    for attempt in range(PVBATCH_STARTS):
+        done = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
+        if done.returncode == 0:
+            break
+        with open(os.path.join(out, f"pvbatch_{attempt}.err"), "w") as f:  # kept for the diagnosis
+            f.write(done.stderr)
+        time.sleep(2)
+    if done.returncode != 0:
+        raise RuntimeError(f"pvbatch paraview_rod.py {out}: exit {done.returncode} in {PVBATCH_STARTS} starts: "
+                           f"{done.stderr.strip()[-300:]}")
+    with open(os.path.join(panels, "rod_paraview.txt")) as f:
+        listing = [line.split() for line in f.read().splitlines()]
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.image
+    import matplotlib.pyplot as plt
+    cols = 4 if len(listing) > 6 else 3
+    rows = -(-len(listing) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.2 * rows), squeeze=False)
+    for ax in axes.flat:
+        ax.axis("off")
+    for ax, (name, *_, t) in zip(axes.flat, listing):
+        ax.imshow(matplotlib.image.imread(os.path.join(panels, name)))
+        ax.set_title(f"{figure}, t = {float(t):g}", fontsize=11)
+    fig.suptitle(f"{figure} (ParaView: tube coloured by the twist density, dark stripe along N1)", fontsize=12)
+    fig.tight_layout()
+    fig.savefig(png, dpi=90)
+    plt.close(fig)
 
 
 def run_rod(runner, config, out, sets=(), check=True):
@@ -242,19 +368,24 @@ def stiffness_study(runner):
             d, info = run_rod(runner, config, out, [f"contact.stiffness={k!r}"], check=False)
             closest = min(r["contact_distance_min"] for r in d)
             done = "exit 0" if info["status"] == "completed" else f"stopped at t = {info['t_reached']:.3g}"
-            rows.append(f"| {figure} | {k:g} | {closest:.3g} | {end_state(out)['name']} | {done} | "
+            rows.append(f"| {figure} | {k:g} | {closest:.3g} | {end_state(out)['text']} | {done} | "
                         f"{info['rhs_evaluations']} | {info['wall_seconds']:.1f} | "
                         f"{'keeps 6 (the paper)' if closest >= 6 else '**closer than 6**'} |")
     return rows
 
 
-def scan(runner, n, sets):
-    """dt_max of runner scan-dt on rod_stability.toml at N = n with the given overrides."""
-    out = os.path.join(WORK, f"scan_{n}_{len(sets)}.json")
+# scan-dt's criterion 1 alone (share/docs/stability.md, "Bounded only"): a tolerance no run misses.
+BOUNDED = ("--tolerance", "1e6")
+
+
+def scan(runner, n, sets, extra=()):
+    """dt_max of runner scan-dt on rod_stability.toml at N = n with the given overrides and options."""
+    out = os.path.join(WORK, f"scan_{n}_{len(sets)}_{len(extra)}.json")
     cmd = [runner, "scan-dt", "--model", "kirchhoff", "--config",
            os.path.join(REPO, "share", "configs", "rod_stability.toml"), "--set", f"grid.N={n}", "--json", out, "-q"]
     for s in sets:
         cmd += ["--set", s] if not s.startswith("ref:") else ["--reference-set", s[4:]]
+    cmd += list(extra)
     subprocess.run(cmd, env=runner_env(), check=True, capture_output=True)
     with open(out) as f:
         return json.load(f)["dt_max"]
@@ -325,7 +456,7 @@ row of the tables above, 0.1 apart, lags it by up to 0.1). The paper runs its se
 to t = 12 with that change, named by `end_state()`. Verdict: each start within 25 % of the
 paper's.
 
-| candidate | change | Fig. 15 start (paper {RUNS['rod'][3]}) | Fig. 16 start (paper {RUNS['fig16'][3]}) | end state at t = 12, Fig. 15 / Fig. 16 (paper: clover / plectoneme) | verdict |
+| candidate | change | Fig. 15 start (paper {RUNS['rod'][3]}) | Fig. 16 start (paper {RUNS['fig16'][3]}) | end state at t = 12, Fig. 15 / Fig. 16 (paper: "clover" / "plectonemic") | verdict |
 |---|---|---|---|---|---|
 """ + "\n".join(hypotheses) + f"""
 
@@ -345,8 +476,9 @@ paper's.
   eta1 = {m15['eta1']:g} to {slow[1]:.3g} (mode {slow[0]}) at eta1 = {eta:.3g}, a strongly overdamped rod.
   Fitted by the linear theory to Fig. 15's start alone, that eta1 starts Fig. 16 at {d16:.3g} against the
   paper's {RUNS['fig16'][3]} (×{d16 / RUNS['fig16'][3]:.2g}): the only candidate here that gives both starts
-  and the paper's order of them. It does not give the paper's end states (the table's end-state
-  column; the damping study below finds the same four lobes for Fig. 15 at eta1 = eta2 = 2). So the
+  and the paper's order of them. Its end states are the table's end-state column and the variant
+  rows (rod_eta1_15.toml, fig16_eta1_15.toml) of the first table; the damping study below gives
+  them at other dampings. So the
   measurements point to strongly overdamped runs in the paper, with end states that then depend on
   something else our runs do differently; the contact law (a choice here, share/configs/rod.toml)
   is the first candidate, not tested.
@@ -363,10 +495,10 @@ def section(runner, report, quick):
     for name, (config, figure, times, paper_start, paper_end) in RUNS.items():
         out = os.path.join(WORK, name)
         d, _ = run_rod(runner, config, out)
-        subprocess.run([sys.executable, os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--title", figure, "--gallery", times,
+        subprocess.run([sys.executable, os.path.join(REPO, "share", "plot", "plot3d.py"), out, "--title", figure,
                         "--history", "twist,writhe,link,energy,contact_distance_min"], check=True, capture_output=True)
-        for kind in ("gallery", "history"):
-            shutil.copy(os.path.join(out, "figures", f"{kind}.png"), os.path.join(report, f"{name}_{kind}.png"))
+        shutil.copy(os.path.join(out, "figures", "history.png"), os.path.join(report, f"{name}_history.png"))
+        gallery(out, figure, times, os.path.join(report, f"{name}_gallery.png"))
         start = starts(d)
         g = growths[name] = growth(out, config)
         # The first row with a pair of strands inside the contact's outer band (before it the
@@ -374,12 +506,6 @@ def section(runner, report, quick):
         g["contact"] = next((r["t"] for r in d if math.isfinite(r["contact_distance"])), math.inf)
         g["begins"] = start
         seeded = f"{g['start']:.3g}" if math.isfinite(g["start"]) else "never"
-        link = max(abs(r["link"] - d[0]["link"]) for r in d)
-        closest = min(r["contact_distance_min"] for r in d)  # every force evaluation, not the rows
-        closure = max(r["closure"] for r in d)
-        end = d[-1]
-        state = end_state(out)
-        same = paper_end in state["name"]
         theory = f"{g['theory']:.3g}" if math.isfinite(g["theory"]) else "—"
         agree = abs(g["sigma"] / g["theory"] - 1) <= 0.05 and abs(g["ratio"] - 1) <= 0.1
         growth_rows.append(
@@ -387,9 +513,15 @@ def section(runner, report, quick):
             f"{g['sigma']:.3g} | {theory} | {g['ratio']:.2g} | {g['eigen']:.3g} | "
             f"{g['fastest'][1]:.3g} (n = {g['fastest'][0]}) | "
             f"{'agrees' if agree else '**differs**: not the linear instability of the ring'} |")
-        rows.append(f"| {figure} (`{config}`) | {paper_start} / {start:.2g} | {paper_end} / {state['name']} | {link:.2g} "
-                    f"| {closest:.3g} | {closure:.2g} | {end['twist']:.4g} | {end['writhe']:.4g} | {end['energy']:.4g} "
-                    f"| end state {'agrees' if same else '**differs**'}; start {ratio_verdict(start, paper_start, 1.25)} |")
+        rows.append(main_row(f"{figure} (`{config}`)", d, out, paper_start, paper_end))
+        # Every variant of this run (share/configs/variants/<name>_*.toml) right after it.
+        for variant in sorted(v for v in os.listdir(os.path.join(REPO, VARIANTS)) if v.startswith(name + "_")):
+            path = os.path.join(VARIANTS, variant)
+            v_out = os.path.join(WORK, "variant_" + variant[:-5])
+            v_d, v_info = run_rod(runner, path, v_out, check=False)
+            stop = "" if v_info["status"] == "completed" else f" (stopped at t = {v_info['t_reached']:.3g})"
+            rows.append(main_row(f"↳ variant `{path}`{stop}: {changes(config, path)}", v_d, v_out, paper_start,
+                                 paper_end))
         for eta1, eta2 in DAMPING if not quick else ():
             sets = [f"model.eta1={eta1!r}", f"model.eta2={eta2!r}"]
             dd = run_rod(runner, config, os.path.join(WORK, f"{name}_eta_{eta1}_{eta2}"), sets)[0]
@@ -397,9 +529,9 @@ def section(runner, report, quick):
             begins = starts(dd)
             e = end_state(os.path.join(WORK, f"{name}_eta_{eta1}_{eta2}"))
             study.append(f"| {figure} | {paper_end} (damping not printed) | {eta1:g} | {eta2:g} | {begins:.2g} | "
-                         f"{e['name']} | {e['order']:.2f} | {e['contact']:.2f} | {e['mode']} | {tail['writhe']:.3f} | "
+                         f"{e['text']} | {e['order']:.2f} | {e['contact']:.2f} | {e['mode']} | {tail['writhe']:.3f} | "
                          f"{tail['energy']:.4g} | {tail['kinetic']:.2g} | "
-                         f"{'agrees' if paper_end in e['name'] else '**differs**'} |")
+                         f"{'agrees' if e['word'] == paper_end else '**differs**'} |")
     stiff = stiffness_study(runner)
     onset_text = rod_onset.report(rod_onset.rates(runner, WORK), rod_onset.onset(runner, WORK),
                                   rod_onset.forced(runner, WORK))
@@ -414,15 +546,16 @@ def section(runner, report, quick):
     table, first = [], None
     for n in (64, 128, 256) if quick else (64, 128, 256, 512):
         intrinsic = scan(runner, n, [])
+        bounded = scan(runner, n, [], BOUNDED)
         ark = scan(runner, n, ["time.scheme=ark324"])
         first = first or intrinsic
         flat = "agrees: no N-dependence" if abs(intrinsic / first - 1) <= 0.1 else "**depends on N**"
         if n <= 256:
             cartesian = scan(runner, n, explicit + [f"time.dt={12.0 / (n * n) / 2!r}"])
-            table.append(f"| {n} | no time-step constraint | {intrinsic:.3g} | {ark:.3g} | {cartesian:.3g} | "
+            table.append(f"| {n} | no time-step constraint | {intrinsic:.3g} | {bounded:.3g} | {ark:.3g} | {cartesian:.3g} | "
                          f"{intrinsic / cartesian:.3g} | {flat} |")
         else:
-            table.append(f"| {n} | no time-step constraint | {intrinsic:.3g} | {ark:.3g} | (not run: about "
+            table.append(f"| {n} | no time-step constraint | {intrinsic:.3g} | {bounded:.3g} | {ark:.3g} | (not run: about "
                          f"{12.0 / (n * n):.2g}) | about {intrinsic * n * n / 12.0:.3g} | {flat} |")
     damping = ("" if quick else """
 ### The end state against the damping
@@ -446,10 +579,16 @@ stiffness table below); the
 damping, which the paper does not give, eta1 = eta2 = 0.5 for both (the same parameters in both,
 as the paper says). The configs explain each choice; other choices are the variants in
 share/configs/variants/, measured below.
-"Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1). The end state is named
-from the last snapshot by `end_state()` in share/repro/sec75.py: interwound order > 0.9 is a
-plectoneme; otherwise kappa(s)'s strongest mode 3 is a three-lobed clover. Verdict: the end state
-the paper's; the start within 25 % of the paper's.
+"Writhing starts" is the first row with kappa_max > 1.5 (the ring has 1). The end state is what
+`end_state()` in share/repro/sec75.py measures on the last snapshot (t = 12): the lobes (kappa(s)'s
+strongest Fourier mode n), their n-fold symmetry (the share of kappa(s)'s variance in the
+harmonics of n), the interwound order (|<exp(2 pi i (i + j)/N)>| over the node pairs closer than 12
+grid spacings: 1 for two arms wound about each other), and the self-crossings of its projection
+on the plane of best fit. The paper's words are its captions only: Fig. 15 'Approach to
+equilibrium "clover" configuration', Fig. 16 'Approach to equilibrium "plectonemic"
+configuration'. The rule, here and in every end-state column below: {RULE}. The start: within 25 %
+of the paper's. Each variant under share/configs/variants/ follows the run it varies (↳, with
+what it changes; each runs to t = 12 as its config says).
 
 | run | writhing starts, paper / here | end state, paper / here | max \\|Lk - Lk(0)\\| | closest strands, every step [L/N] | max closure | Tw(12) | Wr(12) | E(12) | verdict |
 |---|---|---|---|---|---|---|---|---|---|
@@ -457,8 +596,10 @@ the paper's; the start within 25 % of the paper's.
 
 The link number is conserved to the scheme's time error (the scheme table below measures it for
 every scheme at the paper's dt; the issue asks for 1e-3). The rods writhe earlier here than in the
-paper; the next part measures why. The galleries (`rod_gallery.png`, `fig16_gallery.png`) draw the
-rod as a tube of radius 3 grid spacings with a dark stripe along the material normal N1.
+paper; the next part measures why. The galleries (`rod_gallery.png`, `fig16_gallery.png`, at the
+paper's snapshot times) are ParaView's (`share/plot/paraview_rod.py` under `xvfb-run -a pvbatch`, on
+the runs' snapshots.pvd): the rod as a tube of radius 3 grid spacings coloured by the twist
+density, with a dark stripe along the material normal N1.
 
 ![Fig. 15 gallery](rod_gallery.png)
 
@@ -516,11 +657,13 @@ issue's target, stable with max |Lk - Lk(0)| <= 1e-3.
 ### Largest stable dt (runner scan-dt, share/docs/stability.md; share/configs/rod_stability.toml)
 
 A perturbed ring below the Michell threshold, t in [0, 0.5], tolerance 1e-3 on L, kappa_max and
-the points against a reference run. The paper claims no time-step constraint for the intrinsic
+the points against a reference run; "bounded only": the same scan with criterion 1 alone
+(`--tolerance 1e6`: no blow-up, whatever the accuracy), where a scan that never fails reports the
+whole interval, 0.5. The paper claims no time-step constraint for the intrinsic
 method (it prints no table); the verdict asks whether its dt_max is the same (to 10 %) at every
 N. The explicit one is RK4's stability, dt ~ 12 / N^2 (plugins/kirchhoff/test_cartesian.cpp).
 
-| N | paper | intrinsic (sbdf2) | intrinsic (ark324) | cartesian-rk4 | ratio sbdf2 / rk4 | verdict |
-|---|---|---|---|---|---|---|
+| N | paper | intrinsic (sbdf2) | intrinsic (sbdf2), bounded only | intrinsic (ark324) | cartesian-rk4 | ratio sbdf2 / rk4 | verdict |
+|---|---|---|---|---|---|---|---|
 """ + "\n".join(table) + "\n"
     return text

@@ -8,6 +8,8 @@ share/configs/bundle.toml: the report section kept as share/report/klein_majda/R
 share/reproduce.py; `--only sec76` for this one), every number measured here beside the paper's.
 ~2 min on the 2-core machine; quick drops N = 2048 and the schemes below the paper's dt.
 """
+import json
+import math
 import os
 import re
 import shutil
@@ -34,6 +36,73 @@ FOLLOW = [f"output.diagnostics_every={DT}", "run.closure_limit=0.1", "time.t_end
 VARIANTS = [("kappaB", "alpha", "3d"), ("kappaB", "alpha", "planar"), ("kappaB", "z", "planar"),
             ("asymptotic", "alpha", "3d"), ("asymptotic", "alpha", "planar"), ("asymptotic", "z", "planar")]
 INVARIANTS = ("impulse_x", "impulse_y", "angular_impulse", "hamiltonian")
+# Largest stable dt (runner scan-dt, share/docs/stability.md) over t in [0, SCAN_END], before the
+# plunge, on a coarse bisection; BOUNDED is criterion 1 alone (no tolerance a run can miss).
+SCAN_END = 0.2
+SCAN = [f"time.t_end={SCAN_END!r}", "output.every=0.05", "time.override_refusal=true"]
+BOUNDED = ["--tolerance", "1e6"]
+# Schemes scanned at N = 1024; sbdf3, sbdf4 and cnab2 fail at every dt tried below it (their scan
+# would halve dt without end: SBDF4's bounded dt_max is 3e-5 at N = 256 already, see DT_N).
+SCANNED = ("cnlf", "sbdf2", "sbdf1", "ark213", "ark324", "ark436")
+# Largest stable dt against N: the paper's CNLF (both criteria) and SBDF4 (bounded only: its
+# scan costs ~100 s at N = 256 and grows ~10x a doubling); quick: the two smallest.
+DT_N = {"cnlf": (128, 256, 512, 1024), "sbdf4": (128, 192, 256)}
+
+
+def scan(runner, name, sets, extra=()):
+    """runner scan-dt of fig17.toml with SCAN and sets; the JSON's dt_max (None on failure)."""
+    out = os.path.join(WORK, name + ".json")
+    cmd = [runner, "scan-dt", "-q", "--model", "klein_majda", "--config", CONFIG, "--json", out,
+           "--resolution", "0.1", *extra]
+    for s in SCAN + list(sets):
+        cmd += ["--set", s]
+    done = subprocess.run(cmd, env=runner_env(), capture_output=True)
+    if done.returncode != 0 or not os.path.exists(out):
+        return None
+    with open(out) as f:
+        return json.load(f)["dt_max"]
+
+
+def dt_g(dt):
+    return "—" if dt is None else f"{dt:.3g}" + (" (one step)" if dt >= SCAN_END - 1e-12 else "")
+
+
+def dt_against_n(runner, report, quick):
+    """Largest stable dt of CNLF and SBDF4 against N: the table rows and the figure."""
+    rows, series = [], {}
+    for scheme, ns in DT_N.items():
+        previous = None
+        for n in ns[:2] if quick else ns:
+            sets = [f"time.scheme={scheme}", f"grid.N={n}"]
+            bounded = scan(runner, f"dtn_{scheme}_{n}_bounded", sets, BOUNDED)
+            accurate = scan(runner, f"dtn_{scheme}_{n}", sets) if scheme == "cnlf" else None
+            series.setdefault(scheme, []).append((n, bounded, accurate))
+            slope = (math.log(previous[1] / bounded) / math.log(n / previous[0])
+                     if previous and previous[1] and bounded and previous[1] < SCAN_END - 1e-12 else None)
+            if scheme == "sbdf4":
+                paper, verdict = ("needs a small dt (Δt ∝ h)", "—: the first N" if slope is None else
+                                  f"agrees: falls as N^-{slope:.2g}" if slope > 0.5 else "**differs**: no fall with N")
+            else:
+                paper = "stable at dt = 0.00125, N = 1024"
+                verdict = ("not at N = 1024" if n != 1024 else
+                           "agrees" if bounded and bounded >= DT else "**differs**")
+            rows.append(f"| {scheme} | {n} | {paper} | {dt_g(accurate) if scheme == 'cnlf' else '(not scanned)'} | "
+                        f"{dt_g(bounded)} | {'—' if slope is None else f'{slope:.2g}'} | {verdict} |")
+            previous = (n, bounded)
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for scheme, pts in series.items():
+        ax.loglog([n for n, b, _ in pts if b], [b for _, b, _ in pts if b], "o-", label=f"{scheme}, bounded only")
+        if any(a for _, _, a in pts):
+            ax.loglog([n for n, _, a in pts if a], [a for _, _, a in pts if a], "s--", label=f"{scheme}, tolerance 1e-3")
+    ax.axhline(DT, color="k", lw=0.5, ls=":", label="the paper's dt")
+    ax.set_xlabel("N")
+    ax.set_ylabel(f"largest stable dt, t in [0, {SCAN_END:g}]")
+    ax.set_title("the vortex pair: largest stable dt against N")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(report, "dt_max_n.png"), dpi=100)
+    plt.close(fig)
+    return rows
 
 
 def run(runner, name, sets, config=CONFIG):
@@ -187,6 +256,9 @@ def section(runner, report, quick):
 
     # Schemes at the paper's dt (and smaller for the ones that fail).
     s_rows, sbdf4 = [], {}
+    limits = {scheme: (scan(runner, f"scheme_{scheme}", [f"time.scheme={scheme}"]),
+                       scan(runner, f"scheme_{scheme}_bounded", [f"time.scheme={scheme}"], BOUNDED))
+              for scheme in (SCANNED if not quick else ("cnlf",))}
     # The paper: CNLF at dt = 0.00125; SBDF4 "requires a small time step for stability".
     paper_says = {"cnlf": "used: reaches the collapse", "sbdf4": "needs a small dt"}
     for scheme, dt in (("cnlf", DT), ("sbdf2", DT), ("sbdf1", DT), ("cnab2", DT), ("cnab2", DT / 2),
@@ -203,8 +275,10 @@ def section(runner, report, quick):
             sbdf4[dt] = (met, s_info["steps"])
         verdict = ("agrees" if met else "**differs**") if scheme == "cnlf" else (
             "{sbdf4}" if scheme == "sbdf4" and dt == DT else "reaches the collapse" if met else "stops before the collapse")
+        cells = (" | ".join(map(dt_g, limits[scheme])) if scheme in limits else
+                 "(not scanned) | (not scanned)" if scheme not in SCANNED else "(quick) | (quick)")
         s_rows.append(f"| {scheme} | {dt:g} | {paper} | {s_info['t_reached']:.5g} | {s_info['steps']} | {reason(s_info)} "
-                      f"| {verdict} |")
+                      f"| {cells} | {verdict} |")
     # The paper's claim is that SBDF4 is stable at a small enough dt: it agrees only if it fails at
     # the paper's dt and reaches the collapse at some smaller one tried.
     smaller = [dt for dt, (met, _) in sbdf4.items() if dt < DT and met]
@@ -219,6 +293,8 @@ def section(runner, report, quick):
     else:
         sbdf4_verdict = "not decided (quick: no smaller dt tried)"
     s_rows = [row.replace("{sbdf4}", sbdf4_verdict) for row in s_rows]
+
+    dt_n = dt_against_n(runner, report, quick)
 
     # The bundle.
     b_info, b_rows, b_folder = run(runner, "bundle", [], os.path.join(REPO, "share", "configs", "bundle.toml"))
@@ -281,9 +357,28 @@ the paper's last panel is at t = 0.79; here the last state before the filaments 
 The paper: SBDF4 "requires a small time step" here; it used CNLF. time.override_refusal = true
 runs the refused schemes.
 
-| scheme | dt | paper | reached t | steps | why it stopped | verdict |
-|---|---|---|---|---|---|---|
+The last two columns: the largest stable dt (runner scan-dt, share/docs/stability.md) over t in
+[0, {SCAN_END:g}] (before the plunge), with the accuracy criterion (tolerance 1e-3 against a run at
+dt/8) and bounded only (criterion 1: `--tolerance 1e6`); "(one step)": stable with a single step
+over the interval. sbdf3, sbdf4 and cnab2 are not scanned here: they fail
+at every dt tried, and the search would halve dt without end (SBDF4's limit against N is below).
+
+| scheme | dt | paper | reached t | steps | why it stopped | dt_max, tolerance 1e-3 | dt_max, bounded only | verdict |
+|---|---|---|---|---|---|---|---|---|
 """ + "\n".join(s_rows) + f"""
+
+### Largest stable dt against N (CNLF and SBDF4)
+
+The same scans over t in [0, {SCAN_END:g}] at each N (default variant). Slope: -d ln dt_max / d ln N
+from the previous N (1: dt ∝ h, 2: dt ∝ h^2). The paper: SBDF4 "requires a small time step for
+stability" (dt ∝ h, the issue's reading); CNLF runs at dt = 0.00125 with N = 1024. SBDF4 is
+scanned bounded only: its scan costs ~100 s at N = 256 and about ten times more per doubling.
+
+| scheme | N | paper | dt_max, tolerance 1e-3 | dt_max, bounded only | slope | verdict |
+|---|---|---|---|---|---|---|
+""" + "\n".join(dt_n) + f"""
+
+![largest stable dt against N](dt_max_n.png)
 
 sbdf3/4 amplify on the imaginary axis where the (kappa1, kappa2) block lives and blow up after a
 number of steps that does not grow as dt falls; cnab2 (Crank-Nicolson with AB2, weakly unstable
