@@ -369,7 +369,8 @@ def dt_vs_time(ctx):
            "window starts at w = 0.02 and doubles (up to 0.32) while the largest stable step spans it in fewer than "
            "10 steps (then the window, not stability, may bound the answer; the earlier fixed 0.01 was a single "
            "step from t0 = 0.02 on). \"Bounded only\": the same window scanned with criterion 1 alone "
-           "(`--tolerance 1e6`), so that stability is not read from the 10⁻³ accuracy test. Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
+           "(`--tolerance 1e6`; at t0 = 0, 0.02, 0.04, 0.06), so that stability is not read from the 10⁻³ accuracy "
+           "test. Frenet reconstruction, each figure's own config (fig01 N = 128 filtered, fig04 N = 512).\n"]
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -390,11 +391,11 @@ def dt_vs_time(ctx):
                 w *= 2
             v = j and j["dt_max"]
             note = "≥ (single step)" if j and j["dt_unstable"] is None else ""
-            # Criterion 1 alone over the same window.
-            b = ctx.scan("curvature2d", ctx.config(name + ".toml"), f"dtt_{name}_{t0}_{w}_bounded",
+            # Criterion 1 alone over the same window, at every other t0 (the cost: ~5 s a scan).
+            b = None if round(t0 / 0.01) % 2 else ctx.scan("curvature2d", ctx.config(name + ".toml"), f"dtt_{name}_{t0}_{w}_bounded",
                          [f"time.t_end={t0 + w}"], extra + BOUNDED)
             bounded = (f"{fmt(b['dt_max'])}{' ≥ (single step)' if b['dt_unstable'] is None else ''}" if b
-                       else "not measured")
+                       else "(not scanned: odd t0)" if round(t0 / 0.01) % 2 else "not measured")
             first = pts[0][1] if pts else None
             verdict = ("—: the reference point" if not pts else "not measured" if not (v and first) else
                        "agrees (larger than at t = 0)" if v > first else "**differs** (not larger than at t = 0)")

@@ -45,8 +45,8 @@ BOUNDED = ["--tolerance", "1e6"]
 # would halve dt without end: SBDF4's bounded dt_max is 3e-5 at N = 256 already, see DT_N).
 SCANNED = ("cnlf", "sbdf2", "sbdf1", "ark213", "ark324", "ark436")
 # Largest stable dt against N: the paper's CNLF (both criteria) and SBDF4 (bounded only: its
-# scan costs ~100 s at N = 256 and grows ~10x a doubling); quick: the two smallest.
-DT_N = {"cnlf": (128, 256, 512, 1024), "sbdf4": (128, 192, 256)}
+# scan costs ~40 s at N = 192, ~100 s at 256, ~10x a doubling); quick: the two smallest.
+DT_N = {"cnlf": (128, 256, 512, 1024), "sbdf4": (96, 128, 192)}
 
 
 def scan(runner, name, sets, extra=()):
@@ -80,11 +80,14 @@ def dt_against_n(runner, report, quick):
             slope = (math.log(previous[1] / bounded) / math.log(n / previous[0])
                      if previous and previous[1] and bounded and previous[1] < SCAN_END - 1e-12 else None)
             if scheme == "sbdf4":
-                paper, verdict = ("needs a small dt (Δt ∝ h)", "—: the first N" if slope is None else
-                                  f"agrees: falls as N^-{slope:.2g}" if slope > 0.5 else "**differs**: no fall with N")
+                paper = "needs a small dt (Δt ∝ h)"
+                verdict = ("—: the first N" if slope is None else
+                           f"agrees: Δt ∝ h (N^-{slope:.2g})" if 0.7 <= slope <= 1.3 else
+                           f"**differs**: a small dt, but N^-{slope:.2g}, not ∝ h" if slope > 1.3 else
+                           "**differs**: no fall with N")
             else:
                 paper = "stable at dt = 0.00125, N = 1024"
-                verdict = ("not at N = 1024" if n != 1024 else
+                verdict = ("—: the paper's N is 1024" if n != 1024 else
                            "agrees" if bounded and bounded >= DT else "**differs**")
             rows.append(f"| {scheme} | {n} | {paper} | {dt_g(accurate) if scheme == 'cnlf' else '(not scanned)'} | "
                         f"{dt_g(bounded)} | {'—' if slope is None else f'{slope:.2g}'} | {verdict} |")
@@ -256,7 +259,9 @@ def section(runner, report, quick):
 
     # Schemes at the paper's dt (and smaller for the ones that fail).
     s_rows, sbdf4 = [], {}
-    limits = {scheme: (scan(runner, f"scheme_{scheme}", [f"time.scheme={scheme}"]),
+    # Both criteria for the paper's CNLF, the bounded-only limit for the others (the cost: a scan
+    # of N = 1024 takes ~10 s).
+    limits = {scheme: (scan(runner, f"scheme_{scheme}", [f"time.scheme={scheme}"]) if scheme == "cnlf" else "—",
                        scan(runner, f"scheme_{scheme}_bounded", [f"time.scheme={scheme}"], BOUNDED))
               for scheme in (SCANNED if not quick else ("cnlf",))}
     # The paper: CNLF at dt = 0.00125; SBDF4 "requires a small time step for stability".
@@ -275,7 +280,7 @@ def section(runner, report, quick):
             sbdf4[dt] = (met, s_info["steps"])
         verdict = ("agrees" if met else "**differs**") if scheme == "cnlf" else (
             "{sbdf4}" if scheme == "sbdf4" and dt == DT else "reaches the collapse" if met else "stops before the collapse")
-        cells = (" | ".join(map(dt_g, limits[scheme])) if scheme in limits else
+        cells = (" | ".join(c if c == "—" else dt_g(c) for c in limits[scheme]) if scheme in limits else
                  "(not scanned) | (not scanned)" if scheme not in SCANNED else "(quick) | (quick)")
         s_rows.append(f"| {scheme} | {dt:g} | {paper} | {s_info['t_reached']:.5g} | {s_info['steps']} | {reason(s_info)} "
                       f"| {cells} | {verdict} |")
@@ -359,7 +364,7 @@ runs the refused schemes.
 
 The last two columns: the largest stable dt (runner scan-dt, share/docs/stability.md) over t in
 [0, {SCAN_END:g}] (before the plunge), with the accuracy criterion (tolerance 1e-3 against a run at
-dt/8) and bounded only (criterion 1: `--tolerance 1e6`); "(one step)": stable with a single step
+dt/8; the paper's CNLF only) and bounded only (criterion 1: `--tolerance 1e6`); "(one step)": stable with a single step
 over the interval. sbdf3, sbdf4 and cnab2 are not scanned here: they fail
 at every dt tried, and the search would halve dt without end (SBDF4's limit against N is below).
 
@@ -372,7 +377,8 @@ at every dt tried, and the search would halve dt without end (SBDF4's limit agai
 The same scans over t in [0, {SCAN_END:g}] at each N (default variant). Slope: -d ln dt_max / d ln N
 from the previous N (1: dt ∝ h, 2: dt ∝ h^2). The paper: SBDF4 "requires a small time step for
 stability" (dt ∝ h, the issue's reading); CNLF runs at dt = 0.00125 with N = 1024. SBDF4 is
-scanned bounded only: its scan costs ~100 s at N = 256 and about ten times more per doubling.
+scanned bounded only, to N = 192: its scan costs ~40 s there, ~100 s at N = 256 and about ten
+times more per doubling.
 
 | scheme | N | paper | dt_max, tolerance 1e-3 | dt_max, bounded only | slope | verdict |
 |---|---|---|---|---|---|---|
