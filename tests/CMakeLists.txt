@@ -125,6 +125,10 @@ set_tests_properties("Figs. 15 and 16 keep 6 grid spacings, finish at rest, and 
   PROPERTIES LABELS "python;slow")
 add_test(NAME "the committed report: one commit stamp on every Markdown file under share/report, no machine path, no stale FFTW claim, every section and variant, the paper and a verdict in every table"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_report.py")
+add_test(NAME "sec75's end-state measures: crossings in projection 0, 1, 3 of a circle, a figure eight, a trefoil; the rule's words"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_end_state.py")
+set_tests_properties("sec75's end-state measures: crossings in projection 0, 1, 3 of a circle, a figure eight, a trefoil; the rule's words"
+  PROPERTIES LABELS python ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
                  "${CMAKE_CURRENT_BINARY_DIR}/demo")
