@@ -83,45 +83,44 @@ def stability(runner, out_dir, name="stability"):
             "useful Δt, so some mode grows every step: SBDF4 blows up on fig09 whatever the Δt or filter.\n")
 
 
-# The spatial-convergence rule: a row agrees with spectral accuracy when its local algebraic order
-# -d ln e / d ln N exceeds the previous row's (the decay steepens as exp(-c N) does; an error of
-# fixed algebraic order keeps its order), or when the error is at the floor the other errors
-# (the fixed dt's time error, round-off) set.
-SPECTRAL_RULE = ("a row agrees (\"spectral\") when its local order -d ln e / d ln N exceeds the previous row's "
-                 "(an exponential decay steepens; an algebraic one keeps its order) or its error is below the "
-                 "floor {floor:g} that the fixed Δt and round-off leave")
+# The spatial-convergence rule: over the errors above the floor (the fixed dt's time error and
+# round-off), ln e fitted by least squares against N (an exponential, spectral decay) and against
+# ln N (an algebraic one, N^-p): spectral when the exponential's rms residual is the smaller.
+SPECTRAL_RULE = ("over the errors above the floor {floor:.2g} (what the fixed Δt and round-off leave), ln e is "
+                 "fitted against N (e ≈ C exp(−cN), spectral) and against ln N (e ≈ C N^−p, algebraic); "
+                 "\"spectral\" when the exponential fits better (the smaller rms residual in ln e)")
 
 
 def spatial_convergence(out_dir, name, title, series, floor):
-    """Error against N: series {quantity: [(N, error)]} drawn as NAME.png (log error against N:
-    a spectral decay is a straight or steepening line) and a table with the local orders and the
-    SPECTRAL_RULE verdicts; Markdown."""
-    import math
-
+    """Error against N: series {quantity: [(N, error or None)]} (the same N in each) drawn as
+    NAME.png (log error against N: a spectral decay is a straight or steepening line) and a
+    table, a row per quantity with both fits and the SPECTRAL_RULE verdict; Markdown."""
     import matplotlib
+    import numpy as np
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     fig, ax = plt.subplots(figsize=(6, 4))
-    rows = ["| quantity | N | paper | error | local order | verdict |", "|---|---|---|---|---|---|"]
+    ns = [n for n, _ in next(iter(series.values()))]
+    rows = ["| quantity | paper | " + " | ".join(f"N = {n}" for n in ns) + " | exponential fit: c, rms | "
+            "algebraic fit: p, rms | verdict |", "|---|---|" + "---|" * len(ns) + "---|---|---|"]
     for label, points in series.items():
         good = [(n, e) for n, e in points if e is not None and e > 0]
         ax.semilogy([n for n, _ in good], [e for _, e in good], "o-", label=label)
-        previous, order = None, None
-        for n, e in points:
-            last_order = order
-            order = (math.log(previous[1] / e) / math.log(n / previous[0])
-                     if previous and e and previous[1] and e > 0 else None)
-            if e is None:
-                verdict = "not measured (the run failed)"
-            elif e < floor:
-                verdict = "agrees: at the floor"
-            elif order is None or last_order is None:
-                verdict = "—: a first row"
-            else:
-                verdict = "agrees: spectral" if order > last_order else "**differs**: not steepening"
-            rows.append(f"| {label} | {n} | not printed | {'—' if e is None else f'{e:.2e}'} | "
-                        f"{'—' if order is None else f'{order:.3g}'} | {verdict} |")
-            previous = (n, e) if e else previous
+        above = [(n, e) for n, e in good if e >= floor]
+        cells = " | ".join("—" if e is None else f"{e:.2e}" for _, e in points)
+        if len(above) < 3:
+            rows.append(f"| {label} | not printed | {cells} | — | — | not measured: fewer than 3 errors above the "
+                        "floor |")
+            continue
+        n, y = np.array([p[0] for p in above], float), np.log([p[1] for p in above])
+        fits = {}
+        for key, x in (("exp", n), ("alg", np.log(n))):
+            coef, res = np.polyfit(x, y, 1, full=True)[:2]
+            fits[key] = (-coef[0], float(np.sqrt(res[0] / len(y))) if len(res) else 0.0)
+        spectral = fits["exp"][1] < fits["alg"][1]
+        rows.append(f"| {label} | not printed | {cells} | {fits['exp'][0]:.3g}, {fits['exp'][1]:.2g} | "
+                    f"{fits['alg'][0]:.3g}, {fits['alg'][1]:.2g} | "
+                    f"{'spectral' if spectral else '**not spectral**: the algebraic fit is better'} |")
     ax.axhline(floor, color="k", lw=0.5, ls=":", label="floor")
     ax.set_xlabel("N")
     ax.set_ylabel("relative error against the finest run")

@@ -281,13 +281,14 @@ def tables(ctx):
 
 # Fig. 1's spatial convergence: N against the finest run (its N a multiple of every other), at one
 # small fixed dt, no filter, at t = SPACE_T (past the near-cusp of the start, kappa_max 126, before
-# the curve flattens); quick: the three smallest against the fourth.
-SPACE_NS, SPACE_REF, SPACE_DT, SPACE_T = (256, 384, 512, 768, 1024, 1536), 3072, 2.5e-5, 0.01
+# the curve flattens); N = 256 and below do not resolve the initial near-cusp (their kappa_max at
+# t = 0 is 77, the finer grids' 126). Quick: the two smallest against the largest.
+SPACE_NS, SPACE_REF, SPACE_DT, SPACE_T = (384, 512, 768, 1024, 1536), 3072, 2.5e-5, 0.01
 
 
 def spatial(ctx):
     """Fig. 1's L and shape at SPACE_T against N (the finest run the reference)."""
-    ns, ref = (SPACE_NS[:3], SPACE_NS[5]) if ctx.quick else (SPACE_NS, SPACE_REF)
+    ns, ref = (SPACE_NS[:2], SPACE_NS[-1]) if ctx.quick else (SPACE_NS, SPACE_REF)
     sets = [f"time.dt={SPACE_DT}", "filter.kind=none", f"time.t_end={SPACE_T}", f"output.every={SPACE_T}"]
     done = {}
     for n in ns + (ref,):
@@ -301,7 +302,8 @@ def spatial(ctx):
             f"`share/configs/fig01.toml` (κ–L, SBDF4) without the filter at Δt = {SPACE_DT:g} for every N, to "
             f"t = {SPACE_T:g}, against the run at N = {ref}: |L/L_ref − 1| and the shape, max_i |X_i − X_ref(α_i)| / "
             "R_ref (scan-dt's shape test; κ_max, a maximum over the grid's nodes, does not converge spectrally). "
-            "N = 128 blows up unfiltered (the figures' notes). The paper prints no spatial convergence study.\n\n"
+            "N = 256 and below do not resolve the initial near-cusp (κ_max(0) far below the finer grids'), and N = 128 "
+            "blows up unfiltered (the figures' notes). The paper prints no spatial convergence study.\n\n"
             + plots.spatial_convergence(ctx.report_dir, "space_fig01", f"fig01 at t = {SPACE_T:g}: error against N",
                                         series, 1e-10))
 
