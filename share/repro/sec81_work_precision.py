@@ -9,8 +9,9 @@ import sys
 
 TITLE = "Work–precision at this commit (`bench_work_precision`)"
 PRODUCTS = ["work_precision.md"]  # stamped by share/reproduce.py with this section's comment
-# The bench's cases and repetitions (the least wall time of them is kept); quick: one case, once.
-ARGS = (["--repeat", "3"], ["--repeat", "1", "fig06"])
+# The bench's cases, each run once (three repetitions would triple its ~5 min; the wall times are
+# this machine's, shared, so noisy); quick: one case.
+ARGS = (["--repeat", "1"], ["--repeat", "1", "fig06"])
 
 
 def markdown(ctx):
@@ -28,7 +29,7 @@ def markdown(ctx):
     targets = text.partition("## Targets\n")[2].partition("\n## ")[0].strip()
     return f"""Error at t_end against wall time and right-hand-side evaluations of fixed-step SBDF4/SBDF2, the
 adaptive ARK pairs and the explicit Cartesian rk4 (`share/bench/bench_work_precision.cpp`, its cases
-{' '.join(ARGS[ctx.quick])}; the least wall time of the repetitions, this machine, one thread). The paper
+{' '.join(ARGS[ctx.quick])}: each run once, wall time on this shared machine, one thread). The paper
 prints no work–precision comparison. The targets (issue 11), computed by
 `share/plot/plot_work_precision.py`; every run is in [work_precision.md](work_precision.md):
 
