@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Sec. 7.5 (the Kirchhoff rod): runs share/configs/rod.toml (Fig. 15) and fig16.toml (Fig. 16)
-to t = 12, draws them at the paper's snapshot times (plot3d.py --gallery) with Tw, Wr, Lk, E and
-the closest contact against t, scans the largest stable dt of both formulations
+to t = 12 and every variant of them (share/configs/variants/), draws them at the paper's snapshot
+times with ParaView (share/plot/paraview_rod.py under xvfb-run pvbatch) and Tw, Wr, Lk, E and the
+closest contact against t (plot3d.py --history), scans the largest stable dt of both formulations
 (share/configs/rod_stability.toml, runner scan-dt): the report section kept as
 share/report/kirchhoff/README.md (run by share/reproduce.py; `--only sec75` for this one), with
 what the runs measure beside what the paper reports. quick skips the damping study and N = 512.
