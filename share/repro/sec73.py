@@ -130,9 +130,9 @@ def _spatial(runner, out_dir, quick, compare, time_error):
     floor = time_error["dX"] if time_error else 1e-10
     return ("### Spatial convergence: the sheet at t = 1 (error against N)\n\n"
             f"fig09 (kappa-L, SBDF2, the paper's dt = {DT:g} and filter at every N) to t = 1, against the run at "
-            f"N = {ref}: max |X - X_ref| at equal alpha (compare_runs.py; the period is 1). The floor is the time "
-            f"error at this dt (N = 1024 against dt / 2: {_e(floor)})"
-            f"{'' if time_error else ' — quick: not measured, 1e-10'}. The filter exp(-10(2|k|/N)^25) changes with N "
+            f"N = {ref}: max |X - X_ref| at equal alpha (compare_runs.py; the period is 1). The floor: "
+            + (f"the time error at this dt (N = 1024 against dt / 2), {_e(floor)}" if time_error else
+               f"{_e(floor)} (quick: the time error is not measured)") + ". The filter exp(-10(2|k|/N)^25) changes with N "
             "and is part of each run's error. The paper prints no spatial convergence study.\n\n"
             + figures.spatial_convergence(out_dir, "space_sheet", "the sheet at t = 1: error against N", series, floor))
 
