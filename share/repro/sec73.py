@@ -119,20 +119,20 @@ def _first_failure(scan):
 SPACE_NS, SPACE_REF = (384, 512, 768), 1536
 
 
-def _spatial(runner, out_dir, quick, compare, time_error):
+def _spatial(runner, out_dir, quick, compare):
     ns, ref = (SPACE_NS[:1], SPACE_NS[2]) if quick else (SPACE_NS, SPACE_REF)
     done = {n: _run(runner, f"space_sheet_{n}", [f"grid.N={n}", "time.t_end=1.0", "output.every=1.0"])
             for n in ns + (ref,)}
     ok = {n: r["status"] == "completed" for n, r in done.items()}
     series = {"interface X": [(n, compare(done[n]["dir"], done[ref]["dir"], 1.0)["dX"] if ok[n] and ok[ref] else None)
                               for n in ns]}
-    # The floor: the time error at the paper's dt (the N = 1024 run against dt / 2), else round-off.
-    floor = time_error["dX"] if time_error else 1e-10
+    # The floor: round-off. The time error at this dt (N = 1024 against dt / 2) is the same at
+    # every resolved N and cancels in these differences of runs at one dt.
+    floor = 1e-10
     return ("### Spatial convergence: the sheet at t = 1 (error against N)\n\n"
             f"fig09 (kappa-L, SBDF2, the paper's dt = {DT:g} and filter at every N) to t = 1, against the run at "
-            f"N = {ref}: max |X - X_ref| at equal alpha (compare_runs.py; the period is 1). The floor: "
-            + (f"the time error at this dt (N = 1024 against dt / 2), {_e(floor)}" if time_error else
-               f"{_e(floor)} (quick: the time error is not measured)") + ". The filter exp(-10(2|k|/N)^25) changes with N "
+            f"N = {ref}: max |X - X_ref| at equal alpha (compare_runs.py; the period is 1). All at one dt, the "
+            "time error (the same at every resolved N) cancels in these differences. The filter exp(-10(2|k|/N)^25) changes with N "
             "and is part of each run's error. The paper prints no spatial convergence study.\n\n"
             + figures.spatial_convergence(out_dir, "space_sheet", "the sheet at t = 1: error against N", series, floor))
 
@@ -304,7 +304,7 @@ def section(runner: str, out_dir: str, quick: bool) -> str:
               "depends on formulation and N: the neck is a few grid spacings wide |")
     md.append("")
 
-    md.append(_spatial(runner, out_dir, quick, compare, d_time_kl))
+    md.append(_spatial(runner, out_dir, quick, compare))
     md.append("### min_neck against time (fig09)\n")
     md.append("| t | paper | min_neck κ–L | min_neck θ–L | L (κ–L) | max\\|κ\\| (κ–L) | y_amplitude | verdict: "
               "κ–L and θ–L agree to 1 % |")
