@@ -56,7 +56,7 @@ add_dependencies(test_runner strand_slow_steps)
 target_compile_definitions(test_runner PRIVATE STRAND_FIXTURE_DIR="${CMAKE_CURRENT_BINARY_DIR}/fixtures")
 strand_add_test(test_frame3d test_frame3d.cpp)
 
-# The README's example plugins built against the installed kernel (find_package(strand)), each
+# The example plugins of share/docs/plugins.md built against the installed kernel (find_package(strand)), each
 # one's suite run, and run by the installed runner: what a plugin author outside this repository does.
 set(STRAND_EXAMPLES "${CMAKE_SOURCE_DIR}/share/examples/plugins")
 function(strand_add_install_test example)  # [a config for its scan-dt]
@@ -123,11 +123,18 @@ add_test(NAME "Figs. 15 and 16 keep 6 grid spacings, finish at rest, and the smo
                  "${CMAKE_CURRENT_BINARY_DIR}/rod_runs")
 set_tests_properties("Figs. 15 and 16 keep 6 grid spacings, finish at rest, and the smooth mollifier's energy closes at order 2"
   PROPERTIES LABELS "python;slow")
-add_test(NAME "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+add_test(NAME "the committed report: one commit stamp on every Markdown file under share/report, no machine path, no stale FFTW claim, every section and variant, the paper and a verdict in every table"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_report.py")
+add_test(NAME "sec75's end-state measures: crossings in projection 0, 1, 3 of a circle, a figure eight, a trefoil; the rule's words"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/test_end_state.py")
+set_tests_properties("sec75's end-state measures: crossings in projection 0, 1, 3 of a circle, a figure eight, a trefoil; the rule's words"
+  PROPERTIES LABELS python ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
 add_test(NAME "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/check_demo.py" "$<TARGET_FILE:runner>"
                  "${CMAKE_CURRENT_BINARY_DIR}/demo")
+add_test(NAME "README.md and share/docs: every relative link resolves, every measured block has its benchmark, the commands run"
+         COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/docs/check_docs.py" "${CMAKE_BINARY_DIR}"
+                 "${CMAKE_CURRENT_BINARY_DIR}/docs")
 add_test(NAME "compare_builds.py finds no change between a runner and itself"
          COMMAND ${STRAND_PYTHON3} "${CMAKE_SOURCE_DIR}/share/repro/compare_builds.py" --old "$<TARGET_FILE:runner>"
                  --new "$<TARGET_FILE:runner>" --only "^(circle|two_circles)$" --quick)
@@ -138,7 +145,8 @@ set_tests_properties("pyflakes finds nothing in any .py file of the repository"
   "reproduce.py --quick runs section sec73 (a NameError once broke it) without a failure"
   "the twisted ring's linear theory has Michell's threshold and the runner's growth rates to 1e-3"
   "the rod's growth rates of modes 2, 3, 4 about the twisted ring are the linearisation's to 1 %"
-  "the committed report has one commit stamp, no stale FFTW claim, every section, the paper and a verdict in every table"
+  "the committed report: one commit stamp on every Markdown file under share/report, no machine path, no stale FFTW claim, every section and variant, the paper and a verdict in every table"
   "share/run.sh's demo is resolved: twice its N changes no diagnostic by 1e-6"
+  "README.md and share/docs: every relative link resolves, every measured block has its benchmark, the commands run"
   "compare_builds.py finds no change between a runner and itself" PROPERTIES LABELS python
   ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1")

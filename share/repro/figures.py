@@ -81,3 +81,52 @@ def stability(runner, out_dir, name="stability"):
             "on the imaginary axis, the rod's just left of it (damped). Right: |R(iy)| on the imaginary axis: SBDF3 "
             "and SBDF4 exceed 1 for 0 < y < √15/2 and 0 < y < 10√2/3, and the sheet's modes cover that band at any "
             "useful Δt, so some mode grows every step: SBDF4 blows up on fig09 whatever the Δt or filter.\n")
+
+
+# The spatial-convergence rule: over the errors above the floor (the fixed dt's time error and
+# round-off), ln e fitted by least squares against N (an exponential, spectral decay) and against
+# ln N (an algebraic one, N^-p): spectral when the exponential's rms residual is the smaller.
+SPECTRAL_RULE = ("over the errors above the floor {floor:.2g} (what the fixed Δt and round-off leave), ln e is "
+                 "fitted against N (e ≈ C exp(−cN), spectral) and against ln N (e ≈ C N^−p, algebraic); "
+                 "\"spectral\" when the exponential fits better (the smaller rms residual in ln e)")
+
+
+def spatial_convergence(out_dir, name, title, series, floor):
+    """Error against N: series {quantity: [(N, error or None)]} (the same N in each) drawn as
+    NAME.png (log error against N: a spectral decay is a straight or steepening line) and a
+    table, a row per quantity with both fits and the SPECTRAL_RULE verdict; Markdown."""
+    import matplotlib
+    import numpy as np
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ns = [n for n, _ in next(iter(series.values()))]
+    rows = ["| quantity | paper | " + " | ".join(f"N = {n}" for n in ns) + " | exponential fit: c, rms | "
+            "algebraic fit: p, rms | verdict |", "|---|---|" + "---|" * len(ns) + "---|---|---|"]
+    for label, points in series.items():
+        good = [(n, e) for n, e in points if e is not None and e > 0]
+        ax.semilogy([n for n, _ in good], [e for _, e in good], "o-", label=label)
+        above = [(n, e) for n, e in good if e >= floor]
+        cells = " | ".join("—" if e is None else f"{e:.2e}" for _, e in points)
+        if len(above) < 3:
+            rows.append(f"| {label} | not printed | {cells} | — | — | not measured: fewer than 3 errors above the "
+                        "floor |")
+            continue
+        n, y = np.array([p[0] for p in above], float), np.log([p[1] for p in above])
+        fits = {}
+        for key, x in (("exp", n), ("alg", np.log(n))):
+            coef, res = np.polyfit(x, y, 1, full=True)[:2]
+            fits[key] = (-coef[0], float(np.sqrt(res[0] / len(y))) if len(res) else 0.0)
+        spectral = fits["exp"][1] < fits["alg"][1]
+        rows.append(f"| {label} | not printed | {cells} | {fits['exp'][0]:.3g}, {fits['exp'][1]:.2g} | "
+                    f"{fits['alg'][0]:.3g}, {fits['alg'][1]:.2g} | "
+                    f"{'spectral' if spectral else '**not spectral**: the algebraic fit is better'} |")
+    ax.axhline(floor, color="k", lw=0.5, ls=":", label="floor")
+    ax.set_xlabel("N")
+    ax.set_ylabel("relative error against the finest run")
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, name + ".png"), dpi=100)
+    plt.close(fig)
+    return "\n".join(rows) + f"\n\nVerdict: {SPECTRAL_RULE.format(floor=floor)}.\n\n![error against N]({name}.png)\n"
