@@ -22,7 +22,10 @@ SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paraview_rod.
 
 
 def pvbatch(*args):
-    return subprocess.run(["xvfb-run", "-a", "pvbatch", SCRIPT, *args], capture_output=True, text=True)
+    # The first free display from one spread by the PID (xvfb-run -n, then -a): concurrent renderings
+    # do not race for the same one.
+    return subprocess.run(["xvfb-run", "-n", str(100 + os.getpid() % 800), "-a", "pvbatch", SCRIPT, *args],
+                          capture_output=True, text=True)
 
 
 def main(runner, scratch):

@@ -295,8 +295,11 @@ def gallery(out, figure, times, png):
     the paper's snapshot times, the panels in one PNG, each labelled with the figure and t."""
     panels = os.path.join(out, "paraview")
     shutil.rmtree(panels, ignore_errors=True)
-    cmd = ["xvfb-run", "-a", "pvbatch", os.path.join(REPO, "share", "plot", "paraview_rod.py"), out, "--times", times,
-           "--out", panels, "--label", figure]
+    # xvfb-run -a takes the first free display from -n: a start spread by the PID keeps concurrent
+    # renderings (the test suite's, another report stream's) off each other's display.
+    cmd = ["xvfb-run", "-n", str(100 + os.getpid() % 800), "-a", "pvbatch",
+           os.path.join(REPO, "share", "plot", "paraview_rod.py"), out, "--times", times, "--out", panels,
+           "--label", figure]
     # pvbatch under xvfb-run aborts now and then while it starts (SIGABRT before the first
     # rendering, about one start in four on this machine): a second start renders.
     for attempt in range(PVBATCH_STARTS):
