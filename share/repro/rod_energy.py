@@ -59,13 +59,17 @@ def study(runner, work, configs=CONFIGS, dts=DTS):
 
 def table(results):
     """Markdown: a row per figure, mollifier and dt, with the observed order of max |R|."""
-    lines = ["| run | mollifier | dt | max_t \\|R\\| | R(T) | observed order of max \\|R\\| | closest (ds) |",
-             "|---|---|---|---|---|---|---|"]
+    lines = ["| run | mollifier | dt | max_t \\|R\\| | R(T) | observed order of max \\|R\\| | closest (ds) | paper | "
+             "verdict |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for (figure, mollifier), rows in results.items():
         previous = None
         for dt, worst, end, _, closest in rows:
-            order = f"{math.log2(previous / worst):.2f}" if previous else ""
-            lines.append(f"| {figure} | {mollifier} | {dt:g} | {worst:.3g} | {end:.3g} | {order} | {closest:.3g} |")
+            order = math.log2(previous / worst) if previous else None
+            # ars222's order 2 within 0.3, as the rule above the table says; a first row has no order.
+            verdict = "" if order is None else ("order 2" if abs(order - 2) < 0.3 else "**not order 2**")
+            lines.append(f"| {figure} | {mollifier} | {dt:g} | {worst:.3g} | {end:.3g} | "
+                         f"{'' if order is None else f'{order:.2f}'} | {closest:.3g} | not printed | {verdict} |")
             previous = worst
     return "\n".join(lines)
 

@@ -107,16 +107,25 @@ def forced(runner, work):
 
 def report(rate_rows, starts, force):
     lines = ["Growth rates about the twisted ring (Gamma = 1, Tw = 5, eta1 = eta2 = 0.5):", "",
-             "| mode n | linearisation (michell.py) | runner, seeded 1e-6 | fit window | difference |",
-             "|---|---|---|---|---|"]
+             "| mode n | linearisation (michell.py) | runner, seeded 1e-6 | fit window | difference | paper | verdict |",
+             "|---|---|---|---|---|---|---|"]
     for n, got, want, t0, t1 in rate_rows:
-        lines.append(f"| {n} | {want:.4f} | {got:.4f} | t in [{t0:.2f}, {t1:.2f}] | {100 * (got / want - 1):+.2f} % |")
+        diff = 100 * (got / want - 1)
+        verdict = "agrees (within 1 %)" if abs(diff) < 1 else "**differs** (above 1 %)"
+        lines.append(f"| {n} | {want:.4f} | {got:.4f} | t in [{t0:.2f}, {t1:.2f}] | {diff:+.2f} % | not printed | "
+                     f"{verdict} |")
     if starts:
-        lines += ["", "Start of writhing (kappa_max = 1.5) against eta1 (eta2 = 0.5):", "",
-                  "| eta1 | " + " | ".join(CONFIGS) + " |", "|---|" + "---|" * len(CONFIGS)]
+        paper = " / ".join(f"{PAPER_START[f]:g}" for f in CONFIGS)
+        lines += ["", "Start of writhing (kappa_max = 1.5) against eta1 (eta2 = 0.5); verdict: both starts within "
+                  "10 % of the paper's:", "",
+                  "| eta1 | " + " | ".join(CONFIGS) + f" | paper ({' / '.join(CONFIGS)}) | verdict |",
+                  "|---|" + "---|" * (len(CONFIGS) + 2)]
         for eta1 in ETA1:
-            lines.append(f"| {eta1:g} | " + " | ".join(f"{starts[f, eta1]:.3g}" for f in CONFIGS) + " |")
-        lines.append("| paper | " + " | ".join(f"{PAPER_START[f]:g}" for f in CONFIGS) + " |")
+            near = all(abs(starts[f, eta1] / PAPER_START[f] - 1) < 0.1 for f in CONFIGS)
+            early = all(starts[f, eta1] < PAPER_START[f] for f in CONFIGS)
+            verdict = "agrees (both within 10 %)" if near else ("**earlier**" if early else "**differs**")
+            lines.append(f"| {eta1:g} | " + " | ".join(f"{starts[f, eta1]:.3g}" for f in CONFIGS) +
+                         f" | {paper} | {verdict} |")
     if force:
         lines += ["", f"Fig. 16's mode-2 amplitude of kappa for t in [{force['window'][0]}, {force['window'][1]}]: "
                   f"A ~ t^{force['p']:.2f} (rms residual of ln A {force['rms_power']:.2g}); an exponential fit "

@@ -621,7 +621,7 @@ evaluation (every stage of every step) since the previous row, so nothing betwee
 it. Each run to t = 12 with only the stiffness changed; right-hand sides and wall time (this
 machine, shared) are the cost. Verdict: closest >= 6.
 
-| run | stiffness | closest [L/N] | end state | run | right-hand sides | wall [s] | verdict |
+| run | stiffness | closest [L/N] (paper: never below 6) | end state | run | right-hand sides | wall [s] | verdict |
 |---|---|---|---|---|---|---|---|
 """ + "\n".join(stiff) + """
 
