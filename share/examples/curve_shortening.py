@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import figures_folder, run_folder
+from example_common import run_folder, save_figure
 
 run = run_folder(__file__, __doc__)
 a = 2 * np.pi * np.arange(128) / 128
@@ -41,7 +41,5 @@ bx.plot(t, length, label="L")
 bx.plot(t, area, label=f"area (slope {rate:.6f}; exact -2 pi = {-2 * np.pi:.6f})")
 bx.set_xlabel("t")
 bx.legend()
-fig.tight_layout()
-figure = figures_folder(run) / "curve_shortening.png"
-fig.savefig(figure, dpi=120)
+figure = save_figure(fig, run)
 print(f"area rate {rate:.8f} (exact {-2 * np.pi:.8f}); figure {figure}")

@@ -14,9 +14,13 @@ def run_folder(script, description):
     return Path(parser.parse_args().output) / Path(script).stem
 
 
-def figures_folder(run):
-    """run/figures/, empty: the figures of an earlier run of the example go."""
+def save_figure(fig, run):
+    """fig as run/figures/<example>.png, in a figures/ emptied first (an earlier run's figures go);
+    returns the file's path."""
     figures = run / "figures"
     shutil.rmtree(figures, ignore_errors=True)
     figures.mkdir(parents=True)
-    return figures
+    figure = figures / f"{run.name}.png"
+    fig.tight_layout()
+    fig.savefig(figure, dpi=120)
+    return figure

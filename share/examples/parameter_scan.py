@@ -12,7 +12,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import figures_folder, run_folder
+from example_common import run_folder, save_figure
 
 run = run_folder(__file__, __doc__)
 t_end = 0.25
@@ -40,7 +40,5 @@ ax.set_xlabel("dt")
 ax.set_ylabel(f"|L({t_end}) - 2 pi sqrt(1 - 2 t)|")
 ax.set_title("shrinking circle, N = 32")
 ax.legend()
-fig.tight_layout()
-figure = figures_folder(run) / "parameter_scan.png"
-fig.savefig(figure, dpi=120)
+figure = save_figure(fig, run)
 print(f"figure {figure}")

@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import figures_folder, run_folder
+from example_common import run_folder, save_figure
 
 run = run_folder(__file__, __doc__)
 ring = {
@@ -61,7 +61,5 @@ bx.legend()
 cx.set_xlabel("t")
 cx.set_title("Tw + Wr = Lk = 2")
 cx.legend(fontsize=8)
-fig.tight_layout()
-figure = figures_folder(run) / "twisted_ring.png"
-fig.savefig(figure, dpi=120)
+figure = save_figure(fig, run)
 print(f"figure {figure}")

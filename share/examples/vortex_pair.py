@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import strand
-from example_common import figures_folder, run_folder
+from example_common import run_folder, save_figure
 
 run = run_folder(__file__, __doc__)
 t, distance, where = [], [], []
@@ -42,7 +42,5 @@ for c, curve in enumerate(sim.curves):
 bx.set_xlabel("x")
 bx.set_ylabel("z")
 bx.legend(fontsize=8)
-fig.tight_layout()
-figure = figures_folder(run) / "vortex_pair.png"
-fig.savefig(figure, dpi=120)
+figure = save_figure(fig, run)
 print(f"figure {figure}")

@@ -11,7 +11,7 @@ every 0.1; the diagnostics dict gives min_neck and y_amplitude over every row.
 import matplotlib.pyplot as plt
 
 import strand
-from example_common import figures_folder, run_folder
+from example_common import run_folder, save_figure
 
 run = run_folder(__file__, __doc__)
 shapes = {}
@@ -38,7 +38,5 @@ bx.plot(d["t"], d["min_neck"], label="narrowest neck")
 bx.set_xlabel("t")
 bx.set_ylabel("length")
 bx.legend(fontsize=8)
-fig.tight_layout()
-figure = figures_folder(run) / "vortex_sheet.png"
-fig.savefig(figure, dpi=120)
+figure = save_figure(fig, run)
 print(f"figure {figure}")
