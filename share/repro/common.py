@@ -1,6 +1,7 @@
 """Helpers shared by the reproduction section modules (share/repro/sec*.py) and the driver; run
 folders are read with strand.load (the strand package: installed, or the build's python/ on
 PYTHONPATH; importable from here as common.strand)."""
+import argparse
 import math
 import os
 import subprocess
@@ -27,6 +28,15 @@ def stamp():
         return head, bool(status.strip())
     except (OSError, subprocess.CalledProcessError):
         return "?", True
+
+
+def study_arguments(doc, name):
+    """The command line of a study script: --runner (default build/bin/runner) and --work
+    (default runs/<name>); the caller adds its own options and parses."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--runner", default=os.path.join(REPO, "build", "bin", "runner"))
+    parser.add_argument("--work", default=os.path.join(REPO, "runs", name))
+    return parser
 
 
 def runner_env():

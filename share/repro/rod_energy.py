@@ -11,7 +11,6 @@ is the scheme's error and falls at its order.
 
     python3 share/repro/rod_energy.py [--runner build/bin/runner] [--work DIR] [--quick]
 """
-import argparse
 import math
 import os
 import shutil
@@ -19,7 +18,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import REPO, load, runner_env  # noqa: E402
+from common import REPO, load, runner_env, study_arguments  # noqa: E402
 
 CONFIGS = (("Fig. 15", "share/configs/rod.toml", 3.0), ("Fig. 16", "share/configs/fig16.toml", 2.0))
 DTS = (0.0025, 0.00125, 0.000625)
@@ -75,9 +74,7 @@ def table(results):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runner", default=os.path.join(REPO, "build", "bin", "runner"))
-    parser.add_argument("--work", default=os.path.join(REPO, "runs", "rod_energy"))
+    parser = study_arguments(__doc__, "rod_energy")
     parser.add_argument("--quick", action="store_true", help="Fig. 15 only, the two coarser dt")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)

@@ -15,7 +15,6 @@
 
 --check runs the rates only and exits 1 unless each agrees with the theory to 1 %.
 """
-import argparse
 import math
 import os
 import shutil
@@ -26,7 +25,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import michell  # noqa: E402
-from common import REPO, load, runner_env  # noqa: E402
+from common import REPO, load, runner_env, study_arguments  # noqa: E402
 
 RING = dict(gamma=1.0, tw=5.0, eta1=0.5, eta2=0.5)
 MODES = (2, 3, 4)
@@ -135,9 +134,7 @@ def report(rate_rows, starts, force):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--runner", default=os.path.join(REPO, "build", "bin", "runner"))
-    parser.add_argument("--work", default=os.path.join(REPO, "runs", "rod_onset"))
+    parser = study_arguments(__doc__, "rod_onset")
     parser.add_argument("--check", action="store_true", help="rates only; exit 1 unless within 1 %%")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
