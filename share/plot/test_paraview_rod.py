@@ -17,22 +17,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.image  # noqa: E402
 import numpy as np  # noqa: E402
+from pvbatch import pvbatch as run_pvbatch  # noqa: E402
 
 SCRIPT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "paraview_rod.py")
 
 
 def pvbatch(*args):
-    # The first free display from one spread by the PID (xvfb-run -n, then -a): concurrent renderings
-    # do not race for the same one. On a loaded machine pvbatch now and then aborts before it renders
-    # because its X server connection failed (vtkXOpenGLRenderWindow: "bad X server connection", in
-    # CreateAWindow): the environment's failure, not the script's, so such a start is tried again.
-    for start in range(4):
-        done = subprocess.run(["xvfb-run", "-n", str(100 + os.getpid() % 800 + 10 * start), "-a", "pvbatch", SCRIPT,
-                               *args], capture_output=True, text=True)
-        if "bad X server connection" not in done.stderr and "CreateAWindow" not in done.stderr:
-            return done
-        print(f"pvbatch start {start + 1}: no X server connection, tried again", file=sys.stderr)
-    return done
+    return run_pvbatch(SCRIPT, *args)
 
 
 def main(runner, scratch):

@@ -13,22 +13,22 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 import tomllib
 
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "plot"))
 import michell  # noqa: E402
 import rod_energy  # noqa: E402
 import rod_onset  # noqa: E402
 from common import REPO, load, ratio_verdict, runner_env, strand  # noqa: E402
+from pvbatch import pvbatch  # noqa: E402
 
 DIR, CACHE = "kirchhoff", "README.md"  # where share/reproduce.py keeps this section
 # Scratch runs; share/reproduce.py sets it under its --work.
 WORK = os.path.join(REPO, "runs", "sec75")
 VARIANTS = os.path.join("share", "configs", "variants")
-PVBATCH_STARTS = 6
 # Each run: config, figure, the paper's snapshot times, its start of writhing and its word for the
 # end state (the captions: 'Approach to equilibrium "clover" configuration', '... "plectonemic"
 # configuration'; the paper counts no lobes).
@@ -295,23 +295,10 @@ def gallery(out, figure, times, png):
     the paper's snapshot times, the panels in one PNG, each labelled with the figure and t."""
     panels = os.path.join(out, "paraview")
     shutil.rmtree(panels, ignore_errors=True)
-    # xvfb-run -a takes the first free display from -n: a start spread by the PID keeps concurrent
-    # renderings (the test suite's, another report stream's) off each other's display.
-    cmd = ["xvfb-run", "-n", str(100 + os.getpid() % 800), "-a", "pvbatch",
-           os.path.join(REPO, "share", "plot", "paraview_rod.py"), out, "--times", times, "--out", panels,
-           "--label", figure]
-    # pvbatch under xvfb-run aborts now and then while it starts (SIGABRT before the first
-    # rendering, about one start in four on this machine): a second start renders.
-    for attempt in range(PVBATCH_STARTS):
-        done = subprocess.run(cmd, capture_output=True, text=True, stdin=subprocess.DEVNULL)
-        if done.returncode == 0:
-            break
-        with open(os.path.join(out, f"pvbatch_{attempt}.err"), "w") as f:  # kept for the diagnosis
-            f.write(done.stderr)
-        time.sleep(2)
+    done = pvbatch(os.path.join(REPO, "share", "plot", "paraview_rod.py"), out, "--times", times, "--out", panels,
+                   "--label", figure, log_dir=out)
     if done.returncode != 0:
-        raise RuntimeError(f"pvbatch paraview_rod.py {out}: exit {done.returncode} in {PVBATCH_STARTS} starts: "
-                           f"{done.stderr.strip()[-300:]}")
+        raise RuntimeError(f"pvbatch paraview_rod.py {out}: exit {done.returncode}: {done.stderr.strip()[-300:]}")
     with open(os.path.join(panels, "rod_paraview.txt")) as f:
         listing = [line.split() for line in f.read().splitlines()]
     import matplotlib
